@@ -1,0 +1,8 @@
+# Modules, in dependency order: core -> geometry -> imu -> filter; sim; io; eval.
+add_library(fcvio_core INTERFACE)
+add_library(fcvio::core ALIAS fcvio_core)
+target_include_directories(fcvio_core INTERFACE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(fcvio_core INTERFACE Eigen3::Eigen)
+
+fcvio_module(geometry SOURCES geometry/so3.cpp geometry/camera.cpp geometry/trifocal.cpp
+  DEPS fcvio::core)

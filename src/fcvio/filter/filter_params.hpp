@@ -1,0 +1,62 @@
+#pragma once
+// Parameters of the window UKF. Plain structs with defaults; parsed from YAML in
+// io/config.cpp (key names = field names).
+
+#include <cstdint>
+#include <string>
+
+#include "fcvio/imu/imu_params.hpp"
+
+namespace fcvio::filter {
+
+/// Scaled unscented transform (Wan & van der Merwe). lambda = alpha^2 (L + kappa) - L.
+struct UkfParams {
+  double alpha = 0.5;    ///< sigma-point spread (Hu & Chen's code: 0.5)
+  double beta = 2.0;     ///< prior-distribution term (2 is optimal for Gaussians)
+  double kappa = -24.0;  ///< secondary scaling; Hu & Chen use 3 - L with L = 27
+};
+
+struct MeasurementParams {
+  double pixel_sigma = 1.5;        ///< std of the transferred point x1, px (per axis), before confidence scaling
+  int min_features = 3;            ///< fewer usable three-view features than this: coast on the IMU
+  double max_prior_error_px = 80;  ///< features whose prior transfer error exceeds this are dropped before RANSAC
+};
+
+/// Outlier rejection with the predicted state.
+struct RansacParams {
+  bool enabled = true;
+  int points_per_hypothesis = 1;   ///< 1: Hu & Chen's 1-point RANSAC; 3: the paper's 3-point RANSAC
+  int hypotheses = 40;             ///< number of hypotheses per frame
+  double threshold_px = 5.0;       ///< inlier threshold theta on the transfer error, px
+  std::uint64_t seed = 1;          ///< seed of the hypothesis sampler (the same seed, the same run)
+};
+
+/// Zero-velocity update when the image and the filter agree that the car stands.
+struct StandstillParams {
+  bool enabled = true;
+  double max_median_flow_px = 2.5;  ///< median feature motion between the two newest frames, px
+  double max_speed_mps = 1.5;       ///< the filter's own speed must be below this too
+  int min_features = 10;            ///< flow statistics need at least this many tracks
+  double velocity_sigma_mps = 0.02; ///< std of the zero-velocity pseudo-measurement
+  double position_sigma_m = 0.005;  ///< std of the "no motion since last frame" pseudo-measurement
+};
+
+/// Standard deviations of the initial covariance (error state).
+struct PriorParams {
+  double position_sigma_m = 0.01;
+  double velocity_sigma_mps = 0.1;
+  double attitude_sigma_rad = 0.005;
+  double accel_bias_sigma_mps2 = 0.05;
+  double gyro_bias_sigma_radps = 0.002;
+};
+
+struct FilterParams {
+  imu::ImuNoiseParams imu;
+  UkfParams ukf;
+  MeasurementParams measurement;
+  RansacParams ransac;
+  StandstillParams standstill;
+  PriorParams prior;
+};
+
+}  // namespace fcvio::filter

@@ -1,0 +1,101 @@
+#pragma once
+// The window UKF of Hu & Chen (baseline of Lee & Yoon): IMU propagation of the
+// newest pose, window shift, trifocal point-line-point update of every feature
+// seen in the three frames, RANSAC with the predicted state, and a
+// zero-velocity update at standstill. No I/O, no OpenCV: frames arrive as
+// FrameObservations (core/types.hpp), IMU as ImuSample.
+
+#include <random>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "fcvio/core/types.hpp"
+#include "fcvio/filter/filter_params.hpp"
+#include "fcvio/filter/window_state.hpp"
+#include "fcvio/geometry/camera.hpp"
+
+namespace fcvio::filter {
+
+/// Camera-IMU rig: intrinsics and the camera's pose in the IMU frame.
+struct Rig {
+  geometry::PinholeCamera camera;
+  Pose T_i_c;  ///< camera in IMU: x_i = T_i_c * x_c
+};
+
+/// Initial state at the first frame (all three window poses are set to it).
+struct InitialState {
+  Pose T_w_i;
+  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ba = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bg = Eigen::Vector3d::Zero();
+};
+
+enum class UpdateKind {
+  kInitialized,   ///< first frame
+  kVision,        ///< trifocal update applied
+  kStandstill,    ///< zero-velocity update applied
+  kCoasted,       ///< no usable features (or the window is not full): IMU only
+  kRejected,      ///< an update was computed but rejected (numerics): IMU only
+};
+const char* toString(UpdateKind kind);
+
+/// What happened in one frame; the app logs it per frame.
+struct FrameReport {
+  TimestampNs t_ns = 0;
+  UpdateKind kind = UpdateKind::kCoasted;
+  int features_in_frame = 0;
+  int three_view_tracks = 0;  ///< features seen in all three frames of the window
+  int usable = 0;             ///< three-view tracks with non-degenerate geometry
+  int inliers = 0;            ///< used in the final update
+  int rejected = 0;           ///< removed by RANSAC or by the prior gate
+  double median_flow_px = 0;  ///< median motion between the two newest frames
+  double rms_innovation_px = 0;
+  std::string note;           ///< why a frame coasted or was rejected
+};
+
+class VioFilter {
+ public:
+  VioFilter(const FilterParams& params, const Rig& rig);
+
+  /// Sets the state at the first frame. `last_imu` is the IMU sample at or just
+  /// before t_ns (it drives the integration until the next sample).
+  void initialize(const InitialState& init, const FrameObservations& first_frame,
+                  const ImuSample& last_imu);
+
+  /// Processes one camera frame. `imu` are the samples with timestamps in
+  /// (previous frame time, frame.t_ns], in increasing order (may be empty).
+  /// Throws fcvio::Error on time going backwards or non-finite IMU input.
+  FrameReport processFrame(const FrameObservations& frame, std::span<const ImuSample> imu);
+
+  bool initialized() const { return initialized_; }
+  const WindowState& state() const { return x_; }
+  const ErrorCovariance& covariance() const { return P_; }
+  TimestampNs time() const { return t_ns_; }
+  /// Newest camera pose T_w_c.
+  Pose cameraPose() const { return x_.pose1() * rig_.T_i_c; }
+  const Rig& rig() const { return rig_; }
+  const FilterParams& params() const { return params_; }
+
+  /// Per-feature measurement noise variance scale, px^2 multiplier (1 by
+  /// default). The confidence module of the next issue sets it per track.
+  using NoiseScaleFn = double (*)(void* context, const WindowState& prior, std::uint64_t track_id,
+                                  const Eigen::Vector2d& x1_px);
+
+ private:
+  struct Impl;
+  FilterParams params_;
+  Rig rig_;
+  bool initialized_ = false;
+  TimestampNs t_ns_ = 0;
+  WindowState x_;
+  ErrorCovariance P_ = ErrorCovariance::Identity();
+  ImuSample last_imu_;
+  // Observations of the two previous frames, by track id (index 0: frame 2, 1: frame 3).
+  std::unordered_map<std::uint64_t, Eigen::Vector2d> obs2_, obs3_;
+  int frames_seen_ = 0;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace fcvio::filter

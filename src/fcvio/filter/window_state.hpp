@@ -1,0 +1,48 @@
+#pragma once
+// The sliding-window state x = [p1, v, q1, ba, bg, p2, q2, p3, q3] (30 numbers,
+// 27 error dimensions). Index 1 is the NEWEST frame, 3 the oldest. Poses are of
+// the IMU in the world: T_w_i = (q_w_i, p_w_i).
+//
+// Error-state layout (boxplus/boxminus, right perturbation on rotations):
+//   [0,3) dp1  [3,6) dv  [6,9) dth1  [9,12) dba  [12,15) dbg
+//   [15,18) dp2  [18,21) dth2  [21,24) dp3  [24,27) dth3
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "fcvio/core/types.hpp"
+
+namespace fcvio::filter {
+
+constexpr int kErrorDim = 27;
+using ErrorVector = Eigen::Matrix<double, kErrorDim, 1>;
+using ErrorCovariance = Eigen::Matrix<double, kErrorDim, kErrorDim>;
+
+namespace idx {
+constexpr int kP1 = 0, kV = 3, kTh1 = 6, kBa = 9, kBg = 12, kP2 = 15, kTh2 = 18, kP3 = 21,
+              kTh3 = 24;
+}
+
+struct WindowState {
+  Eigen::Vector3d p1_w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q1_w = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d ba = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bg = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p2_w = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q2_w = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d p3_w = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q3_w = Eigen::Quaterniond::Identity();
+
+  Pose pose1() const { return {q1_w, p1_w}; }
+  Pose pose2() const { return {q2_w, p2_w}; }
+  Pose pose3() const { return {q3_w, p3_w}; }
+  bool allFinite() const;
+};
+
+/// x (+) dx.
+WindowState boxplus(const WindowState& x, const ErrorVector& dx);
+/// x (-) x_ref, so that boxplus(x_ref, boxminus(x, x_ref)) == x.
+ErrorVector boxminus(const WindowState& x, const WindowState& x_ref);
+
+}  // namespace fcvio::filter
