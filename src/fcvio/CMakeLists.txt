@@ -6,3 +6,4 @@ target_link_libraries(fcvio_core INTERFACE Eigen3::Eigen)
 
 fcvio_module(geometry SOURCES geometry/so3.cpp geometry/camera.cpp geometry/trifocal.cpp
   DEPS fcvio::core)
+fcvio_module(io SOURCES io/yaml_reader.cpp DEPS fcvio::core yaml-cpp)
