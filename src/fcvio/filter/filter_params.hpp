@@ -20,6 +20,7 @@ struct MeasurementParams {
   double pixel_sigma = 1.5;        ///< std of the transferred point x1, px (per axis), before confidence scaling
   int min_features = 3;            ///< fewer usable three-view features than this: coast on the IMU
   double max_prior_error_px = 80;  ///< features whose prior transfer error exceeds this are dropped before RANSAC
+  double min_baseline_m = 0.05;    ///< no vision update while the two oldest camera centres are closer than this, m
 };
 
 /// Outlier rejection with the predicted state.

@@ -5,6 +5,7 @@
 // zero-velocity update at standstill. No I/O, no OpenCV: frames arrive as
 // FrameObservations (core/types.hpp), IMU as ImuSample.
 
+#include <functional>
 #include <random>
 #include <span>
 #include <string>
@@ -13,6 +14,8 @@
 
 #include "fcvio/core/types.hpp"
 #include "fcvio/filter/filter_params.hpp"
+#include "fcvio/filter/trifocal_measurement.hpp"
+#include "fcvio/filter/unscented.hpp"
 #include "fcvio/filter/window_state.hpp"
 #include "fcvio/geometry/camera.hpp"
 
@@ -78,13 +81,15 @@ class VioFilter {
   const Rig& rig() const { return rig_; }
   const FilterParams& params() const { return params_; }
 
-  /// Per-feature measurement noise variance scale, px^2 multiplier (1 by
-  /// default). The confidence module of the next issue sets it per track.
-  using NoiseScaleFn = double (*)(void* context, const WindowState& prior, std::uint64_t track_id,
-                                  const Eigen::Vector2d& x1_px);
+  /// Measurement noise model: fills the x1 noise variance (px^2 per axis) of
+  /// every three-view feature from the prior. Default: pixel_sigma^2 for all.
+  /// The confidence weighting of the paper plugs in here.
+  using NoiseModel = std::function<void(const WindowState& prior, const ImuSample& last_imu,
+                                        const std::vector<ThreeViewFeature>& features,
+                                        std::vector<double>& variance_px2)>;
+  void setNoiseModel(NoiseModel model) { noise_model_ = std::move(model); }
 
  private:
-  struct Impl;
   FilterParams params_;
   Rig rig_;
   bool initialized_ = false;
@@ -96,6 +101,11 @@ class VioFilter {
   std::unordered_map<std::uint64_t, Eigen::Vector2d> obs2_, obs3_;
   int frames_seen_ = 0;
   std::mt19937_64 rng_;
+  SigmaWeights weights_;
+  NoiseModel noise_model_;
+
+  void predict(std::span<const ImuSample> imu, TimestampNs t_new_ns);
+  bool standstillUpdate(FrameReport& report);
 };
 
 }  // namespace fcvio::filter

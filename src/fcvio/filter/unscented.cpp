@@ -1,0 +1,78 @@
+#include "fcvio/filter/unscented.hpp"
+
+#include <cmath>
+
+namespace fcvio::filter {
+
+SigmaWeights sigmaWeights(int L, const UkfParams& params) {
+  SigmaWeights w;
+  w.L = L;
+  const double a2 = params.alpha * params.alpha;
+  w.lambda = a2 * (L + params.kappa) - L;
+  const double n_plus_lambda = L + w.lambda;
+  w.gamma = std::sqrt(n_plus_lambda);
+  const auto n = static_cast<std::size_t>(2 * L + 1);
+  w.wm.assign(n, 1.0 / (2.0 * n_plus_lambda));
+  w.wc = w.wm;
+  w.wm[0] = w.lambda / n_plus_lambda;
+  w.wc[0] = w.wm[0] + 1.0 - a2 + params.beta;
+  return w;
+}
+
+bool covarianceSqrt(const Eigen::MatrixXd& P, Eigen::MatrixXd* S, double min_eigenvalue) {
+  const Eigen::MatrixXd Ps = 0.5 * (P + P.transpose());
+  Eigen::LLT<Eigen::MatrixXd> llt(Ps);
+  if (llt.info() == Eigen::Success && llt.matrixL().toDenseMatrix().allFinite()) {
+    *S = llt.matrixL();
+    return true;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Ps);
+  Eigen::VectorXd ev = es.eigenvalues().cwiseMax(min_eigenvalue);
+  *S = es.eigenvectors() * ev.cwiseSqrt().asDiagonal();
+  return false;
+}
+
+bool enforceSymmetricPositive(Eigen::MatrixXd& P, double min_eigenvalue) {
+  P = 0.5 * (P + P.transpose());
+  Eigen::LLT<Eigen::MatrixXd> llt(P);
+  if (llt.info() == Eigen::Success) return false;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(P);
+  const Eigen::VectorXd ev = es.eigenvalues().cwiseMax(min_eigenvalue);
+  P = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
+  P = 0.5 * (P + P.transpose());
+  return true;
+}
+
+bool unscentedKalmanStep(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z,
+                         const Eigen::VectorXd& z, const Eigen::MatrixXd& R, const SigmaWeights& w,
+                         const Eigen::MatrixXd& P, KalmanStep* step, Eigen::MatrixXd* P_post) {
+  const Eigen::Map<const Eigen::VectorXd> wm(w.wm.data(), static_cast<int>(w.wm.size()));
+  const Eigen::Map<const Eigen::VectorXd> wc(w.wc.data(), static_cast<int>(w.wc.size()));
+  const Eigen::VectorXd zbar = Z * wm;
+  const Eigen::MatrixXd Zc = Z.colwise() - zbar;
+  const Eigen::MatrixXd ZcW = Zc * wc.asDiagonal();
+  Eigen::MatrixXd Pyy = ZcW * Zc.transpose() + R;
+  Pyy = 0.5 * (Pyy + Pyy.transpose());
+  const Eigen::MatrixXd Pxy = deltas * ZcW.transpose();
+  Eigen::LLT<Eigen::MatrixXd> llt(Pyy);
+  if (llt.info() != Eigen::Success) return false;
+  // K = Pxy Pyy^-1  <=>  Pyy K^T = Pxy^T.
+  const Eigen::MatrixXd Kt = llt.solve(Pxy.transpose());
+  const Eigen::VectorXd innovation = z - zbar;
+  const Eigen::VectorXd dx = Kt.transpose() * innovation;
+  if (!dx.allFinite()) return false;
+  const double nis = innovation.dot(llt.solve(innovation));
+  if (P_post != nullptr) {
+    // K Pyy K^T = Pxy Pyy^-1 Pxy^T = Pxy Kt.
+    Eigen::MatrixXd Pn = P - Pxy * Kt;
+    Pn = 0.5 * (Pn + Pn.transpose());
+    if (!Pn.allFinite()) return false;
+    *P_post = std::move(Pn);
+  }
+  step->dx = dx;
+  step->innovation = innovation;
+  step->nis = nis;
+  return true;
+}
+
+}  // namespace fcvio::filter

@@ -1,0 +1,235 @@
+#include "fcvio/filter/vio_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/filter/vision_update.hpp"
+#include "fcvio/filter/window_manifold.hpp"
+#include "fcvio/imu/propagation.hpp"
+
+namespace fcvio::filter {
+
+const char* toString(UpdateKind kind) {
+  switch (kind) {
+    case UpdateKind::kInitialized: return "initialized";
+    case UpdateKind::kVision: return "vision";
+    case UpdateKind::kStandstill: return "standstill";
+    case UpdateKind::kCoasted: return "coasted";
+    case UpdateKind::kRejected: return "rejected";
+  }
+  return "unknown";
+}
+
+namespace {
+std::string describeTime(TimestampNs t_ns) {
+  std::ostringstream os;
+  os.precision(9);
+  os << std::fixed << nsToSeconds(t_ns) << " s";
+  return os.str();
+}
+
+void checkImu(const ImuSample& s) {
+  if (!s.accel_i.allFinite() || !s.gyro_i.allFinite()) {
+    throw Error("IMU sample at " + describeTime(s.t_ns) + " is not finite");
+  }
+}
+}  // namespace
+
+VioFilter::VioFilter(const FilterParams& params, const Rig& rig)
+    : params_(params), rig_(rig), rng_(params.ransac.seed), weights_(sigmaWeights(kErrorDim, params.ukf)) {
+  if (!(kErrorDim + weights_.lambda > 0.0)) {
+    throw Error("ukf: alpha^2 (L + kappa) must be positive (L = 27)");
+  }
+}
+
+void VioFilter::initialize(const InitialState& init, const FrameObservations& first_frame,
+                           const ImuSample& last_imu) {
+  checkImu(last_imu);
+  x_ = WindowState{};
+  x_.p1_w = x_.p2_w = x_.p3_w = init.T_w_i.p;
+  x_.q1_w = x_.q2_w = x_.q3_w = init.T_w_i.q.normalized();
+  x_.v_w = init.v_w;
+  x_.ba = init.ba;
+  x_.bg = init.bg;
+  P_.setZero();
+  const auto& pr = params_.prior;
+  const auto setBlock = [&](int i, double sigma) {
+    P_.block<3, 3>(i, i) = Eigen::Matrix3d::Identity() * (sigma * sigma);
+  };
+  // Poses 2 and 3 are placeholders until two more frames shift them in; they
+  // get the same sigma but no correlation (they never enter an update).
+  for (int i : {idx::kP1, idx::kP2, idx::kP3}) setBlock(i, pr.position_sigma_m);
+  for (int i : {idx::kTh1, idx::kTh2, idx::kTh3}) setBlock(i, pr.attitude_sigma_rad);
+  setBlock(idx::kV, pr.velocity_sigma_mps);
+  setBlock(idx::kBa, pr.accel_bias_sigma_mps2);
+  setBlock(idx::kBg, pr.gyro_bias_sigma_radps);
+  t_ns_ = first_frame.t_ns;
+  last_imu_ = last_imu;
+  obs3_.clear();
+  obs2_.clear();
+  for (const auto& f : first_frame.features) obs2_[f.track_id] = f.pixel;
+  frames_seen_ = 1;
+  rng_.seed(params_.ransac.seed);
+  initialized_ = true;
+}
+
+void VioFilter::predict(std::span<const ImuSample> imu, TimestampNs t_new_ns) {
+  const Eigen::Vector3d g_w = imu::gravityWorld(params_.imu);
+  const ImuSample held = last_imu_;
+  const TimestampNs t_a = t_ns_;
+  auto f = [&](const WindowState& x) {
+    WindowState y = x;
+    y.p3_w = x.p2_w;
+    y.q3_w = x.q2_w;
+    y.p2_w = x.p1_w;
+    y.q2_w = x.q1_w;
+    imu::KinematicState k{x.p1_w, x.v_w, x.q1_w};
+    k = imu::propagate(k, x.ba, x.bg, held, imu, t_a, t_new_ns, g_w);
+    y.p1_w = k.p_w;
+    y.v_w = k.v_w;
+    y.q1_w = k.q_w_i;
+    return y;
+  };
+  const imu::KinematicState k0{x_.p1_w, x_.v_w, x_.q1_w};
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(kErrorDim, kErrorDim);
+  Q.topLeftCorner<15, 15>() = imu::processNoise(k0, x_.ba, x_.bg, held, imu, t_a, t_new_ns, params_.imu);
+  Eigen::MatrixXd P = P_;
+  unscentedPredict<WindowManifold>(&x_, &P, f, Q, weights_);
+  enforceSymmetricPositive(P);
+  P_ = P;
+  if (!imu.empty()) last_imu_ = imu.back();
+  t_ns_ = t_new_ns;
+}
+
+bool VioFilter::standstillUpdate(FrameReport& report) {
+  // Linear pseudo-measurement y = [v; p1 - p2] = 0 (EKF form is exact here).
+  Eigen::Matrix<double, 6, kErrorDim> H = Eigen::Matrix<double, 6, kErrorDim>::Zero();
+  H.block<3, 3>(0, idx::kV).setIdentity();
+  H.block<3, 3>(3, idx::kP1).setIdentity();
+  H.block<3, 3>(3, idx::kP2) = -Eigen::Matrix3d::Identity();
+  Eigen::Matrix<double, 6, 1> r;
+  r.head<3>() = -x_.v_w;
+  r.tail<3>() = -(x_.p1_w - x_.p2_w);
+  Eigen::Matrix<double, 6, 6> R = Eigen::Matrix<double, 6, 6>::Zero();
+  const auto& sp = params_.standstill;
+  R.topLeftCorner<3, 3>().diagonal().setConstant(sp.velocity_sigma_mps * sp.velocity_sigma_mps);
+  R.bottomRightCorner<3, 3>().diagonal().setConstant(sp.position_sigma_m * sp.position_sigma_m);
+  const Eigen::Matrix<double, 6, 6> S = H * P_ * H.transpose() + R;
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(S);
+  if (llt.info() != Eigen::Success) {
+    report.note = "standstill update: innovation covariance not positive definite";
+    return false;
+  }
+  const Eigen::Matrix<double, kErrorDim, 6> K = llt.solve(H * P_).transpose();
+  const ErrorVector dx = K * r;
+  const ErrorCovariance IKH = ErrorCovariance::Identity() - K * H;
+  ErrorCovariance Pn = IKH * P_ * IKH.transpose() + K * R * K.transpose();  // Joseph form
+  const WindowState xn = boxplus(x_, dx);
+  if (!xn.allFinite() || !Pn.allFinite()) {
+    report.note = "standstill update not finite";
+    return false;
+  }
+  x_ = xn;
+  Eigen::MatrixXd Pd = Pn;
+  enforceSymmetricPositive(Pd);
+  P_ = Pd;
+  return true;
+}
+
+FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<const ImuSample> imu) {
+  if (!initialized_) throw Error("VioFilter::processFrame called before initialize");
+  if (frame.t_ns <= t_ns_) {
+    throw Error("frame time " + describeTime(frame.t_ns) + " is not after the previous frame (" +
+                describeTime(t_ns_) + ")");
+  }
+  TimestampNs prev = t_ns_;
+  for (const auto& s : imu) {
+    checkImu(s);
+    if (s.t_ns <= prev && s.t_ns != t_ns_) {
+      throw Error("IMU time " + describeTime(s.t_ns) + " is not after the previous sample (" +
+                  describeTime(prev) + ")");
+    }
+    if (s.t_ns > frame.t_ns) {
+      throw Error("IMU sample at " + describeTime(s.t_ns) + " is after the frame at " +
+                  describeTime(frame.t_ns));
+    }
+    prev = s.t_ns;
+  }
+
+  FrameReport report;
+  report.t_ns = frame.t_ns;
+  report.features_in_frame = static_cast<int>(frame.features.size());
+
+  // 1. Predict: window shift + IMU propagation.
+  predict(imu, frame.t_ns);
+  ++frames_seen_;
+
+  // 2. Three-view tracks and the image motion between the two newest frames.
+  std::vector<ThreeViewFeature> tracks;
+  std::vector<double> flow;
+  for (const auto& f : frame.features) {
+    if (!f.pixel.allFinite()) continue;
+    const auto it2 = obs2_.find(f.track_id);
+    if (it2 == obs2_.end()) continue;
+    flow.push_back((f.pixel - it2->second).norm());
+    const auto it3 = obs3_.find(f.track_id);
+    if (it3 == obs3_.end()) continue;
+    tracks.push_back({f.track_id, it3->second, it2->second, f.pixel});
+  }
+  report.three_view_tracks = static_cast<int>(tracks.size());
+  if (!flow.empty()) {
+    auto mid = flow.begin() + static_cast<std::ptrdiff_t>(flow.size() / 2);
+    std::nth_element(flow.begin(), mid, flow.end());
+    report.median_flow_px = *mid;
+  }
+  auto shiftObservations = [&]() {
+    obs3_ = std::move(obs2_);
+    obs2_.clear();
+    for (const auto& f : frame.features)
+      if (f.pixel.allFinite()) obs2_[f.track_id] = f.pixel;
+  };
+
+  // 3. Standstill: the image does not move and the filter is slow.
+  const auto& ss = params_.standstill;
+  if (ss.enabled && static_cast<int>(flow.size()) >= ss.min_features &&
+      report.median_flow_px < ss.max_median_flow_px && x_.v_w.norm() < ss.max_speed_mps) {
+    report.kind = standstillUpdate(report) ? UpdateKind::kStandstill : UpdateKind::kRejected;
+    shiftObservations();
+    return report;
+  }
+
+  // 4. Vision update once the window holds three real frames with a baseline.
+  if (frames_seen_ < 3) {
+    report.note = "window not full";
+  } else if ((x_.p2_w - x_.p3_w).norm() < params_.measurement.min_baseline_m) {
+    report.note = "baseline too small";
+  } else if (static_cast<int>(tracks.size()) < params_.measurement.min_features) {
+    report.note = "too few three-view tracks";
+  } else {
+    std::vector<double> variance(tracks.size(),
+                                 params_.measurement.pixel_sigma * params_.measurement.pixel_sigma);
+    if (noise_model_) noise_model_(x_, last_imu_, tracks, variance);
+    VisionUpdateInput in{&x_, &P_, &rig_.camera, &rig_.T_i_c, &tracks, &variance};
+    VisionUpdateResult res = visionUpdate(in, params_, weights_, rng_);
+    report.usable = res.usable;
+    report.inliers = res.inliers;
+    report.rejected = res.usable - res.inliers + res.gated;
+    report.rms_innovation_px = res.rms_innovation_px;
+    if (res.applied) {
+      x_ = res.posterior;
+      P_ = res.P_post;
+      report.kind = UpdateKind::kVision;
+    } else {
+      report.kind = res.usable >= params_.measurement.min_features && res.inliers >= params_.measurement.min_features
+                        ? UpdateKind::kRejected
+                        : UpdateKind::kCoasted;
+      report.note = res.note;
+    }
+  }
+  shiftObservations();
+  return report;
+}
+
+}  // namespace fcvio::filter
