@@ -2,6 +2,7 @@
 // Pinhole camera (rectified, no distortion) built from a 3x4 projection matrix.
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <optional>
 
 namespace fcvio::geometry {

@@ -1,0 +1,118 @@
+// The unscented filter equals the linear Kalman filter on a linear-Gaussian model.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "fcvio/filter/unscented.hpp"
+
+using namespace fcvio::filter;
+
+namespace {
+
+struct LinearModel {
+  Eigen::MatrixXd F, Q, H, R;
+};
+
+LinearModel constantVelocity2d(double dt) {
+  LinearModel m;
+  m.F = Eigen::MatrixXd::Identity(4, 4);
+  m.F(0, 2) = m.F(1, 3) = dt;
+  m.Q = Eigen::MatrixXd::Identity(4, 4) * 0.01;
+  m.Q(0, 2) = m.Q(2, 0) = 0.003;
+  m.H = Eigen::MatrixXd::Zero(3, 4);
+  m.H(0, 0) = 1.0;
+  m.H(1, 1) = 1.0;
+  m.H(2, 0) = 0.5;
+  m.H(2, 3) = -2.0;
+  m.R = Eigen::MatrixXd::Identity(3, 3) * 0.04;
+  m.R(0, 1) = m.R(1, 0) = 0.01;
+  return m;
+}
+
+void runComparison(const UkfParams& ukf) {
+  const LinearModel m = constantVelocity2d(0.1);
+  const SigmaWeights w = sigmaWeights(4, ukf);
+  Eigen::VectorXd x_kf(4), x_ukf(4);
+  x_kf << 1.0, -2.0, 0.5, 0.3;
+  x_ukf = x_kf;
+  Eigen::MatrixXd P_kf = Eigen::MatrixXd::Identity(4, 4) * 0.5;
+  P_kf(0, 1) = P_kf(1, 0) = 0.1;
+  Eigen::MatrixXd P_ukf = P_kf;
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int k = 0; k < 25; ++k) {
+    // Predict.
+    x_kf = m.F * x_kf;
+    P_kf = m.F * P_kf * m.F.transpose() + m.Q;
+    unscentedPredict<VectorManifold>(&x_ukf, &P_ukf, [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return m.F * x; }, m.Q, w);
+    ASSERT_LT((x_kf - x_ukf).norm(), 1e-9) << "predict " << k;
+    ASSERT_LT((P_kf - P_ukf).norm(), 1e-9) << "predict " << k;
+    // Update.
+    const Eigen::Vector3d z(n(rng), n(rng), n(rng));
+    const Eigen::MatrixXd S = m.H * P_kf * m.H.transpose() + m.R;
+    const Eigen::MatrixXd K = P_kf * m.H.transpose() * S.inverse();
+    x_kf = x_kf + K * (z - m.H * x_kf);
+    P_kf = P_kf - K * S * K.transpose();
+
+    const SigmaPoints<VectorManifold> sp = drawSigmaPoints<VectorManifold>(x_ukf, P_ukf, w);
+    Eigen::MatrixXd Z(3, static_cast<int>(sp.points.size()));
+    for (std::size_t i = 0; i < sp.points.size(); ++i) Z.col(static_cast<int>(i)) = m.H * sp.points[i];
+    KalmanStep step;
+    Eigen::MatrixXd P_post;
+    ASSERT_TRUE(unscentedKalmanStep(sp.deltas, Z, z, m.R, w, P_ukf, &step, &P_post));
+    x_ukf = x_ukf + step.dx;
+    P_ukf = P_post;
+    ASSERT_LT((x_kf - x_ukf).norm(), 1e-9) << "update " << k;
+    ASSERT_LT((P_kf - P_ukf).norm(), 1e-9) << "update " << k;
+  }
+}
+
+}  // namespace
+
+TEST(UkfLinear, EqualsKalmanFilterWithHuChenWeights) {
+  UkfParams p;
+  p.alpha = 0.5;
+  p.beta = 2.0;
+  p.kappa = 3.0 - 4.0;  // Hu & Chen: kappa = 3 - L
+  runComparison(p);
+}
+
+TEST(UkfLinear, EqualsKalmanFilterWithStandardWeights) {
+  UkfParams p;
+  p.alpha = 1.0;
+  p.beta = 0.0;
+  p.kappa = 0.0;
+  runComparison(p);
+}
+
+TEST(UkfLinear, WeightsSumToOne) {
+  const SigmaWeights w = sigmaWeights(27, UkfParams{});
+  double sm = 0.0;
+  for (double v : w.wm) sm += v;
+  EXPECT_NEAR(sm, 1.0, 1e-12);
+  EXPECT_EQ(w.wm.size(), 55u);
+  EXPECT_NEAR(w.gamma * w.gamma, 0.25 * 3.0, 1e-12);  // alpha^2 (L + kappa) with kappa = 3 - L
+}
+
+TEST(UkfLinear, RejectsIndefiniteInnovationCovariance) {
+  const SigmaWeights w = sigmaWeights(2, UkfParams{});
+  Eigen::MatrixXd P = Eigen::MatrixXd::Identity(2, 2);
+  const SigmaPoints<VectorManifold> sp = drawSigmaPoints<VectorManifold>(Eigen::VectorXd::Zero(2), P, w);
+  Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(1, static_cast<int>(sp.points.size()));
+  const Eigen::MatrixXd R = -Eigen::MatrixXd::Identity(1, 1);  // a broken noise model
+  KalmanStep step;
+  Eigen::MatrixXd P_post;
+  EXPECT_FALSE(unscentedKalmanStep(sp.deltas, Z, Eigen::VectorXd::Zero(1), R, w, P, &step, &P_post));
+}
+
+TEST(UkfLinear, CovarianceSqrtRecoversFromIndefinite) {
+  Eigen::MatrixXd P(2, 2);
+  P << 1.0, 2.0, 2.0, 1.0;  // eigenvalues 3, -1
+  Eigen::MatrixXd S;
+  EXPECT_FALSE(covarianceSqrt(P, &S));
+  EXPECT_TRUE(S.allFinite());
+  EXPECT_TRUE(enforceSymmetricPositive(P));
+  Eigen::LLT<Eigen::MatrixXd> llt(P);
+  EXPECT_EQ(llt.info(), Eigen::Success);
+}
