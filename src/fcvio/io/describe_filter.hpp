@@ -1,0 +1,105 @@
+#pragma once
+// Field descriptions of the filter parameter structs (filter/filter_params.hpp,
+// imu/imu_params.hpp) for the io visitors (io/config_visitors.hpp): one key per
+// field, named like the field. They live in the structs' namespaces so that
+// argument-dependent lookup finds them. When a field is added to one of those
+// structs, add its line here (tests/io checks the struct sizes to remind you).
+
+#include "fcvio/filter/filter_params.hpp"
+#include "fcvio/imu/imu_params.hpp"
+
+namespace fcvio::imu {
+
+template <class V>
+void describe(V& v, ImuNoiseParams& p) {
+  v.field("accel_noise_density", p.accel_noise_density, 0.0, 10.0,
+          "white accelerometer noise the filter assumes, m/s^2/sqrt(Hz)");
+  v.field("gyro_noise_density", p.gyro_noise_density, 0.0, 1.0,
+          "white gyroscope noise the filter assumes, rad/s/sqrt(Hz)");
+  v.field("accel_bias_random_walk", p.accel_bias_random_walk, 0.0, 1.0,
+          "accelerometer bias random walk, m/s^3/sqrt(Hz)");
+  v.field("gyro_bias_random_walk", p.gyro_bias_random_walk, 0.0, 1.0,
+          "gyroscope bias random walk, rad/s^2/sqrt(Hz)");
+  v.field("gravity_mps2", p.gravity_mps2, 9.0, 10.5,
+          "magnitude of gravity, m/s^2; g_w = (0, 0, -gravity)");
+}
+
+}  // namespace fcvio::imu
+
+namespace fcvio::filter {
+
+template <class V>
+void describe(V& v, UkfParams& p) {
+  v.field("alpha", p.alpha, 1e-4, 1.0,
+          "sigma-point spread of the scaled unscented transform, in (0, 1]; "
+          "lambda = alpha^2 (L + kappa) - L with L = 27");
+  v.field("beta", p.beta, 0.0, 10.0, "prior-distribution term (2 is optimal for Gaussians)");
+  v.field("kappa", p.kappa, -26.99, 100.0,
+          "secondary scaling; must exceed -L = -27 so that L + lambda > 0 "
+          "(Hu & Chen: 3 - L = -24)");
+}
+
+template <class V>
+void describe(V& v, MeasurementParams& p) {
+  v.field("pixel_sigma", p.pixel_sigma, 1e-3, 100.0,
+          "std of the transferred point x1 per axis, px, before confidence scaling");
+  v.field("min_features", p.min_features, 1, 100000,
+          "fewer usable three-view features than this: coast on the IMU");
+  v.field("max_prior_error_px", p.max_prior_error_px, 0.1, 1e6,
+          "features whose prior transfer error exceeds this are dropped before RANSAC, px");
+  v.field("min_baseline_m", p.min_baseline_m, 0.0, 100.0,
+          "no vision update while the two oldest camera centres are closer than this, m");
+}
+
+template <class V>
+void describe(V& v, RansacParams& p) {
+  v.field("enabled", p.enabled, "outlier rejection with the predicted state");
+  v.field("points_per_hypothesis", p.points_per_hypothesis, 1, 10,
+          "features per hypothesis: 1 = Hu & Chen's 1-point RANSAC, 3 = the paper's 3-point RANSAC");
+  v.field("hypotheses", p.hypotheses, 1, 10000, "number of hypotheses per frame");
+  v.field("threshold_px", p.threshold_px, 1e-3, 1000.0,
+          "inlier threshold theta on the transfer error, px");
+  v.field("seed", p.seed, "seed of the hypothesis sampler (the same seed, the same run)");
+}
+
+template <class V>
+void describe(V& v, StandstillParams& p) {
+  v.field("enabled", p.enabled,
+          "zero-velocity update when the image and the filter agree that the car stands");
+  v.field("max_median_flow_px", p.max_median_flow_px, 0.0, 100.0,
+          "median feature motion between the two newest frames below which the image says 'at rest', px");
+  v.field("max_speed_mps", p.max_speed_mps, 0.0, 50.0,
+          "the filter's own speed must be below this too, m/s");
+  v.field("min_features", p.min_features, 1, 100000,
+          "flow statistics need at least this many tracks");
+  v.field("velocity_sigma_mps", p.velocity_sigma_mps, 1e-6, 10.0,
+          "std of the zero-velocity pseudo-measurement, m/s");
+  v.field("position_sigma_m", p.position_sigma_m, 1e-6, 10.0,
+          "std of the 'no motion since the last frame' pseudo-measurement, m");
+}
+
+template <class V>
+void describe(V& v, PriorParams& p) {
+  v.field("position_sigma_m", p.position_sigma_m, 1e-9, 1000.0,
+          "initial position std (error state), m; > 0");
+  v.field("velocity_sigma_mps", p.velocity_sigma_mps, 1e-9, 100.0,
+          "initial velocity std, m/s; > 0");
+  v.field("attitude_sigma_rad", p.attitude_sigma_rad, 1e-9, 3.2,
+          "initial attitude std, rad; > 0");
+  v.field("accel_bias_sigma_mps2", p.accel_bias_sigma_mps2, 1e-9, 10.0,
+          "initial accelerometer bias std, m/s^2; > 0");
+  v.field("gyro_bias_sigma_radps", p.gyro_bias_sigma_radps, 1e-9, 1.0,
+          "initial gyroscope bias std, rad/s; > 0");
+}
+
+template <class V>
+void describe(V& v, FilterParams& p) {
+  v.section("imu", p.imu, "IMU noise model the filter believes (not the simulator's)");
+  v.section("ukf", p.ukf, "scaled unscented transform (Wan & van der Merwe)");
+  v.section("measurement", p.measurement, "trifocal point-line-point measurement");
+  v.section("ransac", p.ransac, "outlier rejection with the predicted state");
+  v.section("standstill", p.standstill, "zero-velocity update at standstill");
+  v.section("prior", p.prior, "standard deviations of the initial covariance (error state)");
+}
+
+}  // namespace fcvio::filter

@@ -1,0 +1,348 @@
+// The top-level config: defaults, strict parsing of the real key layout,
+// documented dump, config/default.yaml and the KITTI camera rig.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <filesystem>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/io/config.hpp"
+#include "fcvio/io/config_visitors.hpp"
+#include "fcvio/io/text_file.hpp"
+
+namespace {
+
+using fcvio::io::Config;
+using fcvio::io::defaultConfig;
+using fcvio::io::diffConfig;
+using fcvio::io::dumpConfig;
+using fcvio::io::loadConfig;
+using fcvio::io::parseConfig;
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines) s += l + "\n";
+  return s;
+}
+
+std::string errorOf(const std::string& text) {
+  try {
+    parseConfig(text, "cfg.yaml");
+  } catch (const fcvio::Error& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+TEST(Config, DefaultsAreTheStructDefaults) {
+  const Config c = defaultConfig();
+  EXPECT_TRUE(diffConfig(c, Config{}).empty());
+  EXPECT_EQ(c.filter.ukf.alpha, fcvio::filter::UkfParams{}.alpha);
+  EXPECT_EQ(c.sim.trajectory.segments.size(), fcvio::sim::demoSegments().size());
+  EXPECT_EQ(c.camera.width, 1242);
+  EXPECT_EQ(c.camera.height, 375);
+  EXPECT_EQ(c.camera.projection(0, 0), 7.215377e+02);
+  EXPECT_EQ(c.camera.projection(1, 2), 1.728540e+02);
+}
+
+TEST(Config, EmptyTextGivesDefaults) {
+  EXPECT_TRUE(diffConfig(parseConfig("", "empty.yaml"), defaultConfig()).empty());
+  EXPECT_TRUE(diffConfig(parseConfig("filter: {}\nsim:\n", "x.yaml"), defaultConfig()).empty());
+}
+
+TEST(Config, RoundTripOfChangedNestedValues) {
+  Config c = defaultConfig();
+  c.camera.width = 640;
+  c.camera.projection(0, 3) = -3.875744e+02;  // a right camera's baseline term
+  c.camera.T_cam_imu(0, 3) = 0.123456789012345;
+  c.filter.imu.gyro_noise_density = 1.0 / 3.0 * 1e-3;
+  c.filter.ukf.alpha = 0.1;
+  c.filter.ukf.kappa = 0.0;
+  c.filter.ransac.enabled = false;
+  c.filter.ransac.points_per_hypothesis = 3;
+  c.filter.ransac.seed = 18446744073709551615ULL;
+  c.filter.standstill.min_features = 42;
+  c.filter.prior.attitude_sigma_rad = 2.5e-7;
+  c.sim.t0_ns = 1317384506402014613;
+  c.sim.noise_free = true;
+  c.sim.imu.accel_bias_mps2 = Eigen::Vector3d(0.01, -0.02, 0.03);
+  c.sim.outliers.mode = "uniform";
+  ASSERT_GE(c.sim.trajectory.segments.size(), 2u);
+  c.sim.trajectory.segments[1].kind = "stop";
+  c.sim.trajectory.segments[1].duration_s = 7.25;
+  c.sim.trajectory.segments.push_back(fcvio::sim::makeSegment("turn", 0.0, -45.0, 40.0));
+
+  ASSERT_FALSE(diffConfig(c, defaultConfig()).empty());
+  const std::string text = dumpConfig(c);
+  const Config back = parseConfig(text, "dump.yaml");
+  EXPECT_TRUE(diffConfig(back, c).empty()) << joined(diffConfig(back, c));
+  EXPECT_TRUE(back == c);
+  // Spot checks with ==, independent of the flattener.
+  EXPECT_EQ(back.camera.width, 640);
+  EXPECT_EQ(back.camera.projection, c.camera.projection);
+  EXPECT_EQ(back.camera.T_cam_imu, c.camera.T_cam_imu);
+  EXPECT_EQ(back.filter.imu.gyro_noise_density, c.filter.imu.gyro_noise_density);
+  EXPECT_EQ(back.filter.ukf.alpha, 0.1);
+  EXPECT_FALSE(back.filter.ransac.enabled);
+  EXPECT_EQ(back.filter.ransac.points_per_hypothesis, 3);
+  EXPECT_EQ(back.filter.ransac.seed, 18446744073709551615ULL);
+  EXPECT_EQ(back.filter.prior.attitude_sigma_rad, 2.5e-7);
+  EXPECT_EQ(back.sim.t0_ns, 1317384506402014613);
+  EXPECT_EQ(back.sim.imu.accel_bias_mps2, c.sim.imu.accel_bias_mps2);
+  EXPECT_EQ(back.sim.outliers.mode, "uniform");
+  ASSERT_EQ(back.sim.trajectory.segments.size(), c.sim.trajectory.segments.size());
+  EXPECT_EQ(back.sim.trajectory.segments[1].kind, "stop");
+  EXPECT_EQ(back.sim.trajectory.segments[1].duration_s, 7.25);
+  EXPECT_EQ(back.sim.trajectory.segments.back().angle_deg, -45.0);
+  EXPECT_EQ(back.sim.trajectory.segments.back().radius_m, 40.0);
+}
+
+TEST(Config, PartialFileChangesOnlyItsKeys) {
+  const Config c = parseConfig(
+      "filter:\n  ukf:\n    alpha: 0.3\nsim:\n  trajectory:\n    segments:\n      - kind: stop\n", "p.yaml");
+  Config expected = defaultConfig();
+  expected.filter.ukf.alpha = 0.3;
+  expected.sim.trajectory.segments = {fcvio::sim::SimSegmentParams{}};
+  expected.sim.trajectory.segments[0].kind = "stop";
+  EXPECT_TRUE(diffConfig(c, expected).empty()) << joined(diffConfig(c, expected));
+}
+
+TEST(Config, LayersAndOverrides) {
+  Config base = defaultConfig();
+  base.filter.ukf.beta = 3.0;
+  const Config layered = fcvio::io::parseConfigOver(base, "filter: {ukf: {alpha: 0.25}}", "l.yaml");
+  EXPECT_EQ(layered.filter.ukf.alpha, 0.25);
+  EXPECT_EQ(layered.filter.ukf.beta, 3.0);  // kept from the base
+
+  const Config c = fcvio::io::applyOverrides(
+      defaultConfig(), {"filter.ukf.alpha=0.3", "filter.ransac.enabled=false", "camera.width=640",
+                        "sim.imu.accel_bias_mps2=[0.1, 0, 0]",
+                        "sim.trajectory.segments=[{kind: stop, duration_s: 4}]", "filter.ukf.alpha=0.35"});
+  EXPECT_EQ(c.filter.ukf.alpha, 0.35);  // in order: the last assignment wins
+  EXPECT_FALSE(c.filter.ransac.enabled);
+  EXPECT_EQ(c.camera.width, 640);
+  EXPECT_EQ(c.sim.imu.accel_bias_mps2, Eigen::Vector3d(0.1, 0, 0));
+  ASSERT_EQ(c.sim.trajectory.segments.size(), 1u);
+  EXPECT_EQ(c.sim.trajectory.segments[0].kind, "stop");
+  EXPECT_EQ(c.sim.trajectory.segments[0].duration_s, 4.0);
+  Config expected = defaultConfig();
+  expected.filter.ukf.alpha = 0.35;
+  expected.filter.ransac.enabled = false;
+  expected.camera.width = 640;
+  expected.sim.imu.accel_bias_mps2.x() = 0.1;
+  expected.sim.trajectory.segments = {fcvio::sim::makeSegment("stop", 4.0, 90.0)};
+  EXPECT_TRUE(diffConfig(c, expected).empty()) << joined(diffConfig(c, expected));
+
+  const auto overrideError = [](const std::string& a) -> std::string {
+    try {
+      fcvio::io::applyOverrides(defaultConfig(), {a});
+    } catch (const fcvio::Error& e) {
+      return e.what();
+    }
+    return "<no error>";
+  };
+  EXPECT_EQ(overrideError("filter.ukf.alpha=abc"),
+            "override 'filter.ukf.alpha=abc': key 'filter.ukf.alpha': expected a number, got 'abc'");
+  EXPECT_EQ(overrideError("filter.ukf.alpah=0.3"),
+            "override 'filter.ukf.alpah=0.3': unknown key 'filter.ukf.alpah'");
+  EXPECT_EQ(overrideError("filter.ukf.alpha"), "override 'filter.ukf.alpha': expected key=value");
+  EXPECT_EQ(overrideError("filter..alpha=1"),
+            "override 'filter..alpha=1': 'filter..alpha' is not a dotted key (a.b.c)");
+  EXPECT_EQ(overrideError("filter.ukf.alpha=0"),
+            "override 'filter.ukf.alpha=0': key 'filter.ukf.alpha': value 0 outside [1e-04, 1]");
+}
+
+TEST(Config, UnknownKeyNamesFullDottedKey) {
+  EXPECT_EQ(errorOf("filter:\n  ukf:\n    alpah: 0.3\n"), "cfg.yaml:3: unknown key 'filter.ukf.alpah'");
+  EXPECT_EQ(errorOf("camera: {}\nfilters: {}\n"), "cfg.yaml:2: unknown key 'filters'");
+  EXPECT_EQ(errorOf("sim:\n  trajectory:\n    segments:\n      - kind: turn\n        angel_deg: 3\n"),
+            "cfg.yaml:5: unknown key 'sim.trajectory.segments[0].angel_deg'");
+}
+
+TEST(Config, WrongTypeNamesKey) {
+  EXPECT_EQ(errorOf("filter:\n  ransac:\n    hypotheses: many\n"),
+            "cfg.yaml:3: key 'filter.ransac.hypotheses': expected an integer, got 'many'");
+  EXPECT_EQ(errorOf("filter: {standstill: {enabled: 2}}"),
+            "cfg.yaml:1: key 'filter.standstill.enabled': expected true or false, got '2'");
+  EXPECT_EQ(errorOf("camera: {width: 12.5}"),
+            "cfg.yaml:1: key 'camera.width': expected an integer, got '12.5'");
+  EXPECT_EQ(errorOf("sim: {outliers: {mode: sometimes}}"),
+            "cfg.yaml:1: key 'sim.outliers.mode': 'sometimes' is not one of: offset, uniform");
+}
+
+TEST(Config, OutOfRangeNamesKey) {
+  EXPECT_EQ(errorOf("filter:\n  imu:\n    accel_noise_density: -0.01\n"),
+            "cfg.yaml:3: key 'filter.imu.accel_noise_density': value -0.01 outside [0, 10]");
+  EXPECT_EQ(errorOf("filter: {ukf: {alpha: 0}}"),
+            "cfg.yaml:1: key 'filter.ukf.alpha': value 0 outside [1e-04, 1]");
+  EXPECT_EQ(errorOf("filter: {ukf: {alpha: 1.5}}"),
+            "cfg.yaml:1: key 'filter.ukf.alpha': value 1.5 outside [1e-04, 1]");
+  EXPECT_EQ(errorOf("filter: {ransac: {hypotheses: 10001}}"),
+            "cfg.yaml:1: key 'filter.ransac.hypotheses': value 10001 outside [1, 10000]");
+  EXPECT_EQ(errorOf("filter: {ransac: {points_per_hypothesis: 0}}"),
+            "cfg.yaml:1: key 'filter.ransac.points_per_hypothesis': value 0 outside [1, 10]");
+  EXPECT_EQ(errorOf("filter: {prior: {position_sigma_m: 0}}"),
+            "cfg.yaml:1: key 'filter.prior.position_sigma_m': value 0 outside [1e-09, 1000]");
+  EXPECT_EQ(errorOf("filter: {imu: {gyro_noise_density: .inf}}"),
+            "cfg.yaml:1: key 'filter.imu.gyro_noise_density': must be finite, got '.inf'");
+}
+
+TEST(Config, MatrixWithWrongCountIsRejected) {
+  EXPECT_EQ(errorOf("camera:\n  projection: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n"),
+            "cfg.yaml:2: key 'camera.projection': expected 12 numbers (row-major), got 11");
+  EXPECT_EQ(errorOf("camera: {T_cam_imu: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0]}"),
+            "cfg.yaml:1: key 'camera.T_cam_imu': expected 16 numbers (row-major), got 12");
+}
+
+TEST(Config, NonRigidTransformAndBadProjectionAreRejected) {
+  const std::string scaled =
+      "camera:\n  T_cam_imu: [2, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]\n";
+  const std::string e = errorOf(scaled);
+  EXPECT_EQ(e.rfind("cfg.yaml:2: key 'camera.T_cam_imu': rotation part must be orthonormal", 0), 0u) << e;
+  EXPECT_EQ(errorOf("camera: {T_cam_imu: [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 1, 1]}"),
+            "cfg.yaml:1: key 'camera.T_cam_imu': last row must be [0, 0, 0, 1]");
+  const std::string mirror =
+      errorOf("camera: {T_cam_imu: [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, -1, 0,  0, 0, 0, 1]}");
+  EXPECT_NE(mirror.find("det = -1"), std::string::npos) << mirror;
+  EXPECT_EQ(errorOf("camera: {projection: [0, 0, 600, 0,  0, 700, 170, 0,  0, 0, 1, 0]}").rfind(
+                "cfg.yaml:1: key 'camera.projection': expected a rectified projection", 0),
+            0u);
+}
+
+TEST(Config, MissingFileNamesPath) {
+  const std::string path = "/nonexistent-dir/fcvio/nope.yaml";
+  try {
+    loadConfig(path);
+    FAIL() << "no error";
+  } catch (const fcvio::Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  try {
+    loadConfig(std::filesystem::temp_directory_path().string());
+    FAIL() << "no error for a directory";
+  } catch (const fcvio::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, ErrorsFromFilesNameThePath) {
+  const std::string path = (std::filesystem::temp_directory_path() / "fcvio_test_bad.yaml").string();
+  fcvio::io::writeTextAtomic(path, "filter:\n  ukf:\n    beta: x\n");
+  try {
+    loadConfig(path);
+    FAIL() << "no error";
+  } catch (const fcvio::Error& e) {
+    EXPECT_EQ(std::string(e.what()), path + ":3: key 'filter.ukf.beta': expected a number, got 'x'");
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(Config, DefaultYamlEqualsDefaults) {
+  const std::string path = std::string(FCVIO_SOURCE_DIR) + "/config/default.yaml";
+  const Config c = loadConfig(path);
+  EXPECT_TRUE(diffConfig(c, defaultConfig()).empty()) << joined(diffConfig(c, defaultConfig()));
+}
+
+TEST(Config, DefaultYamlIsUpToDate) {
+  // The file is exactly what dumpConfig writes, comments included. When a
+  // default or a doc string changes, regenerate it:
+  //   cmake --build <build> --target dump_default_config
+  //   <build>/tests/io/dump_default_config config/default.yaml
+  const std::string path = std::string(FCVIO_SOURCE_DIR) + "/config/default.yaml";
+  EXPECT_EQ(fcvio::io::readTextFile(path), dumpConfig(defaultConfig()))
+      << "config/default.yaml is stale: regenerate it from dumpConfig(defaultConfig())";
+}
+
+TEST(Config, DumpDocumentsEveryKey) {
+  // Every "key:" line is preceded by a comment line (or by "- # ..." for the
+  // first key of a list element).
+  const std::string text = dumpConfig(defaultConfig());
+  const std::regex key_line(R"(^ *(- )?[A-Za-z_][A-Za-z0-9_]*:.*)");
+  const std::regex comment_line(R"(^ *(- )?#.*)");
+  std::istringstream is(text);
+  std::string line, prev;
+  std::size_t keys = 0;
+  while (std::getline(is, line)) {
+    if (std::regex_match(line, key_line)) {
+      ++keys;
+      EXPECT_TRUE(std::regex_match(prev, comment_line)) << "undocumented: " << line;
+    }
+    prev = line;
+  }
+  EXPECT_GT(keys, 150u);
+}
+
+TEST(Config, KittiTCamImuIsRigidAndLooksForward) {
+  const Eigen::Matrix4d T = defaultConfig().camera.T_cam_imu;
+  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+  EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_NEAR(R.determinant(), 1.0, 1e-6);
+  EXPECT_EQ(T.row(3), Eigen::RowVector4d(0, 0, 0, 1));
+  // IMU x (forward) maps onto camera z (optical axis), IMU y (left) onto -x, z (up) onto -y.
+  EXPECT_GT((R * Eigen::Vector3d::UnitX()).dot(Eigen::Vector3d::UnitZ()), 0.999);
+  EXPECT_GT((R * Eigen::Vector3d::UnitY()).dot(-Eigen::Vector3d::UnitX()), 0.999);
+  EXPECT_GT((R * Eigen::Vector3d::UnitZ()).dot(-Eigen::Vector3d::UnitY()), 0.999);
+  // The camera centre in the IMU frame: about 1.08 m ahead of the oxts unit,
+  // 0.32 m to its right and 0.73 m above it.
+  const Eigen::Vector3d c_i = -R.transpose() * T.topRightCorner<3, 1>();
+  EXPECT_NEAR(c_i.x(), 1.08, 0.05);
+  EXPECT_NEAR(c_i.y(), -0.32, 0.05);
+  EXPECT_NEAR(c_i.z(), 0.73, 0.05);
+}
+
+TEST(Config, KittiTCamImuMatchesTheComposition) {
+  Eigen::Matrix4d Rr = Eigen::Matrix4d::Identity(), Tvc = Eigen::Matrix4d::Identity(),
+                  Tiv = Eigen::Matrix4d::Identity();
+  Rr.topLeftCorner<3, 3>() << 9.999239e-01, 9.837760e-03, -7.445048e-03, -9.869795e-03, 9.999421e-01,
+      -4.278459e-03, 7.402527e-03, 4.351614e-03, 9.999631e-01;
+  Tvc.topLeftCorner<3, 3>() << 7.533745e-03, -9.999714e-01, -6.166020e-04, 1.480249e-02, 7.280733e-04,
+      -9.998902e-01, 9.998621e-01, 7.523790e-03, 1.480755e-02;
+  Tvc.topRightCorner<3, 1>() << -4.069766e-03, -7.631618e-02, -2.717806e-01;
+  Tiv.topLeftCorner<3, 3>() << 9.999976e-01, 7.553071e-04, -2.035826e-03, -7.854027e-04, 9.998898e-01,
+      -1.482298e-02, 2.024406e-03, 1.482454e-02, 9.998881e-01;
+  Tiv.topRightCorner<3, 1>() << -8.086759e-01, 3.195559e-01, -7.997231e-01;
+  const Eigen::Matrix4d composed = Rr * Tvc * Tiv;
+  const Eigen::Matrix4d T = fcvio::io::kittiTCamImu();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(T(r, c), composed(r, c), 1e-9 * (1 + std::abs(composed(r, c))));
+}
+
+TEST(Config, ToRigInvertsAndAppliesTheProjectionOffset) {
+  fcvio::io::CameraConfig cam;
+  fcvio::filter::Rig rig = cam.toRig();
+  EXPECT_EQ(rig.camera.width, 1242);
+  EXPECT_EQ(rig.camera.K(0, 2), 6.095593e+02);
+  const Eigen::Vector3d x_i(5.0, 1.0, 0.5);
+  const Eigen::Vector3d x_c = (cam.T_cam_imu * x_i.homogeneous()).head<3>();
+  EXPECT_LT((rig.T_i_c * x_c - x_i).norm(), 1e-6);
+  // A right camera: P.col(3) = K t with t = (-0.54, 0, 0): X_c = X_rect0 + t.
+  cam.projection(0, 3) = -0.54 * cam.projection(0, 0);
+  rig = cam.toRig();
+  EXPECT_LT((rig.T_i_c * (x_c + Eigen::Vector3d(-0.54, 0, 0)) - x_i).norm(), 1e-6);
+}
+
+// A field added to a filter struct must get a describe() line in
+// io/describe_filter.hpp; these mirrors catch most additions.
+TEST(Config, FilterStructsAreFullyDescribed) {
+  struct Imu { double a, b, c, d, e; };
+  struct Ukf { double a, b, c; };
+  struct Meas { double a; int b; double c, d; };
+  struct Ransac { bool a; int b, c; double d; std::uint64_t e; };
+  struct Stand { bool a; double b, c; int d; double e, f; };
+  struct Prior { double a, b, c, d, e; };
+  const char* msg = "a field was added: describe it in src/fcvio/io/describe_filter.hpp";
+  EXPECT_EQ(sizeof(fcvio::imu::ImuNoiseParams), sizeof(Imu)) << msg;
+  EXPECT_EQ(sizeof(fcvio::filter::UkfParams), sizeof(Ukf)) << msg;
+  EXPECT_EQ(sizeof(fcvio::filter::MeasurementParams), sizeof(Meas)) << msg;
+  EXPECT_EQ(sizeof(fcvio::filter::RansacParams), sizeof(Ransac)) << msg;
+  EXPECT_EQ(sizeof(fcvio::filter::StandstillParams), sizeof(Stand)) << msg;
+  EXPECT_EQ(sizeof(fcvio::filter::PriorParams), sizeof(Prior)) << msg;
+  fcvio::filter::FilterParams p;
+  EXPECT_EQ(fcvio::io::flatten(p).size(), 5u + 3u + 4u + 5u + 6u + 5u);
+}
+
+}  // namespace
