@@ -116,3 +116,39 @@ TEST(UkfLinear, CovarianceSqrtRecoversFromIndefinite) {
   Eigen::LLT<Eigen::MatrixXd> llt(P);
   EXPECT_EQ(llt.info(), Eigen::Success);
 }
+
+TEST(UkfLinear, DiagonalInformationFormEqualsDenseForm) {
+  // Nonlinear measurements of a 27-dim state with many rows (the fast path) and
+  // few rows (dense fallback), Hu & Chen's weights (negative centre weight).
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int rows : {4, 40, 200}) {
+    const SigmaWeights w = sigmaWeights(27, UkfParams{});
+    Eigen::MatrixXd A(27, 27);
+    for (int i = 0; i < 27; ++i)
+      for (int j = 0; j < 27; ++j) A(i, j) = 0.1 * n(rng);
+    const Eigen::MatrixXd P = A * A.transpose() + 0.01 * Eigen::MatrixXd::Identity(27, 27);
+    const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(27);
+    const SigmaPoints<VectorManifold> sp = drawSigmaPoints<VectorManifold>(x0, P, w);
+    Eigen::MatrixXd H(rows, 27);
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < 27; ++j) H(i, j) = n(rng);
+    Eigen::MatrixXd Z(rows, static_cast<int>(sp.points.size()));
+    for (std::size_t i = 0; i < sp.points.size(); ++i) {
+      const Eigen::VectorXd hx = H * sp.points[i];
+      Z.col(static_cast<int>(i)) = hx + 0.05 * hx.array().square().matrix();  // mildly nonlinear
+    }
+    Eigen::VectorXd z(rows), r(rows);
+    for (int i = 0; i < rows; ++i) {
+      z(i) = n(rng);
+      r(i) = 0.5 + std::abs(n(rng));
+    }
+    KalmanStep dense, fast;
+    Eigen::MatrixXd Pd, Pf;
+    ASSERT_TRUE(unscentedKalmanStep(sp.deltas, Z, z, Eigen::MatrixXd(r.asDiagonal()), w, P, &dense, &Pd));
+    ASSERT_TRUE(unscentedKalmanStepDiagonal(sp.deltas, Z, z, r, w, P, &fast, &Pf));
+    EXPECT_LT((dense.dx - fast.dx).norm(), 1e-9 * (1.0 + dense.dx.norm())) << rows;
+    EXPECT_LT((Pd - Pf).norm(), 1e-9 * (1.0 + Pd.norm())) << rows;
+    EXPECT_NEAR(dense.nis, fast.nis, 1e-8 * (1.0 + dense.nis)) << rows;
+  }
+}

@@ -61,15 +61,15 @@ std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacPara
     detail::sampleDistinct(M, k, rng, scratch, sample);
     Eigen::MatrixXd Zs(2 * k, n_sigma);
     Eigen::VectorXd zs(2 * k);
-    Eigen::MatrixXd Rs = Eigen::MatrixXd::Zero(2 * k, 2 * k);
+    Eigen::VectorXd rs(2 * k);
     for (int s = 0; s < k; ++s) {
       const int m = sample[static_cast<std::size_t>(s)];
       Zs.middleRows(2 * s, 2) = pb.Z->middleRows(2 * m, 2);
       zs.segment<2>(2 * s) = pb.z->segment<2>(2 * m);
-      Rs(2 * s, 2 * s) = Rs(2 * s + 1, 2 * s + 1) = (*pb.noise_var)[static_cast<std::size_t>(m)];
+      rs(2 * s) = rs(2 * s + 1) = (*pb.noise_var)[static_cast<std::size_t>(m)];
     }
     KalmanStep step;
-    if (!unscentedKalmanStep(*pb.deltas, Zs, zs, Rs, *pb.weights, *pb.P, &step, nullptr)) continue;
+    if (!unscentedKalmanStepDiagonal(*pb.deltas, Zs, zs, rs, *pb.weights, *pb.P, &step, nullptr)) continue;
     errors_at(&step.dx, errors);
     score(errors);
   }

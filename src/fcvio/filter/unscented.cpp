@@ -1,5 +1,6 @@
 #include "fcvio/filter/unscented.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 
 namespace fcvio::filter {
@@ -72,6 +73,68 @@ bool unscentedKalmanStep(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z
   step->dx = dx;
   step->innovation = innovation;
   step->nis = nis;
+  return true;
+}
+
+bool unscentedKalmanStepDiagonal(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z,
+                                 const Eigen::VectorXd& z, const Eigen::VectorXd& r_diag,
+                                 const SigmaWeights& w, const Eigen::MatrixXd& P, KalmanStep* step,
+                                 Eigen::MatrixXd* P_post) {
+  const int n = static_cast<int>(w.wc.size());
+  if (!(r_diag.array() > 0.0).all()) return false;
+  if (2 * Z.rows() <= n) {
+    // Few rows: the dense form is cheaper.
+    const Eigen::MatrixXd R = r_diag.asDiagonal();
+    return unscentedKalmanStep(deltas, Z, z, R, w, P, step, P_post);
+  }
+  const Eigen::Map<const Eigen::VectorXd> wm(w.wm.data(), n);
+  // Keep the sigma points with non-zero covariance weight.
+  std::vector<int> keep;
+  int negative = 0;
+  for (int i = 0; i < n; ++i) {
+    if (w.wc[static_cast<std::size_t>(i)] != 0.0) keep.push_back(i);
+    if (w.wc[static_cast<std::size_t>(i)] < 0.0) ++negative;
+  }
+  const int k = static_cast<int>(keep.size());
+  const Eigen::VectorXd zbar = Z * wm;
+  const Eigen::VectorXd r_inv = r_diag.cwiseInverse();
+  const Eigen::VectorXd nu = z - zbar;
+  Eigen::MatrixXd Zc(Z.rows(), k), Dk(deltas.rows(), k);
+  Eigen::VectorXd w_inv(k);
+  for (int j = 0; j < k; ++j) {
+    const int i = keep[static_cast<std::size_t>(j)];
+    Zc.col(j) = Z.col(i) - zbar;
+    Dk.col(j) = deltas.col(i);
+    w_inv(j) = 1.0 / w.wc[static_cast<std::size_t>(i)];
+  }
+  const Eigen::MatrixXd RiZc = r_inv.asDiagonal() * Zc;
+  Eigen::MatrixXd C = Zc.transpose() * RiZc;
+  C.diagonal() += w_inv;
+  C = 0.5 * (C + C.transpose());
+  const Eigen::VectorXd g = RiZc.transpose() * nu;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu(C);
+  const double det = lu.determinant();
+  // Inertia test (at most one negative weight): det(C) has the sign (-1)^negative.
+  if (negative > 1 || !std::isfinite(det) || det == 0.0 || ((det < 0.0) != (negative == 1))) {
+    return false;
+  }
+  const Eigen::VectorXd Cg = lu.solve(g);
+  const Eigen::VectorXd dx = Dk * Cg;
+  if (!dx.allFinite()) return false;
+  if (P_post != nullptr) {
+    Eigen::VectorXd wk(k);
+    for (int j = 0; j < k; ++j) wk(j) = 1.0 / w_inv(j);
+    const Eigen::MatrixXd Cinv = lu.inverse();
+    Eigen::MatrixXd middle = -Cinv;
+    middle.diagonal() += wk;
+    Eigen::MatrixXd Pn = P - Dk * middle * Dk.transpose();
+    Pn = 0.5 * (Pn + Pn.transpose());
+    if (!Pn.allFinite()) return false;
+    *P_post = std::move(Pn);
+  }
+  step->dx = dx;
+  step->innovation = nu;
+  step->nis = nu.dot(r_inv.cwiseProduct(nu)) - g.dot(Cg);
   return true;
 }
 

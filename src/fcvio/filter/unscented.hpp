@@ -96,6 +96,19 @@ bool unscentedKalmanStep(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z
                          const Eigen::VectorXd& z, const Eigen::MatrixXd& R, const SigmaWeights& w,
                          const Eigen::MatrixXd& P, KalmanStep* step, Eigen::MatrixXd* P_post);
 
+/// The same step for a DIAGONAL R (independent measurement rows, variance
+/// r_diag(j)), in sigma-point information form, exact up to rounding:
+///   C = W^-1 + Zc^T R^-1 Zc,  g = Zc^T R^-1 (z - zbar),
+///   dx = Delta C^-1 g,  P+ = P - Delta (W - C^-1) Delta^T,  nis = nu^T R^-1 nu - g^T C^-1 g,
+/// (Woodbury on Pyy = Zc W Zc^T + R; sigma points with zero weight drop out).
+/// Its cost grows with the number of sigma points, not with m^3, so it is
+/// used when m exceeds the number of sigma points. Pyy is positive definite
+/// iff C has as many negative eigenvalues as W (at most one: the centre).
+bool unscentedKalmanStepDiagonal(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z,
+                                 const Eigen::VectorXd& z, const Eigen::VectorXd& r_diag,
+                                 const SigmaWeights& w, const Eigen::MatrixXd& P, KalmanStep* step,
+                                 Eigen::MatrixXd* P_post);
+
 /// Plain vector space, for tests and for linear sub-problems.
 struct VectorManifold {
   using State = Eigen::VectorXd;

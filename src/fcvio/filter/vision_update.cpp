@@ -102,20 +102,20 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
   // 4. Unscented update with all inliers.
   Eigen::MatrixXd Zi(2 * n_in, n_sigma);
   Eigen::VectorXd zi(2 * n_in);
-  Eigen::MatrixXd Ri = Eigen::MatrixXd::Zero(2 * n_in, 2 * n_in);
+  Eigen::VectorXd ri(2 * n_in);
   double sq = 0.0;
   for (int s = 0; s < n_in; ++s) {
     const int m = idx[static_cast<std::size_t>(s)];
     Zi.middleRows(2 * s, 2) = Z.middleRows(2 * m, 2);
     zi.segment<2>(2 * s) = z.segment<2>(2 * m);
-    Ri(2 * s, 2 * s) = Ri(2 * s + 1, 2 * s + 1) = noise[static_cast<std::size_t>(m)];
+    ri(2 * s) = ri(2 * s + 1) = noise[static_cast<std::size_t>(m)];
     sq += (Z.middleRows(2 * m, 2).col(0) - z.segment<2>(2 * m)).squaredNorm();
     out.inlier_mask[usable[static_cast<std::size_t>(m)].feature_index] = true;
   }
   out.rms_innovation_px = std::sqrt(sq / n_in);
   KalmanStep step;
   Eigen::MatrixXd P_post;
-  if (!unscentedKalmanStep(sp.deltas, Zi, zi, Ri, weights, P, &step, &P_post)) {
+  if (!unscentedKalmanStepDiagonal(sp.deltas, Zi, zi, ri, weights, P, &step, &P_post)) {
     out.note = "innovation covariance not positive definite";
     return out;
   }
