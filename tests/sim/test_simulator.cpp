@@ -1,0 +1,270 @@
+// End-to-end simulator checks on the demo drive: timing, visibility, exact
+// noise-free geometry, outliers and moving cars, bucketing and three-view
+// tracks, determinism and independence of the random streams.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <map>
+#include <set>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/sim/bucketing.hpp"
+#include "fcvio/sim/simulator.hpp"
+#include "sim_test_helpers.hpp"
+
+namespace fcvio::sim {
+namespace {
+
+using test::demoDataset;
+using test::kittiTic;
+using test::noiseFreeDataset;
+
+TEST(Simulator, DemoDriveIsAbout500MetresAnd60SecondsWithAStop) {
+  const SimulatedDataset& d = demoDataset();
+  double length = 0.0, max_speed = 0.0;
+  int still = 0, longest_still = 0;
+  for (std::size_t k = 0; k < d.gt_T_w_i.size(); ++k) {
+    if (k > 0) length += (d.gt_T_w_i[k].pose.p - d.gt_T_w_i[k - 1].pose.p).norm();
+    const double speed = d.gt_v_w[k].norm();
+    max_speed = std::max(max_speed, speed);
+    still = speed == 0.0 ? still + 1 : 0;
+    longest_still = std::max(longest_still, still);
+  }
+  const double duration = nsToSeconds(d.frames.back().t_ns - d.frames.front().t_ns);
+  EXPECT_NEAR(length, 500.0, 20.0);
+  EXPECT_NEAR(duration, 60.0, 2.0);
+  EXPECT_GE(longest_still, 50);  // at least 5 s at rest (10 Hz)
+  EXPECT_NEAR(max_speed, 12.0, 0.05);
+  EXPECT_NEAR(d.gt_v_w.front().norm(), 8.0, 0.05);  // starts moving
+}
+
+TEST(Simulator, FramesAndImuAreOnTheirClocks) {
+  const SimulatedDataset& d = demoDataset();
+  ASSERT_GT(d.frames.size(), 500u);
+  ASSERT_EQ(d.frame_truth.size(), d.frames.size());
+  ASSERT_EQ(d.gt_T_w_i.size(), d.frames.size());
+  ASSERT_EQ(d.gt_v_w.size(), d.frames.size());
+  ASSERT_EQ(d.gt_accel_bias.size(), d.frames.size());
+  ASSERT_EQ(d.gt_gyro_bias.size(), d.frames.size());
+  ASSERT_EQ(d.imu.size(), d.imu_clean.size());
+  EXPECT_EQ(d.frames.front().t_ns, 0);
+  EXPECT_EQ(d.imu.front().t_ns, 0);
+  EXPECT_GE(d.imu.back().t_ns, d.frames.back().t_ns);
+  for (std::size_t k = 0; k < d.frames.size(); ++k) {
+    EXPECT_EQ(d.frames[k].t_ns, static_cast<TimestampNs>(k) * 100'000'000);
+    EXPECT_EQ(d.gt_T_w_i[k].t_ns, d.frames[k].t_ns);
+    ASSERT_EQ(d.frame_truth[k].size(), d.frames[k].features.size());
+    EXPECT_EQ(d.imu[10 * k].t_ns, d.frames[k].t_ns);  // 100 Hz IMU: a sample at every frame
+  }
+}
+
+TEST(Simulator, FeaturesAreVisible) {
+  const SimulatedDataset& d = demoDataset();
+  const geometry::PinholeCamera cam = kittiLikeCamera();
+  for (std::size_t k = 0; k < d.frames.size(); ++k) {
+    for (std::size_t j = 0; j < d.frames[k].features.size(); ++j) {
+      EXPECT_TRUE(cam.inside(d.frames[k].features[j].pixel));
+      EXPECT_GT(d.frame_truth[k][j].depth_m, 0.0);
+      EXPECT_LE(d.frame_truth[k][j].depth_m, 80.0);
+      EXPECT_EQ(d.frame_truth[k][j].track_id, d.frames[k].features[j].track_id);
+    }
+  }
+}
+
+TEST(Simulator, NoiseFreeFeaturesReprojectExactly) {
+  const SimulatedDataset& d = noiseFreeDataset();
+  const geometry::PinholeCamera cam = kittiLikeCamera();
+  const Pose T_i_c = kittiTic();
+  for (std::size_t k = 0; k < d.imu.size(); ++k) ASSERT_EQ(d.imu[k].accel_i, d.imu_clean[k].accel_i);
+  std::size_t checked = 0;
+  for (std::size_t k = 0; k + 1 < d.frames.size(); ++k) {
+    const Pose T_w_c = d.gt_T_w_i[k].pose * T_i_c;
+    const Pose T_c1_w = (d.gt_T_w_i[k + 1].pose * T_i_c).inverse();
+    std::map<std::uint64_t, Eigen::Vector2d> next;
+    for (const FeatureObservation& f : d.frames[k + 1].features) next[f.track_id] = f.pixel;
+    for (std::size_t j = 0; j < d.frames[k].features.size(); ++j) {
+      const FeatureTruth& t = d.frame_truth[k][j];
+      ASSERT_FALSE(t.is_outlier);
+      ASSERT_FALSE(t.is_moving);
+      const auto it = next.find(t.track_id);
+      if (it == next.end()) continue;
+      // Back-project with the true depth, move to the next frame, project.
+      const Eigen::Vector3d p_w = T_w_c * (t.depth_m * cam.normalize(d.frames[k].features[j].pixel));
+      const auto px = cam.project(T_c1_w * p_w);
+      ASSERT_TRUE(px.has_value());
+      EXPECT_LT((*px - it->second).norm(), 1e-6);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 40000u);
+}
+
+TEST(Simulator, OutliersAndMovingCarsArePresent) {
+  const SimulatedDataset& d = demoDataset();
+  std::size_t total = 0, outliers = 0, moving = 0, frames_with_moving = 0;
+  std::set<std::uint64_t> outlier_tracks, long_outlier_tracks;
+  std::map<std::uint64_t, int> seen;
+  for (const auto& truth : d.frame_truth) {
+    bool any_moving = false;
+    for (const FeatureTruth& t : truth) {
+      ++total;
+      outliers += t.is_outlier;
+      moving += t.is_moving;
+      any_moving |= t.is_moving;
+      if (t.is_moving) {
+        EXPECT_EQ(t.point_kind, static_cast<int>(PointKind::kMovingCar));
+      }
+      if (t.is_outlier && ++seen[t.track_id] >= 3) long_outlier_tracks.insert(t.track_id);
+    }
+    frames_with_moving += any_moving;
+  }
+  const double fraction = static_cast<double>(outliers) / static_cast<double>(total);
+  EXPECT_NEAR(fraction, 0.10, 0.03);
+  EXPECT_GT(long_outlier_tracks.size(), 100u);  // outliers reach the filter as three-view tracks
+  EXPECT_GT(moving, 200u);
+  EXPECT_GT(frames_with_moving, 60u);
+}
+
+TEST(Simulator, OutlierPixelsAreGrossAndInlierNoiseIsOnePixel) {
+  SimParams p = test::noiseFreeParams();
+  p.noise_free = false;  // switch sources on one by one
+  p.imu.noise = false;
+  p.traffic.enabled = false;
+  p.camera.pixel_noise = true;
+  const SimulatedDataset noisy = simulate(p, kittiLikeCamera(), kittiTic());
+  const SimulatedDataset& clean = noiseFreeDataset();
+  // Same selection (bucketing uses true pixels), so features pair up one to one.
+  ASSERT_EQ(noisy.frames.size(), clean.frames.size());
+  double sum2 = 0.0;
+  std::size_t inliers = 0, outliers = 0;
+  for (std::size_t k = 0; k < clean.frames.size(); ++k) {
+    ASSERT_EQ(noisy.frames[k].features.size(), clean.frames[k].features.size());
+    for (std::size_t j = 0; j < clean.frames[k].features.size(); ++j) {
+      ASSERT_EQ(noisy.frames[k].features[j].track_id, clean.frames[k].features[j].track_id);
+      const double e = (noisy.frames[k].features[j].pixel - clean.frames[k].features[j].pixel).norm();
+      if (noisy.frame_truth[k][j].is_outlier) {
+        ++outliers;
+        EXPECT_GE(e, 15.0 - 1e-9);  // offsets of 15..60 px, mirrored at the border
+      } else {
+        ++inliers;
+        sum2 += e * e;
+      }
+    }
+  }
+  EXPECT_GT(outliers, 3000u);
+  EXPECT_NEAR(std::sqrt(sum2 / (2.0 * static_cast<double>(inliers))), 1.0, 0.03);
+}
+
+TEST(Simulator, BucketingCapsAndThreeViewTracks) {
+  const SimulatedDataset& d = demoDataset();
+  const SimBucketingParams bp;
+  const geometry::PinholeCamera cam = kittiLikeCamera();
+  std::map<std::uint64_t, std::size_t> last_frame;  // ids live in one contiguous run of frames
+  for (std::size_t k = 0; k < d.frames.size(); ++k) {
+    const auto& feats = d.frames[k].features;
+    EXPECT_LE(feats.size(), 100u);
+    EXPECT_GE(feats.size(), 90u);
+    std::set<std::uint64_t> ids;
+    for (const FeatureObservation& f : feats) {
+      EXPECT_TRUE(ids.insert(f.track_id).second);
+      const auto it = last_frame.find(f.track_id);
+      if (it != last_frame.end()) {
+        EXPECT_EQ(it->second + 1, k) << "track " << f.track_id;
+      }
+      last_frame[f.track_id] = k;
+    }
+    if (k < 2 || d.gt_v_w[k].norm() < 1.0) continue;
+    std::set<std::uint64_t> a, b;
+    for (const FeatureObservation& f : d.frames[k - 1].features) a.insert(f.track_id);
+    for (const FeatureObservation& f : d.frames[k - 2].features) b.insert(f.track_id);
+    int three = 0;
+    for (const FeatureObservation& f : feats) three += a.count(f.track_id) && b.count(f.track_id);
+    EXPECT_GE(three, 50) << "frame " << k;
+  }
+  // Per-cell cap on the true pixels (noise-free run: observed = true).
+  for (const FrameObservations& f : noiseFreeDataset().frames) {
+    std::vector<int> per_cell(static_cast<std::size_t>(bp.rows * bp.cols), 0);
+    for (const FeatureObservation& o : f.features) ++per_cell[static_cast<std::size_t>(bucketCell(o.pixel, bp, cam.width, cam.height))];
+    for (const int n : per_cell) EXPECT_LE(n, bp.max_per_cell);
+  }
+}
+
+void expectSameFeatures(const SimulatedDataset& a, const SimulatedDataset& b) {
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (std::size_t k = 0; k < a.frames.size(); ++k) {
+    ASSERT_EQ(a.frames[k].features.size(), b.frames[k].features.size());
+    for (std::size_t j = 0; j < a.frames[k].features.size(); ++j) {
+      ASSERT_EQ(a.frames[k].features[j].track_id, b.frames[k].features[j].track_id);
+      ASSERT_EQ(a.frames[k].features[j].pixel, b.frames[k].features[j].pixel);
+      ASSERT_EQ(a.frame_truth[k][j].is_outlier, b.frame_truth[k][j].is_outlier);
+      ASSERT_EQ(a.frame_truth[k][j].depth_m, b.frame_truth[k][j].depth_m);
+    }
+  }
+}
+
+void expectSameImu(const SimulatedDataset& a, const SimulatedDataset& b, bool same) {
+  ASSERT_EQ(a.imu.size(), b.imu.size());
+  bool all_equal = true;
+  for (std::size_t k = 0; k < a.imu.size(); ++k)
+    all_equal = all_equal && a.imu[k].accel_i == b.imu[k].accel_i && a.imu[k].gyro_i == b.imu[k].gyro_i &&
+                a.imu[k].t_ns == b.imu[k].t_ns;
+  EXPECT_EQ(all_equal, same);
+}
+
+TEST(Simulator, SameSeedsAreBitIdenticalAndStreamsAreIndependent) {
+  const SimulatedDataset& a = demoDataset();
+  const auto start = std::chrono::steady_clock::now();
+  const SimulatedDataset b = simulate(demoSimParams(), kittiLikeCamera(), kittiTic());
+  RecordProperty("simulate_demo_ms",
+                 std::to_string(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()));
+  expectSameFeatures(a, b);
+  expectSameImu(a, b, true);
+  for (std::size_t k = 0; k < a.gt_T_w_i.size(); ++k) ASSERT_EQ(a.gt_T_w_i[k].pose.p, b.gt_T_w_i[k].pose.p);
+
+  SimParams p = demoSimParams();
+  p.imu.seed = 99;  // another IMU noise stream: features untouched
+  const SimulatedDataset c = simulate(p, kittiLikeCamera(), kittiTic());
+  expectSameFeatures(a, c);
+  expectSameImu(a, c, false);
+
+  p = demoSimParams();
+  p.camera.seed = 99;  // another pixel-noise stream: IMU and track ids untouched
+  const SimulatedDataset e = simulate(p, kittiLikeCamera(), kittiTic());
+  expectSameImu(a, e, true);
+  ASSERT_EQ(a.frames.size(), e.frames.size());
+  std::size_t moved = 0;
+  for (std::size_t k = 0; k < a.frames.size(); ++k) {
+    ASSERT_EQ(a.frames[k].features.size(), e.frames[k].features.size());
+    for (std::size_t j = 0; j < a.frames[k].features.size(); ++j) {
+      ASSERT_EQ(a.frames[k].features[j].track_id, e.frames[k].features[j].track_id);
+      moved += a.frames[k].features[j].pixel != e.frames[k].features[j].pixel;
+    }
+  }
+  EXPECT_GT(moved, 50000u);
+}
+
+TEST(Simulator, RunsAlongARecordedPoseSequence) {
+  // Ground truth of the demo at 10 Hz, as a data set would give it.
+  std::vector<StampedPose> poses = demoDataset().gt_T_w_i;
+  for (StampedPose& sp : poses) sp.t_ns += 1317384506000000000;
+  const PoseSplineTrajectory traj(poses);
+  const SimulatedDataset d = simulate(demoSimParams(), traj, kittiLikeCamera(), kittiTic());
+  ASSERT_EQ(d.frames.size(), poses.size());
+  EXPECT_EQ(d.frames.front().t_ns, poses.front().t_ns);
+  for (std::size_t k = 0; k < d.frames.size(); k += 50) {
+    EXPECT_GE(d.frames[k].features.size(), 90u);
+    EXPECT_LT((d.gt_T_w_i[k].pose.p - poses[k].pose.p).norm(), 1e-9);
+  }
+}
+
+TEST(Simulator, RejectsInvalidInput) {
+  geometry::PinholeCamera bad = kittiLikeCamera();
+  bad.width = 0;
+  EXPECT_THROW(simulate(demoSimParams(), bad, kittiTic()), Error);
+  SimParams p = demoSimParams();
+  p.outliers.mode = "sometimes";
+  EXPECT_THROW(simulate(p, kittiLikeCamera(), kittiTic()), Error);
+}
+
+}  // namespace
+}  // namespace fcvio::sim
