@@ -37,6 +37,9 @@ filter:
     gyro_bias_random_walk: 1e-05
     # magnitude of gravity, m/s^2; g_w = (0, 0, -gravity); range [9, 10.5]
     gravity_mps2: 9.81
+    # true: each IMU sample holds until the next (the paper); false: linear interpolation between
+    # samples; true or false
+    zero_order_hold: false
 
   # scaled unscented transform (Wan & van der Merwe)
   ukf:
@@ -82,14 +85,21 @@ filter:
     # median feature motion between the two newest frames below which the image says 'at rest', px;
     # range [0, 100]
     max_median_flow_px: 2.5
+    # |median| of the feature motion away from the image centre between the oldest and the newest
+    # frame of the window below which the image says 'at rest', px (averages pixel noise over all
+    # tracks; forward motion makes it positive); range [0, 100]
+    max_radial_flow_px: 0.3
     # the filter's own speed must be below this too, m/s; range [0, 50]
     max_speed_mps: 1.5
     # flow statistics need at least this many tracks; integer [1, 100000]
     min_features: 10
     # std of the zero-velocity pseudo-measurement, m/s; range [1e-06, 10]
-    velocity_sigma_mps: 0.02
+    velocity_sigma_mps: 0.1
     # std of the 'no motion since the last frame' pseudo-measurement, m; range [1e-06, 10]
-    position_sigma_m: 0.005
+    position_sigma_m: 0.01
+    # the zero-velocity update is applied only if its normalised innovation squared (6 dof) is below
+    # this (16.81 = chi-square 99 %): the filter must agree that the car stands; range [0, 1e+06]
+    max_gate_nis: 16.81
 
   # standard deviations of the initial covariance (error state)
   prior:

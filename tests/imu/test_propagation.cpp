@@ -34,14 +34,14 @@ struct Errors {
   double position = 0, velocity = 0, attitude = 0;
 };
 
-Errors propagateAnalytic(const AnalyticTurn& traj, double rate_hz, double duration_s) {
+Errors propagateAnalytic(const AnalyticTurn& traj, double rate_hz, double duration_s, bool hold) {
   const int n = static_cast<int>(std::lround(duration_s * rate_hz));
   std::vector<ImuSample> samples;
   for (int i = 1; i <= n; ++i) samples.push_back(traj.imu(i / rate_hz));
   const Eigen::Vector3d g_w(0, 0, -traj.g);
   const KinematicState end = propagate(traj.state(0.0), Eigen::Vector3d::Zero(),
                                        Eigen::Vector3d::Zero(), traj.imu(0.0), samples, 0,
-                                       secondsToNs(duration_s), g_w);
+                                       secondsToNs(duration_s), g_w, hold);
   const KinematicState truth = traj.state(duration_s);
   return {(end.p_w - truth.p_w).norm(), (end.v_w - truth.v_w).norm(),
           end.q_w_i.angularDistance(truth.q_w_i)};
@@ -50,9 +50,16 @@ Errors propagateAnalytic(const AnalyticTurn& traj, double rate_hz, double durati
 }  // namespace
 
 TEST(Propagation, ReproducesAnalyticTrajectoryAt100Hz) {
-  // Over 10 s (about 110 m, 86 deg of turn). Measured: 0.021 m, 0.0041 m/s,
-  // 1e-14 rad: the zero-order hold of a reading that ramps within each interval.
-  const Errors e = propagateAnalytic(AnalyticTurn{}, 100.0, 10.0);
+  // Over 10 s (about 110 m, 86 deg of turn), linear interpolation between
+  // samples (the default). Measured: 1.9e-5 m, 2.0e-6 m/s.
+  const Errors lin = propagateAnalytic(AnalyticTurn{}, 100.0, 10.0, false);
+  std::printf("100 Hz linear: position %.4g m, velocity %.4g m/s, attitude %.3g rad\n", lin.position, lin.velocity, lin.attitude);
+  EXPECT_LT(lin.position, 1e-4);
+  EXPECT_LT(lin.velocity, 1e-5);
+  EXPECT_LT(lin.attitude, 1e-9);
+  // Zero-order hold (the paper). Measured: 0.021 m, 0.0041 m/s, 1e-14 rad:
+  // the hold of a reading that ramps within each interval.
+  const Errors e = propagateAnalytic(AnalyticTurn{}, 100.0, 10.0, true);
   std::printf("100 Hz: position %.4g m, velocity %.4g m/s, attitude %.3g rad\n", e.position, e.velocity, e.attitude);
   EXPECT_LT(e.position, 0.03);
   EXPECT_LT(e.velocity, 0.006);
@@ -62,13 +69,17 @@ TEST(Propagation, ReproducesAnalyticTrajectoryAt100Hz) {
 TEST(Propagation, ReproducesAnalyticTrajectoryAt10Hz) {
   // Zero-order hold of 10 Hz samples (KITTI synced OXTS) is first order in dt
   // because the readings change within each interval: measured 0.21 m, 0.041 m/s.
-  const Errors e = propagateAnalytic(AnalyticTurn{}, 10.0, 10.0);
+  const Errors lin = propagateAnalytic(AnalyticTurn{}, 10.0, 10.0, false);
+  std::printf("10 Hz linear: position %.4g m, velocity %.4g m/s, attitude %.3g rad\n", lin.position, lin.velocity, lin.attitude);
+  EXPECT_LT(lin.position, 1e-2);
+  EXPECT_LT(lin.velocity, 1e-3);
+  const Errors e = propagateAnalytic(AnalyticTurn{}, 10.0, 10.0, true);
   std::printf("10 Hz: position %.4g m, velocity %.4g m/s, attitude %.3g rad\n", e.position, e.velocity, e.attitude);
   EXPECT_LT(e.position, 0.3);
   EXPECT_LT(e.velocity, 0.06);
   EXPECT_LT(e.attitude, 1e-9);
   // And the error shrinks ~10x from 10 Hz to 100 Hz (first-order convergence).
-  const Errors fine = propagateAnalytic(AnalyticTurn{}, 100.0, 10.0);
+  const Errors fine = propagateAnalytic(AnalyticTurn{}, 100.0, 10.0, true);
   EXPECT_GT(e.position / fine.position, 7.0);
 }
 
@@ -95,7 +106,7 @@ TEST(Propagation, SegmentsCoverTheIntervalWithHeldSample) {
   std::vector<ImuSample> s{{0, {2, 0, 0}, {}}, {31'000'000, {3, 0, 0}, {}}, {100'000'000, {4, 0, 0}, {}}};
   double total = 0.0, weighted = 0.0;
   int calls = 0;
-  forEachSegment(held, s, 0, 100'000'000, [&](const ImuSample& m, double dt) {
+  forEachSegment(held, s, 0, 100'000'000, true, [&](const ImuSample& m, double dt) {
     total += dt;
     weighted += m.accel_i.x() * dt;
     ++calls;
@@ -105,12 +116,21 @@ TEST(Propagation, SegmentsCoverTheIntervalWithHeldSample) {
   EXPECT_EQ(calls, 2);
   // No samples at all: the held sample drives the whole interval.
   calls = 0;
-  forEachSegment(held, {}, 0, 50'000'000, [&](const ImuSample& m, double dt) {
+  forEachSegment(held, {}, 0, 50'000'000, false, [&](const ImuSample& m, double dt) {
     EXPECT_EQ(m.accel_i.x(), 1.0);
     EXPECT_NEAR(dt, 0.05, 1e-15);
     ++calls;
   });
   EXPECT_EQ(calls, 1);
+  // Linear interpolation: the mean of the end readings of each segment; the
+  // held sample at -5 ms is interpolated towards the sample at 0.
+  total = weighted = 0.0;
+  forEachSegment(held, s, 0, 100'000'000, false, [&](const ImuSample& m, double dt) {
+    total += dt;
+    weighted += m.accel_i.x() * dt;
+  });
+  EXPECT_NEAR(total, 0.1, 1e-15);
+  EXPECT_NEAR(weighted, 2.5 * 0.031 + 3.5 * 0.069, 1e-12);
 }
 
 TEST(Propagation, ProcessNoiseMatchesMonteCarlo) {

@@ -328,11 +328,11 @@ TEST(Config, ToRigInvertsAndAppliesTheProjectionOffset) {
 // A field added to a filter struct must get a describe() line in
 // io/describe_filter.hpp; these mirrors catch most additions.
 TEST(Config, FilterStructsAreFullyDescribed) {
-  struct Imu { double a, b, c, d, e; };
+  struct Imu { double a, b, c, d, e; bool f; };
   struct Ukf { double a, b, c; };
   struct Meas { double a; int b; double c, d; };
   struct Ransac { bool a; int b, c; double d; std::uint64_t e; };
-  struct Stand { bool a; double b, c; int d; double e, f; };
+  struct Stand { bool a; double b, c, c2; int d; double e, f, g; };
   struct Prior { double a, b, c, d, e; };
   const char* msg = "a field was added: describe it in src/fcvio/io/describe_filter.hpp";
   EXPECT_EQ(sizeof(fcvio::imu::ImuNoiseParams), sizeof(Imu)) << msg;
@@ -342,7 +342,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::StandstillParams), sizeof(Stand)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::PriorParams), sizeof(Prior)) << msg;
   fcvio::filter::FilterParams p;
-  EXPECT_EQ(fcvio::io::flatten(p).size(), 5u + 3u + 4u + 5u + 6u + 5u);
+  EXPECT_EQ(fcvio::io::flatten(p).size(), 6u + 3u + 4u + 5u + 8u + 5u);
 }
 
 }  // namespace

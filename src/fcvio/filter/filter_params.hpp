@@ -36,10 +36,12 @@ struct RansacParams {
 struct StandstillParams {
   bool enabled = true;
   double max_median_flow_px = 2.5;  ///< median feature motion between the two newest frames, px
+  double max_radial_flow_px = 0.3;  ///< |median radial motion| (away from the image centre) between the oldest and newest frame, px
   double max_speed_mps = 1.5;       ///< the filter's own speed must be below this too
   int min_features = 10;            ///< flow statistics need at least this many tracks
-  double velocity_sigma_mps = 0.02; ///< std of the zero-velocity pseudo-measurement
-  double position_sigma_m = 0.005;  ///< std of the "no motion since last frame" pseudo-measurement
+  double velocity_sigma_mps = 0.1;  ///< std of the zero-velocity pseudo-measurement
+  double position_sigma_m = 0.01;   ///< std of the "no motion since last frame" pseudo-measurement
+  double max_gate_nis = 16.81;      ///< apply only if the update's NIS (6 dof) is below this (chi-square 99 %)
 };
 
 /// Standard deviations of the initial covariance (error state).

@@ -86,7 +86,7 @@ void VioFilter::predict(std::span<const ImuSample> imu, TimestampNs t_new_ns) {
     y.p2_w = x.p1_w;
     y.q2_w = x.q1_w;
     imu::KinematicState k{x.p1_w, x.v_w, x.q1_w};
-    k = imu::propagate(k, x.ba, x.bg, held, imu, t_a, t_new_ns, g_w);
+    k = imu::propagate(k, x.ba, x.bg, held, imu, t_a, t_new_ns, g_w, params_.imu.zero_order_hold);
     y.p1_w = k.p_w;
     y.v_w = k.v_w;
     y.q1_w = k.q_w_i;
@@ -120,6 +120,14 @@ bool VioFilter::standstillUpdate(FrameReport& report) {
   Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(S);
   if (llt.info() != Eigen::Success) {
     report.note = "standstill update: innovation covariance not positive definite";
+    return false;
+  }
+  // Gate: the filter itself must agree that the car stands; a false "rest"
+  // (slow motion with little image flow) would otherwise pull the velocity to
+  // zero and, through its correlation with the whole past, the position too.
+  const double nis = r.dot(llt.solve(r));
+  if (!(nis < sp.max_gate_nis)) {
+    report.note = "standstill update gated (NIS " + std::to_string(nis) + ")";
     return false;
   }
   const Eigen::Matrix<double, kErrorDim, 6> K = llt.solve(H * P_).transpose();
@@ -179,11 +187,25 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
     tracks.push_back({f.track_id, it3->second, it2->second, f.pixel});
   }
   report.three_view_tracks = static_cast<int>(tracks.size());
-  if (!flow.empty()) {
-    auto mid = flow.begin() + static_cast<std::ptrdiff_t>(flow.size() / 2);
-    std::nth_element(flow.begin(), mid, flow.end());
-    report.median_flow_px = *mid;
+  auto median = [](std::vector<double>& v) {
+    auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+  };
+  if (!flow.empty()) report.median_flow_px = median(flow);
+  // Radial motion over the window: forward motion expands the image away from
+  // the focus of expansion (near the centre for a car); the median over all
+  // tracks averages the pixel noise down, so it separates slow driving from
+  // rest far better than the per-track flow.
+  std::vector<double> radial;
+  radial.reserve(tracks.size());
+  const Eigen::Vector2d centre(rig_.camera.K(0, 2), rig_.camera.K(1, 2));
+  for (const auto& t : tracks) {
+    const Eigen::Vector2d out = t.x3_px - centre;
+    if (out.norm() < 1.0) continue;
+    radial.push_back((t.x1_px - t.x3_px).dot(out.normalized()));
   }
+  if (!radial.empty()) report.radial_flow_px = median(radial);
   auto shiftObservations = [&]() {
     obs3_ = std::move(obs2_);
     obs2_.clear();
@@ -193,9 +215,11 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
 
   // 3. Standstill: the image does not move and the filter is slow.
   const auto& ss = params_.standstill;
-  if (ss.enabled && static_cast<int>(flow.size()) >= ss.min_features &&
-      report.median_flow_px < ss.max_median_flow_px && x_.v_w.norm() < ss.max_speed_mps) {
-    report.kind = standstillUpdate(report) ? UpdateKind::kStandstill : UpdateKind::kRejected;
+  if (ss.enabled && static_cast<int>(radial.size()) >= ss.min_features &&
+      report.median_flow_px < ss.max_median_flow_px &&
+      std::abs(report.radial_flow_px) < ss.max_radial_flow_px && x_.v_w.norm() < ss.max_speed_mps &&
+      standstillUpdate(report)) {
+    report.kind = UpdateKind::kStandstill;
     shiftObservations();
     return report;
   }

@@ -54,6 +54,7 @@ struct FrameReport {
   int inliers = 0;            ///< used in the final update
   int rejected = 0;           ///< removed by RANSAC or by the prior gate
   double median_flow_px = 0;  ///< median motion between the two newest frames
+  double radial_flow_px = 0;  ///< median motion away from the image centre, oldest to newest frame
   double rms_innovation_px = 0;
   std::string note;           ///< why a frame coasted or was rejected
 };

@@ -12,6 +12,7 @@ struct ImuNoiseParams {
   double accel_bias_random_walk = 1e-3;   ///< accel bias walk, m/s^3/sqrt(Hz)
   double gyro_bias_random_walk = 1e-5;    ///< gyro bias walk, rad/s^2/sqrt(Hz)
   double gravity_mps2 = 9.81;             ///< magnitude of gravity; g_w = (0, 0, -gravity)
+  bool zero_order_hold = false;           ///< true: each sample holds until the next (the paper); false: linear interpolation between samples
 };
 
 }  // namespace fcvio::imu

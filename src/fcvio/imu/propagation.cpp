@@ -19,9 +19,9 @@ void integrateStep(KinematicState& s, const Eigen::Vector3d& accel_corrected_i,
 KinematicState propagate(const KinematicState& s, const Eigen::Vector3d& ba,
                          const Eigen::Vector3d& bg, const ImuSample& held,
                          std::span<const ImuSample> samples, TimestampNs t_a_ns,
-                         TimestampNs t_b_ns, const Eigen::Vector3d& g_w) {
+                         TimestampNs t_b_ns, const Eigen::Vector3d& g_w, bool zero_order_hold) {
   KinematicState out = s;
-  forEachSegment(held, samples, t_a_ns, t_b_ns, [&](const ImuSample& m, double dt) {
+  forEachSegment(held, samples, t_a_ns, t_b_ns, zero_order_hold, [&](const ImuSample& m, double dt) {
     integrateStep(out, m.accel_i - ba, m.gyro_i - bg, dt, g_w);
   });
   return out;
@@ -39,7 +39,7 @@ Matrix15d processNoise(const KinematicState& s, const Eigen::Vector3d& ba,
   const double ng2 = noise.gyro_noise_density * noise.gyro_noise_density;
   const double wa2 = noise.accel_bias_random_walk * noise.accel_bias_random_walk;
   const double wg2 = noise.gyro_bias_random_walk * noise.gyro_bias_random_walk;
-  forEachSegment(held, samples, t_a_ns, t_b_ns, [&](const ImuSample& m, double dt) {
+  forEachSegment(held, samples, t_a_ns, t_b_ns, noise.zero_order_hold, [&](const ImuSample& m, double dt) {
     const Eigen::Vector3d f = m.accel_i - ba;
     const Eigen::Vector3d w = m.gyro_i - bg;
     const Eigen::Matrix3d R = (mean.q_w_i * expQuat(w * (0.5 * dt))).toRotationMatrix();

@@ -2,10 +2,13 @@
 // Strapdown propagation of the newest IMU pose and velocity between two camera
 // frames, and the discrete process noise of that interval.
 //
-// Zero-order hold: the sample with the latest timestamp at or before t drives
-// the interval until the next sample. With KITTI's synced 10 Hz OXTS (one
-// sample per frame) this is exactly the paper's a_k driving frame k -> k+1;
-// with 100-200 Hz data every sample is used. Any number of samples works.
+// Between two samples the reading is either held (zero-order hold: the
+// sample at or before t drives the interval until the next sample; with
+// KITTI's synced 10 Hz OXTS this is exactly the paper's a_k driving frame
+// k -> k+1) or interpolated linearly (the default: every segment uses the mean
+// of its two end readings, which removes the first-order error of the hold
+// for readings that change smoothly). Past the last sample the reading is
+// held. Any number of samples works.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -32,27 +35,49 @@ struct KinematicState {
 void integrateStep(KinematicState& s, const Eigen::Vector3d& accel_corrected_i,
                    const Eigen::Vector3d& gyro_corrected_i, double dt, const Eigen::Vector3d& g_w);
 
-/// The piecewise-constant input segments covering [t_a_ns, t_b_ns]: `held` is
-/// the sample at or before t_a (drives the start), `samples` the samples with
-/// t in (t_a, t_b] in increasing order. Calls fn(sample, dt_seconds) per segment
-/// of positive length.
+/// The constant-input segments covering [t_a_ns, t_b_ns]: `held` is the
+/// sample at or before t_a, `samples` the samples with t in (t_a, t_b] in
+/// increasing order. Calls fn(sample, dt_seconds) per segment of positive
+/// length, where `sample` carries the reading applied over the segment: the
+/// held reading (zero_order_hold) or the mean of the readings at the segment's
+/// ends, interpolated linearly between `held` and the next sample.
 template <class Fn>
 void forEachSegment(const ImuSample& held, std::span<const ImuSample> samples, TimestampNs t_a_ns,
-                    TimestampNs t_b_ns, Fn&& fn) {
-  const ImuSample* current = &held;
+                    TimestampNs t_b_ns, bool zero_order_hold, Fn&& fn) {
+  ImuSample current = held;
   TimestampNs t = t_a_ns;
+  // Reading at time `at` on the line from `a` to `b` (a.t_ns < b.t_ns).
+  auto lerp = [](const ImuSample& a, const ImuSample& b, TimestampNs at) {
+    const double u = static_cast<double>(at - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
+    ImuSample m;
+    m.t_ns = at;
+    m.accel_i = (1.0 - u) * a.accel_i + u * b.accel_i;
+    m.gyro_i = (1.0 - u) * a.gyro_i + u * b.gyro_i;
+    return m;
+  };
   for (const ImuSample& s : samples) {
     if (s.t_ns <= t) {
-      current = &s;  // a sample at the interval start replaces the held one
+      current = s;  // a sample at the interval start replaces the held one
       continue;
     }
     const TimestampNs t_end = s.t_ns < t_b_ns ? s.t_ns : t_b_ns;
-    if (t_end > t) fn(*current, nsToSeconds(t_end - t));
+    if (t_end > t) {
+      if (zero_order_hold || current.t_ns >= s.t_ns) {
+        fn(current, nsToSeconds(t_end - t));
+      } else {
+        const ImuSample start = lerp(current, s, t);
+        const ImuSample end = lerp(current, s, t_end);
+        ImuSample mean = start;
+        mean.accel_i = 0.5 * (start.accel_i + end.accel_i);
+        mean.gyro_i = 0.5 * (start.gyro_i + end.gyro_i);
+        fn(mean, nsToSeconds(t_end - t));
+      }
+    }
     t = t_end;
-    current = &s;
+    current = s;
     if (t >= t_b_ns) break;
   }
-  if (t < t_b_ns) fn(*current, nsToSeconds(t_b_ns - t));
+  if (t < t_b_ns) fn(current, nsToSeconds(t_b_ns - t));
 }
 
 /// Propagates `s` over [t_a, t_b] with biases ba, bg (see forEachSegment for
@@ -60,7 +85,8 @@ void forEachSegment(const ImuSample& held, std::span<const ImuSample> samples, T
 KinematicState propagate(const KinematicState& s, const Eigen::Vector3d& ba,
                          const Eigen::Vector3d& bg, const ImuSample& held,
                          std::span<const ImuSample> samples, TimestampNs t_a_ns,
-                         TimestampNs t_b_ns, const Eigen::Vector3d& g_w);
+                         TimestampNs t_b_ns, const Eigen::Vector3d& g_w,
+                         bool zero_order_hold = false);
 
 using Matrix15d = Eigen::Matrix<double, 15, 15>;
 

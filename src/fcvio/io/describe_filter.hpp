@@ -22,6 +22,8 @@ void describe(V& v, ImuNoiseParams& p) {
           "gyroscope bias random walk, rad/s^2/sqrt(Hz)");
   v.field("gravity_mps2", p.gravity_mps2, 9.0, 10.5,
           "magnitude of gravity, m/s^2; g_w = (0, 0, -gravity)");
+  v.field("zero_order_hold", p.zero_order_hold,
+          "true: each IMU sample holds until the next (the paper); false: linear interpolation between samples");
 }
 
 }  // namespace fcvio::imu
@@ -68,6 +70,10 @@ void describe(V& v, StandstillParams& p) {
           "zero-velocity update when the image and the filter agree that the car stands");
   v.field("max_median_flow_px", p.max_median_flow_px, 0.0, 100.0,
           "median feature motion between the two newest frames below which the image says 'at rest', px");
+  v.field("max_radial_flow_px", p.max_radial_flow_px, 0.0, 100.0,
+          "|median| of the feature motion away from the image centre between the oldest and the newest frame of the "
+          "window below which the image says 'at rest', px (averages pixel noise over all tracks; forward motion "
+          "makes it positive)");
   v.field("max_speed_mps", p.max_speed_mps, 0.0, 50.0,
           "the filter's own speed must be below this too, m/s");
   v.field("min_features", p.min_features, 1, 100000,
@@ -76,6 +82,9 @@ void describe(V& v, StandstillParams& p) {
           "std of the zero-velocity pseudo-measurement, m/s");
   v.field("position_sigma_m", p.position_sigma_m, 1e-6, 10.0,
           "std of the 'no motion since the last frame' pseudo-measurement, m");
+  v.field("max_gate_nis", p.max_gate_nis, 0.0, 1e6,
+          "the zero-velocity update is applied only if its normalised innovation squared (6 dof) is below this "
+          "(16.81 = chi-square 99 %): the filter must agree that the car stands");
 }
 
 template <class V>
