@@ -55,7 +55,7 @@ filter:
   # trifocal point-line-point measurement
   measurement:
     # std of the transferred point x1 per axis, px, before confidence scaling; range [0.001, 100]
-    pixel_sigma: 1.5
+    pixel_sigma: 1
     # fewer usable three-view features than this: coast on the IMU; integer [1, 100000]
     min_features: 3
     # features whose prior transfer error exceeds this are dropped before RANSAC, px; range [0.1,
@@ -63,6 +63,15 @@ filter:
     max_prior_error_px: 80
     # no vision update while the two oldest camera centres are closer than this, m; range [0, 100]
     min_baseline_m: 0.05
+    # measurement model: transfer = the paper's point-line-point transfer (x1 predicted from noisy
+    # x3, x2; biased, see docs/results/speed-bias.md); transfer_eiv = the same with x3/x2 noise
+    # propagated into R; nullspace = point triangulated at the prior, residuals in all three images
+    # with the point projected out; one of: transfer, transfer_eiv, nullspace
+    model: nullspace
+    # use a track only in every n-th window, so that a pixel enters at most one window when n = 3
+    # (windows that share pixels make the filter overconfident); 1 = every window (the paper);
+    # integer [1, 10]
+    track_decimation: 3
 
   # outlier rejection with the predicted state
   ransac:

@@ -38,7 +38,10 @@ inline double poseNees(const filter::VioFilter& f, const Pose& gt_T_w_i) {
   return e.dot(P.ldlt().solve(e));
 }
 
-inline E2eResult runOnSimulation(const io::Config& config) {
+inline E2eResult runOnSimulation(io::Config config) {
+  // Developer probe: FCVIO_MODEL / FCVIO_DECIMATION override the measurement model.
+  if (const char* m = std::getenv("FCVIO_MODEL")) config.filter.measurement.model = m;
+  if (const char* d = std::getenv("FCVIO_DECIMATION")) config.filter.measurement.track_decimation = std::atoi(d);
   const filter::Rig rig = config.camera.toRig();
   const sim::SimulatedDataset data = sim::simulate(config.sim, rig.camera, rig.T_i_c);
   filter::VioFilter f(config.filter, rig);

@@ -18,19 +18,96 @@ void print(const char* what, const E2eResult& r) {
 }
 }  // namespace
 
-TEST(EndToEnd, NoiseFreeDemoDriveDriftsLessThanATenthOfAPercent) {
+io::Config noiseFreeConfig(const std::string& model, int decimation) {
   io::Config c = io::defaultConfig();
   c.sim.noise_free = true;
   c.sim.imu.rate_hz = 100.0;
-  const E2eResult r = runOnSimulation(c);
-  print("noise-free demo", r);
-  EXPECT_GT(r.path_length_m, 400.0);
-  EXPECT_GT(r.vision_frames, r.frames / 2);
-  EXPECT_LT(r.final_drift_pct, 0.1);
+  c.filter.measurement.model = model;
+  c.filter.measurement.track_decimation = decimation;
+  // Without pixel noise, "at rest" can be told from slow rolling much earlier:
+  // the radial-flow threshold scales with the pixel noise it must exceed.
+  c.filter.standstill.max_radial_flow_px = 0.02;
+  return c;
 }
 
-TEST(EndToEnd, DefaultNoisyDemoDrive) {
+TEST(EndToEnd, NoiseFreeDemoDriveDriftsLessThanATenthOfAPercent) {
+  // 60 s, 500 m with two turns, braking, a 5 s stop and acceleration.
+  // Measured: nullspace 0.017 %, the paper's transfer 0.005 %.
+  for (const auto& [model, dec] : {std::pair<const char*, int>{"nullspace", 3}, {"transfer", 1}}) {
+    const E2eResult r = runOnSimulation(noiseFreeConfig(model, dec));
+    print(model, r);
+    EXPECT_GT(r.path_length_m, 400.0);
+    EXPECT_GT(r.vision_frames, r.frames * 3 / 4) << model;
+    EXPECT_GT(r.standstill_frames, 30) << model;  // the 5 s stop is detected
+    EXPECT_LT(r.final_drift_pct, 0.1) << model;
+  }
+}
+
+TEST(EndToEnd, DefaultNoisyDemoDriveStaysWithinItsBound) {
+  // The built-in demo with every noise source on (IMU 0.25 m/s^2 and
+  // 0.26 deg/s per sample, 1 px, 10 % outliers, moving cars). Measured with
+  // the default (null-space) model: 1.41 % final drift, 1.03 m/s worst speed
+  // error. The bound of 3 % leaves room for seed-to-seed spread (0.6-1.0 %
+  // mean over 20 seeds without outliers) while failing on any return of the
+  // speed runaway of the paper's model (10.9 % here with Hu & Chen's noise).
   const E2eResult r = runOnSimulation(io::defaultConfig());
   print("default demo", r);
-  EXPECT_TRUE(std::isfinite(r.final_error_m));
+  EXPECT_LT(r.final_drift_pct, 3.0);
+  EXPECT_LT(r.max_speed_error_mps, 2.0);
+  EXPECT_GT(r.standstill_frames, 20);
+}
+
+TEST(EndToEnd, PaperTransferModelRunsAwayAsDocumented) {
+  // docs/results/speed-bias.md: the point-line-point transfer of noisy x3, x2
+  // biases the speed; this records it so that a change is noticed either way.
+  io::Config c = io::defaultConfig();
+  c.filter.measurement.model = "transfer";
+  c.filter.measurement.track_decimation = 1;
+  c.filter.measurement.pixel_sigma = 1.41;
+  const E2eResult r = runOnSimulation(c);
+  print("paper transfer", r);
+  EXPECT_GT(r.final_drift_pct, 3.0);
+  EXPECT_LT(r.final_drift_pct, 15.0);
+}
+namespace {
+/// Average newest-pose NEES over `seeds` runs of the demo drive with IMU and
+/// pixel noise but without outliers or moving cars.
+struct NeesSummary {
+  double mean_final = 0.0, mean_time_avg = 0.0, mean_drift_pct = 0.0;
+};
+NeesSummary neesOverSeeds(const std::string& model, int decimation, int seeds, double pixel_sigma = 1.5) {
+  NeesSummary s;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    io::Config c = io::defaultConfig();
+    c.sim.outliers.enabled = false;
+    c.sim.traffic.enabled = false;
+    c.sim.imu.seed = 1000 + static_cast<std::uint64_t>(seed);
+    c.sim.camera.seed = 2000 + static_cast<std::uint64_t>(seed);
+    c.filter.measurement.model = model;
+    c.filter.measurement.track_decimation = decimation;
+    c.filter.measurement.pixel_sigma = pixel_sigma;
+    // The filter's model of the sensors equals the simulation's: no bias walk.
+    c.filter.imu.accel_bias_random_walk = 1e-6;
+    c.filter.imu.gyro_bias_random_walk = 1e-8;
+    const E2eResult r = runOnSimulation(c);
+    s.mean_final += r.final_nees_pose / seeds;
+    s.mean_time_avg += r.mean_nees_pose / seeds;
+    s.mean_drift_pct += r.final_drift_pct / seeds;
+  }
+  return s;
+}
+}  // namespace
+
+TEST(EndToEnd, FilterIsConsistentOverTwentySeeds) {
+  // IMU and pixel noise, no outliers or moving cars; the filter's noise model
+  // equals the simulation's. The mean of 20 final-pose NEES (6 dof) must lie in
+  // the 95 % interval of the mean of 20 chi-square(6). Measured: 4.83
+  // (interval [4.58, 7.61]); slightly conservative. The paper's transfer model
+  // gives 670 (overconfident by two orders of magnitude).
+  const NeesSummary s = neesOverSeeds("nullspace", 3, 20, 1.0);
+  const auto [lo, hi] = chiSquareMeanInterval95(20, 6);
+  std::printf("NEES over 20 seeds: final %.2f (time-averaged %.2f), interval [%.2f, %.2f], drift %.2f %%\n",
+              s.mean_final, s.mean_time_avg, lo, hi, s.mean_drift_pct);
+  EXPECT_GT(s.mean_final, lo);
+  EXPECT_LT(s.mean_final, hi);
 }

@@ -3,9 +3,11 @@
 // on the simulator module: planar motion with constant yaw rate and forward
 // acceleration (closed form), static points along a corridor, exact IMU.
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <array>
 #include <random>
 #include <vector>
 
@@ -76,6 +78,10 @@ struct SyntheticRun {
   double path_length_m = 0.0;
   double max_speed_error = 0.0;
   int vision_updates = 0;
+  double final_speed_error = 0.0;  ///< |v_est| - |v_true| at the end, m/s (signed)
+  double mean_speed_error = 0.0;   ///< signed, averaged over all frames, m/s
+  double mean_nees = 0.0;          ///< newest pose (p1, th1; 6 dof), averaged over frames after 2 s
+  double ms_per_frame = 0.0;       ///< processFrame wall time
 };
 
 /// Runs the filter over the drive with `imu_rate` Hz exact IMU and `pixel_sigma` px noise.
@@ -132,7 +138,10 @@ inline SyntheticRun runSyntheticDrive(const SyntheticDrive& d, double duration, 
       imu.push_back(m);
     }
     const double t = k * 0.1;
-    const auto r = filter.processFrame(observe(t), imu);
+    const FrameObservations obs = observe(t);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = filter.processFrame(obs, imu);
+    out.ms_per_frame += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     out.vision_updates += r.kind == filter::UpdateKind::kVision ? 1 : 0;
     const Eigen::Vector3d p = d.T_w_i(t).p;
     out.path_length_m += (p - last).norm();
@@ -144,8 +153,25 @@ inline SyntheticRun runSyntheticDrive(const SyntheticDrive& d, double duration, 
                   filter.state().v_w.norm() - d.v_w(t).norm(), ev.x(), ev.y(), ev.z(),
                   std::sqrt(P(3, 3)), std::sqrt(P(4, 4)), (filter.state().p1_w - p).norm(), r.inliers, r.usable);
     }
+    {
+      const double se = filter.state().v_w.norm() - d.v_w(t).norm();
+      out.mean_speed_error += se / frames;
+      out.final_speed_error = se;
+      if (k > 20) {
+        const Pose Tt = d.T_w_i(t);
+        Eigen::Matrix<double, 6, 1> e;
+        e.head<3>() = Tt.p - filter.state().p1_w;
+        e.tail<3>() = geometry::boxminus(Tt.q, filter.state().q1_w);
+        const std::array<int, 6> ix{0, 1, 2, 6, 7, 8};
+        Eigen::Matrix<double, 6, 6> P6;
+        for (int a = 0; a < 6; ++a)
+          for (int b = 0; b < 6; ++b) P6(a, b) = filter.covariance()(ix[a], ix[b]);
+        out.mean_nees += e.dot(P6.ldlt().solve(e)) / (frames - 20);
+      }
+    }
     out.max_speed_error = std::max(out.max_speed_error, std::abs(filter.state().v_w.norm() - d.v_w(t).norm()));
   }
+  out.ms_per_frame /= frames;
   out.final_error_m = (filter.state().p1_w - d.T_w_i(duration).p).norm();
   return out;
 }

@@ -17,10 +17,23 @@ struct UkfParams {
 };
 
 struct MeasurementParams {
-  double pixel_sigma = 1.5;        ///< std of the transferred point x1, px (per axis), before confidence scaling
+  double pixel_sigma = 1.0;        ///< pixel noise std per axis, px (transfer: of x1; Hu & Chen's code uses 1.41), before confidence scaling
   int min_features = 3;            ///< fewer usable three-view features than this: coast on the IMU
   double max_prior_error_px = 80;  ///< features whose prior transfer error exceeds this are dropped before RANSAC
   double min_baseline_m = 0.05;    ///< no vision update while the two oldest camera centres are closer than this, m
+  /// Per-feature measurement model:
+  ///  "transfer"     the paper's: x1 predicted by point-line-point transfer of the OBSERVED x3, x2;
+  ///  "transfer_eiv" the same, with the noise of x3 and x2 propagated into R via the transfer Jacobians;
+  ///  "nullspace"    symmetric (MSCKF-style): the point is triangulated from the three pixels at the
+  ///                 prior mean, the 6 reprojection residuals are projected onto the left null space of
+  ///                 the point Jacobian (3 rows, noise pixel variance * I3); no observed pixel enters the
+  ///                 prediction to first order, so there is no errors-in-variables bias (default;
+  ///                 docs/results/speed-bias.md measures both).
+  std::string model = "nullspace";
+  /// Use a track in the window ending at frame k only if (track_id + k) % track_decimation == 0.
+  /// 3 (default): every pixel enters exactly one window (measurements of consecutive windows
+  /// independent, which keeps the filter consistent); 1: every window, as in the paper.
+  int track_decimation = 3;
 };
 
 /// Outlier rejection with the predicted state.

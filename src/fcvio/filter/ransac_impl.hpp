@@ -26,7 +26,8 @@ inline void sampleDistinct(int n, int k, std::mt19937_64& rng, std::vector<int>&
 template <class ErrorsAt>
 std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacParams& params,
                                        std::mt19937_64& rng, ErrorsAt&& errors_at) {
-  const int M = static_cast<int>(pb.z->size() / 2);
+  const int D = pb.dim;
+  const int M = static_cast<int>(pb.z->size() / D);
   const int k = std::min(params.points_per_hypothesis, M);
   const double thr2 = params.threshold_px * params.threshold_px;
   std::vector<double> errors(static_cast<std::size_t>(M));
@@ -59,17 +60,21 @@ std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacPara
   const int n_sigma = static_cast<int>(pb.Z->cols());
   for (int h = 0; h < params.hypotheses && k > 0; ++h) {
     detail::sampleDistinct(M, k, rng, scratch, sample);
-    Eigen::MatrixXd Zs(2 * k, n_sigma);
-    Eigen::VectorXd zs(2 * k);
-    Eigen::VectorXd rs(2 * k);
+    Eigen::MatrixXd Zs(D * k, n_sigma);
+    Eigen::VectorXd zs(D * k);
+    Eigen::MatrixXd Rs = Eigen::MatrixXd::Zero(D * k, D * k);
     for (int s = 0; s < k; ++s) {
       const int m = sample[static_cast<std::size_t>(s)];
-      Zs.middleRows(2 * s, 2) = pb.Z->middleRows(2 * m, 2);
-      zs.segment<2>(2 * s) = pb.z->segment<2>(2 * m);
-      rs(2 * s) = rs(2 * s + 1) = (*pb.noise_var)[static_cast<std::size_t>(m)];
+      Zs.middleRows(D * s, D) = pb.Z->middleRows(D * m, D);
+      zs.segment(D * s, D) = pb.z->segment(D * m, D);
+      if (pb.noise_blocks != nullptr) {
+        Rs.block(D * s, D * s, D, D) = (*pb.noise_blocks)[static_cast<std::size_t>(m)];
+      } else {
+        Rs.block(D * s, D * s, D, D).diagonal().setConstant((*pb.noise_var)[static_cast<std::size_t>(m)]);
+      }
     }
     KalmanStep step;
-    if (!unscentedKalmanStepDiagonal(*pb.deltas, Zs, zs, rs, *pb.weights, *pb.P, &step, nullptr)) continue;
+    if (!unscentedKalmanStep(*pb.deltas, Zs, zs, Rs, *pb.weights, *pb.P, &step, nullptr)) continue;
     errors_at(&step.dx, errors);
     score(errors);
   }

@@ -184,6 +184,8 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
     flow.push_back((f.pixel - it2->second).norm());
     const auto it3 = obs3_.find(f.track_id);
     if (it3 == obs3_.end()) continue;
+    const int dec = std::max(1, params_.measurement.track_decimation);
+    if (dec > 1 && (f.track_id + static_cast<std::uint64_t>(frames_seen_)) % static_cast<std::uint64_t>(dec) != 0) continue;
     tracks.push_back({f.track_id, it3->second, it2->second, f.pixel});
   }
   report.three_view_tracks = static_cast<int>(tracks.size());

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+
+#include <Eigen/QR>
 
 #include "fcvio/filter/window_manifold.hpp"
 
@@ -9,30 +12,177 @@ namespace fcvio::filter {
 
 using geometry::GeometryStatus;
 
+namespace {
+
+enum class Model { kTransfer, kTransferEiv, kNullspace };
+
+Model parseModel(const std::string& name) {
+  if (name == "transfer") return Model::kTransfer;
+  if (name == "transfer_eiv") return Model::kTransferEiv;
+  if (name == "nullspace") return Model::kNullspace;
+  throw std::invalid_argument("measurement.model: unknown value '" + name +
+                              "' (transfer | transfer_eiv | nullspace)");
+}
+
+/// One feature's measurement, whatever the model: D rows, observed z, noise R.
+struct FeatureMeas {
+  std::size_t feature_index = 0;
+  PreparedFeature pf;              ///< transfer models
+  Eigen::Vector3d X3;              ///< nullspace: the point in camera 3, from the prior mean
+  Eigen::Matrix<double, 6, 3> A;   ///< nullspace: orthonormal left null space of the point Jacobian
+  Eigen::VectorXd z;               ///< observed (D)
+  Eigen::MatrixXd R;               ///< noise (D x D)
+};
+
+constexpr double kMinDepth = 0.1;
+
+/// Pixel Jacobian of the projection of a point Y in the camera (2x3).
+Eigen::Matrix<double, 2, 3> projectionJacobian(const geometry::PinholeCamera& cam, const Eigen::Vector3d& Y) {
+  const double iz = 1.0 / Y.z();
+  Eigen::Matrix<double, 2, 3> J;
+  J << cam.K(0, 0) * iz, cam.K(0, 1) * iz, -(cam.K(0, 0) * Y.x() + cam.K(0, 1) * Y.y()) * iz * iz,
+      0.0, cam.K(1, 1) * iz, -cam.K(1, 1) * Y.y() * iz * iz;
+  return J;
+}
+
+/// Three-view projection of X (camera-3 frame); false if behind any camera.
+bool project3(const geometry::PinholeCamera& cam, const WindowCameras& c, const Eigen::Vector3d& X,
+              Eigen::Matrix<double, 6, 1>* px) {
+  const Eigen::Vector3d Y[3] = {X, c.cam2.R * X + c.cam2.t, c.cam1.R * X + c.cam1.t};
+  for (int k = 0; k < 3; ++k) {
+    if (!(Y[k].z() > kMinDepth)) return false;
+    const Eigen::Vector3d h = cam.K * (Y[k] / Y[k].z());
+    px->segment<2>(2 * k) = h.head<2>();
+  }
+  return px->allFinite();
+}
+
+/// Triangulates X (camera-3 frame) from the three pixels: linear (midpoint-like
+/// DLT on the bearings), then Gauss-Newton on the pixel reprojection error.
+/// Returns the point Jacobian H_f at the solution.
+bool triangulate(const geometry::PinholeCamera& cam, const WindowCameras& c,
+                 const Eigen::Matrix<double, 6, 1>& obs, Eigen::Vector3d* X,
+                 Eigen::Matrix<double, 6, 3>* Hf) {
+  const Eigen::Matrix3d Rk[3] = {Eigen::Matrix3d::Identity(), c.cam2.R, c.cam1.R};
+  const Eigen::Vector3d tk[3] = {Eigen::Vector3d::Zero(), c.cam2.t, c.cam1.t};
+  Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    // (I - f f^T) (R X + t) = 0 with f the unit bearing.
+    const Eigen::Vector3d f = cam.normalize(obs.segment<2>(2 * k)).normalized();
+    const Eigen::Matrix3d Pk = Eigen::Matrix3d::Identity() - f * f.transpose();
+    const Eigen::Matrix3d M = Pk * Rk[k];
+    AtA += M.transpose() * M;
+    Atb -= M.transpose() * (Pk * tk[k]);
+  }
+  Eigen::Vector3d x = AtA.ldlt().solve(Atb);
+  if (!x.allFinite()) return false;
+  for (int it = 0; it < 6; ++it) {
+    Eigen::Matrix<double, 6, 3> H;
+    Eigen::Matrix<double, 6, 1> r;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d Y = Rk[k] * x + tk[k];
+      if (!(Y.z() > kMinDepth)) return false;
+      const Eigen::Vector3d h = cam.K * (Y / Y.z());
+      r.segment<2>(2 * k) = obs.segment<2>(2 * k) - h.head<2>();
+      H.middleRows<2>(2 * k) = projectionJacobian(cam, Y) * Rk[k];
+    }
+    const Eigen::Vector3d step = (H.transpose() * H).ldlt().solve(H.transpose() * r);
+    if (!step.allFinite()) return false;
+    x += step;
+    if (step.norm() < 1e-10 * (1.0 + x.norm())) break;
+  }
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d Y = Rk[k] * x + tk[k];
+    if (!(Y.z() > kMinDepth)) return false;
+    Hf->middleRows<2>(2 * k) = projectionJacobian(cam, Y) * Rk[k];
+  }
+  *X = x;
+  return X->allFinite() && Hf->allFinite();
+}
+
+}  // namespace
+
 VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams& params,
                                 const SigmaWeights& weights, std::mt19937_64& rng) {
   VisionUpdateResult out;
   const auto& features = *in.features;
   const auto& camera = *in.camera;
+  const Model model = parseModel(params.measurement.model);
+  const int D = model == Model::kNullspace ? 3 : 2;
   out.inlier_mask.assign(features.size(), false);
 
-  // 1. Prepare: l2 from the prior mean, prior transfer error gate.
+  auto predict = [&](const WindowCameras& cams, const FeatureMeas& fm, Eigen::VectorXd* y) {
+    if (model == Model::kNullspace) {
+      Eigen::Matrix<double, 6, 1> px;
+      if (!project3(camera, cams, fm.X3, &px)) return false;
+      *y = fm.A.transpose() * px;
+      return true;
+    }
+    Eigen::Vector2d px;
+    if (predictPixel(camera, cams, fm.pf, &px) != GeometryStatus::kOk) return false;
+    *y = px;
+    return true;
+  };
+
+  // 1. Prepare at the prior mean (l2, or the triangulated point and its null
+  // space), prior error gate.
   const WindowCameras prior_cams = windowCameras(*in.prior, *in.T_i_c);
-  std::vector<PreparedFeature> prepared;
+  std::vector<FeatureMeas> prepared;
   prepared.reserve(features.size());
   for (std::size_t i = 0; i < features.size(); ++i) {
-    PreparedFeature pf;
-    if (prepareFeature(camera, prior_cams, features[i], i, &pf) != GeometryStatus::kOk) continue;
-    Eigen::Vector2d x1_hat;
-    if (predictPixel(camera, prior_cams, pf, &x1_hat) != GeometryStatus::kOk) continue;
-    if ((x1_hat - pf.x1_px).norm() > params.measurement.max_prior_error_px) {
+    FeatureMeas fm;
+    fm.feature_index = i;
+    const double var = (*in.noise_var_px2)[i];
+    const auto& f = features[i];
+    if (model == Model::kNullspace) {
+      if (!f.x1_px.allFinite() || !f.x2_px.allFinite() || !f.x3_px.allFinite()) continue;
+      Eigen::Matrix<double, 6, 1> obs;
+      obs << f.x3_px, f.x2_px, f.x1_px;
+      Eigen::Matrix<double, 6, 3> Hf;
+      if (!triangulate(camera, prior_cams, obs, &fm.X3, &Hf)) continue;
+      const Eigen::HouseholderQR<Eigen::Matrix<double, 6, 3>> qr(Hf);
+      const Eigen::Matrix<double, 6, 6> Q = qr.householderQ();
+      fm.A = Q.rightCols<3>();
+      fm.z = fm.A.transpose() * obs;
+      fm.R = Eigen::Matrix3d::Identity() * var;
+    } else {
+      if (prepareFeature(camera, prior_cams, f, i, &fm.pf) != GeometryStatus::kOk) continue;
+      fm.z = f.x1_px;
+      fm.R = Eigen::Matrix2d::Identity() * var;
+      if (model == Model::kTransferEiv) {
+        // R = var (I + J3 J3^T + J2 J2^T), J = d x1_hat / d x_obs by central differences
+        // (l2 rebuilt, as it depends on both x3 and x2).
+        bool ok = true;
+        for (int which = 0; which < 2 && ok; ++which) {
+          Eigen::Matrix2d J;
+          for (int a = 0; a < 2 && ok; ++a) {
+            Eigen::Vector2d pm[2];
+            for (int sgn = 0; sgn < 2 && ok; ++sgn) {
+              ThreeViewFeature g = f;
+              Eigen::Vector2d& x = which == 0 ? g.x3_px : g.x2_px;
+              x(a) += sgn == 0 ? 0.5 : -0.5;
+              PreparedFeature pg;
+              ok = prepareFeature(camera, prior_cams, g, i, &pg) == GeometryStatus::kOk &&
+                   predictPixel(camera, prior_cams, pg, &pm[sgn]) == GeometryStatus::kOk;
+            }
+            if (ok) J.col(a) = pm[0] - pm[1];
+          }
+          if (ok) fm.R += var * J * J.transpose();
+        }
+        if (!ok) continue;
+      }
+    }
+    Eigen::VectorXd y0;
+    if (!predict(prior_cams, fm, &y0)) continue;
+    if ((y0 - fm.z).norm() > params.measurement.max_prior_error_px) {
       ++out.gated;
       continue;
     }
-    prepared.push_back(pf);
+    prepared.push_back(std::move(fm));
   }
 
-  // 2. Transfer through every sigma point; a feature degenerate at any sigma
+  // 2. Predict through every sigma point; a feature degenerate at any sigma
   // point is dropped (its Gaussian approximation would be meaningless).
   const Eigen::MatrixXd P = *in.P;
   const SigmaPoints<WindowManifold> sp = drawSigmaPoints<WindowManifold>(*in.prior, P, weights);
@@ -40,19 +190,19 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
   std::vector<WindowCameras> sigma_cams;
   sigma_cams.reserve(sp.points.size());
   for (const auto& chi : sp.points) sigma_cams.push_back(windowCameras(chi, *in.T_i_c));
-  std::vector<PreparedFeature> usable;
-  std::vector<Eigen::Matrix<double, 2, Eigen::Dynamic>> rows;
+  std::vector<FeatureMeas> usable;
+  std::vector<Eigen::MatrixXd> rows;
   usable.reserve(prepared.size());
-  for (const auto& pf : prepared) {
-    Eigen::Matrix<double, 2, Eigen::Dynamic> zrow(2, n_sigma);
+  Eigen::VectorXd y;
+  for (auto& fm : prepared) {
+    Eigen::MatrixXd zrow(D, n_sigma);
     bool ok = true;
     for (int i = 0; i < n_sigma && ok; ++i) {
-      Eigen::Vector2d px;
-      ok = predictPixel(camera, sigma_cams[static_cast<std::size_t>(i)], pf, &px) == GeometryStatus::kOk;
-      if (ok) zrow.col(i) = px;
+      ok = predict(sigma_cams[static_cast<std::size_t>(i)], fm, &y);
+      if (ok) zrow.col(i) = y;
     }
     if (!ok) continue;
-    usable.push_back(pf);
+    usable.push_back(std::move(fm));
     rows.push_back(std::move(zrow));
   }
   const int M = static_cast<int>(usable.size());
@@ -61,30 +211,30 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
     out.note = "too few usable features (" + std::to_string(M) + ")";
     return out;
   }
-  Eigen::MatrixXd Z(2 * M, n_sigma);
-  Eigen::VectorXd z(2 * M);
+  Eigen::MatrixXd Z(D * M, n_sigma);
+  Eigen::VectorXd z(D * M);
   std::vector<double> noise(static_cast<std::size_t>(M));
+  std::vector<Eigen::MatrixXd> blocks(static_cast<std::size_t>(M));
   for (int m = 0; m < M; ++m) {
-    const auto& pf = usable[static_cast<std::size_t>(m)];
-    Z.middleRows(2 * m, 2) = rows[static_cast<std::size_t>(m)];
-    z.segment<2>(2 * m) = pf.x1_px;
-    noise[static_cast<std::size_t>(m)] = (*in.noise_var_px2)[pf.feature_index];
+    const auto& fm = usable[static_cast<std::size_t>(m)];
+    Z.middleRows(D * m, D) = rows[static_cast<std::size_t>(m)];
+    z.segment(D * m, D) = fm.z;
+    noise[static_cast<std::size_t>(m)] = (*in.noise_var_px2)[fm.feature_index];
+    blocks[static_cast<std::size_t>(m)] = fm.R;
   }
 
   // 3. RANSAC with the predicted state.
   std::vector<bool> inlier(static_cast<std::size_t>(M), true);
   if (params.ransac.enabled) {
-    RansacProblem pb{&sp.deltas, &Z, &z, &noise, &weights, &P};
+    RansacProblem pb{&sp.deltas, &Z, &z, &noise, &weights, &P, D, &blocks};
     auto errors_at = [&](const Eigen::VectorXd* dx, std::vector<double>& err) {
       const WindowState x = dx ? boxplus(*in.prior, ErrorVector(*dx)) : *in.prior;
       const WindowCameras cams = windowCameras(x, *in.T_i_c);
+      Eigen::VectorXd yy;
       for (int m = 0; m < M; ++m) {
-        Eigen::Vector2d px;
-        const auto& pf = usable[static_cast<std::size_t>(m)];
+        const auto& fm = usable[static_cast<std::size_t>(m)];
         err[static_cast<std::size_t>(m)] =
-            predictPixel(camera, cams, pf, &px) == GeometryStatus::kOk
-                ? (px - pf.x1_px).norm()
-                : std::numeric_limits<double>::infinity();
+            predict(cams, fm, &yy) ? (yy - fm.z).norm() : std::numeric_limits<double>::infinity();
       }
     };
     inlier = ransacWithPrediction(pb, params.ransac, rng, errors_at);
@@ -100,22 +250,36 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
   }
 
   // 4. Unscented update with all inliers.
-  Eigen::MatrixXd Zi(2 * n_in, n_sigma);
-  Eigen::VectorXd zi(2 * n_in);
-  Eigen::VectorXd ri(2 * n_in);
+  Eigen::MatrixXd Zi(D * n_in, n_sigma);
+  Eigen::VectorXd zi(D * n_in);
+  Eigen::MatrixXd Ri;
+  Eigen::VectorXd ri(D * n_in);
+  // Noise blocks that are diagonal (transfer, nullspace) take the fast
+  // information-form update; full blocks (transfer_eiv) the dense one.
+  bool diagonal = true;
   double sq = 0.0;
   for (int s = 0; s < n_in; ++s) {
     const int m = idx[static_cast<std::size_t>(s)];
-    Zi.middleRows(2 * s, 2) = Z.middleRows(2 * m, 2);
-    zi.segment<2>(2 * s) = z.segment<2>(2 * m);
-    ri(2 * s) = ri(2 * s + 1) = noise[static_cast<std::size_t>(m)];
-    sq += (Z.middleRows(2 * m, 2).col(0) - z.segment<2>(2 * m)).squaredNorm();
+    Zi.middleRows(D * s, D) = Z.middleRows(D * m, D);
+    zi.segment(D * s, D) = z.segment(D * m, D);
+    const Eigen::MatrixXd& B = blocks[static_cast<std::size_t>(m)];
+    ri.segment(D * s, D) = B.diagonal();
+    diagonal = diagonal && (B - Eigen::MatrixXd(B.diagonal().asDiagonal())).isZero(0.0);
+    sq += (Z.middleRows(D * m, D).col(0) - z.segment(D * m, D)).squaredNorm();
     out.inlier_mask[usable[static_cast<std::size_t>(m)].feature_index] = true;
   }
   out.rms_innovation_px = std::sqrt(sq / n_in);
   KalmanStep step;
   Eigen::MatrixXd P_post;
-  if (!unscentedKalmanStepDiagonal(sp.deltas, Zi, zi, ri, weights, P, &step, &P_post)) {
+  bool stepped = false;
+  if (diagonal) {
+    stepped = unscentedKalmanStepDiagonal(sp.deltas, Zi, zi, ri, weights, P, &step, &P_post);
+  } else {
+    Ri = Eigen::MatrixXd::Zero(D * n_in, D * n_in);
+    for (int s = 0; s < n_in; ++s) Ri.block(D * s, D * s, D, D) = blocks[static_cast<std::size_t>(idx[static_cast<std::size_t>(s)])];
+    stepped = unscentedKalmanStep(sp.deltas, Zi, zi, Ri, weights, P, &step, &P_post);
+  }
+  if (!stepped) {
     out.note = "innovation covariance not positive definite";
     return out;
   }

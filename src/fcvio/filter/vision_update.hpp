@@ -55,6 +55,9 @@ struct RansacProblem {
   const std::vector<double>* noise_var = nullptr;  ///< M
   const SigmaWeights* weights = nullptr;
   const Eigen::MatrixXd* P = nullptr;
+  int dim = 2;                                      ///< rows per feature
+  /// Optional full noise block per feature (dim x dim); overrides noise_var when set.
+  const std::vector<Eigen::MatrixXd>* noise_blocks = nullptr;
 };
 template <class ErrorsAt>
 std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacParams& params,

@@ -51,6 +51,13 @@ void describe(V& v, MeasurementParams& p) {
           "features whose prior transfer error exceeds this are dropped before RANSAC, px");
   v.field("min_baseline_m", p.min_baseline_m, 0.0, 100.0,
           "no vision update while the two oldest camera centres are closer than this, m");
+  v.choice("model", p.model, {"transfer", "transfer_eiv", "nullspace"},
+           "measurement model: transfer = the paper's point-line-point transfer (x1 predicted from noisy x3, x2; "
+           "biased, see docs/results/speed-bias.md); transfer_eiv = the same with x3/x2 noise propagated into R; "
+           "nullspace = point triangulated at the prior, residuals in all three images with the point projected out");
+  v.field("track_decimation", p.track_decimation, 1, 10,
+          "use a track only in every n-th window, so that a pixel enters at most one window when n = 3 "
+          "(windows that share pixels make the filter overconfident); 1 = every window (the paper)");
 }
 
 template <class V>
