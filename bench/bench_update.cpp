@@ -21,7 +21,7 @@ struct FrameFixture {
   std::vector<ImuSample> imu;
   int features = 0;
 
-  explicit FrameFixture(int max_features, bool ransac = true) {
+  explicit FrameFixture(int max_features, bool ransac, bool paper_transfer) {
     testing::SyntheticDrive d;
     d.s0 = 10.0;
     d.yaw_rate = 0.05;
@@ -42,6 +42,10 @@ struct FrameFixture {
     };
     filter::FilterParams p;
     p.ransac.enabled = ransac;
+    if (paper_transfer) {  // the paper's measurement: transfer, every track in every window
+      p.measurement.model = "transfer";
+      p.measurement.track_decimation = 1;
+    }
     filter = filter::VioFilter(p, rig);
     filter::InitialState init;  // biases keep their zero defaults
     init.T_w_i = d.T_w_i(0);
@@ -60,7 +64,7 @@ struct FrameFixture {
 };
 
 void BM_FullFrame(benchmark::State& state) {
-  FrameFixture fx(static_cast<int>(state.range(0)), state.range(1) != 0);
+  FrameFixture fx(static_cast<int>(state.range(0)), state.range(1) != 0, state.range(2) != 0);
   int inliers = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -74,7 +78,16 @@ void BM_FullFrame(benchmark::State& state) {
   state.counters["features"] = fx.features;
   state.counters["inliers"] = inliers;
 }
-BENCHMARK(BM_FullFrame)->ArgNames({"features", "ransac"})->Args({100, 1})->Args({100, 0})->Args({50, 1})->Unit(benchmark::kMicrosecond);
+// paper = 0: the default null-space model (a third of the tracks per window);
+// paper = 1: the paper's transfer model with every track in every window.
+BENCHMARK(BM_FullFrame)
+    ->ArgNames({"features", "ransac", "paper"})
+    ->Args({100, 1, 0})
+    ->Args({100, 0, 0})
+    ->Args({50, 1, 0})
+    ->Args({100, 1, 1})
+    ->Args({100, 0, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 /// Reference: a 200x200 Cholesky solve (the size of Pyy with 100 features),
 /// to quote the frame time as a ratio that carries across machines.
