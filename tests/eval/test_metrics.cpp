@@ -37,7 +37,7 @@ std::vector<Pose> transformed(const std::vector<Pose>& traj, const Pose& S, doub
   return out;
 }
 
-TEST(Ate, IdentityGivesZero) {
+TEST(EvalAte, IdentityGivesZero) {
   const auto gt = curvedTrajectory();
   for (Alignment a : {Alignment::kNone, Alignment::kSE3, Alignment::kSim3}) {
     const AteResult r = absoluteTrajectoryError(gt, gt, a);
@@ -48,7 +48,7 @@ TEST(Ate, IdentityGivesZero) {
   }
 }
 
-TEST(Ate, ConstantOffsetIsRemovedBySe3) {
+TEST(EvalAte, ConstantOffsetIsRemovedBySe3) {
   const auto gt = curvedTrajectory();
   const auto est = transformed(gt, {Eigen::Quaterniond::Identity(), Eigen::Vector3d(1, -2, 3)});
   const AteResult raw = absoluteTrajectoryError(est, gt, Alignment::kNone);
@@ -60,7 +60,7 @@ TEST(Ate, ConstantOffsetIsRemovedBySe3) {
   EXPECT_NEAR((r.alignment.p - Eigen::Vector3d(-1, 2, -3)).norm(), 0.0, 1e-9);
 }
 
-TEST(Ate, RigidTransformIsRemovedAndRecovered) {
+TEST(EvalAte, RigidTransformIsRemovedAndRecovered) {
   const auto gt = curvedTrajectory();
   const Pose S{rot(0.7, Eigen::Vector3d(1, 2, 3)), Eigen::Vector3d(5, 6, -7)};
   const auto est = transformed(gt, S);
@@ -72,7 +72,7 @@ TEST(Ate, RigidTransformIsRemovedAndRecovered) {
   EXPECT_NEAR(r.alignment.scale, 1.0, 1e-12);
 }
 
-TEST(Ate, ScaleIsRemovedOnlyBySim3) {
+TEST(EvalAte, ScaleIsRemovedOnlyBySim3) {
   const auto gt = curvedTrajectory();
   const Pose S{rot(-0.4, Eigen::Vector3d(0, 1, 1)), Eigen::Vector3d(1, 1, 1)};
   const auto est = transformed(gt, S, 2.5);
@@ -83,7 +83,7 @@ TEST(Ate, ScaleIsRemovedOnlyBySim3) {
   EXPECT_NEAR(sim3.alignment.scale, 1.0 / 2.5, 1e-9);
 }
 
-TEST(Ate, StampedOverloadMatches) {
+TEST(EvalAte, StampedOverloadMatches) {
   const auto gt = curvedTrajectory();
   const auto est = transformed(gt, {Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, 1)});
   std::vector<StampedPose> se, sg;
@@ -92,9 +92,12 @@ TEST(Ate, StampedOverloadMatches) {
     se.push_back({static_cast<TimestampNs>(k) * 100'000'000, est[k]});
   }
   EXPECT_NEAR(absoluteTrajectoryError(se, sg, Alignment::kNone).rmse_m, 1.0, 1e-12);
+  EXPECT_EQ(toPoses(se).size(), se.size());
+  se[3].t_ns += 1;  // mismatched timestamps
+  EXPECT_THROW(absoluteTrajectoryError(se, sg), Error);
 }
 
-TEST(Metrics, BadInputsThrow) {
+TEST(EvalInputs, BadInputsThrow) {
   const auto gt = curvedTrajectory(10);
   const std::vector<Pose> shorter(gt.begin(), gt.begin() + 9);
   const std::vector<Pose> one(gt.begin(), gt.begin() + 1);
@@ -110,7 +113,7 @@ TEST(Metrics, BadInputsThrow) {
   EXPECT_THROW(speedErrors({Eigen::Vector3d::Zero()}, {Eigen::Vector3d::Zero()}), Error);
 }
 
-TEST(Drift, StraightLineWithKnownEndOffset) {
+TEST(EvalDrift, StraightLineWithKnownEndOffset) {
   // 100 m straight along x in 101 poses; the estimate ends 2 m off sideways.
   std::vector<Pose> gt, est;
   for (int k = 0; k <= 100; ++k) {
@@ -129,12 +132,12 @@ TEST(Drift, StraightLineWithKnownEndOffset) {
   EXPECT_NEAR(d.rotation_error_end_deg, 3.0, 1e-9);
 }
 
-TEST(Drift, ZeroPathGivesNan) {
+TEST(EvalDrift, ZeroPathGivesNan) {
   const std::vector<Pose> still(5);
   EXPECT_TRUE(std::isnan(finalDrift(still, still).final_drift_pct));
 }
 
-TEST(Rpe, IdentityAndGlobalTransformGiveZero) {
+TEST(EvalRpe, IdentityAndGlobalTransformGiveZero) {
   const auto gt = curvedTrajectory();
   const auto est = transformed(gt, {rot(1.0, Eigen::Vector3d(1, 0, 0)), Eigen::Vector3d(3, 2, 1)});
   for (int d : {1, 5, 49}) {
@@ -145,7 +148,7 @@ TEST(Rpe, IdentityAndGlobalTransformGiveZero) {
   }
 }
 
-TEST(Rpe, ConstantStepErrorIsMeasured) {
+TEST(EvalRpe, ConstantStepErrorIsMeasured) {
   // Ground truth moves 1 m per frame along x; the estimate 1.1 m per frame.
   std::vector<Pose> gt, est;
   for (int k = 0; k < 20; ++k) {
@@ -166,7 +169,7 @@ TEST(Rpe, ConstantStepErrorIsMeasured) {
   EXPECT_EQ(segmentError(est, gt, 100.0).pairs, 0);
 }
 
-TEST(Series, SpeedAndPositionErrors) {
+TEST(EvalSeries, SpeedAndPositionErrors) {
   const std::vector<Eigen::Vector3d> v_gt{{10, 0, 0}, {0, 10, 0}, {6, 8, 0}};
   const std::vector<Eigen::Vector3d> v_est{{11, 0, 0}, {0, -10, 0}, {3, 4, 0}};
   const std::vector<double> e = speedErrors(v_est, v_gt);
@@ -187,7 +190,7 @@ TEST(Series, SpeedAndPositionErrors) {
   EXPECT_DOUBLE_EQ(pe[1], 5.0);
 }
 
-TEST(Rotation, LogAndAngle) {
+TEST(EvalRotation, LogAndAngle) {
   EXPECT_NEAR(logQuaternion(Eigen::Quaterniond::Identity()).norm(), 0.0, 1e-15);
   const Eigen::Vector3d w(0.3, -0.2, 0.5);
   const Eigen::Quaterniond q(Eigen::AngleAxisd(w.norm(), w.normalized()));
@@ -201,7 +204,7 @@ TEST(Rotation, LogAndAngle) {
               0.2 * 180.0 / kPi, 1e-9);
 }
 
-TEST(Nees, MatchesHandComputedValue) {
+TEST(EvalNees, MatchesHandComputedValue) {
   Pose est, gt;
   gt.p = Eigen::Vector3d(0.2, 0, 0);
   gt.q = rot(0.01, Eigen::Vector3d::UnitZ());

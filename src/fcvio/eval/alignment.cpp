@@ -28,14 +28,14 @@ std::vector<Eigen::Vector3d> positions(const std::vector<Pose>& traj) {
   return p;
 }
 
-std::vector<Pose> poses(const std::vector<StampedPose>& traj) {
+}  // namespace
+
+std::vector<Pose> toPoses(const std::vector<StampedPose>& traj) {
   std::vector<Pose> out;
   out.reserve(traj.size());
   for (const StampedPose& s : traj) out.push_back(s.pose);
   return out;
 }
-
-}  // namespace
 
 Similarity alignPositions(const std::vector<Eigen::Vector3d>& est,
                           const std::vector<Eigen::Vector3d>& gt, Alignment alignment) {
@@ -94,7 +94,15 @@ AteResult absoluteTrajectoryError(const std::vector<Pose>& est, const std::vecto
 
 AteResult absoluteTrajectoryError(const std::vector<StampedPose>& est,
                                   const std::vector<StampedPose>& gt, Alignment alignment) {
-  return absoluteTrajectoryError(poses(est), poses(gt), alignment);
+  checkPositions(est.size(), gt.size(), "absoluteTrajectoryError");
+  for (std::size_t k = 0; k < est.size(); ++k) {
+    if (est[k].t_ns != gt[k].t_ns) {
+      throw Error("absoluteTrajectoryError: pose " + std::to_string(k) + " has time " +
+                  std::to_string(est[k].t_ns) + " ns in the estimate but " +
+                  std::to_string(gt[k].t_ns) + " ns in the ground truth");
+    }
+  }
+  return absoluteTrajectoryError(toPoses(est), toPoses(gt), alignment);
 }
 
 }  // namespace fcvio::eval

@@ -50,9 +50,13 @@ struct AteResult {
 };
 AteResult absoluteTrajectoryError(const std::vector<Pose>& est, const std::vector<Pose>& gt,
                                   Alignment alignment = Alignment::kSE3);
+/// Stamped trajectories: also throws when the timestamps of index k differ.
 AteResult absoluteTrajectoryError(const std::vector<StampedPose>& est,
                                   const std::vector<StampedPose>& gt,
                                   Alignment alignment = Alignment::kSE3);
+
+/// The poses of a stamped trajectory (for the Pose-only functions below).
+std::vector<Pose> toPoses(const std::vector<StampedPose>& traj);
 
 /// Sum of |p_{k+1} - p_k| over the trajectory, m.
 double pathLength(const std::vector<Pose>& traj);

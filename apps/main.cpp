@@ -1,0 +1,189 @@
+// fcvio: command-line front end of the library. Parses arguments, runs the
+// pipeline (fcvio::runner), writes the output files and prints a summary.
+// Errors: "fcvio: error: ..." on stderr, exit 1 (2 for usage errors).
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/io/config.hpp"
+#include "fcvio/runner/outputs.hpp"
+#include "fcvio/runner/run.hpp"
+#include "fcvio/runner/version.hpp"
+#include "fcvio/sim/sim_params.hpp"
+#include "progress.hpp"
+
+namespace {
+
+constexpr int kExitError = 1;
+constexpr int kExitUsage = 2;
+
+/// Usage problems found after parsing (exit code 2).
+struct UsageError : fcvio::Error {
+  using fcvio::Error::Error;
+};
+
+/// Options shared by `demo` and `run`.
+struct RunArgs {
+  std::string out_dir;
+  std::optional<std::uint64_t> seed;
+  bool quiet = false;
+  std::string dataset;
+  std::string config_path;
+};
+
+void addCommonOptions(CLI::App* cmd, RunArgs& args) {
+  cmd->add_option("--seed", args.seed,
+                  "Override every random seed: simulator stream s (trajectory, scene, imu, "
+                  "imu_bias, camera, outliers, traffic, bucketing) and the RANSAC sampler get "
+                  "N*16+s (s = 1..9). Without it the config's seeds are used.")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--quiet,-q", args.quiet, "No progress display (the summary is still printed)");
+}
+
+/// Single-line message: line breaks become spaces.
+std::string oneLine(std::string s) {
+  for (char& c : s) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+void printSummary(const std::string& title, const fcvio::runner::RunResult& r,
+                  const std::string& out_dir) {
+  const fcvio::runner::RunMetrics& m = r.metrics;
+  std::printf("%s: %d frames, %.1f s, path %.1f m\n", title.c_str(), m.frames, m.duration_s,
+              m.path_length_m);
+  std::printf("  ATE RMSE (SE3)      %.3f m\n", m.ate_rmse_m);
+  std::printf("  final drift         %.2f %% (end error %.2f m, rotation %.2f deg)\n",
+              m.final_drift_pct, m.end_error_m, m.rotation_error_end_deg);
+  std::printf("  IMU-only drift      %.2f %% (end error %.2f m)\n", m.imu_only_final_drift_pct,
+              m.imu_only_end_error_m);
+  std::printf("  speed error RMS     %.3f m/s\n", m.speed_err_rms_mps);
+  std::printf("  frames              %d vision, %d standstill, %d coasted, %d rejected\n",
+              m.frames_vision, m.frames_standstill, m.frames_coasted, m.frames_rejected);
+  std::printf("  timing              %.2f ms/frame, %.1fx real time\n", r.ms_per_frame,
+              r.realtime_factor);
+  if (r.seed) std::printf("  seed                %llu\n", static_cast<unsigned long long>(*r.seed));
+  std::printf("  output              %s\n", out_dir.c_str());
+  std::fflush(stdout);
+}
+
+int runPipeline(const std::string& title, const fcvio::io::Config& config, const RunArgs& args,
+                fcvio::app::ProgressPrinter& progress) {
+  fcvio::runner::prepareOutputDirectory(args.out_dir);  // fail before a long run
+  fcvio::runner::RunOptions options;
+  options.seed = args.seed;
+  if (!args.quiet) {
+    options.progress = [&progress](const fcvio::runner::Progress& p) { progress(p); };
+  }
+  const fcvio::runner::RunResult result = fcvio::runner::runSimulated(config, options);
+  progress.finish();
+  fcvio::runner::writeRunOutputs(args.out_dir, result);
+  printSummary(title, result, args.out_dir);
+  return 0;
+}
+
+int runDemo(const RunArgs& args, fcvio::app::ProgressPrinter& progress) {
+  fcvio::io::Config config = fcvio::io::defaultConfig();
+  config.sim = fcvio::sim::demoSimParams();
+  return runPipeline("fcvio demo", config, args, progress);
+}
+
+int runDataset(const RunArgs& args, fcvio::app::ProgressPrinter& progress) {
+  if (args.dataset != "sim") {
+    throw UsageError("--dataset '" + args.dataset + "' is not supported; supported datasets: sim");
+  }
+  const fcvio::io::Config config = fcvio::io::loadConfig(args.config_path);
+  return runPipeline("fcvio run", config, args, progress);
+}
+
+constexpr const char* kFooter = R"(Output files (written into --out DIR, created if missing):
+  trajectory_kitti.txt, trajectory_tum.txt    estimated camera (cam0) poses
+  groundtruth_kitti.txt, groundtruth_tum.txt  ground-truth camera poses
+      both expressed in the first ground-truth camera frame (first GT line = identity);
+      KITTI: 12 numbers (row-major [R|t]) per line; TUM: t x y z qx qy qz qw, t in s
+  frames.csv    one row per frame: t_s, kind, features, three_view, usable, inliers,
+                rejected, median_flow_px, speed_est_mps, speed_gt_mps, speed_err_mps,
+                pos_err_m, nees_pose, note
+  metrics.json  ate_rmse_m, final_drift_pct, end_error_m, path_length_m,
+                rotation_error_end_deg, speed_err_rms_mps, imu_only_final_drift_pct,
+                nees_pose_mean, frames, wall_time_s, ms_per_frame, seed, fcvio_version, ...
+  config.yaml   the effective config (seeds applied); `fcvio run --dataset sim
+                --config DIR/config.yaml` repeats the run bit for bit
+Runs are deterministic for a given config and seed.
+Exit status: 0 success, 1 error (bad config, I/O, filter), 2 usage error.)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "fcvio: monocular visual-inertial odometry with feature confidence (window UKF with "
+      "trifocal point transfer), evaluated on simulated drives.",
+      "fcvio"};
+  app.set_version_flag("--version", fcvio::kVersion);
+  app.set_help_all_flag("--help-all", "Print help for every subcommand and exit");
+  app.require_subcommand(1, 1);
+
+  RunArgs demo_args;
+  demo_args.out_dir = "fcvio-demo";
+  CLI::App* demo = app.add_subcommand(
+      "demo", "Run the built-in synthetic drive (default config, demo simulator parameters), "
+              "write the output files and print a summary");
+  demo->add_option("--out", demo_args.out_dir, "Output directory")->capture_default_str();
+  addCommonOptions(demo, demo_args);
+
+  RunArgs run_args;
+  CLI::App* run = app.add_subcommand(
+      "run", "Run the filter on a dataset described by a config file, write the output files "
+             "and print a summary");
+  run->add_option("--dataset", run_args.dataset, "Dataset kind; supported: sim (simulator "
+                                                 "driven by the config's sim section)")
+      ->required();
+  run->add_option("--config", run_args.config_path,
+                  "YAML config file (see `fcvio config --print-defaults`); unknown keys, wrong "
+                  "types and out-of-range values are errors")
+      ->required();
+  run->add_option("--out", run_args.out_dir, "Output directory")->required();
+  addCommonOptions(run, run_args);
+
+  bool print_defaults = false;
+  CLI::App* config = app.add_subcommand("config", "Configuration utilities");
+  config->add_flag("--print-defaults", print_defaults,
+                   "Print the default configuration as documented YAML (every key, with unit "
+                   "and range)");
+
+  app.footer(kFooter);  // after the subcommands, which would otherwise inherit it
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --help-all, --version
+    std::fprintf(stderr, "fcvio: error: %s (see fcvio --help)\n", oneLine(e.what()).c_str());
+    return kExitUsage;
+  }
+
+  fcvio::app::ProgressPrinter progress = fcvio::app::ProgressPrinter::forStderr();
+  try {
+    if (demo->parsed()) return runDemo(demo_args, progress);
+    if (run->parsed()) return runDataset(run_args, progress);
+    if (config->parsed()) {
+      if (!print_defaults) throw UsageError("config: nothing to do; use --print-defaults");
+      std::cout << fcvio::io::dumpConfig(fcvio::io::defaultConfig()) << std::flush;
+      return 0;
+    }
+    throw UsageError("no subcommand given");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "fcvio: error: %s (see fcvio --help)\n", oneLine(e.what()).c_str());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    progress.finish();  // end an open progress bar line first
+    std::fprintf(stderr, "fcvio: error: %s\n", oneLine(e.what()).c_str());
+    return kExitError;
+  }
+}

@@ -1,0 +1,146 @@
+// Output files of a run: trajectories, frames.csv, metrics.json.
+
+#include "fcvio/runner/outputs.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <system_error>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/eval/metrics.hpp"
+#include "fcvio/io/config.hpp"
+#include "fcvio/io/format.hpp"
+#include "fcvio/io/text_file.hpp"
+#include "fcvio/io/trajectory_io.hpp"
+#include "fcvio/runner/version.hpp"
+
+namespace fcvio::runner {
+namespace {
+
+/// Finite numbers in shortest round-trip form, nothing for NaN / inf.
+std::string csvNumber(double v) { return std::isfinite(v) ? io::formatDouble(v) : std::string(); }
+
+/// RFC 4180 quoting when the field holds a comma, quote or line break.
+std::string csvText(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+/// JSON number, or null when not finite (JSON has no NaN).
+nlohmann::json jsonNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+}  // namespace
+
+const std::vector<std::string>& framesCsvColumns() {
+  static const std::vector<std::string> columns{
+      "t_s",           "kind",         "features",      "three_view", "usable",
+      "inliers",       "rejected",     "median_flow_px", "speed_est_mps", "speed_gt_mps",
+      "speed_err_mps", "pos_err_m",    "nees_pose",     "note"};
+  return columns;
+}
+
+std::string framesCsv(const RunResult& result) {
+  std::string out;
+  const auto& cols = framesCsvColumns();
+  for (std::size_t i = 0; i < cols.size(); ++i) out += (i ? "," : "") + cols[i];
+  out += '\n';
+  for (const FrameRecord& f : result.frames) {
+    const filter::FrameReport& r = f.report;
+    out += io::formatSeconds(f.t_ns);
+    out += ',' + std::string(filter::toString(r.kind));
+    out += ',' + std::to_string(r.features_in_frame);
+    out += ',' + std::to_string(r.three_view_tracks);
+    out += ',' + std::to_string(r.usable);
+    out += ',' + std::to_string(r.inliers);
+    out += ',' + std::to_string(r.rejected);
+    out += ',' + csvNumber(r.median_flow_px);
+    out += ',' + csvNumber(f.speed_est_mps);
+    out += ',' + csvNumber(f.speed_gt_mps);
+    out += ',' + csvNumber(f.speed_err_mps);
+    out += ',' + csvNumber(f.pos_err_m);
+    out += ',' + csvNumber(f.nees_pose);
+    out += ',' + csvText(r.note);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string metricsJson(const RunResult& result) {
+  const RunMetrics& m = result.metrics;
+  const io::Config& c = result.config;
+  nlohmann::json j;
+  j["fcvio_version"] = kVersion;
+  j["seed"] = result.seed ? nlohmann::json(*result.seed) : nlohmann::json();
+  j["seeds"] = {{"sim.trajectory", c.sim.trajectory.seed}, {"sim.scene", c.sim.scene.seed},
+                {"sim.imu", c.sim.imu.seed},               {"sim.imu_bias", c.sim.imu.bias_seed},
+                {"sim.camera", c.sim.camera.seed},         {"sim.outliers", c.sim.outliers.seed},
+                {"sim.traffic", c.sim.traffic.seed},       {"sim.bucketing", c.sim.bucketing.seed},
+                {"filter.ransac", c.filter.ransac.seed}};
+  j["trajectory_frame"] = "cam0 poses in the first ground-truth camera frame";
+  j["frames"] = m.frames;
+  j["duration_s"] = jsonNumber(m.duration_s);
+  j["path_length_m"] = jsonNumber(m.path_length_m);
+  j["ate_rmse_m"] = jsonNumber(m.ate_rmse_m);
+  j["ate_rmse_unaligned_m"] = jsonNumber(m.ate_rmse_unaligned_m);
+  j["ate_sim3_rmse_m"] = jsonNumber(m.ate_sim3_rmse_m);
+  j["sim3_scale"] = jsonNumber(m.sim3_scale);
+  j["final_drift_pct"] = jsonNumber(m.final_drift_pct);
+  j["end_error_m"] = jsonNumber(m.end_error_m);
+  j["rotation_error_end_deg"] = jsonNumber(m.rotation_error_end_deg);
+  j["rpe_trans_rmse_m"] = jsonNumber(m.rpe_trans_rmse_m);
+  j["rpe_rot_rmse_deg"] = jsonNumber(m.rpe_rot_rmse_deg);
+  j["segment_100m_pairs"] = m.segment_pairs;
+  j["segment_100m_trans_pct"] = jsonNumber(m.segment_trans_pct);
+  j["segment_100m_rot_deg_per_m"] = jsonNumber(m.segment_rot_deg_per_m);
+  j["speed_err_rms_mps"] = jsonNumber(m.speed_err_rms_mps);
+  j["speed_err_max_mps"] = jsonNumber(m.speed_err_max_mps);
+  j["speed_err_final_mps"] = jsonNumber(m.speed_err_final_mps);
+  j["pos_err_max_m"] = jsonNumber(m.pos_err_max_m);
+  j["pos_err_final_m"] = jsonNumber(m.pos_err_final_m);
+  j["nees_pose_mean"] = jsonNumber(m.nees_pose_mean);
+  j["nees_pose_frac_chi2_95"] = jsonNumber(m.nees_pose_frac_chi2_95);
+  j["imu_only_final_drift_pct"] = jsonNumber(m.imu_only_final_drift_pct);
+  j["imu_only_end_error_m"] = jsonNumber(m.imu_only_end_error_m);
+  j["imu_only_ate_rmse_unaligned_m"] = jsonNumber(m.imu_only_ate_rmse_unaligned_m);
+  j["frames_vision"] = m.frames_vision;
+  j["frames_standstill"] = m.frames_standstill;
+  j["frames_coasted"] = m.frames_coasted;
+  j["frames_rejected"] = m.frames_rejected;
+  j["wall_time_s"] = jsonNumber(result.wall_time_s);
+  j["sim_wall_time_s"] = jsonNumber(result.sim_wall_time_s);
+  j["ms_per_frame"] = jsonNumber(result.ms_per_frame);
+  j["realtime_factor"] = jsonNumber(result.realtime_factor);
+  return j.dump(2) + "\n";
+}
+
+void prepareOutputDirectory(const std::string& dir) {
+  if (dir.empty()) throw Error("output directory name is empty");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw Error("cannot create output directory '" + dir + "': " +
+                (ec ? ec.message() : std::string("not a directory")));
+  }
+}
+
+void writeRunOutputs(const std::string& dir, const RunResult& result) {
+  prepareOutputDirectory(dir);
+  const std::filesystem::path d(dir);
+  const std::vector<StampedPose> est = estimatedCameraTrajectory(result);
+  const std::vector<StampedPose> gt = groundTruthCameraTrajectory(result);
+  io::writeKittiPoses((d / "trajectory_kitti.txt").string(), eval::toPoses(est));
+  io::writeTumPoses((d / "trajectory_tum.txt").string(), est);
+  io::writeKittiPoses((d / "groundtruth_kitti.txt").string(), eval::toPoses(gt));
+  io::writeTumPoses((d / "groundtruth_tum.txt").string(), gt);
+  io::writeTextAtomic((d / "frames.csv").string(), framesCsv(result));
+  io::writeTextAtomic((d / "metrics.json").string(), metricsJson(result));
+  io::writeTextAtomic((d / "config.yaml").string(), io::dumpConfig(result.config));
+}
+
+}  // namespace fcvio::runner

@@ -1,0 +1,64 @@
+#pragma once
+// Output files of a run, all written atomically (io::writeTextAtomic) into one
+// directory that is created if missing:
+//   trajectory_kitti.txt, trajectory_tum.txt    estimated camera (cam0) poses T_c0_c
+//   groundtruth_kitti.txt, groundtruth_tum.txt  ground-truth camera poses T_c0_c
+//     (both in the frame c0 of the FIRST GROUND-TRUTH camera pose, so the first
+//     ground-truth line is the identity; KITTI: 12 numbers of [R | p] per line,
+//     TUM: "t x y z qx qy qz qw", t in s; see io/trajectory_io.hpp)
+//   frames.csv    one row per frame (framesCsv below)
+//   metrics.json  summary (metricsJson below)
+//   config.yaml   the effective config (seed override applied): `fcvio run
+//                 --dataset sim --config DIR/config.yaml` repeats the run
+
+#include <string>
+#include <vector>
+
+#include "fcvio/runner/run.hpp"
+
+namespace fcvio::runner {
+
+/// The column names of frames.csv, in order:
+///   t_s             frame time, s (exact ns, 9 decimals)
+///   kind            initialized | vision | standstill | coasted | rejected
+///   features        features in the frame
+///   three_view      tracks seen in all three window frames
+///   usable          three-view tracks with non-degenerate geometry
+///   inliers         features used in the final update
+///   rejected        removed by RANSAC or the prior gate
+///   median_flow_px  median feature motion between the two newest frames, px
+///   speed_est_mps   |v| of the filter, m/s
+///   speed_gt_mps    |v| of the ground truth, m/s
+///   speed_err_mps   speed_est - speed_gt, m/s
+///   pos_err_m       |p_est - p_gt| of the IMU, unaligned, m
+///   nees_pose       NEES of the newest pose (6 dof; empty when undefined)
+///   note            the filter's note (quoted when it holds a comma or quote)
+const std::vector<std::string>& framesCsvColumns();
+
+/// frames.csv content: the header row, then one row per frame. Numbers in
+/// shortest round-trip form; deterministic.
+std::string framesCsv(const RunResult& result);
+
+/// metrics.json content (pretty-printed, keys sorted). Keys: fcvio_version,
+/// seed (the override or null), seeds (every stream), frames, duration_s,
+/// path_length_m, ate_rmse_m, ate_rmse_unaligned_m, ate_sim3_rmse_m,
+/// sim3_scale, final_drift_pct, end_error_m, rotation_error_end_deg,
+/// rpe_trans_rmse_m, rpe_rot_rmse_deg, segment_100m_pairs,
+/// segment_100m_trans_pct, segment_100m_rot_deg_per_m, speed_err_rms_mps,
+/// speed_err_max_mps, speed_err_final_mps, pos_err_max_m, pos_err_final_m,
+/// nees_pose_mean, nees_pose_frac_chi2_95, imu_only_final_drift_pct,
+/// imu_only_end_error_m, imu_only_ate_rmse_unaligned_m, frames_vision,
+/// frames_standstill, frames_coasted, frames_rejected, wall_time_s,
+/// sim_wall_time_s, ms_per_frame, realtime_factor, trajectory_frame.
+/// Non-finite numbers are written as null.
+std::string metricsJson(const RunResult& result);
+
+/// Creates `dir` (and parents) if missing; throws fcvio::Error naming the path
+/// when that fails or `dir` is not a directory. Lets the app fail before a run.
+void prepareOutputDirectory(const std::string& dir);
+
+/// prepareOutputDirectory(dir), then writes the seven files. Throws
+/// fcvio::Error naming the path on any failure.
+void writeRunOutputs(const std::string& dir, const RunResult& result);
+
+}  // namespace fcvio::runner

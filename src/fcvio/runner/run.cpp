@@ -1,0 +1,274 @@
+// runSimulated: simulate, filter, record, evaluate.
+
+#include "fcvio/runner/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <span>
+#include <string>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/eval/metrics.hpp"
+#include "fcvio/imu/propagation.hpp"
+#include "fcvio/sim/simulator.hpp"
+
+namespace fcvio::runner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Ground truth at one time: exact sample if present, else interpolated
+/// between the neighbours (slerp / lerp); clamped at the ends.
+struct GroundTruth {
+  Pose T_w_i;
+  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ba = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bg = Eigen::Vector3d::Zero();
+};
+
+Eigen::Vector3d entryOr(const std::vector<Eigen::Vector3d>& v, std::size_t k) {
+  return k < v.size() ? v[k] : Eigen::Vector3d::Zero();
+}
+
+GroundTruth groundTruthAt(const sim::SimulatedDataset& d, TimestampNs t_ns) {
+  const auto& gt = d.gt_T_w_i;
+  if (gt.empty()) throw Error("simulated dataset has no ground truth");
+  const auto it = std::lower_bound(gt.begin(), gt.end(), t_ns,
+                                   [](const StampedPose& s, TimestampNs t) { return s.t_ns < t; });
+  const auto at = [&](std::size_t k) {
+    return GroundTruth{gt[k].pose, entryOr(d.gt_v_w, k), entryOr(d.gt_accel_bias, k),
+                       entryOr(d.gt_gyro_bias, k)};
+  };
+  if (it == gt.end()) return at(gt.size() - 1);
+  const std::size_t k = static_cast<std::size_t>(it - gt.begin());
+  if (it->t_ns == t_ns || k == 0) return at(k);
+  const GroundTruth a = at(k - 1), b = at(k);
+  const double s = static_cast<double>(t_ns - gt[k - 1].t_ns) /
+                   static_cast<double>(gt[k].t_ns - gt[k - 1].t_ns);
+  GroundTruth r;
+  r.T_w_i.q = a.T_w_i.q.slerp(s, b.T_w_i.q).normalized();
+  r.T_w_i.p = (1 - s) * a.T_w_i.p + s * b.T_w_i.p;
+  r.v_w = (1 - s) * a.v_w + s * b.v_w;
+  r.ba = (1 - s) * a.ba + s * b.ba;
+  r.bg = (1 - s) * a.bg + s * b.bg;
+  return r;
+}
+
+/// Covariance of [dp1; dth1] from the 27x27 error covariance.
+Eigen::Matrix<double, 6, 6> poseCovariance(const filter::ErrorCovariance& P) {
+  constexpr int p = filter::idx::kP1, th = filter::idx::kTh1;
+  Eigen::Matrix<double, 6, 6> C;
+  C.topLeftCorner<3, 3>() = P.block<3, 3>(p, p);
+  C.topRightCorner<3, 3>() = P.block<3, 3>(p, th);
+  C.bottomLeftCorner<3, 3>() = P.block<3, 3>(th, p);
+  C.bottomRightCorner<3, 3>() = P.block<3, 3>(th, th);
+  return C;
+}
+
+std::vector<StampedPose> inFirstGtCameraFrame(const RunResult& r, bool estimate) {
+  std::vector<StampedPose> out;
+  if (r.frames.empty()) return out;
+  const Pose T_c0_w = r.frames.front().T_w_c_gt.inverse();
+  out.reserve(r.frames.size());
+  for (const FrameRecord& f : r.frames) {
+    out.push_back({f.t_ns, T_c0_w * (estimate ? f.T_w_c_est : f.T_w_c_gt)});
+  }
+  return out;
+}
+
+}  // namespace
+
+void applySeed(io::Config& config, std::uint64_t seed) {
+  const auto derive = [seed](std::uint64_t stream) { return seed * 16 + stream; };
+  config.sim.trajectory.seed = derive(1);
+  config.sim.scene.seed = derive(2);
+  config.sim.imu.seed = derive(3);
+  config.sim.imu.bias_seed = derive(4);
+  config.sim.camera.seed = derive(5);
+  config.sim.outliers.seed = derive(6);
+  config.sim.traffic.seed = derive(7);
+  config.sim.bucketing.seed = derive(8);
+  config.filter.ransac.seed = derive(9);
+}
+
+RunResult runSimulated(const io::Config& config_in, const RunOptions& options) {
+  RunResult result;
+  result.config = config_in;
+  result.seed = options.seed;
+  if (options.seed) applySeed(result.config, *options.seed);
+  const io::Config& config = result.config;
+  const filter::Rig rig = config.camera.toRig();
+  result.T_i_c = rig.T_i_c;
+
+  // 1. Simulate the dataset.
+  const Clock::time_point t_sim = Clock::now();
+  const sim::SimulatedDataset data = sim::simulate(config.sim, rig.camera, rig.T_i_c);
+  result.sim_wall_time_s = secondsSince(t_sim);
+  if (data.frames.size() < 2) {
+    throw Error("simulated drive has " + std::to_string(data.frames.size()) +
+                " camera frames; at least 2 are needed (lengthen sim.trajectory.segments)");
+  }
+  const std::vector<ImuSample>& imu = data.imu;
+  const TimestampNs t0 = data.frames.front().t_ns;
+  // The sample at or before t0 drives the first interval.
+  auto next = std::upper_bound(imu.begin(), imu.end(), t0,
+                               [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
+  if (next == imu.begin()) {
+    throw Error("simulated IMU starts after the first camera frame; no sample at or before t0");
+  }
+  ImuSample held = *(next - 1);
+
+  // 2. Initialise the filter and the IMU-only reference from the ground truth.
+  const GroundTruth gt0 = groundTruthAt(data, t0);
+  filter::InitialState init;
+  init.T_w_i = gt0.T_w_i;
+  init.v_w = gt0.v_w;
+  init.ba = gt0.ba;
+  init.bg = gt0.bg;
+  imu::KinematicState dead_reckoning{gt0.T_w_i.p, gt0.v_w, gt0.T_w_i.q};
+  const Eigen::Vector3d g_w = imu::gravityWorld(config.filter.imu);
+
+  const int total = static_cast<int>(data.frames.size());
+  result.frames.reserve(data.frames.size());
+  const Clock::time_point t_start = Clock::now();
+  double filter_s = 0;
+  filter::VioFilter vio(config.filter, rig);
+
+  TimestampNs t_prev = t0;
+  for (int k = 0; k < total; ++k) {
+    const FrameObservations& frame = data.frames[static_cast<std::size_t>(k)];
+    FrameRecord rec;
+    rec.t_ns = frame.t_ns;
+    // 3. Filter step, timed alone.
+    const Clock::time_point t_step = Clock::now();
+    if (k == 0) {
+      vio.initialize(init, frame, held);
+      rec.report.t_ns = frame.t_ns;
+      rec.report.kind = filter::UpdateKind::kInitialized;
+      rec.report.features_in_frame = static_cast<int>(frame.features.size());
+    } else {
+      // Samples in (t_prev, t_k].
+      const auto first = next;
+      next = std::upper_bound(first, imu.end(), frame.t_ns,
+                              [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
+      const std::span<const ImuSample> samples(first, next);
+      rec.report = vio.processFrame(frame, samples);
+      // The same integrator and sample convention as the filter's prediction.
+      dead_reckoning = imu::propagate(dead_reckoning, init.ba, init.bg, held, samples, t_prev,
+                                      frame.t_ns, g_w, config.filter.imu.zero_order_hold);
+      if (!samples.empty()) held = samples.back();
+    }
+    filter_s += std::chrono::duration<double>(Clock::now() - t_step).count();
+    t_prev = frame.t_ns;
+
+    // 4. Record against the ground truth.
+    const GroundTruth gt = groundTruthAt(data, frame.t_ns);
+    const filter::WindowState& x = vio.state();
+    rec.T_w_i_est = x.pose1();
+    rec.T_w_i_gt = gt.T_w_i;
+    rec.T_w_c_est = vio.cameraPose();
+    rec.T_w_c_gt = gt.T_w_i * rig.T_i_c;
+    rec.T_w_i_imu_only = Pose{dead_reckoning.q_w_i, dead_reckoning.p_w};
+    rec.T_w_c_imu_only = rec.T_w_i_imu_only * rig.T_i_c;
+    rec.v_w_est = x.v_w;
+    rec.v_w_gt = gt.v_w;
+    rec.speed_est_mps = x.v_w.norm();
+    rec.speed_gt_mps = gt.v_w.norm();
+    rec.speed_err_mps = rec.speed_est_mps - rec.speed_gt_mps;
+    rec.pos_err_m = (rec.T_w_i_est.p - rec.T_w_i_gt.p).norm();
+    rec.nees_pose = eval::poseNees(rec.T_w_i_est, rec.T_w_i_gt, poseCovariance(vio.covariance()));
+    result.frames.push_back(std::move(rec));
+    if (options.progress) options.progress({k + 1, total, secondsSince(t_start)});
+  }
+
+  // 5. Metrics and timing.
+  result.metrics = computeMetrics(result.frames);
+  result.wall_time_s = filter_s;
+  result.ms_per_frame = 1000.0 * filter_s / total;
+  result.realtime_factor = filter_s > 0 ? result.metrics.duration_s / filter_s
+                                        : std::numeric_limits<double>::infinity();
+  return result;
+}
+
+RunMetrics computeMetrics(const std::vector<FrameRecord>& frames) {
+  if (frames.size() < 2) throw Error("computeMetrics: needs at least 2 frames");
+  RunMetrics m;
+  m.frames = static_cast<int>(frames.size());
+  m.duration_s = nsToSeconds(frames.back().t_ns - frames.front().t_ns);
+  std::vector<Pose> cam_est, cam_gt, cam_imu_only;
+  std::vector<double> speed_err, pos_err;
+  double nees_sum = 0;
+  int nees_n = 0, nees_in = 0;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const FrameRecord& f = frames[k];
+    cam_est.push_back(f.T_w_c_est);
+    cam_gt.push_back(f.T_w_c_gt);
+    cam_imu_only.push_back(f.T_w_c_imu_only);
+    speed_err.push_back(f.speed_err_mps);
+    pos_err.push_back(f.pos_err_m);
+    if (k > 0 && std::isfinite(f.nees_pose)) {
+      nees_sum += f.nees_pose;
+      ++nees_n;
+      if (f.nees_pose < 12.592) ++nees_in;
+    }
+    switch (f.report.kind) {
+      case filter::UpdateKind::kVision: ++m.frames_vision; break;
+      case filter::UpdateKind::kStandstill: ++m.frames_standstill; break;
+      case filter::UpdateKind::kCoasted: ++m.frames_coasted; break;
+      case filter::UpdateKind::kRejected: ++m.frames_rejected; break;
+      case filter::UpdateKind::kInitialized: break;
+    }
+  }
+  const eval::AteResult ate = eval::absoluteTrajectoryError(cam_est, cam_gt, eval::Alignment::kSE3);
+  const eval::AteResult sim3 =
+      eval::absoluteTrajectoryError(cam_est, cam_gt, eval::Alignment::kSim3);
+  const eval::DriftResult drift = eval::finalDrift(cam_est, cam_gt);
+  const eval::RpeResult rpe = eval::relativePoseError(cam_est, cam_gt, 1);
+  const eval::SegmentErrorResult seg = eval::segmentError(cam_est, cam_gt, 100.0);
+  m.path_length_m = drift.path_length_m;
+  m.ate_rmse_m = ate.rmse_m;
+  m.ate_rmse_unaligned_m = ate.rmse_unaligned_m;
+  m.ate_sim3_rmse_m = sim3.rmse_m;
+  m.sim3_scale = sim3.alignment.scale;
+  m.final_drift_pct = drift.final_drift_pct;
+  m.end_error_m = drift.end_error_m;
+  m.rotation_error_end_deg = drift.rotation_error_end_deg;
+  m.rpe_trans_rmse_m = rpe.trans_rmse_m;
+  m.rpe_rot_rmse_deg = rpe.rot_rmse_deg;
+  m.segment_pairs = seg.pairs;
+  m.segment_trans_pct = seg.trans_pct_mean;
+  m.segment_rot_deg_per_m = seg.rot_deg_per_m_mean;
+  const eval::SeriesSummary se = eval::summarize(speed_err);
+  m.speed_err_rms_mps = se.rms;
+  m.speed_err_max_mps = se.max_abs;
+  m.speed_err_final_mps = se.final;
+  const eval::SeriesSummary pe = eval::summarize(pos_err);
+  m.pos_err_max_m = pe.max_abs;
+  m.pos_err_final_m = pe.final;
+  m.nees_pose_mean = nees_n > 0 ? nees_sum / nees_n : std::numeric_limits<double>::quiet_NaN();
+  m.nees_pose_frac_chi2_95 =
+      nees_n > 0 ? static_cast<double>(nees_in) / nees_n : std::numeric_limits<double>::quiet_NaN();
+  // IMU-only reference, same camera trajectory convention.
+  const eval::DriftResult imu_drift = eval::finalDrift(cam_imu_only, cam_gt);
+  m.imu_only_final_drift_pct = imu_drift.final_drift_pct;
+  m.imu_only_end_error_m = imu_drift.end_error_m;
+  m.imu_only_ate_rmse_unaligned_m =
+      eval::absoluteTrajectoryError(cam_imu_only, cam_gt, eval::Alignment::kNone).rmse_m;
+  return m;
+}
+
+std::vector<StampedPose> estimatedCameraTrajectory(const RunResult& result) {
+  return inFirstGtCameraFrame(result, true);
+}
+
+std::vector<StampedPose> groundTruthCameraTrajectory(const RunResult& result) {
+  return inFirstGtCameraFrame(result, false);
+}
+
+}  // namespace fcvio::runner

@@ -1,0 +1,112 @@
+#pragma once
+// The run pipeline: simulate a drive, run the window filter over it, record
+// every frame against the ground truth and compute the metrics. A library: it
+// returns a RunResult; writing files is in runner/outputs.hpp, printing in the
+// app. Runs are deterministic for a given config (all seeds are in it).
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fcvio/core/types.hpp"
+#include "fcvio/filter/vio_filter.hpp"
+#include "fcvio/io/config.hpp"
+
+namespace fcvio::runner {
+
+/// Progress after each processed frame (frame 0 included).
+struct Progress {
+  int frames_done = 0;
+  int frames_total = 0;
+  double elapsed_s = 0;  ///< wall time since the filter started
+};
+
+struct RunOptions {
+  /// Overrides every simulator seed and the RANSAC seed (see applySeed).
+  std::optional<std::uint64_t> seed;
+  /// Called after every frame; may be empty.
+  std::function<void(const Progress&)> progress;
+};
+
+/// Derives every random stream's seed from one number N: stream s (1-based,
+/// fixed order: trajectory, scene, imu, imu_bias, camera, outliers, traffic,
+/// bucketing, ransac) gets N * 16 + s, so streams stay distinct for any N.
+void applySeed(io::Config& config, std::uint64_t seed);
+
+/// One camera frame: filter output beside the ground truth (world frame).
+struct FrameRecord {
+  TimestampNs t_ns = 0;
+  filter::FrameReport report;  ///< frame 0: kind kInitialized, feature count only
+  Pose T_w_i_est, T_w_i_gt;    ///< IMU poses
+  Pose T_w_c_est, T_w_c_gt;    ///< camera (cam0) poses, T_w_i * T_i_c
+  Pose T_w_i_imu_only;         ///< IMU-only dead reckoning from the same initial state and biases
+                               ///< over the same noisy IMU (imu::propagate, the filter's hold setting)
+  Pose T_w_c_imu_only;         ///< its camera pose
+  Eigen::Vector3d v_w_est = Eigen::Vector3d::Zero(), v_w_gt = Eigen::Vector3d::Zero();
+  double speed_est_mps = 0;    ///< |v_w_est|
+  double speed_gt_mps = 0;     ///< |v_w_gt|
+  double speed_err_mps = 0;    ///< speed_est - speed_gt
+  double pos_err_m = 0;        ///< |p_w_i_est - p_w_i_gt| (unaligned, IMU origin)
+  /// NEES of the newest pose [dp; dth], dp = p_gt - p_est, dth = Log(q_est^-1 q_gt),
+  /// with the covariance blocks p1 (0..2) and th1 (6..8). E = 6 when consistent.
+  double nees_pose = 0;
+};
+
+/// Summary numbers. Trajectory metrics (the IMU-only ones too) are on the camera
+/// (cam0) poses, the trajectory the output files hold; NaN where undefined
+/// (zero path length, no valid NEES).
+struct RunMetrics {
+  int frames = 0;
+  double duration_s = 0;              ///< t_last - t_first of the frames
+  double path_length_m = 0;           ///< ground-truth camera path length
+  double ate_rmse_m = 0;              ///< ATE RMSE after SE(3) alignment
+  double ate_rmse_unaligned_m = 0;    ///< ATE RMSE with no alignment (both start at the same pose)
+  double ate_sim3_rmse_m = 0;         ///< ATE RMSE after Sim(3) alignment
+  double sim3_scale = 1;              ///< the Sim(3) scale
+  double final_drift_pct = 0;         ///< 100 |p_est_end - p_gt_end| / path length
+  double end_error_m = 0;             ///< |p_est_end - p_gt_end|
+  double rotation_error_end_deg = 0;  ///< |Log(q_est_end^-1 q_gt_end)|
+  double rpe_trans_rmse_m = 0;        ///< RPE over 1 frame, translation RMSE
+  double rpe_rot_rmse_deg = 0;        ///< RPE over 1 frame, rotation RMSE
+  int segment_pairs = 0;              ///< 100 m segments evaluated (0: path too short)
+  double segment_trans_pct = 0;       ///< mean translation error over 100 m segments, %
+  double segment_rot_deg_per_m = 0;   ///< mean rotation error over 100 m segments, deg/m
+  double speed_err_rms_mps = 0, speed_err_max_mps = 0, speed_err_final_mps = 0;
+  double pos_err_max_m = 0, pos_err_final_m = 0;  ///< IMU position error, unaligned
+  double nees_pose_mean = 0;          ///< mean NEES over frames 1.. (6 when consistent)
+  double nees_pose_frac_chi2_95 = 0;  ///< fraction of frames with NEES under 12.592 (chi2 6 dof, 95 %)
+  double imu_only_final_drift_pct = 0;
+  double imu_only_end_error_m = 0;
+  double imu_only_ate_rmse_unaligned_m = 0;
+  int frames_vision = 0, frames_standstill = 0, frames_coasted = 0, frames_rejected = 0;
+};
+
+struct RunResult {
+  io::Config config;                  ///< the effective config (seed applied)
+  std::optional<std::uint64_t> seed;  ///< the --seed override, if any
+  Pose T_i_c;                         ///< camera in IMU used for the camera poses
+  std::vector<FrameRecord> frames;
+  RunMetrics metrics;
+  double sim_wall_time_s = 0;         ///< time to simulate the dataset
+  double wall_time_s = 0;             ///< time in the filter (initialize + processFrame)
+  double ms_per_frame = 0;            ///< 1000 wall_time_s / frames
+  double realtime_factor = 0;         ///< duration_s / wall_time_s (> 1: faster than real time)
+};
+
+/// Simulates config.sim, initialises the filter from the ground truth at the
+/// first frame (pose, velocity, biases), feeds every frame with the IMU samples
+/// in (t_prev, t_k], and evaluates. Throws fcvio::Error (bad config, filter
+/// input errors, fewer than 2 frames).
+RunResult runSimulated(const io::Config& config, const RunOptions& options = {});
+
+/// Computes the metrics of recorded frames (used by runSimulated).
+RunMetrics computeMetrics(const std::vector<FrameRecord>& frames);
+
+/// Camera trajectories expressed in the frame of the first ground-truth camera
+/// pose (so the first ground-truth pose is the identity, as in KITTI).
+std::vector<StampedPose> estimatedCameraTrajectory(const RunResult& result);
+std::vector<StampedPose> groundTruthCameraTrajectory(const RunResult& result);
+
+}  // namespace fcvio::runner
