@@ -111,16 +111,6 @@ inline SyntheticRun runSyntheticDrive(const SyntheticDrive& d, double duration, 
     return f;
   };
   filter::VioFilter filter(params, rig);
-  if (const char* c = std::getenv("FCVIO_FLOWC")) {
-    const double cc = std::atof(c);
-    filter.setNoiseModel([cc](const filter::WindowState&, const ImuSample&,
-                              const std::vector<filter::ThreeViewFeature>& f, std::vector<double>& var) {
-      for (std::size_t i = 0; i < f.size(); ++i) {
-        const double d2 = (f[i].x2_px - f[i].x3_px).squaredNorm() + 1e-6;
-        var[i] *= 1.0 + cc / d2;
-      }
-    });
-  }
   filter::InitialState init;
   init.T_w_i = d.T_w_i(0.0);
   init.v_w = d.v_w(0.0);

@@ -26,15 +26,24 @@ TEST(FilterSynthetic, NoisyTurnStaysBounded) {
   d.s0 = 8.0;
   d.accel = 0.3;
   d.yaw_rate = 0.1;
+  // Default (null-space) model, IMU 0.25 m/s^2 and 0.26 deg/s per sample,
+  // 1 px. Measured final errors 0.68-2.99 %, mean 1.71 %; the paper's
+  // transfer model gives 9.5-13 % here (docs/results/speed-bias.md).
   filter::FilterParams p;
+  double mean_pct = 0.0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const SyntheticRun r = runSyntheticDrive(d, 20.0, 100.0, 1.0, p, seed, 0.25, 0.26 * M_PI / 180.0);
+    mean_pct += 100.0 * r.final_error_m / r.path_length_m / 5.0;
+    EXPECT_LT(r.final_error_m / r.path_length_m, 0.05) << "seed " << seed;
+    EXPECT_EQ(r.vision_updates, 199) << "seed " << seed;
     std::printf("noisy seed %d: final error %.3f m over %.1f m (%.3f %%), max speed error %.3f m/s, %d vision updates\n",
                 static_cast<int>(seed), r.final_error_m, r.path_length_m, 100.0 * r.final_error_m / r.path_length_m,
                 r.max_speed_error, r.vision_updates);
   }
+  EXPECT_LT(mean_pct, 3.0);
 }
 
+// Developer probe (docs/results/speed-bias.md): prints, asserts nothing.
 TEST(FilterSynthetic, DISABLED_Probe) {
   SyntheticDrive d;
   d.s0 = 8.0;
