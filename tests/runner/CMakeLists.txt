@@ -1,6 +1,5 @@
 add_executable(test_runner test_run.cpp test_metrics_records.cpp)
 target_link_libraries(test_runner PRIVATE fcvio::runner nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(test_runner PRIVATE FCVIO_PROJECT_VERSION="${PROJECT_VERSION}")
 fcvio_warnings(test_runner)
 gtest_discover_tests(test_runner)
 

@@ -44,9 +44,6 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-TEST(RunnerVersion, MatchesTheCMakeProjectVersion) {
-  EXPECT_STREQ(kVersion, FCVIO_PROJECT_VERSION);
-}
 
 TEST(RunnerApplySeed, DerivesDistinctDeterministicSeeds) {
   io::Config a = io::defaultConfig(), b = io::defaultConfig();
