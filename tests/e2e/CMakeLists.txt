@@ -1,4 +1,4 @@
 add_executable(test_e2e test_e2e.cpp)
-target_link_libraries(test_e2e PRIVATE fcvio::filter fcvio::sim fcvio::io GTest::gtest_main)
+target_link_libraries(test_e2e PRIVATE fcvio::runner GTest::gtest_main)
 fcvio_warnings(test_e2e)
 gtest_discover_tests(test_e2e PROPERTIES TIMEOUT 600)
