@@ -8,7 +8,7 @@ fcvio_module(geometry SOURCES geometry/so3.cpp geometry/camera.cpp geometry/trif
   DEPS fcvio::core)
 fcvio_module(io SOURCES io/yaml_reader.cpp io/format.cpp io/config_visitors.cpp io/config.cpp io/text_file.cpp io/trajectory_io.cpp DEPS fcvio::core fcvio::geometry yaml-cpp)
 fcvio_module(imu SOURCES imu/propagation.cpp DEPS fcvio::geometry)
-fcvio_module(eval SOURCES eval/alignment.cpp eval/metrics.cpp DEPS fcvio::core)
+fcvio_module(eval SOURCES eval/alignment.cpp eval/metrics.cpp eval/kitti_odometry.cpp eval/association.cpp eval/evaluate.cpp DEPS fcvio::core)
 fcvio_module(filter SOURCES filter/window_state.cpp filter/window_manifold.cpp filter/unscented.cpp
   filter/trifocal_measurement.cpp filter/vision_update.cpp filter/vio_filter.cpp
   DEPS fcvio::imu fcvio::geometry)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/eval/kitti_odometry.hpp"
 #include "fcvio/eval/metrics.hpp"
 
 namespace fcvio::eval {
@@ -103,27 +104,14 @@ SegmentErrorResult segmentError(const std::vector<Pose>& est, const std::vector<
                                 double segment_m) {
   checkSizes(est.size(), gt.size(), "segmentError");
   if (!(segment_m > 0.0)) throw Error("segmentError: segment length must be > 0 m");
+  // The KITTI devkit protocol with one length and a start at every frame.
+  const SegmentProtocol protocol{1, {segment_m}, SegmentProtocol::Precision::kDouble};
+  const KittiOdometryResult k = kittiOdometryError(est, gt, protocol);
   SegmentErrorResult r;
   r.segment_m = segment_m;
-  // Cumulative ground-truth distance from frame 0.
-  std::vector<double> dist(gt.size(), 0.0);
-  for (std::size_t k = 1; k < gt.size(); ++k) dist[k] = dist[k - 1] + (gt[k].p - gt[k - 1].p).norm();
-  double t_sum = 0, r_sum = 0;
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < gt.size(); ++i) {
-    j = std::max(j, i + 1);
-    while (j < gt.size() && dist[j] - dist[i] < segment_m) ++j;
-    if (j >= gt.size()) break;  // later start frames cannot reach the distance either
-    const double travelled = dist[j] - dist[i];
-    const Pose E = relativeError(est, gt, i, j);
-    t_sum += 100.0 * E.p.norm() / travelled;
-    r_sum += angleOf(E.q) * kRadToDeg / travelled;
-    ++r.pairs;
-  }
-  if (r.pairs > 0) {
-    r.trans_pct_mean = t_sum / r.pairs;
-    r.rot_deg_per_m_mean = r_sum / r.pairs;
-  }
+  r.pairs = k.pairs;
+  r.trans_pct_mean = k.trans_pct;
+  r.rot_deg_per_m_mean = k.rot_deg_per_m;
   return r;
 }
 

@@ -87,11 +87,13 @@ struct RpeResult {
 RpeResult relativePoseError(const std::vector<Pose>& est, const std::vector<Pose>& gt,
                             int delta = 1);
 
-/// Distance-based relative error (the paper's protocol, KITTI-style): for
-/// every start frame i, the first frame j whose ground-truth path length from i
-/// reaches `segment_m`; the relative-pose error of (i, j) in translation
-/// (% of the travelled ground-truth distance) and rotation (deg per m).
-/// pairs == 0 (and zero errors) when the path is shorter than `segment_m`.
+/// The paper's protocol: the KITTI devkit error (kitti_odometry.hpp) with one
+/// segment length and a start at every frame. For every start frame i, the
+/// first frame j whose ground-truth path length from i reaches `segment_m`;
+/// the relative-pose error E_ij = (T_gt_i^-1 T_gt_j)^-1 (T_est_i^-1 T_est_j) in
+/// translation (100 |t(E_ij)| / segment_m, %) and rotation (angle / segment_m,
+/// deg per m), averaged over the pairs. pairs == 0 (and zero errors) when the
+/// path is shorter than `segment_m`.
 struct SegmentErrorResult {
   double segment_m = 100;
   int pairs = 0;
