@@ -1,0 +1,363 @@
+#include "fcvio/datasets/euroc.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <numbers>
+#include <sstream>
+#include <string_view>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/io/text_file.hpp"
+#include "fcvio/io/trajectory_io.hpp"
+#include "fcvio/io/yaml_reader.hpp"
+
+namespace fcvio::datasets {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void failAt(const std::string& path, std::size_t line, const std::string& what) {
+  throw Error(path + ":" + std::to_string(line) + ": " + what);
+}
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r");
+  return s.substr(first, last - first + 1);
+}
+
+/// Calls `row(line_number, cells)` for every data row with exactly `columns` cells.
+void forEachCsvRow(const std::string& path, std::size_t columns, const char* header,
+                   const std::function<void(std::size_t, const std::vector<std::string_view>&)>& row) {
+  const std::string text = io::readTextFile(path);
+  std::string_view rest(text);
+  std::size_t line_no = 0;
+  std::vector<std::string_view> cells;
+  while (!rest.empty()) {
+    const auto nl = rest.find('\n');
+    const std::string_view line = trim(rest.substr(0, nl));
+    rest = nl == std::string_view::npos ? std::string_view{} : rest.substr(nl + 1);
+    ++line_no;
+    if (line.empty() || line.front() == '#') continue;
+    cells.clear();
+    std::size_t start = 0;
+    while (true) {
+      const auto comma = line.find(',', start);
+      cells.push_back(trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
+    if (cells.size() != columns) {
+      failAt(path, line_no, "expected " + std::to_string(columns) + " comma-separated columns (" + header +
+                                "), got " + std::to_string(cells.size()));
+    }
+    row(line_no, cells);
+  }
+}
+
+TimestampNs parseTimestamp(std::string_view cell, const std::string& path, std::size_t line) {
+  TimestampNs t = 0;
+  const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), t);
+  if (cell.empty() || ec != std::errc() || end != cell.data() + cell.size()) {
+    failAt(path, line, "timestamp '" + std::string(cell) + "' is not an integer number of nanoseconds");
+  }
+  return t;
+}
+
+double parseFinite(std::string_view cell, const std::string& path, std::size_t line, std::size_t column) {
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+  if (cell.empty() || ec != std::errc() || end != cell.data() + cell.size() || !std::isfinite(v)) {
+    failAt(path, line, "column " + std::to_string(column + 1) + ": '" + std::string(cell) +
+                           "' is not a finite number");
+  }
+  return v;
+}
+
+void checkIncreasing(TimestampNs t, const TimestampNs* previous, const std::string& path, std::size_t line) {
+  if (previous != nullptr && t <= *previous) {
+    failAt(path, line, "timestamp " + std::to_string(t) + (t == *previous ? " repeats" : " goes backwards from") +
+                           " the previous " + std::to_string(*previous));
+  }
+}
+
+/// EuRoC's sensor.yaml files start with OpenCV's "%YAML:1.0", which is not a
+/// YAML directive; blank that line (keeping line numbers) and parse the rest.
+io::YamlSection loadSensorYaml(const std::string& path, YAML::Node& storage) {
+  std::string text = io::readTextFile(path);
+  if (text.rfind("%YAML", 0) == 0) text.erase(0, text.find('\n'));
+  storage = io::parseYamlText(text, path);
+  return io::YamlSection(storage, "", path);
+}
+
+std::vector<double> requireList(io::YamlSection& s, const std::string& key, int size) {
+  std::vector<double> v;
+  if (!s.readList(key, v, size)) s.fail(key, "missing (" + std::to_string(size) + " numbers expected)");
+  return v;
+}
+
+Pose readTBS(io::YamlSection& root) {
+  if (!root.has("T_BS")) root.fail("T_BS", "missing (the sensor's 4x4 pose in the body frame)");
+  io::YamlSection t = root.section("T_BS");
+  int rows = 4, cols = 4;
+  t.read("rows", rows, 4, 4);
+  t.read("cols", cols, 4, 4);
+  const std::vector<double> d = requireList(t, "data", 16);
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m(r, c) = d[static_cast<std::size_t>(4 * r + c)];
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  const double ortho = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (ortho > 1e-4 || R.determinant() < 0.0) t.fail("data", "the rotation part is not a rotation matrix");
+  if (!m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1))) t.fail("data", "the last row must be 0 0 0 1");
+  return Pose::fromMatrix(m);
+}
+
+bool isIdentity(const Pose& T) {
+  return T.p.norm() < 1e-9 && T.q.angularDistance(Eigen::Quaterniond::Identity()) < 1e-9;
+}
+
+std::string fmt(double v, int precision = 3) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << std::fixed << v;
+  return os.str();
+}
+
+}  // namespace
+
+std::vector<EurocFrame> readEurocCameraCsv(const std::string& path) {
+  std::vector<EurocFrame> frames;
+  forEachCsvRow(path, 2, "timestamp [ns], filename", [&](std::size_t line, const auto& cells) {
+    EurocFrame f{parseTimestamp(cells[0], path, line), std::string(cells[1])};
+    if (f.filename.empty()) failAt(path, line, "empty filename");
+    checkIncreasing(f.t_ns, frames.empty() ? nullptr : &frames.back().t_ns, path, line);
+    frames.push_back(std::move(f));
+  });
+  return frames;
+}
+
+std::vector<ImuSample> readEurocImuCsv(const std::string& path) {
+  std::vector<ImuSample> imu;
+  forEachCsvRow(path, 7, "timestamp [ns], w_RS_S xyz [rad/s], a_RS_S xyz [m/s^2]",
+                [&](std::size_t line, const auto& cells) {
+                  ImuSample s;
+                  s.t_ns = parseTimestamp(cells[0], path, line);
+                  for (int j = 0; j < 3; ++j) {
+                    const auto c = static_cast<std::size_t>(j);
+                    s.gyro_i[j] = parseFinite(cells[1 + c], path, line, 1 + c);
+                    s.accel_i[j] = parseFinite(cells[4 + c], path, line, 4 + c);
+                  }
+                  checkIncreasing(s.t_ns, imu.empty() ? nullptr : &imu.back().t_ns, path, line);
+                  imu.push_back(s);
+                });
+  return imu;
+}
+
+std::vector<GroundTruthSample> readEurocGroundTruthCsv(const std::string& path) {
+  std::vector<GroundTruthSample> gt;
+  forEachCsvRow(path, 17, "timestamp, p_RS_R xyz, q_RS_R wxyz, v_RS_R xyz, b_w xyz, b_a xyz",
+                [&](std::size_t line, const auto& cells) {
+                  GroundTruthSample s;
+                  s.t_ns = parseTimestamp(cells[0], path, line);
+                  double v[16];
+                  for (std::size_t c = 1; c < 17; ++c) v[c - 1] = parseFinite(cells[c], path, line, c);
+                  const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+                  if (std::abs(q.norm() - 1.0) > 1e-3) {
+                    failAt(path, line, "quaternion q_RS_R is not unit (norm " + fmt(q.norm(), 6) + ")");
+                  }
+                  s.T_w_i.p = Eigen::Vector3d(v[0], v[1], v[2]);
+                  s.T_w_i.q = q.normalized();
+                  s.v_w = Eigen::Vector3d(v[7], v[8], v[9]);
+                  checkIncreasing(s.t_ns, gt.empty() ? nullptr : &gt.back().t_ns, path, line);
+                  gt.push_back(s);
+                });
+  return gt;
+}
+
+Pose readEurocSensorExtrinsics(const std::string& path) {
+  YAML::Node storage;
+  io::YamlSection root = loadSensorYaml(path, storage);
+  return readTBS(root);
+}
+
+EurocCameraCalib readEurocCameraYaml(const std::string& path) {
+  YAML::Node storage;
+  io::YamlSection root = loadSensorYaml(path, storage);
+  EurocCameraCalib calib;
+  calib.T_B_S = readTBS(root);
+  std::string model = "pinhole", distortion = "radial-tangential";
+  root.read("camera_model", model, {"pinhole"});
+  root.read("distortion_model", distortion, {"radial-tangential", "radtan"});
+  const std::vector<double> k = requireList(root, "intrinsics", 4);
+  if (k[0] <= 0.0 || k[1] <= 0.0) root.fail("intrinsics", "focal lengths fu, fv must be positive");
+  const std::vector<double> d = requireList(root, "distortion_coefficients", 4);
+  const std::vector<double> res = requireList(root, "resolution", 2);
+  for (double r : res) {
+    if (r < 1.0 || r > 100000.0 || r != std::floor(r)) root.fail("resolution", "must be two positive integers");
+  }
+  root.read("rate_hz", calib.rate_hz, 0.0, 1e5);
+  calib.camera.K << k[0], 0.0, k[2], 0.0, k[1], k[3], 0.0, 0.0, 1.0;
+  calib.camera.width = static_cast<int>(res[0]);
+  calib.camera.height = static_cast<int>(res[1]);
+  calib.distortion = {d[0], d[1], d[2], d[3]};
+  return calib;
+}
+
+std::vector<GroundTruthSample> groundTruthFromPoses(const std::vector<StampedPose>& poses) {
+  if (poses.size() < 2) throw Error("ground truth needs at least two poses, got " + std::to_string(poses.size()));
+  std::vector<GroundTruthSample> gt(poses.size());
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const std::size_t a = k == 0 ? 0 : k - 1;
+    const std::size_t b = k + 1 == poses.size() ? k : k + 1;
+    const double dt = nsToSeconds(poses[b].t_ns - poses[a].t_ns);
+    gt[k] = {poses[k].t_ns, poses[k].pose, (poses[b].pose.p - poses[a].pose.p) / dt};
+  }
+  return gt;
+}
+
+GroundTruthSample interpolateGroundTruth(const std::vector<GroundTruthSample>& gt, TimestampNs t_ns) {
+  if (gt.empty() || t_ns < gt.front().t_ns || t_ns > gt.back().t_ns) {
+    throw Error("ground truth: time " + std::to_string(t_ns) + " ns is outside the ground-truth range");
+  }
+  const auto it = std::upper_bound(gt.begin(), gt.end(), t_ns,
+                                   [](TimestampNs t, const GroundTruthSample& s) { return t < s.t_ns; });
+  if (it == gt.end()) return gt.back();
+  const GroundTruthSample& s1 = *it;
+  const GroundTruthSample& s0 = *(it - 1);
+  const double a = static_cast<double>(t_ns - s0.t_ns) / static_cast<double>(s1.t_ns - s0.t_ns);
+  GroundTruthSample s;
+  s.t_ns = t_ns;
+  s.T_w_i.p = (1.0 - a) * s0.T_w_i.p + a * s1.T_w_i.p;
+  s.T_w_i.q = s0.T_w_i.q.slerp(a, s1.T_w_i.q).normalized();
+  s.v_w = (1.0 - a) * s0.v_w + a * s1.v_w;
+  return s;
+}
+
+GravityCheck checkGravityAlignment(const Recording& rec) {
+  GravityCheck check;
+  const std::size_t n = std::min(rec.gt_T_w_i.size(), rec.gt_v_w.size());
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  const double max_angle = 0.2 * std::numbers::pi / 180.0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const StampedPose& T0 = rec.gt_T_w_i[k - 1];
+    const StampedPose& T1 = rec.gt_T_w_i[k];
+    if (rec.gt_v_w[k - 1].norm() >= 0.05 || rec.gt_v_w[k].norm() >= 0.05) continue;
+    if (T0.pose.q.angularDistance(T1.pose.q) >= max_angle) continue;
+    const auto first = std::upper_bound(rec.imu.begin(), rec.imu.end(), T0.t_ns,
+                                        [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
+    for (auto it = first; it != rec.imu.end() && it->t_ns <= T1.t_ns; ++it) {
+      sum += T1.pose.q * it->accel_i;
+      ++check.samples;
+    }
+  }
+  if (check.samples < 50) return check;
+  check.rest_found = true;
+  check.mean_f_w = sum / static_cast<double>(check.samples);
+  check.tilt_deg = std::atan2(check.mean_f_w.head<2>().norm(), check.mean_f_w.z()) * 180.0 / std::numbers::pi;
+  return check;
+}
+
+Recording loadEuroc(const EurocOptions& options) {
+  // 1. Layout.
+  const fs::path mav0 = fs::path(options.path) / "mav0";
+  if (!fs::is_directory(mav0)) throw Error("EuRoC sequence '" + options.path + "': no folder '" + mav0.string() + "'");
+  const fs::path cam_dir = mav0 / options.camera;
+  Recording rec;
+  fs::path name = fs::path(options.path).lexically_normal();
+  if (name.filename().empty()) name = name.parent_path();  // "seq/" -> "seq"
+  rec.name = name.filename().string();
+
+  // 2. Camera: frames, images, calibration.
+  const std::string cam_csv = (cam_dir / "data.csv").string();
+  const std::vector<EurocFrame> frames = readEurocCameraCsv(cam_csv);
+  if (frames.empty()) throw Error(cam_csv + ": no camera frames");
+  const EurocCameraCalib calib = readEurocCameraYaml((cam_dir / "sensor.yaml").string());
+  rec.camera = calib.camera;
+  rec.distortion = calib.distortion;
+
+  // 3. IMU and the rig: T_i_c = T_B_imu^-1 T_B_cam.
+  const std::string imu_csv = (mav0 / "imu0" / "data.csv").string();
+  rec.imu = readEurocImuCsv(imu_csv);
+  if (rec.imu.empty()) throw Error(imu_csv + ": no IMU samples");
+  const Pose T_B_imu = readEurocSensorExtrinsics((mav0 / "imu0" / "sensor.yaml").string());
+  rec.T_i_c = T_B_imu.inverse() * calib.T_B_S;
+
+  // 4. Ground truth as body poses T_w_B, then IMU poses T_w_i = T_w_B T_B_imu.
+  std::vector<GroundTruthSample> gt;
+  std::string gt_source;
+  const fs::path gt_csv = mav0 / "state_groundtruth_estimate0" / "data.csv";
+  if (!options.groundtruth.empty()) {
+    gt_source = options.groundtruth;
+    std::vector<StampedPose> poses = io::readTumPoses(options.groundtruth);
+    for (StampedPose& s : poses) s.pose = s.pose * T_B_imu;
+    gt = groundTruthFromPoses(poses);
+  } else if (fs::exists(gt_csv)) {
+    gt_source = gt_csv.string();
+    gt = readEurocGroundTruthCsv(gt_source);
+    const fs::path gt_yaml = gt_csv.parent_path() / "sensor.yaml";
+    const Pose T_B_gt = fs::exists(gt_yaml) ? readEurocSensorExtrinsics(gt_yaml.string()) : Pose{};
+    const Pose T_gt_i = T_B_gt.inverse() * T_B_imu;
+    for (GroundTruthSample& s : gt) s.T_w_i = s.T_w_i * T_gt_i;
+    if (!isIdentity(T_gt_i)) {
+      rec.warnings.push_back(gt_source + ": ground-truth sensor is not the IMU; velocities are not "
+                             "corrected for the lever arm");
+    }
+  } else {
+    rec.warnings.push_back(mav0.string() + ": no ground truth (no state_groundtruth_estimate0/data.csv "
+                           "and no TUM file given)");
+  }
+
+  // 5. Frames, trimmed to the ground-truth time range.
+  std::size_t before = 0, after = 0;
+  for (const EurocFrame& f : frames) {
+    if (!gt.empty() && f.t_ns < gt.front().t_ns) { ++before; continue; }
+    if (!gt.empty() && f.t_ns > gt.back().t_ns) { ++after; continue; }
+    const fs::path image = cam_dir / "data" / f.filename;
+    if (!fs::exists(image)) throw Error(cam_csv + ": image '" + image.string() + "' does not exist");
+    rec.frame_times.push_back(f.t_ns);
+    rec.image_paths.push_back(image.string());
+    if (!gt.empty()) {
+      const GroundTruthSample s = interpolateGroundTruth(gt, f.t_ns);
+      rec.gt_T_w_i.push_back({f.t_ns, s.T_w_i});
+      rec.gt_v_w.push_back(s.v_w);
+    }
+  }
+  if (rec.frame_times.empty()) throw Error(cam_csv + ": no camera frame inside the ground-truth time range of " + gt_source);
+  if (before + after > 0) {
+    rec.warnings.push_back(cam_csv + ": dropped " + std::to_string(before) + " frames before and " +
+                           std::to_string(after) + " after the ground-truth time range of " + gt_source);
+  }
+
+  // 6. Consistency checks that only warn.
+  if (rec.frame_times.front() < rec.imu.front().t_ns || rec.frame_times.back() > rec.imu.back().t_ns) {
+    rec.warnings.push_back(imu_csv + ": the IMU does not cover every camera frame");
+  }
+  if (calib.rate_hz > 0.0 && rec.frame_times.size() > 2) {
+    std::vector<TimestampNs> dt;
+    for (std::size_t k = 1; k < rec.frame_times.size(); ++k) dt.push_back(rec.frame_times[k] - rec.frame_times[k - 1]);
+    std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+    const double rate = 1.0 / nsToSeconds(dt[dt.size() / 2]);
+    if (std::abs(rate / calib.rate_hz - 1.0) > 0.1) {
+      rec.warnings.push_back(cam_csv + ": frame rate " + fmt(rate, 2) + " Hz differs from rate_hz " +
+                             fmt(calib.rate_hz, 2) + " in sensor.yaml");
+    }
+  }
+  // 7. Is the world gravity-aligned with z up? Judge with the IMU at rest.
+  const GravityCheck g = checkGravityAlignment(rec);
+  if (g.rest_found && g.tilt_deg >= 0.05) {
+    rec.warnings.push_back(gt_source + ": world z is " + fmt(g.tilt_deg) + " deg from the gravity the IMU measures at rest (mean R_w_i a_m = " +
+                           fmt(g.mean_f_w.x()) + " " + fmt(g.mean_f_w.y()) + " " + fmt(g.mean_f_w.z()) + " m/s^2 over " +
+                           std::to_string(g.samples) + " samples, accelerometer bias included); the data is not rotated");
+  } else if (!g.rest_found && !gt.empty()) {
+    rec.warnings.push_back(gt_source + ": gravity alignment of the world not checked (no rest interval)");
+  }
+  return rec;
+}
+
+}  // namespace fcvio::datasets
