@@ -148,5 +148,82 @@ TEST(EvalPaperProtocol, HundredMetresFromEveryFrame) {
   EXPECT_DOUBLE_EQ(seg.rot_deg_per_m_mean, r.rot_deg_per_m);
 }
 
+std::vector<StampedPose> stamped(const std::vector<Pose>& poses, TimestampNs t0, TimestampNs dt) {
+  std::vector<StampedPose> out;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    out.push_back({t0 + static_cast<TimestampNs>(k) * dt, poses[k]});
+  }
+  return out;
+}
+
+TEST(EvalAssociation, NearestStampWithinTheLimit) {
+  // Ground truth at 100 Hz, estimate at 20 Hz 3 ms late: every estimate pose
+  // pairs with the ground truth 3 ms before it.
+  const Straight g = straight(101, 1.0);
+  std::vector<Pose> est_poses;
+  for (int k = 0; k < 21; ++k) est_poses.push_back(g.gt[static_cast<std::size_t>(5 * k)]);
+  const auto gt = stamped(g.gt, 0, 10'000'000);
+  const auto est = stamped(est_poses, 3'000'000, 50'000'000);
+  const MatchedTrajectories m = associateByTime(est, gt);
+  ASSERT_EQ(m.est.size(), 21u);
+  EXPECT_EQ(m.est_total, 21u);
+  EXPECT_EQ(m.gt_total, 101u);
+  EXPECT_EQ(m.max_abs_dt_ns, 3'000'000);
+  for (std::size_t k = 0; k < 21; ++k) {
+    EXPECT_EQ(m.gt_index[k], 5 * k);
+    EXPECT_EQ(m.est_index[k], k);
+    EXPECT_EQ(m.t_ns[k], gt[5 * k].t_ns);
+  }
+  // The same with the roles swapped (the shorter one is iterated).
+  EXPECT_EQ(associateByTime(gt, est).est_index, m.gt_index);
+  // A 2 ms limit drops them all; an offset of -3 ms makes them exact.
+  EXPECT_TRUE(associateByTime(est, gt, 2'000'000).est.empty());
+  EXPECT_EQ(associateByTime(est, gt, 0, -3'000'000).est.size(), 21u);
+  EXPECT_THROW(associateByTime(est, gt, -1), Error);
+  auto unordered = gt;
+  std::swap(unordered[3], unordered[4]);
+  EXPECT_THROW(associateByTime(est, unordered), Error);
+  EXPECT_TRUE(associateByTime(est, {}).est.empty());
+}
+
+TEST(EvalEvaluate, Sim3RemovesScaleFromEveryMetric) {
+  const Straight s = straight(1001, 1.0, 0.0);
+  // A curved ground truth so that the alignment is well posed.
+  std::vector<Pose> gt;
+  for (int k = 0; k < 1001; ++k) {
+    const double a = 0.002 * k;
+    Pose T;
+    T.p = Eigen::Vector3d(500.0 * std::sin(a), 500.0 * (1.0 - std::cos(a)), 0.01 * k);
+    T.q = Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()));
+    gt.push_back(T);
+  }
+  Similarity S;
+  S.q = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
+  S.p = Eigen::Vector3d(4, -5, 6);
+  S.scale = 0.5;
+  const std::vector<Pose> est = applySimilarity(S, gt);
+  EvaluationOptions o;
+  o.alignment = Alignment::kSim3;
+  const TrajectoryEvaluation sim3 = evaluateTrajectory(est, gt, o);
+  EXPECT_EQ(sim3.poses, 1001);
+  EXPECT_NEAR(sim3.ate.rmse_m, 0.0, 1e-6);
+  EXPECT_NEAR(sim3.ate.alignment.scale, 2.0, 1e-9);
+  EXPECT_NEAR(sim3.rpe.trans_rmse_m, 0.0, 1e-6);
+  EXPECT_NEAR(sim3.devkit.trans_pct, 0.0, 1e-3);
+  EXPECT_NEAR(sim3.paper.trans_pct, 0.0, 1e-6);
+  EXPECT_GT(sim3.paper.pairs, 0);
+  // SE3 keeps the half scale: 50 % relative translation error.
+  o.alignment = Alignment::kSE3;
+  const TrajectoryEvaluation se3 = evaluateTrajectory(est, gt, o);
+  EXPECT_GT(se3.ate.rmse_m, 10.0);
+  EXPECT_NEAR(se3.paper.trans_pct, 50.0, 0.1);
+  EXPECT_NEAR(se3.rpe.trans_mean_m, 0.5 * se3.path_length_m / 1000.0, 1e-3);
+  EXPECT_THROW(evaluateTrajectory(s.est, gt, EvaluationOptions{Alignment::kSE3, 0}), Error);
+  EXPECT_THROW(evaluateTrajectory(MatchedTrajectories{}), Error);
+  EXPECT_EQ(parseAlignment("sim3"), Alignment::kSim3);
+  EXPECT_STREQ(alignmentName(Alignment::kNone), "none");
+  EXPECT_THROW(parseAlignment("affine"), Error);
+}
+
 }  // namespace
 }  // namespace fcvio::eval

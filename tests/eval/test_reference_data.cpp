@@ -70,5 +70,30 @@ TEST(EvalReference, KittiDevkitOnSequence00) {
   }
 }
 
+TEST(EvalReference, OpenVinsOnEurocV101) {
+  const std::string gt_path = trajectory("V101_gt.txt"), est_path = trajectory("V101_openvins.txt");
+  FCVIO_REQUIRE_FILE(gt_path);
+  FCVIO_REQUIRE_FILE(est_path);
+  const auto gt = io::readTumPoses(gt_path);
+  const auto est = io::readTumPoses(est_path);
+  const MatchedTrajectories m = associateByTime(est, gt);
+  const TrajectoryEvaluation se3 = evaluateTrajectory(m);
+  EvaluationOptions o;
+  o.alignment = Alignment::kSim3;
+  const TrajectoryEvaluation sim3 = evaluateTrajectory(m, o);
+  std::printf("V101 OpenVINS: %zu of %zu estimated poses matched (max |dt| %.1f ms), path %.1f m\n"
+              "  ATE SE3 rmse %.4f mean %.4f max %.4f m; Sim3 rmse %.4f m (scale %.4f)\n"
+              "  RPE(1 frame) trans rmse %.4f m, rot rmse %.4f deg\n",
+              m.est.size(), m.est_total, 1e-6 * static_cast<double>(m.max_abs_dt_ns),
+              se3.path_length_m, se3.ate.rmse_m, se3.ate.mean_m, se3.ate.max_m, sim3.ate.rmse_m,
+              sim3.ate.alignment.scale, se3.rpe.trans_rmse_m, se3.rpe.rot_rmse_deg);
+  EXPECT_GT(m.est.size(), 0.9 * static_cast<double>(m.est_total));
+  // evo reports about 0.05-0.1 m for OpenVINS on V1_01: a sanity bound.
+  EXPECT_GT(se3.ate.rmse_m, 0.01);
+  EXPECT_LT(se3.ate.rmse_m, 0.2);
+  EXPECT_LE(sim3.ate.rmse_m, se3.ate.rmse_m + 1e-12);
+  EXPECT_EQ(se3.devkit.pairs, 0);  // no 100 m segment in a room
+}
+
 }  // namespace
 }  // namespace fcvio::eval
