@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <numbers>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/datasets/kitti_oxts.hpp"
@@ -103,16 +104,18 @@ TEST(KittiRawReal, Drive0018GroundTruthMatchesOdometry05) {
   EXPECT_NE(r.warnings[0].find("packets 1500..1513, 2162"), std::string::npos) << r.warnings[0];
   const Pose T_w_c0 = r.gt_T_w_i[0].pose * r.T_i_c;
   std::vector<Pose> est;
-  double max_diff = 0.0;
+  double max_diff = 0.0, max_rot_deg = 0.0;
   for (std::size_t k = 0; k < gt.size(); ++k) {
     est.push_back(T_w_c0.inverse() * (r.gt_T_w_i[k].pose * r.T_i_c));
     max_diff = std::max(max_diff, (est.back().p - gt[k].p).norm());
+    max_rot_deg = std::max(max_rot_deg, est.back().q.angularDistance(gt[k].q) * 180.0 / std::numbers::pi);
   }
   const double t_err_pct = 100.0 * devkitTranslationError(gt, est);
-  std::printf("drive 0018 vs odometry 05: devkit translation error %.4f %%, max position difference %.3f m\n",
-              t_err_pct, max_diff);
+  std::printf("drive 0018 vs odometry 05: devkit translation error %.4f %%, max position difference %.3f m, "
+              "max rotation difference %.3f deg\n", t_err_pct, max_diff, max_rot_deg);
   EXPECT_LT(t_err_pct, 0.05);
   EXPECT_LT(max_diff, 0.5);
+  EXPECT_LT(max_rot_deg, 0.25);
   // The world is gravity aligned and the OXTS velocity agrees with the positions.
   EXPECT_EQ(r.gt_T_w_i[0].pose.p.norm(), 0.0);
   std::vector<double> dv;
@@ -220,6 +223,8 @@ TEST(KittiRawFixture, SimpleDriveAndInteriorInvalid) {
   EXPECT_NEAR(r.imu[2].gyro_i.y(), 0.002, 1e-12);
   EXPECT_EQ(r.imu[1].t_ns - r.imu[0].t_ns, 100000000LL);
   EXPECT_EQ(r.camera.width, 1226);
+  writeFile(tmp.path / "2011_09_30/2011_09_30_drive_0001_sync/oxts/data/0000000012.txt", oxtsLine(12));
+  EXPECT_TRUE(anyWarningHas(load(tmp.path, "2011_09_30_drive_0001"), "13 data files but"));
 }
 
 TEST(KittiRawFixture, LeadingInvalidDropped) {

@@ -86,7 +86,9 @@ fs::path findDriveDir(const KittiRawOptions& o, bool* synced) {
   return extract_dir;
 }
 
-std::vector<Packet> readPackets(const fs::path& oxts_dir) {
+/// Packet k is data/<k>.txt at line k+1 of timestamps.txt. Data files beyond
+/// the timestamps are not read (a warning says so).
+std::vector<Packet> readPackets(const fs::path& oxts_dir, std::vector<std::string>& warnings) {
   const std::string ts_path = (oxts_dir / "timestamps.txt").string();
   const std::vector<TimestampNs> times = readKittiTimestamps(ts_path);
   std::vector<Packet> out(times.size());
@@ -95,6 +97,12 @@ std::vector<Packet> readPackets(const fs::path& oxts_dir) {
     out[k].index = k;
     out[k].oxts = readOxtsFile((oxts_dir / "data" / dataFileName(k)).string(), &out[k].raw);
   }
+  std::size_t n_files = 0;
+  for (const auto& e : fs::directory_iterator(oxts_dir / "data"))
+    n_files += e.is_regular_file() && e.path().extension() == ".txt" ? 1 : 0;
+  if (n_files > times.size())
+    warnings.push_back((oxts_dir / "data").string() + ": " + std::to_string(n_files) + " data files but " + ts_path +
+                       " has " + std::to_string(times.size()) + " timestamps; the extra files are not read");
   return out;
 }
 
@@ -218,7 +226,7 @@ Recording loadKittiRaw(const KittiRawOptions& o) {
   // 1. OXTS packets, checked (synced) or repaired (extract).
   const fs::path oxts_dir = drive_dir / "oxts";
   const std::string ts_path = (oxts_dir / "timestamps.txt").string();
-  std::vector<Packet> packets = readPackets(oxts_dir);
+  std::vector<Packet> packets = readPackets(oxts_dir, rec.warnings);
   if (synced) {
     std::vector<TimestampNs> t(packets.size());
     for (std::size_t k = 0; k < t.size(); ++k) t[k] = packets[k].t_ns;
