@@ -15,6 +15,7 @@
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run.hpp"
 #include "fcvio/runner/version.hpp"
+#include "eval_command.hpp"
 #include "fcvio/sim/sim_params.hpp"
 #include "progress.hpp"
 
@@ -159,6 +160,28 @@ int main(int argc, char** argv) {
                    "Print the default configuration as documented YAML (every key, with unit "
                    "and range)");
 
+  fcvio::app::EvalArgs eval_args;
+  CLI::App* eval = app.add_subcommand(
+      "eval", "Evaluate an estimated trajectory against a ground truth (KITTI or TUM files): "
+              "KITTI devkit t/r errors (100..800 m), the paper's 100 m errors, ATE and RPE");
+  eval->add_option("--gt", eval_args.gt_path, "Ground-truth trajectory file")->required();
+  eval->add_option("--est", eval_args.est_path, "Estimated trajectory file")->required();
+  eval->add_option("--format", eval_args.format,
+                   "kitti (12 numbers a line, poses matched by index, equal counts) or tum "
+                   "(t x y z qx qy qz qw, matched by nearest time); default: inferred from "
+                   "the first line's field count")
+      ->check(CLI::IsMember({"kitti", "tum"}));
+  eval->add_option("--align", eval_args.align,
+                   "Alignment of the estimate before the ATE: se3, sim3 (also corrects the "
+                   "scale for the relative metrics) or none")
+      ->check(CLI::IsMember({"se3", "sim3", "none"}))
+      ->capture_default_str();
+  eval->add_option("--max-dt", eval_args.max_dt_s,
+                   "TUM: largest time difference of an associated pair, s")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  eval->add_option("--json", eval_args.json_path, "Also write the metrics as JSON to this file");
+
   app.footer(kFooter);  // after the subcommands, which would otherwise inherit it
   try {
     app.parse(argc, argv);
@@ -172,6 +195,7 @@ int main(int argc, char** argv) {
   try {
     if (demo->parsed()) return runDemo(demo_args, progress);
     if (run->parsed()) return runDataset(run_args, progress);
+    if (eval->parsed()) return fcvio::app::runEval(eval_args);
     if (config->parsed()) {
       if (!print_defaults) throw UsageError("config: nothing to do; use --print-defaults");
       std::cout << fcvio::io::dumpConfig(fcvio::io::defaultConfig()) << std::flush;

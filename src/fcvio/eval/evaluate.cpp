@@ -51,6 +51,26 @@ TrajectoryEvaluation evaluateTrajectory(const MatchedTrajectories& matched,
   return evaluateTrajectory(matched.est, matched.gt, options);
 }
 
+TrajectoryEvaluation evaluateTrajectory(const std::vector<Eigen::Matrix4d>& est,
+                                        const std::vector<Eigen::Matrix4d>& gt,
+                                        const EvaluationOptions& options) {
+  std::vector<Pose> est_poses, gt_poses;
+  for (const Eigen::Matrix4d& m : est) est_poses.push_back(Pose::fromMatrix(m));
+  for (const Eigen::Matrix4d& m : gt) gt_poses.push_back(Pose::fromMatrix(m));
+  TrajectoryEvaluation r = evaluateTrajectory(est_poses, gt_poses, options);
+  // The relative protocols again on the raw matrices, aligned like the poses.
+  const Similarity& S = r.ate.alignment;
+  const Eigen::Matrix3d R = S.q.toRotationMatrix();
+  std::vector<Eigen::Matrix4d> aligned = est;
+  for (Eigen::Matrix4d& m : aligned) {
+    m.topLeftCorner<3, 3>() = (R * m.topLeftCorner<3, 3>()).eval();
+    m.topRightCorner<3, 1>() = (S.scale * (R * m.topRightCorner<3, 1>()) + S.p).eval();
+  }
+  r.devkit = kittiOdometryError(aligned, gt, options.devkit);
+  r.paper = kittiOdometryError(aligned, gt, options.paper);
+  return r;
+}
+
 const char* alignmentName(Alignment alignment) {
   switch (alignment) {
     case Alignment::kNone: return "none";

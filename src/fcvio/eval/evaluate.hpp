@@ -46,6 +46,13 @@ TrajectoryEvaluation evaluateTrajectory(const std::vector<Pose>& est, const std:
 TrajectoryEvaluation evaluateTrajectory(const MatchedTrajectories& matched,
                                         const EvaluationOptions& options = {});
 
+/// KITTI pose matrices as read from the files (not orthonormalised): the devkit
+/// and 100 m protocols run on the matrices (as the devkit does; with kSim3 on
+/// the scaled matrices), the ATE and RPE on their poses.
+TrajectoryEvaluation evaluateTrajectory(const std::vector<Eigen::Matrix4d>& est,
+                                        const std::vector<Eigen::Matrix4d>& gt,
+                                        const EvaluationOptions& options = {});
+
 /// S applied to whole poses: q' = S.q q, p' = S.scale (S.q p) + S.p.
 std::vector<Pose> applySimilarity(const Similarity& S, const std::vector<Pose>& traj);
 
