@@ -102,6 +102,8 @@ EvalReport evaluateFiles(const EvalArgs& args) {
   }
   eval::EvaluationOptions options;
   options.alignment = eval::parseAlignment(args.align);
+  if (args.rpe_delta < 1) throw Error("--rpe-delta must be >= 1");
+  options.rpe_delta = args.rpe_delta;
   if (rep.format == TrajectoryFormat::kKitti) {
     const auto gt = parseKittiMatrices(gt_text, args.gt_path);
     const auto est = parseKittiMatrices(est_text, args.est_path);
@@ -166,7 +168,8 @@ std::string formatEvalTable(const EvalArgs& args, const EvalReport& rep) {
       m.ate.rmse_m, m.ate.mean_m, m.ate.median_m, m.ate.max_m));
   if (m.alignment == eval::Alignment::kSim3) row(strf("  Sim3 scale                  %.6f", m.ate.alignment.scale));
   if (m.rpe.pairs > 0) {
-    const std::string rpe_title = "RPE (" + std::to_string(m.rpe.delta) + " frame)";
+    const std::string rpe_title =
+        "RPE (" + std::to_string(m.rpe.delta) + (m.rpe.delta == 1 ? " frame)" : " frames)");
     row(strf("  %-27s trans RMSE %.4f m   mean %.4f m   max %.4f m", rpe_title.c_str(),
         m.rpe.trans_rmse_m, m.rpe.trans_mean_m, m.rpe.trans_max_m));
     row(strf("                              rot RMSE %.4f deg   mean %.4f deg   max %.4f deg",

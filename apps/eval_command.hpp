@@ -18,6 +18,7 @@ struct EvalArgs {
   std::string align = "se3";
   std::string json_path;    ///< "" for none
   double max_dt_s = 0.01;   ///< TUM association limit
+  int rpe_delta = 1;        ///< RPE frame delta
 };
 
 enum class TrajectoryFormat { kKitti, kTum };

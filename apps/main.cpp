@@ -1,5 +1,6 @@
 // fcvio: command-line front end of the library. Parses arguments, runs the
-// pipeline (fcvio::runner), writes the output files and prints a summary.
+// pipeline (fcvio::runner), writes the output files and prints a summary;
+// `fcvio eval` evaluates trajectory files (eval_command.hpp).
 // Errors: "fcvio: error: ..." on stderr, exit 1 (2 for usage errors).
 
 #include <CLI/CLI.hpp>
@@ -179,6 +180,9 @@ int main(int argc, char** argv) {
   eval->add_option("--max-dt", eval_args.max_dt_s,
                    "TUM: largest time difference of an associated pair, s")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  eval->add_option("--rpe-delta", eval_args.rpe_delta, "RPE frame delta")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   eval->add_option("--json", eval_args.json_path, "Also write the metrics as JSON to this file");
 

@@ -132,12 +132,15 @@ TEST(CliEval, WrittenFilesGiveTheKnownScaleError) {
   fcvio::io::writeTumPoses(tmp.str("gt_tum.txt"), gt_s);
   fcvio::io::writeTumPoses(tmp.str("est_tum.txt"), est_s);
   const std::string tum = "--gt '" + tmp.str("gt_tum.txt") + "' --est '" + tmp.str("est_tum.txt") + "'";
-  o = runApp(tmp, "eval " + tum + " --align none --json '" + tmp.str("tum.json") + "'");
+  o = runApp(tmp, "eval " + tum + " --align none --rpe-delta 5 --json '" + tmp.str("tum.json") + "'");
   ASSERT_EQ(o.exit_code, 0) << o.err;
   j = nlohmann::json::parse(fcvio::test::readFile(tmp.path() / "tum.json"));
   EXPECT_EQ(j["evaluated_poses"].get<int>(), 462);
   EXPECT_NEAR(j["largest_time_diff_s"].get<double>(), 0.003, 1e-9);
   EXPECT_EQ(j["alignment"], "none");
+  EXPECT_EQ(j["rpe"]["delta_frames"].get<int>(), 5);
+  EXPECT_EQ(j["rpe"]["pairs"].get<int>(), 462 - 5);
+  EXPECT_TRUE(contains(o.out, "RPE (5 frames)")) << o.out;
   // A 2 ms limit leaves nothing to evaluate: an error, not a table.
   o = runApp(tmp, "eval " + tum + " --max-dt 0.002");
   EXPECT_EQ(o.exit_code, 1);
@@ -186,14 +189,14 @@ TEST(CliEval, MalformedFilesNameTheFileAndLine) {
   EXPECT_TRUE(contains(o.err, "looks like kitti")) << o.err;
 
   for (const char* args : {"eval --gt a.txt", "eval --gt a --est b --align affine",
-                           "eval --gt a --est b --format csv"}) {
+                           "eval --gt a --est b --format csv", "eval --gt a --est b --rpe-delta 0"}) {
     o = runApp(tmp, args);
     EXPECT_EQ(o.exit_code, 2) << args;  // usage errors
     EXPECT_EQ(o.err.rfind("fcvio: error: ", 0), 0u) << args << ": " << o.err;
   }
   const Outcome help = runApp(tmp, "eval --help");
   EXPECT_EQ(help.exit_code, 0);
-  for (const char* w : {"--gt", "--est", "--format", "--align", "--json", "--max-dt"}) {
+  for (const char* w : {"--gt", "--est", "--format", "--align", "--json", "--max-dt", "--rpe-delta"}) {
     EXPECT_TRUE(contains(help.out, w)) << w;
   }
 }
