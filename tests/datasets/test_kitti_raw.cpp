@@ -113,8 +113,10 @@ TEST(KittiRawReal, Drive0018GroundTruthMatchesOdometry05) {
   const double t_err_pct = 100.0 * devkitTranslationError(gt, est);
   std::printf("drive 0018 vs odometry 05: devkit translation error %.4f %%, max position difference %.3f m, "
               "max rotation difference %.3f deg\n", t_err_pct, max_diff, max_rot_deg);
-  EXPECT_LT(t_err_pct, 0.05);
-  EXPECT_LT(max_diff, 0.5);
+  // Measured 0.0203 % and 0.211 m; bounds tighter than the required 0.05 % and
+  // 0.5 m so that a 0.1 % scale error along one axis (0.039 %, 0.40 m) fails.
+  EXPECT_LT(t_err_pct, 0.03);
+  EXPECT_LT(max_diff, 0.3);
   EXPECT_LT(max_rot_deg, 0.25);
   // The world is gravity aligned and the OXTS velocity agrees with the positions.
   EXPECT_EQ(r.gt_T_w_i[0].pose.p.norm(), 0.0);
