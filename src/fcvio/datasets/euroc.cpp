@@ -81,8 +81,9 @@ double parseFinite(std::string_view cell, const std::string& path, std::size_t l
 
 void checkIncreasing(TimestampNs t, const TimestampNs* previous, const std::string& path, std::size_t line) {
   if (previous != nullptr && t <= *previous) {
-    failAt(path, line, "timestamp " + std::to_string(t) + (t == *previous ? " repeats" : " goes backwards from") +
-                           " the previous " + std::to_string(*previous));
+    failAt(path, line,
+           "timestamp " + std::to_string(t) + (t == *previous ? " repeats" : " goes backwards from") +
+               " the previous " + std::to_string(*previous));
   }
 }
 
@@ -266,7 +267,9 @@ GravityCheck checkGravityAlignment(const Recording& rec) {
 Recording loadEuroc(const EurocOptions& options) {
   // 1. Layout.
   const fs::path mav0 = fs::path(options.path) / "mav0";
-  if (!fs::is_directory(mav0)) throw Error("EuRoC sequence '" + options.path + "': no folder '" + mav0.string() + "'");
+  if (!fs::is_directory(mav0)) {
+    throw Error("EuRoC sequence '" + options.path + "': no folder '" + mav0.string() + "'");
+  }
   const fs::path cam_dir = mav0 / options.camera;
   Recording rec;
   fs::path name = fs::path(options.path).lexically_normal();
@@ -328,7 +331,9 @@ Recording loadEuroc(const EurocOptions& options) {
       rec.gt_v_w.push_back(s.v_w);
     }
   }
-  if (rec.frame_times.empty()) throw Error(cam_csv + ": no camera frame inside the ground-truth time range of " + gt_source);
+  if (rec.frame_times.empty()) {
+    throw Error(cam_csv + ": no camera frame inside the ground-truth time range of " + gt_source);
+  }
   if (before + after > 0) {
     rec.warnings.push_back(cam_csv + ": dropped " + std::to_string(before) + " frames before and " +
                            std::to_string(after) + " after the ground-truth time range of " + gt_source);
@@ -340,7 +345,9 @@ Recording loadEuroc(const EurocOptions& options) {
   }
   if (calib.rate_hz > 0.0 && rec.frame_times.size() > 2) {
     std::vector<TimestampNs> dt;
-    for (std::size_t k = 1; k < rec.frame_times.size(); ++k) dt.push_back(rec.frame_times[k] - rec.frame_times[k - 1]);
+    for (std::size_t k = 1; k < rec.frame_times.size(); ++k) {
+      dt.push_back(rec.frame_times[k] - rec.frame_times[k - 1]);
+    }
     std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
     const double rate = 1.0 / nsToSeconds(dt[dt.size() / 2]);
     if (std::abs(rate / calib.rate_hz - 1.0) > 0.1) {
@@ -351,9 +358,11 @@ Recording loadEuroc(const EurocOptions& options) {
   // 7. Is the world gravity-aligned with z up? Judge with the IMU at rest.
   const GravityCheck g = checkGravityAlignment(rec);
   if (g.rest_found && g.tilt_deg >= 0.05) {
-    rec.warnings.push_back(gt_source + ": world z is " + fmt(g.tilt_deg) + " deg from the gravity the IMU measures at rest (mean R_w_i a_m = " +
-                           fmt(g.mean_f_w.x()) + " " + fmt(g.mean_f_w.y()) + " " + fmt(g.mean_f_w.z()) + " m/s^2 over " +
-                           std::to_string(g.samples) + " samples, accelerometer bias included); the data is not rotated");
+    rec.warnings.push_back(gt_source + ": world z is " + fmt(g.tilt_deg) +
+                           " deg from the gravity the IMU measures at rest (mean R_w_i a_m = " +
+                           fmt(g.mean_f_w.x()) + " " + fmt(g.mean_f_w.y()) + " " + fmt(g.mean_f_w.z()) +
+                           " m/s^2 over " + std::to_string(g.samples) +
+                           " samples, accelerometer bias included); the data is not rotated");
   } else if (!g.rest_found && !gt.empty()) {
     rec.warnings.push_back(gt_source + ": gravity alignment of the world not checked (no rest interval)");
   }
