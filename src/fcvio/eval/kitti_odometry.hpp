@@ -7,8 +7,9 @@
 // For every start frame `first` = 0, step, 2 step, ... and every length L:
 //  - dist_k = cumulative ground-truth path length (devkit trajectoryDistances);
 //  - last = the first frame >= first with dist_last - dist_first >= L
-//    (devkit lastFrameFromSegmentLength; the devkit tests '>', which differs
-//    only on an exact tie); the pair is skipped when no such frame exists;
+//    (devkit lastFrameFromSegmentLength); the pair is skipped when no such
+//    frame exists. kDevkitFloat uses the devkit's own test, in float:
+//    dist_last > dist_first + L (they differ only on an exact tie);
 //  - E = (est_first^-1 est_last)^-1 (gt_first^-1 gt_last) on the 4x4 matrices
 //    as read from the files (the devkit's order; its inverse
 //    (gt_first^-1 gt_last)^-1 (est_first^-1 est_last) has the same angle and
