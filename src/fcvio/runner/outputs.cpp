@@ -98,6 +98,12 @@ std::string metricsJson(const RunResult& result) {
   j["segment_100m_pairs"] = m.segment_pairs;
   j["segment_100m_trans_pct"] = jsonNumber(m.segment_trans_pct);
   j["segment_100m_rot_deg_per_m"] = jsonNumber(m.segment_rot_deg_per_m);
+  j["paper_100m_pairs"] = m.paper100_pairs;
+  j["paper_100m_trans_pct"] = jsonNumber(m.paper100_trans_pct);
+  j["paper_100m_rot_deg_per_m"] = jsonNumber(m.paper100_rot_deg_per_m);
+  j["kitti_devkit_pairs"] = m.devkit_pairs;
+  j["kitti_devkit_trans_pct"] = jsonNumber(m.devkit_trans_pct);
+  j["kitti_devkit_rot_deg_per_m"] = jsonNumber(m.devkit_rot_deg_per_m);
   j["speed_err_rms_mps"] = jsonNumber(m.speed_err_rms_mps);
   j["speed_err_max_mps"] = jsonNumber(m.speed_err_max_mps);
   j["speed_err_final_mps"] = jsonNumber(m.speed_err_final_mps);
@@ -116,6 +122,22 @@ std::string metricsJson(const RunResult& result) {
   j["sim_wall_time_s"] = jsonNumber(result.sim_wall_time_s);
   j["ms_per_frame"] = jsonNumber(result.ms_per_frame);
   j["realtime_factor"] = jsonNumber(result.realtime_factor);
+  if (result.recording) {
+    const RecordingInfo& r = *result.recording;
+    j["dataset"] = r.dataset;
+    j["recording"] = r.recording;
+    j["method"] = r.method;
+    j["features"] = r.features;
+    j["run"] = r.run;
+    j["run_seed"] = r.run_seed;
+    j["first_frame"] = r.first_frame;
+    j["initialization"] = r.initialization;
+    j["imu_noise"] = {{"enabled", r.imu_noise_enabled},
+                      {"accel_sigma_mps2", r.imu_noise_accel_sigma_mps2},
+                      {"gyro_sigma_dps", r.imu_noise_gyro_sigma_dps},
+                      {"seed", r.imu_noise_seed}};
+    j["warnings"] = r.warnings;
+  }
   return j.dump(2) + "\n";
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/eval/kitti_odometry.hpp"
 #include "fcvio/eval/metrics.hpp"
 #include "fcvio/imu/propagation.hpp"
 #include "fcvio/sim/simulator.hpp"
@@ -104,7 +105,6 @@ RunResult runSimulated(const io::Config& config_in, const RunOptions& options) {
   if (options.seed) applySeed(result.config, *options.seed);
   const io::Config& config = result.config;
   const filter::Rig rig = config.camera.toRig();
-  result.T_i_c = rig.T_i_c;
 
   // 1. Simulate the dataset.
   const Clock::time_point t_sim = Clock::now();
@@ -114,18 +114,37 @@ RunResult runSimulated(const io::Config& config_in, const RunOptions& options) {
     throw Error("simulated drive has " + std::to_string(data.frames.size()) +
                 " camera frames; at least 2 are needed (lengthen sim.trajectory.segments)");
   }
-  const std::vector<ImuSample>& imu = data.imu;
-  const TimestampNs t0 = data.frames.front().t_ns;
+  std::vector<FrameTruth> truth;
+  truth.reserve(data.frames.size());
+  for (const FrameObservations& f : data.frames) {
+    const GroundTruth gt = groundTruthAt(data, f.t_ns);
+    truth.push_back({gt.T_w_i, gt.v_w, gt.ba, gt.bg});
+  }
+  runFilterOverFrames(rig, data.frames, data.imu, truth, options.progress, result);
+  return result;
+}
+
+void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservations>& frames,
+                         const std::vector<ImuSample>& imu, const std::vector<FrameTruth>& truth,
+                         const std::function<void(const Progress&)>& progress, RunResult& result) {
+  const io::Config& config = result.config;
+  result.T_i_c = rig.T_i_c;
+  if (frames.size() < 2) {
+    throw Error("the run has " + std::to_string(frames.size()) +
+                " camera frames; at least 2 are needed");
+  }
+  if (truth.size() != frames.size()) throw Error("runFilterOverFrames: one ground truth per frame needed");
+  const TimestampNs t0 = frames.front().t_ns;
   // The sample at or before t0 drives the first interval.
   auto next = std::upper_bound(imu.begin(), imu.end(), t0,
                                [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
   if (next == imu.begin()) {
-    throw Error("simulated IMU starts after the first camera frame; no sample at or before t0");
+    throw Error("the IMU starts after the first camera frame; no sample at or before t0");
   }
   ImuSample held = *(next - 1);
 
   // 2. Initialise the filter and the IMU-only reference from the ground truth.
-  const GroundTruth gt0 = groundTruthAt(data, t0);
+  const FrameTruth& gt0 = truth.front();
   filter::InitialState init;
   init.T_w_i = gt0.T_w_i;
   init.v_w = gt0.v_w;
@@ -134,15 +153,16 @@ RunResult runSimulated(const io::Config& config_in, const RunOptions& options) {
   imu::KinematicState dead_reckoning{gt0.T_w_i.p, gt0.v_w, gt0.T_w_i.q};
   const Eigen::Vector3d g_w = imu::gravityWorld(config.filter.imu);
 
-  const int total = static_cast<int>(data.frames.size());
-  result.frames.reserve(data.frames.size());
+  const int total = static_cast<int>(frames.size());
+  result.frames.clear();
+  result.frames.reserve(frames.size());
   const Clock::time_point t_start = Clock::now();
   double filter_s = 0;
   filter::VioFilter vio(config.filter, rig);
 
   TimestampNs t_prev = t0;
   for (int k = 0; k < total; ++k) {
-    const FrameObservations& frame = data.frames[static_cast<std::size_t>(k)];
+    const FrameObservations& frame = frames[static_cast<std::size_t>(k)];
     FrameRecord rec;
     rec.t_ns = frame.t_ns;
     // 3. Filter step, timed alone.
@@ -168,7 +188,7 @@ RunResult runSimulated(const io::Config& config_in, const RunOptions& options) {
     t_prev = frame.t_ns;
 
     // 4. Record against the ground truth.
-    const GroundTruth gt = groundTruthAt(data, frame.t_ns);
+    const FrameTruth& gt = truth[static_cast<std::size_t>(k)];
     const filter::WindowState& x = vio.state();
     rec.T_w_i_est = x.pose1();
     rec.T_w_i_gt = gt.T_w_i;
@@ -184,7 +204,7 @@ RunResult runSimulated(const io::Config& config_in, const RunOptions& options) {
     rec.pos_err_m = (rec.T_w_i_est.p - rec.T_w_i_gt.p).norm();
     rec.nees_pose = eval::poseNees(rec.T_w_i_est, rec.T_w_i_gt, poseCovariance(vio.covariance()));
     result.frames.push_back(std::move(rec));
-    if (options.progress) options.progress({k + 1, total, secondsSince(t_start)});
+    if (progress) progress({k + 1, total, secondsSince(t_start)});
   }
 
   // 5. Metrics and timing.
@@ -193,12 +213,12 @@ RunResult runSimulated(const io::Config& config_in, const RunOptions& options) {
   result.ms_per_frame = 1000.0 * filter_s / total;
   result.realtime_factor = filter_s > 0 ? result.metrics.duration_s / filter_s
                                         : std::numeric_limits<double>::infinity();
-  return result;
 }
 
 RunMetrics computeMetrics(const std::vector<FrameRecord>& frames) {
   if (frames.size() < 2) throw Error("computeMetrics: needs at least 2 frames");
   RunMetrics m;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   m.frames = static_cast<int>(frames.size());
   m.duration_s = nsToSeconds(frames.back().t_ns - frames.front().t_ns);
   std::vector<Pose> cam_est, cam_gt, cam_imu_only;
@@ -244,6 +264,16 @@ RunMetrics computeMetrics(const std::vector<FrameRecord>& frames) {
   m.segment_pairs = seg.pairs;
   m.segment_trans_pct = seg.trans_pct_mean;
   m.segment_rot_deg_per_m = seg.rot_deg_per_m_mean;
+  const eval::KittiOdometryResult paper =
+      eval::kittiOdometryError(cam_est, cam_gt, eval::SegmentProtocol::paper100m());
+  m.paper100_pairs = paper.pairs;
+  m.paper100_trans_pct = paper.pairs > 0 ? paper.trans_pct : nan;
+  m.paper100_rot_deg_per_m = paper.pairs > 0 ? paper.rot_deg_per_m : nan;
+  const eval::KittiOdometryResult devkit =
+      eval::kittiOdometryError(cam_est, cam_gt, eval::SegmentProtocol::kittiDevkit());
+  m.devkit_pairs = devkit.pairs;
+  m.devkit_trans_pct = devkit.pairs > 0 ? devkit.trans_pct : nan;
+  m.devkit_rot_deg_per_m = devkit.pairs > 0 ? devkit.rot_deg_per_m : nan;
   const eval::SeriesSummary se = eval::summarize(speed_err);
   m.speed_err_rms_mps = se.rms;
   m.speed_err_max_mps = se.max_abs;

@@ -73,6 +73,12 @@ struct RunMetrics {
   int segment_pairs = 0;              ///< 100 m segments evaluated (0: path too short)
   double segment_trans_pct = 0;       ///< mean translation error over 100 m segments, %
   double segment_rot_deg_per_m = 0;   ///< mean rotation error over 100 m segments, deg/m
+  /// The paper's protocol on eval::kittiOdometryError: 100 m from every frame (double).
+  int paper100_pairs = 0;
+  double paper100_trans_pct = 0, paper100_rot_deg_per_m = 0;  ///< NaN when no pair
+  /// The KITTI devkit protocol: 100..800 m, every 10th frame, float as the devkit.
+  int devkit_pairs = 0;
+  double devkit_trans_pct = 0, devkit_rot_deg_per_m = 0;      ///< NaN when no pair
   double speed_err_rms_mps = 0, speed_err_max_mps = 0, speed_err_final_mps = 0;
   double pos_err_max_m = 0, pos_err_final_m = 0;  ///< IMU position error, unaligned
   double nees_pose_mean = 0;          ///< mean NEES over frames 1.. (6 when consistent)
@@ -81,6 +87,22 @@ struct RunMetrics {
   double imu_only_end_error_m = 0;
   double imu_only_ate_rmse_unaligned_m = 0;
   int frames_vision = 0, frames_standstill = 0, frames_coasted = 0, frames_rejected = 0;
+};
+
+/// What a run on a recorded dataset adds to metrics.json (runner/run_recording.hpp).
+struct RecordingInfo {
+  std::string dataset;         ///< "kitti" | "euroc" | ...
+  std::string recording;       ///< the recording's name
+  std::string method;          ///< runner::applyMethod name
+  std::string features;        ///< "sim" (semi-synthetic)
+  int run = 0;                 ///< Monte Carlo run index
+  std::uint64_t run_seed = 0;  ///< seed derived from (recording, run)
+  std::uint64_t imu_noise_seed = 0;
+  double imu_noise_accel_sigma_mps2 = 0, imu_noise_gyro_sigma_dps = 0;
+  bool imu_noise_enabled = true;
+  int first_frame = 0;         ///< index of the first recording frame used
+  std::string initialization;
+  std::vector<std::string> warnings;  ///< the reader's warnings
 };
 
 struct RunResult {
@@ -93,6 +115,7 @@ struct RunResult {
   double wall_time_s = 0;             ///< time in the filter (initialize + processFrame)
   double ms_per_frame = 0;            ///< 1000 wall_time_s / frames
   double realtime_factor = 0;         ///< duration_s / wall_time_s (> 1: faster than real time)
+  std::optional<RecordingInfo> recording;  ///< set by runRecording
 };
 
 /// Simulates config.sim, initialises the filter from the ground truth at the
@@ -100,6 +123,22 @@ struct RunResult {
 /// in (t_prev, t_k], and evaluates. Throws fcvio::Error (bad config, filter
 /// input errors, fewer than 2 frames).
 RunResult runSimulated(const io::Config& config, const RunOptions& options = {});
+
+/// Ground truth of one frame (world frame, IMU).
+struct FrameTruth {
+  Pose T_w_i;
+  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ba = Eigen::Vector3d::Zero(), bg = Eigen::Vector3d::Zero();
+};
+
+/// The core shared by runSimulated and runRecording: initialises the filter
+/// from truth[0], feeds every frame with the IMU samples in (t_prev, t_k],
+/// records and evaluates into `result` (whose config is used; frames, metrics,
+/// T_i_c and timing are set). Throws fcvio::Error (fewer than 2 frames, no IMU
+/// sample at or before the first frame, filter input errors).
+void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservations>& frames,
+                         const std::vector<ImuSample>& imu, const std::vector<FrameTruth>& truth,
+                         const std::function<void(const Progress&)>& progress, RunResult& result);
 
 /// Computes the metrics of recorded frames (used by runSimulated).
 RunMetrics computeMetrics(const std::vector<FrameRecord>& frames);

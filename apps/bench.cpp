@@ -1,0 +1,424 @@
+// `fcvio bench`: Monte Carlo harness over KITTI raw drives.
+
+#include "bench.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <thread>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/io/config.hpp"
+#include "fcvio/io/format.hpp"
+#include "fcvio/io/text_file.hpp"
+#include "fcvio/runner/outputs.hpp"
+#include "fcvio/runner/run_recording.hpp"
+#include "run_dataset.hpp"
+
+namespace fcvio::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (const char c : s + ",") {
+    if (c == ',') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else if (c != ' ') {
+      cur += c;
+    }
+  }
+  return out;
+}
+
+std::string stripSuffix(std::string d) {
+  for (const std::string suffix : {"_sync", "_extract"}) {
+    if (d.size() > suffix.size() && d.ends_with(suffix)) return d.substr(0, d.size() - suffix.size());
+  }
+  return d;
+}
+
+std::string num(double v) { return std::isfinite(v) ? io::formatDouble(v) : std::string(); }
+
+std::string csvText(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"') out += '"';
+    if (c != '\n' && c != '\r') out += c;
+  }
+  return out + "\"";
+}
+
+/// Pooled means of one (drive or all, method) cell.
+struct Cell {
+  int runs = 0, frames = 0;
+  double paper_pairs = 0, paper_t = 0, paper_r = 0;  // pair-weighted sums
+  double dev_pairs = 0, dev_t = 0, dev_r = 0;
+  void add(const runner::RunMetrics& m) {
+    ++runs;
+    frames += m.frames;
+    if (m.paper100_pairs > 0) {
+      paper_pairs += m.paper100_pairs;
+      paper_t += m.paper100_pairs * m.paper100_trans_pct;
+      paper_r += m.paper100_pairs * m.paper100_rot_deg_per_m;
+    }
+    if (m.devkit_pairs > 0) {
+      dev_pairs += m.devkit_pairs;
+      dev_t += m.devkit_pairs * m.devkit_trans_pct;
+      dev_r += m.devkit_pairs * m.devkit_rot_deg_per_m;
+    }
+  }
+};
+
+std::string fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+/// Progress of the tasks on stderr: a bar on a terminal, a line every ~5 s otherwise.
+class TaskProgress {
+ public:
+  explicit TaskProgress(bool quiet) : quiet_(quiet), tty_(isatty(2) != 0) {}
+  void show(int done, int total, double elapsed, bool final) {
+    if (quiet_ || total <= 0) return;
+    if (!tty_ && !final && elapsed - last_ < 5.0) return;
+    if (!tty_ && final && last_ < 0) return;  // short bench: no line
+    last_ = elapsed;
+    const double frac = static_cast<double>(done) / total;
+    const double eta = done > 0 ? elapsed * (total - done) / done : -1;
+    const std::string eta_s = eta >= 0 ? fixed(eta, 0) + " s" : "--";
+    if (tty_) {
+      std::string bar(static_cast<std::size_t>(frac * 30), '#');
+      bar.resize(30, '.');
+      std::fprintf(stderr, "\r[%s] %d/%d tasks  elapsed %.0f s  ETA %-8s", bar.c_str(), done, total,
+                   elapsed, eta_s.c_str());
+      if (final) std::fputc('\n', stderr);
+    } else {
+      std::fprintf(stderr, "fcvio bench: %d/%d tasks, elapsed %.0f s, ETA %s\n", done, total,
+                   elapsed, eta_s.c_str());
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  bool quiet_, tty_;
+  double last_ = -1;
+};
+
+}  // namespace
+
+const std::vector<std::string>& paperDrives() {
+  static const std::vector<std::string> d{
+      "2011_09_26_drive_0019", "2011_09_26_drive_0022", "2011_09_26_drive_0023",
+      "2011_09_26_drive_0036", "2011_09_26_drive_0039", "2011_09_26_drive_0061",
+      "2011_09_26_drive_0064", "2011_09_26_drive_0086", "2011_09_26_drive_0087",
+      "2011_09_30_drive_0018", "2011_09_30_drive_0020", "2011_09_30_drive_0027",
+      "2011_09_30_drive_0028", "2011_09_30_drive_0033", "2011_09_30_drive_0034",
+      "2011_10_03_drive_0034"};
+  return d;
+}
+
+std::vector<std::string> resolveDrives(const std::string& root, const std::string& spec) {
+  if (spec == "paper") return paperDrives();
+  if (spec != "all") {
+    std::vector<std::string> d;
+    for (const std::string& s : splitList(spec)) d.push_back(stripSuffix(s));
+    if (d.empty()) throw Error("--drives: empty list");
+    return d;
+  }
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) throw Error("--path '" + root + "' is not a directory");
+  std::vector<std::string> d;
+  for (const fs::directory_entry& date : fs::directory_iterator(root, ec)) {
+    if (!date.is_directory()) continue;
+    for (const fs::directory_entry& drive : fs::directory_iterator(date.path(), ec)) {
+      const std::string name = drive.path().filename().string();
+      if (drive.is_directory() && name.find("_drive_") != std::string::npos) {
+        d.push_back(stripSuffix(name));
+      }
+    }
+  }
+  std::sort(d.begin(), d.end());
+  d.erase(std::unique(d.begin(), d.end()), d.end());
+  if (d.empty()) throw Error("--drives all: no <date>/<date>_drive_* folders under '" + root + "'");
+  return d;
+}
+
+std::string benchCsv(const std::vector<BenchRow>& rows, bool with_seconds) {
+  std::string out =
+      "drive,method,run,status,error,frames,path_length_m,paper_100m_pairs,paper_100m_trans_pct,"
+      "paper_100m_rot_deg_per_m,kitti_devkit_pairs,kitti_devkit_trans_pct,"
+      "kitti_devkit_rot_deg_per_m,segment_100m_pairs,segment_100m_trans_pct,"
+      "segment_100m_rot_deg_per_m,ate_rmse_m,ate_sim3_rmse_m,sim3_scale,final_drift_pct,"
+      "end_error_m,rotation_error_end_deg,rpe_trans_rmse_m,rpe_rot_rmse_deg,speed_err_rms_mps,"
+      "speed_err_max_mps,nees_pose_mean,imu_only_final_drift_pct,imu_only_end_error_m,"
+      "frames_vision,frames_standstill,frames_coasted,frames_rejected";
+  out += with_seconds ? ",seconds\n" : "\n";
+  for (const BenchRow& r : rows) {
+    out += r.drive + ',' + r.method + ',' + std::to_string(r.run) + ',' + (r.ok ? "ok" : "failed") +
+           ',' + csvText(r.error);
+    if (r.ok) {
+      const runner::RunMetrics& m = r.metrics;
+      for (const double v : {static_cast<double>(m.frames), m.path_length_m,
+                             static_cast<double>(m.paper100_pairs), m.paper100_trans_pct,
+                             m.paper100_rot_deg_per_m, static_cast<double>(m.devkit_pairs),
+                             m.devkit_trans_pct, m.devkit_rot_deg_per_m,
+                             static_cast<double>(m.segment_pairs), m.segment_trans_pct,
+                             m.segment_rot_deg_per_m, m.ate_rmse_m, m.ate_sim3_rmse_m,
+                             m.sim3_scale, m.final_drift_pct, m.end_error_m,
+                             m.rotation_error_end_deg, m.rpe_trans_rmse_m, m.rpe_rot_rmse_deg,
+                             m.speed_err_rms_mps, m.speed_err_max_mps, m.nees_pose_mean,
+                             m.imu_only_final_drift_pct, m.imu_only_end_error_m,
+                             static_cast<double>(m.frames_vision),
+                             static_cast<double>(m.frames_standstill),
+                             static_cast<double>(m.frames_coasted),
+                             static_cast<double>(m.frames_rejected)}) {
+        out += ',' + num(v);
+      }
+    } else {
+      out += std::string(28, ',');
+    }
+    if (with_seconds) out += ',' + num(r.seconds);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std::string>& drives,
+                       const std::vector<std::string>& methods) {
+  std::map<std::pair<std::string, std::string>, Cell> cells;
+  std::map<std::string, Cell> all;
+  std::map<std::string, int> drive_frames;
+  for (const BenchRow& r : rows) {
+    if (!r.ok) continue;
+    cells[{r.drive, r.method}].add(r.metrics);
+    all[r.method].add(r.metrics);
+    drive_frames[r.drive] = r.metrics.frames;
+  }
+  std::string out;
+  const auto table = [&](const std::string& title, bool devkit) {
+    out += "### " + title + "\n\n| Drive | Frames |";
+    for (const std::string& m : methods) out += " Rot. " + m + " |";
+    for (const std::string& m : methods) out += " Trans. " + m + " |";
+    out += "\n|---|---:|";
+    for (std::size_t i = 0; i < 2 * methods.size(); ++i) out += "---:|";
+    out += "\n";
+    const auto row = [&](const std::string& name, int frames, const auto& cellOf) {
+      out += "| " + name + " | " + (frames > 0 ? std::to_string(frames) : "-") + " |";
+      for (int pass = 0; pass < 2; ++pass) {
+        for (const std::string& m : methods) {
+          const Cell* c = cellOf(m);
+          const double pairs = c ? (devkit ? c->dev_pairs : c->paper_pairs) : 0;
+          double v = std::numeric_limits<double>::quiet_NaN();
+          if (pairs > 0) {
+            v = pass == 0 ? 100.0 * (devkit ? c->dev_r : c->paper_r) / pairs
+                          : (devkit ? c->dev_t : c->paper_t) / pairs;
+          }
+          out += " " + fixed(v, 2) + " |";
+        }
+      }
+      out += "\n";
+    };
+    int total_frames = 0;
+    for (const std::string& d : drives) {
+      const auto f = drive_frames.find(d);
+      total_frames += f == drive_frames.end() ? 0 : f->second;
+      row(d, f == drive_frames.end() ? 0 : f->second, [&](const std::string& m) -> const Cell* {
+        const auto it = cells.find({d, m});
+        return it == cells.end() ? nullptr : &it->second;
+      });
+    }
+    row("All", total_frames, [&](const std::string& m) -> const Cell* {
+      const auto it = all.find(m);
+      return it == all.end() ? nullptr : &it->second;
+    });
+    out += "\n";
+  };
+  out += "## Semi-synthetic KITTI raw benchmark\n\n"
+         "Rotation in 1e-2 deg/m, translation in %, averaged over the runs of each drive "
+         "(every segment pair weighted equally); \"All\" pools every pair of every drive. "
+         "Whole drives, ground truth from OXTS, initialised from the ground truth pose and "
+         "velocity at the first frame.\n\n";
+  table("Paper protocol: 100 m from every frame", false);
+  table("KITTI devkit protocol: 100..800 m, every 10th frame", true);
+  out += "Paper (Lee & Yoon, Table I, average over its 16 drives): translation 7.19 % "
+         "baseline (Hu & Chen), 5.63 % proposed; rotation 0.45e-2 deg/m for both "
+         "(VISO2-M 52.38 %, VISO2-S 2.33 %).\n";
+  return out;
+}
+
+std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::string>& drives,
+                               const std::vector<std::string>& methods) {
+  io::Config base = args.config_path.empty() ? io::defaultConfig() : io::loadConfig(args.config_path);
+  std::vector<io::Config> configs;
+  for (const std::string& m : methods) {
+    configs.push_back(base);
+    runner::applyMethod(configs.back(), m);  // unknown names fail before any work
+  }
+  if (args.features == "images") {
+    throw Error("--features images: the image front-end is not implemented yet (issue 5)");
+  }
+  if (args.features != "sim") throw Error("unknown --features '" + args.features + "'; known: sim");
+  if (args.runs < 1) throw Error("--runs must be >= 1");
+
+  // Each drive is loaded once, by the first task that needs it.
+  struct Drive {
+    std::once_flag once;
+    std::shared_ptr<const datasets::Recording> rec;
+    std::string error;
+  };
+  std::vector<Drive> loaded(drives.size());
+  std::vector<BenchRow> rows;
+  for (std::size_t d = 0; d < drives.size(); ++d)
+    for (std::size_t m = 0; m < methods.size(); ++m)
+      for (int r = 0; r < args.runs; ++r) rows.push_back({drives[d], methods[m], r, false, "", {}, 0});
+  const int per_drive = static_cast<int>(methods.size()) * args.runs;
+
+  std::atomic<int> next{0}, done{0};
+  const auto worker = [&]() {
+    for (int i = next++; i < static_cast<int>(rows.size()); i = next++) {
+      BenchRow& row = rows[static_cast<std::size_t>(i)];
+      const std::size_t d = static_cast<std::size_t>(i / per_drive);
+      const std::size_t m = static_cast<std::size_t>((i % per_drive) / args.runs);
+      Drive& drive = loaded[d];
+      std::call_once(drive.once, [&]() {
+        try {
+          drive.rec = std::make_shared<const datasets::Recording>(
+              loadRecording("kitti", args.path, drives[d], args.camera, ""));
+        } catch (const std::exception& e) {
+          drive.error = std::string("load failed: ") + e.what();
+        }
+      });
+      const Clock::time_point t0 = Clock::now();
+      if (!drive.rec) {
+        row.error = drive.error;
+      } else {
+        try {
+          runner::RecordingRunOptions o;
+          o.method = methods[m];
+          o.features = args.features;
+          o.run = row.run;
+          row.metrics = runner::runRecording(configs[m], *drive.rec, o).metrics;
+          row.ok = true;
+        } catch (const std::exception& e) {
+          row.error = e.what();
+        }
+      }
+      row.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      ++done;
+    }
+  };
+  unsigned jobs = args.jobs > 0 ? static_cast<unsigned>(args.jobs) : std::thread::hardware_concurrency();
+  jobs = std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(rows.size())));
+  const Clock::time_point start = Clock::now();
+  std::vector<std::thread> threads;
+  for (unsigned j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  TaskProgress progress(args.quiet);
+  const int total = static_cast<int>(rows.size());
+  while (done.load() < total) {
+    progress.show(done.load(), total, std::chrono::duration<double>(Clock::now() - start).count(), false);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  for (std::thread& t : threads) t.join();
+  progress.show(total, total, std::chrono::duration<double>(Clock::now() - start).count(), true);
+  return rows;
+}
+
+int benchCommand(const BenchArgs& args) {
+  if (args.path.empty()) throw Error("bench needs --path (KITTI raw root)");
+  const std::vector<std::string> drives = resolveDrives(args.path, args.drives);
+  const std::vector<std::string> methods = splitList(args.methods);
+  if (methods.empty()) throw Error("--methods: empty list");
+  runner::prepareOutputDirectory(args.out_dir);
+  const Clock::time_point start = Clock::now();
+  const std::vector<BenchRow> rows = runBench(args, drives, methods);
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const std::filesystem::path dir(args.out_dir);
+  io::writeTextAtomic((dir / "results.csv").string(), benchCsv(rows));
+  const std::string table = benchTable(rows, drives, methods);
+  io::writeTextAtomic((dir / "table.md").string(), table);
+
+  nlohmann::json s;
+  s["drives"] = drives;
+  s["methods"] = methods;
+  s["runs"] = args.runs;
+  s["features"] = args.features;
+  s["jobs"] = args.jobs;
+  s["wall_time_s"] = wall;
+  s["initialization"] = "ground truth pose and velocity at the first frame";
+  nlohmann::json failed = nlohmann::json::array();
+  std::map<std::string, Cell> pooled;
+  for (const BenchRow& r : rows) {
+    if (!r.ok) {
+      failed.push_back({{"drive", r.drive}, {"method", r.method}, {"run", r.run}, {"error", r.error}});
+    } else {
+      pooled[r.method].add(r.metrics);
+    }
+  }
+  for (const auto& [method, c] : pooled) {
+    const auto mean = [](double sum, double n) { return n > 0 ? nlohmann::json(sum / n) : nlohmann::json(); };
+    s["pooled"][method] = {{"runs", c.runs},
+                           {"frames", c.frames},
+                           {"paper_100m_pairs", c.paper_pairs},
+                           {"paper_100m_trans_pct", mean(c.paper_t, c.paper_pairs)},
+                           {"paper_100m_rot_deg_per_m", mean(c.paper_r, c.paper_pairs)},
+                           {"kitti_devkit_pairs", c.dev_pairs},
+                           {"kitti_devkit_trans_pct", mean(c.dev_t, c.dev_pairs)},
+                           {"kitti_devkit_rot_deg_per_m", mean(c.dev_r, c.dev_pairs)}};
+  }
+  s["failed"] = failed;
+  s["paper"] = {{"trans_pct_baseline", 7.19}, {"trans_pct_proposed", 5.63}, {"rot_deg_per_m", 0.0045}};
+  io::writeTextAtomic((dir / "summary.json").string(), s.dump(2) + "\n");
+  if (!args.quiet) std::printf("%s", table.c_str());
+  std::printf("fcvio bench: %zu tasks (%zu failed) in %.1f s; output %s\n", rows.size(), failed.size(),
+              wall, args.out_dir.c_str());
+  for (const auto& f : failed) {
+    std::fprintf(stderr, "fcvio: error: %s %s run %d: %s\n", f["drive"].get<std::string>().c_str(),
+                 f["method"].get<std::string>().c_str(), f["run"].get<int>(),
+                 f["error"].get<std::string>().c_str());
+  }
+  std::fflush(stdout);
+  return failed.empty() ? 0 : 1;
+}
+
+CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
+  CLI::App* b = app.add_subcommand(
+      "bench", "Monte Carlo benchmark over KITTI raw drives: every (drive, method, run) in "
+               "parallel; writes results.csv, table.md (the paper's Table I) and summary.json");
+  b->add_option("--path", a.path, "KITTI raw root (holds <date>/<date>_drive_NNNN_sync/)")->required();
+  b->add_option("--drives", a.drives, "all, paper (the paper's 16 drives) or a comma-separated list")
+      ->capture_default_str();
+  b->add_option("--runs", a.runs, "Monte Carlo runs per drive and method")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  b->add_option("--methods", a.methods, "Comma-separated methods: fcvio, baseline")->capture_default_str();
+  b->add_option("--features", a.features, "Feature source: sim (semi-synthetic)")->capture_default_str();
+  b->add_option("--camera", a.camera, "KITTI rectified camera: 0 or 2")
+      ->check(CLI::IsMember({0, 2}))
+      ->capture_default_str();
+  b->add_option("--jobs,-j", a.jobs, "Worker threads (0: hardware concurrency)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  b->add_option("--config", a.config_path, "YAML config applied before each method");
+  b->add_option("--out", a.out_dir, "Output directory")->required();
+  b->add_flag("--quiet,-q", a.quiet, "No progress display and no table on stdout");
+  return b;
+}
+
+}  // namespace fcvio::app

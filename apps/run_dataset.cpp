@@ -1,0 +1,117 @@
+// `fcvio run --dataset kitti|euroc`.
+
+#include "run_dataset.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/datasets/euroc.hpp"
+#include "fcvio/datasets/kitti_raw.hpp"
+#include "fcvio/io/config.hpp"
+#include "fcvio/io/text_file.hpp"
+#include "fcvio/runner/outputs.hpp"
+#include "fcvio/runner/run_recording.hpp"
+#include "progress.hpp"
+
+namespace fcvio::app {
+
+bool isRecordedDataset(const std::string& dataset) {
+  return dataset == "kitti" || dataset == "euroc";
+}
+
+void addRunRecordingOptions(CLI::App* cmd, RunRecordingArgs& args) {
+  cmd->add_option("--path", args.path,
+                  "Recorded dataset: KITTI raw root (holds <date>/) or EuRoC sequence folder "
+                  "(holds mav0/)");
+  cmd->add_option("--drive", args.drive, "KITTI drive, e.g. 2011_09_26_drive_0005");
+  cmd->add_option("--camera", args.camera, "KITTI rectified camera: 0 (grey left) or 2 (colour left)")
+      ->check(CLI::IsMember({0, 2}))
+      ->capture_default_str();
+  cmd->add_option("--groundtruth", args.groundtruth,
+                  "EuRoC: TUM ground-truth file replacing state_groundtruth_estimate0");
+  cmd->add_option("--features", args.features,
+                  "Feature source: sim (semi-synthetic: simulated features along the real "
+                  "motion, real IMU plus noise); images is not implemented yet")
+      ->capture_default_str();
+  cmd->add_option("--method", args.method, "Method: fcvio or baseline (Hu & Chen)")
+      ->capture_default_str();
+  cmd->add_option("--runs", args.runs, "Monte Carlo runs (seeds derived from drive and run)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+datasets::Recording loadRecording(const std::string& dataset, const std::string& path,
+                                  const std::string& drive, int camera,
+                                  const std::string& groundtruth) {
+  if (path.empty()) throw Error("--dataset " + dataset + " needs --path");
+  if (dataset == "kitti") {
+    if (drive.empty()) throw Error("--dataset kitti needs --drive (e.g. 2011_09_26_drive_0005)");
+    datasets::KittiRawOptions o;
+    o.root = path;
+    o.drive = drive;
+    o.camera = camera;
+    return datasets::loadKittiRaw(o);
+  }
+  if (dataset == "euroc") {
+    datasets::EurocOptions o;
+    o.path = path;
+    o.groundtruth = groundtruth;
+    return datasets::loadEuroc(o);
+  }
+  throw Error("--dataset '" + dataset + "' is not supported; supported datasets: sim, kitti, euroc");
+}
+
+int runRecordingCommand(const RunRecordingArgs& args) {
+  io::Config base = args.config_path.empty() ? io::defaultConfig() : io::loadConfig(args.config_path);
+  runner::applyMethod(base, args.method);
+  if (args.features == "images") {
+    throw Error("--features images: the image front-end is not implemented yet (issue 5)");
+  }
+  if (args.features != "sim") throw Error("unknown --features '" + args.features + "'; known: sim");
+  if (args.runs < 1) throw Error("--runs must be >= 1");
+  runner::prepareOutputDirectory(args.out_dir);  // fail before loading
+  const datasets::Recording rec =
+      loadRecording(args.dataset, args.path, args.drive, args.camera, args.groundtruth);
+  for (const std::string& w : rec.warnings) std::fprintf(stderr, "fcvio: warning: %s\n", w.c_str());
+
+  nlohmann::json runs = nlohmann::json::array();
+  for (int k = 0; k < args.runs; ++k) {
+    runner::RecordingRunOptions options;
+    options.dataset = args.dataset;
+    options.method = args.method;
+    options.features = args.features;
+    options.run = k;
+    ProgressPrinter progress = ProgressPrinter::forStderr();
+    if (!args.quiet) options.progress = [&progress](const runner::Progress& p) { progress(p); };
+    const runner::RunResult r = runner::runRecording(base, rec, options);
+    progress.finish();
+    const std::string dir = args.runs > 1
+                                ? (std::filesystem::path(args.out_dir) / ("run_" + std::to_string(k))).string()
+                                : args.out_dir;
+    runner::writeRunOutputs(dir, r);
+    const runner::RunMetrics& m = r.metrics;
+    std::printf("fcvio run %s %s, method %s, run %d: %d frames, path %.1f m\n", args.dataset.c_str(),
+                rec.name.c_str(), args.method.c_str(), k, m.frames, m.path_length_m);
+    std::printf("  paper 100 m         %.2f %%, %.3f 1e-2 deg/m (%d pairs)\n", m.paper100_trans_pct,
+                100 * m.paper100_rot_deg_per_m, m.paper100_pairs);
+    std::printf("  KITTI devkit        %.2f %%, %.3f 1e-2 deg/m (%d pairs)\n", m.devkit_trans_pct,
+                100 * m.devkit_rot_deg_per_m, m.devkit_pairs);
+    std::printf("  ATE RMSE (SE3)      %.3f m, final drift %.2f %%, IMU-only drift %.2f %%\n",
+                m.ate_rmse_m, m.final_drift_pct, m.imu_only_final_drift_pct);
+    std::printf("  output              %s\n", dir.c_str());
+    std::fflush(stdout);
+    runs.push_back(nlohmann::json::parse(runner::metricsJson(r)));
+  }
+  if (args.runs > 1) {
+    nlohmann::json s;
+    s["recording"] = rec.name;
+    s["method"] = args.method;
+    s["runs"] = runs;
+    io::writeTextAtomic((std::filesystem::path(args.out_dir) / "summary.json").string(), s.dump(2) + "\n");
+  }
+  return 0;
+}
+
+}  // namespace fcvio::app

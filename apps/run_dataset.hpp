@@ -1,0 +1,44 @@
+#pragma once
+// `fcvio run --dataset kitti|euroc`: runs on recorded datasets
+// (runner::runRecording), writing the usual run outputs (runner/outputs.hpp)
+// into --out DIR, or DIR/run_k/ (k = 0..N-1) and DIR/summary.json when
+// --runs N > 1. Errors throw fcvio::Error (main prints them, exit 1).
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "fcvio/datasets/recording.hpp"
+
+namespace fcvio::app {
+
+struct RunRecordingArgs {
+  std::string dataset;          ///< "kitti" | "euroc"
+  std::string path;             ///< KITTI raw root (holds <date>/) or EuRoC sequence folder
+  std::string drive;            ///< KITTI drive, e.g. 2011_09_26_drive_0005
+  int camera = 0;               ///< KITTI rectified camera 0 or 2
+  std::string groundtruth;      ///< EuRoC: optional TUM ground-truth file
+  std::string features = "sim";
+  std::string method = "fcvio";
+  int runs = 1;
+  std::string config_path;      ///< optional YAML config ("" = defaults)
+  std::string out_dir;
+  bool quiet = false;
+};
+
+/// True for the datasets runRecordingCommand handles (kitti, euroc).
+bool isRecordedDataset(const std::string& dataset);
+
+/// Adds --path, --drive, --camera, --groundtruth, --features, --method and
+/// --runs to `run_cmd` (dataset, config, out and quiet are the caller's).
+void addRunRecordingOptions(CLI::App* run_cmd, RunRecordingArgs& args);
+
+/// Loads a KITTI raw drive (root, drive, camera) or an EuRoC sequence (path,
+/// groundtruth). Throws fcvio::Error for an unknown dataset or a bad folder.
+datasets::Recording loadRecording(const std::string& dataset, const std::string& path,
+                                  const std::string& drive, int camera,
+                                  const std::string& groundtruth);
+
+/// The whole command; returns the exit status (0).
+int runRecordingCommand(const RunRecordingArgs& args);
+
+}  // namespace fcvio::app

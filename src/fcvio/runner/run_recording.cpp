@@ -1,0 +1,149 @@
+// runRecording (semi-synthetic runs on recorded drives) and the method registry.
+
+#include "fcvio/runner/run_recording.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/sim/imu_synth.hpp"
+#include "fcvio/sim/pose_spline.hpp"
+#include "fcvio/sim/simulator.hpp"
+
+namespace fcvio::runner {
+namespace {
+
+constexpr const char* kInitialization = "ground truth pose and velocity at the first frame";
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+}  // namespace
+
+std::uint64_t recordingRunSeed(const std::string& name, int run) {
+  const std::string key = name + "#" + std::to_string(run);
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bit
+  for (const char c : key) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return (h ^ (h >> 40)) & ((std::uint64_t{1} << 40) - 1);
+}
+
+const std::vector<std::string>& knownMethods() {
+  static const std::vector<std::string> names{"fcvio", "baseline"};
+  return names;
+}
+
+void applyMethod(io::Config& config, const std::string& name) {
+  if (name == "fcvio") return;  // the default measurement (null-space model)
+  if (name == "baseline") {     // Hu & Chen, = config/baseline-hu-chen.yaml
+    config.filter.measurement.model = "transfer";
+    config.filter.measurement.track_decimation = 1;
+    config.filter.measurement.pixel_sigma = 1.41;
+    config.filter.ransac.points_per_hypothesis = 1;
+    return;
+  }
+  throw Error("unknown method '" + name + "'; known methods: " + joined(knownMethods()));
+}
+
+RunResult runRecording(const io::Config& config_in, const datasets::Recording& rec,
+                       const RecordingRunOptions& options) {
+  if (options.features == "images") {
+    throw Error("--features images: the image front-end is not implemented yet (issue 5); "
+                "use --features sim");
+  }
+  if (options.features != "sim") {
+    throw Error("unknown features mode '" + options.features + "'; known: sim, images");
+  }
+  if (options.run < 0) throw Error("run index must be >= 0");
+  if (rec.gt_T_w_i.size() != rec.frame_times.size() || rec.gt_v_w.size() != rec.frame_times.size()) {
+    throw Error("recording '" + rec.name +
+                "' has no ground truth at every frame; the semi-synthetic mode needs it");
+  }
+  const std::size_t first = rec.first_valid_frame;
+  if (rec.frame_times.size() < first + 2) {
+    throw Error("recording '" + rec.name + "' has " +
+                std::to_string(rec.frame_times.size() - std::min(first, rec.frame_times.size())) +
+                " usable frames; at least 2 are needed");
+  }
+  const std::size_t n = rec.frame_times.size() - first;
+
+  RunResult result;
+  const std::uint64_t seed = recordingRunSeed(rec.name, options.run);
+  result.config = config_in;
+  applySeed(result.config, seed);
+  io::Config& config = result.config;
+
+  // The rig is the recording's; config.camera is made to describe it too, so
+  // config.yaml holds what was used.
+  const filter::Rig rig{rec.camera, rec.T_i_c};
+  config.camera.projection.setZero();
+  config.camera.projection.leftCols<3>() = rec.camera.K;
+  config.camera.width = rec.camera.width;
+  config.camera.height = rec.camera.height;
+  config.camera.T_cam_imu = rec.T_i_c.inverse().matrix();
+
+  // Virtual clock: frame k at t0 + k * dt, dt near the recording's mean period.
+  const TimestampNs t0 = rec.frame_times[first];
+  const double mean_rate =
+      static_cast<double>(n - 1) / nsToSeconds(rec.frame_times.back() - t0);
+  config.sim.camera.rate_hz = std::clamp(mean_rate, 1.0, 100.0);
+  config.sim.imu.rate_hz = 10.0;  // the simulated IMU is not used: cheapest rate
+  const TimestampNs dt = sim::periodNs(config.sim.camera.rate_hz);
+  std::vector<StampedPose> knots;
+  knots.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    knots.push_back({t0 + static_cast<TimestampNs>(k) * dt, rec.gt_T_w_i[first + k].pose});
+  }
+  const auto t_sim = std::chrono::steady_clock::now();
+  const sim::PoseSplineTrajectory trajectory(knots);
+  sim::SimulatedDataset data = sim::simulate(config.sim, trajectory, rig.camera, rig.T_i_c);
+  result.sim_wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_sim).count();
+  if (data.frames.size() != n) {
+    throw Error("semi-synthetic features: the simulator made " + std::to_string(data.frames.size()) +
+                " frames for " + std::to_string(n) + " recorded frames");
+  }
+
+  // Real frame times, real ground truth (zero biases: the recording has none).
+  std::vector<FrameTruth> truth;
+  truth.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    data.frames[k].t_ns = rec.frame_times[first + k];
+    FrameTruth gt;
+    gt.T_w_i = rec.gt_T_w_i[first + k].pose;
+    gt.v_w = rec.gt_v_w[first + k];
+    truth.push_back(gt);
+  }
+
+  // The recorded IMU plus injected noise, seeded by (recording, run).
+  datasets::ImuNoiseInjection noise = options.imu_noise;
+  noise.seed = seed * 16 + 10;
+  const std::vector<ImuSample> imu = datasets::injectImuNoise(rec.imu, noise);
+
+  RecordingInfo info;
+  info.dataset = options.dataset;
+  info.recording = rec.name;
+  info.method = options.method;
+  info.features = options.features;
+  info.run = options.run;
+  info.run_seed = seed;
+  info.imu_noise_seed = noise.seed;
+  info.imu_noise_accel_sigma_mps2 = noise.accel_sigma_mps2;
+  info.imu_noise_gyro_sigma_dps = noise.gyro_sigma_dps;
+  info.imu_noise_enabled = noise.enabled;
+  info.first_frame = static_cast<int>(first);
+  info.initialization = kInitialization;
+  info.warnings = rec.warnings;
+  result.recording = std::move(info);
+  result.seed = seed;
+
+  runFilterOverFrames(rig, data.frames, imu, truth, options.progress, result);
+  return result;
+}
+
+}  // namespace fcvio::runner

@@ -1,0 +1,64 @@
+#pragma once
+// Runs on recorded datasets (KITTI raw, EuRoC) and the method registry.
+//
+// Semi-synthetic mode (features = "sim", the only one for now): the
+// recording's real ground-truth motion (gt_T_w_i through a
+// sim::PoseSplineTrajectory) and its real recorded IMU with injected white
+// noise (datasets::injectImuNoise, the paper's 0.25 m/s^2 and 0.26 deg/s by
+// default); the features come from sim::simulate along that trajectory with
+// the recording's camera and T_i_c (only its frames are used, not its IMU).
+// The simulator makes frames at a fixed rate, so the spline is built on a
+// virtual clock where frame k sits at t0 + k * dt: the camera is at the
+// recorded pose of frame k exactly, and the features are re-stamped with the
+// real frame time. Every seed is derived from (recording name, run) alone, so
+// every method of one run sees identical features and IMU noise. The filter
+// starts from the ground truth pose and velocity at the first frame, biases
+// zero.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fcvio/datasets/imu_noise.hpp"
+#include "fcvio/datasets/recording.hpp"
+#include "fcvio/io/config.hpp"
+#include "fcvio/runner/run.hpp"
+
+namespace fcvio::runner {
+
+struct RecordingRunOptions {
+  std::string dataset = "kitti";  ///< recorded in metrics.json
+  std::string method = "fcvio";   ///< recorded in metrics.json (applyMethod is the caller's)
+  std::string features = "sim";   ///< "sim"; "images" is not implemented yet (issue 5)
+  int run = 0;                    ///< Monte Carlo run index, >= 0
+  /// Noise added to the recorded IMU; its seed is replaced by the one derived
+  /// from (recording, run).
+  datasets::ImuNoiseInjection imu_noise;
+  std::function<void(const Progress&)> progress;  ///< may be empty
+};
+
+/// The seed of run `run` of recording `name` (FNV-1a of "name#run", 40 bits):
+/// applySeed(config, it) sets the simulator and RANSAC streams, and the
+/// injected IMU noise uses it * 16 + 10.
+std::uint64_t recordingRunSeed(const std::string& name, int run);
+
+/// See the file comment. Throws fcvio::Error: unknown or unimplemented
+/// features mode, no ground truth, fewer than 2 frames, filter input errors.
+RunResult runRecording(const io::Config& config, const datasets::Recording& recording,
+                       const RecordingRunOptions& options = {});
+
+/// Method names, in registry order: "fcvio", "baseline".
+const std::vector<std::string>& knownMethods();
+
+/// Sets the filter options of a method on `config` (its sim section is left
+/// alone, so the features stay identical across methods):
+///   fcvio     the default measurement (null-space model), unchanged;
+///   baseline  Hu & Chen: filter.measurement.model = transfer,
+///             track_decimation = 1, pixel_sigma = 1.41,
+///             filter.ransac.points_per_hypothesis = 1
+///             (= config/baseline-hu-chen.yaml).
+/// Throws fcvio::Error listing the known names for any other name.
+void applyMethod(io::Config& config, const std::string& name);
+
+}  // namespace fcvio::runner

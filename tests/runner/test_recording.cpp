@@ -1,0 +1,156 @@
+// runRecording on a real KITTI raw drive in semi-synthetic mode (skipped
+// without /work/shared/data), and the method registry's errors.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/datasets/kitti_raw.hpp"
+#include "fcvio/io/config.hpp"
+#include "fcvio/runner/outputs.hpp"
+#include "fcvio/runner/run_recording.hpp"
+#include "test_support.hpp"
+
+namespace fcvio::runner {
+namespace {
+
+const std::filesystem::path kRaw = std::filesystem::path(FCVIO_SHARED_DATA) / "kitti_raw";
+
+#define REQUIRE_KITTI()                                                                    \
+  if (!std::filesystem::is_directory(kRaw / "2011_09_26" / "2011_09_26_drive_0005_sync")) \
+  GTEST_SKIP() << "no KITTI raw drive 2011_09_26_drive_0005 under " << kRaw.string()
+
+const datasets::Recording& drive0005() {
+  static const datasets::Recording rec = [] {
+    datasets::KittiRawOptions o;
+    o.root = kRaw.string();
+    o.drive = "2011_09_26_drive_0005";
+    return datasets::loadKittiRaw(o);
+  }();
+  return rec;
+}
+
+RunResult runMethod(const std::string& method, int run) {
+  io::Config c = io::defaultConfig();
+  applyMethod(c, method);
+  RecordingRunOptions o;
+  o.method = method;
+  o.run = run;
+  return runRecording(c, drive0005(), o);
+}
+
+TEST(Methods, RegistryAndErrors) {
+  io::Config c = io::defaultConfig();
+  applyMethod(c, "fcvio");
+  EXPECT_TRUE(c == io::defaultConfig());
+  applyMethod(c, "baseline");
+  EXPECT_EQ(c.filter.measurement.model, "transfer");
+  EXPECT_EQ(c.filter.measurement.track_decimation, 1);
+  EXPECT_DOUBLE_EQ(c.filter.measurement.pixel_sigma, 1.41);
+  EXPECT_EQ(c.filter.ransac.points_per_hypothesis, 1);
+  for (const std::string& d : io::diffConfig(c, io::defaultConfig())) EXPECT_EQ(d.rfind("filter.", 0), 0u) << d;
+  // The same as the shipped baseline config file.
+  const io::Config file = io::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/baseline-hu-chen.yaml");
+  EXPECT_TRUE(io::diffConfig(c, file).empty());
+  try {
+    applyMethod(c, "orb");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("unknown method 'orb'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("fcvio, baseline"), std::string::npos) << msg;
+  }
+}
+
+TEST(RunRecording, ImagesModeIsAClearError) {
+  datasets::Recording empty;
+  RecordingRunOptions o;
+  o.features = "images";
+  try {
+    runRecording(io::defaultConfig(), empty, o);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not implemented yet (issue 5)"), std::string::npos) << e.what();
+  }
+  o.features = "sim";
+  EXPECT_THROW(runRecording(io::defaultConfig(), empty, o), Error);  // no frames, no ground truth
+}
+
+TEST(RunRecording, SeedsDependOnDriveAndRunOnly) {
+  EXPECT_EQ(recordingRunSeed("a", 0), recordingRunSeed("a", 0));
+  EXPECT_NE(recordingRunSeed("a", 0), recordingRunSeed("a", 1));
+  EXPECT_NE(recordingRunSeed("a", 0), recordingRunSeed("b", 0));
+  EXPECT_LT(recordingRunSeed("a", 7), std::uint64_t{1} << 40);
+}
+
+TEST(RunRecording, KittiSemiSyntheticWritesEverythingDeterministically) {
+  REQUIRE_KITTI();
+  const datasets::Recording& rec = drive0005();
+  const RunResult a = runMethod("fcvio", 0);
+  ASSERT_EQ(a.frames.size(), rec.frame_times.size());
+  for (std::size_t k = 0; k < a.frames.size(); ++k) {
+    EXPECT_EQ(a.frames[k].t_ns, rec.frame_times[k]);
+    EXPECT_LT((a.frames[k].T_w_i_gt.p - rec.gt_T_w_i[k].pose.p).norm(), 1e-12);
+  }
+  EXPECT_GT(a.metrics.path_length_m, 20.0);
+  EXPECT_GT(a.metrics.frames_vision, 0);
+  EXPECT_TRUE(std::isfinite(a.metrics.ate_rmse_m));
+
+  test::TempDir tmp;
+  writeRunOutputs(tmp.str("a"), a);
+  for (const char* f : {"trajectory_kitti.txt", "trajectory_tum.txt", "groundtruth_kitti.txt",
+                        "groundtruth_tum.txt", "frames.csv", "metrics.json", "config.yaml"}) {
+    EXPECT_TRUE(std::filesystem::is_regular_file(tmp.path() / "a" / f)) << f;
+  }
+  const nlohmann::json j = nlohmann::json::parse(test::readFile(tmp.path() / "a" / "metrics.json"));
+  EXPECT_EQ(j["initialization"], "ground truth pose and velocity at the first frame");
+  EXPECT_EQ(j["method"], "fcvio");
+  EXPECT_EQ(j["features"], "sim");
+  EXPECT_EQ(j["imu_noise"]["accel_sigma_mps2"], 0.25);
+  EXPECT_EQ(j["imu_noise"]["gyro_sigma_dps"], 0.26);
+  for (const char* key : {"paper_100m_trans_pct", "kitti_devkit_pairs", "ate_rmse_m", "rpe_trans_rmse_m",
+                          "final_drift_pct", "imu_only_final_drift_pct", "speed_err_rms_mps"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  // The effective config reproduces the rig.
+  const filter::Rig rig = io::loadConfig(tmp.str("a/config.yaml")).camera.toRig();
+  EXPECT_LT((rig.camera.K - rec.camera.K).norm(), 1e-9);
+  EXPECT_LT((rig.T_i_c.p - rec.T_i_c.p).norm(), 1e-9);
+
+  // Same seed: identical outputs (timing aside).
+  const RunResult b = runMethod("fcvio", 0);
+  writeRunOutputs(tmp.str("b"), b);
+  for (const char* f : {"trajectory_kitti.txt", "frames.csv", "config.yaml"}) {
+    EXPECT_EQ(test::readFile(tmp.path() / "a" / f), test::readFile(tmp.path() / "b" / f)) << f;
+  }
+  EXPECT_EQ(a.metrics.ate_rmse_m, b.metrics.ate_rmse_m);
+  EXPECT_EQ(a.metrics.final_drift_pct, b.metrics.final_drift_pct);
+}
+
+TEST(RunRecording, BothMethodsOfARunSeeTheSameFeatures) {
+  REQUIRE_KITTI();
+  const RunResult f = runMethod("fcvio", 1);
+  const RunResult b = runMethod("baseline", 1);
+  const RunResult other = runMethod("fcvio", 2);
+  ASSERT_EQ(f.frames.size(), b.frames.size());
+  // The methods differ in filter.* only; another run differs in the sim seeds.
+  for (const std::string& d : io::diffConfig(f.config, b.config)) EXPECT_EQ(d.rfind("filter.", 0), 0u) << d;
+  bool sim_differs = false;
+  for (const std::string& d : io::diffConfig(f.config, other.config)) sim_differs |= d.rfind("sim.", 0) == 0;
+  EXPECT_TRUE(sim_differs);
+  int differ = 0;
+  for (std::size_t k = 0; k < f.frames.size(); ++k) {
+    EXPECT_EQ(f.frames[k].report.features_in_frame, b.frames[k].report.features_in_frame) << k;
+    differ += f.frames[k].T_w_c_est.p != b.frames[k].T_w_c_est.p;
+  }
+  EXPECT_GT(differ, 0);  // the methods differ
+  // IMU-only dead reckoning depends on the injected noise only: same per run.
+  EXPECT_EQ(f.metrics.imu_only_end_error_m, b.metrics.imu_only_end_error_m);
+  EXPECT_NE(f.metrics.imu_only_end_error_m, other.metrics.imu_only_end_error_m);
+}
+
+}  // namespace
+}  // namespace fcvio::runner
