@@ -8,7 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -219,8 +221,16 @@ std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std:
     out += "\n|---|---:|";
     for (std::size_t i = 0; i < 2 * methods.size(); ++i) out += "---:|";
     out += "\n";
-    const auto row = [&](const std::string& name, int frames, const auto& cellOf) {
+    const std::size_t ncols = 2 * methods.size();
+    std::vector<double> col_sum(ncols, 0.0);
+    std::vector<int> col_n(ncols, 0);
+    const auto printRow = [&](const std::string& name, int frames, const std::vector<double>& vals) {
       out += "| " + name + " | " + (frames > 0 ? std::to_string(frames) : "-") + " |";
+      for (const double v : vals) out += " " + fixed(v, 2) + " |";
+      out += "\n";
+    };
+    const auto row = [&](const std::string& name, int frames, const auto& cellOf, bool per_drive) {
+      std::vector<double> vals;
       for (int pass = 0; pass < 2; ++pass) {
         for (const std::string& m : methods) {
           const Cell* c = cellOf(m);
@@ -230,10 +240,14 @@ std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std:
             v = pass == 0 ? 100.0 * (devkit ? c->dev_r : c->paper_r) / pairs
                           : (devkit ? c->dev_t : c->paper_t) / pairs;
           }
-          out += " " + fixed(v, 2) + " |";
+          if (per_drive && std::isfinite(v)) {
+            col_sum[vals.size()] += v;
+            ++col_n[vals.size()];
+          }
+          vals.push_back(v);
         }
       }
-      out += "\n";
+      printRow(name, frames, vals);
     };
     int total_frames = 0;
     for (const std::string& d : drives) {
@@ -242,17 +256,23 @@ std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std:
       row(d, f == drive_frames.end() ? 0 : f->second, [&](const std::string& m) -> const Cell* {
         const auto it = cells.find({d, m});
         return it == cells.end() ? nullptr : &it->second;
-      });
+      }, true);
     }
     row("All", total_frames, [&](const std::string& m) -> const Cell* {
       const auto it = all.find(m);
       return it == all.end() ? nullptr : &it->second;
-    });
+    }, false);
+    std::vector<double> means(ncols, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t i = 0; i < ncols; ++i) {
+      if (col_n[i] > 0) means[i] = col_sum[i] / col_n[i];
+    }
+    printRow("Mean of drives", total_frames, means);
     out += "\n";
   };
   out += "## Semi-synthetic KITTI raw benchmark\n\n"
          "Rotation in 1e-2 deg/m, translation in %, averaged over the runs of each drive "
-         "(every segment pair weighted equally); \"All\" pools every pair of every drive. "
+         "(every segment pair weighted equally); \"All\" pools every pair of every drive, "
+         "\"Mean of drives\" is the plain mean of the drive rows. "
          "Whole drives, ground truth from OXTS, initialised from the ground truth pose and "
          "velocity at the first frame.\n\n";
   table("Paper protocol: 100 m from every frame", false);
