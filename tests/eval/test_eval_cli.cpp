@@ -46,6 +46,8 @@ bool contains(const std::string& s, const std::string& what) {
 
 TEST(CliEval, KittiReferenceReproducesTheDevkit) {
   FCVIO_REQUIRE_FILE(reference("KITTI_00_gt.txt"));
+  FCVIO_REQUIRE_FILE(reference("KITTI_00_ORB.txt"));
+  FCVIO_REQUIRE_FILE(reference("KITTI_00_SPTAM.txt"));
   const fcvio::test::TempDir tmp;
   const Outcome o = runApp(tmp, "eval --gt '" + reference("KITTI_00_gt.txt") + "' --est '" +
                                     reference("KITTI_00_ORB.txt") + "' --json '" +
@@ -72,6 +74,7 @@ TEST(CliEval, KittiReferenceReproducesTheDevkit) {
 
 TEST(CliEval, TumReferenceIsAssociatedByTime) {
   FCVIO_REQUIRE_FILE(reference("V101_gt.txt"));
+  FCVIO_REQUIRE_FILE(reference("V101_openvins.txt"));
   const fcvio::test::TempDir tmp;
   const Outcome o = runApp(tmp, "eval --gt '" + reference("V101_gt.txt") + "' --est '" +
                                     reference("V101_openvins.txt") + "' --json '" +
