@@ -16,7 +16,9 @@
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run.hpp"
 #include "fcvio/runner/version.hpp"
+#include "bench.hpp"
 #include "eval_command.hpp"
+#include "run_dataset.hpp"
 #include "fcvio/sim/sim_params.hpp"
 #include "progress.hpp"
 
@@ -100,8 +102,10 @@ int runDemo(const RunArgs& args, fcvio::app::ProgressPrinter& progress) {
 
 int runDataset(const RunArgs& args, fcvio::app::ProgressPrinter& progress) {
   if (args.dataset != "sim") {
-    throw UsageError("--dataset '" + args.dataset + "' is not supported; supported datasets: sim");
+    throw UsageError("--dataset '" + args.dataset +
+                     "' is not supported; supported datasets: sim, kitti, euroc");
   }
+  if (args.config_path.empty()) throw UsageError("--dataset sim needs --config");
   const fcvio::io::Config config = fcvio::io::loadConfig(args.config_path);
   return runPipeline("fcvio run", config, args, progress);
 }
@@ -145,15 +149,18 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand(
       "run", "Run the filter on a dataset described by a config file, write the output files "
              "and print a summary");
-  run->add_option("--dataset", run_args.dataset, "Dataset kind; supported: sim (simulator "
-                                                 "driven by the config's sim section)")
+  run->add_option("--dataset", run_args.dataset,
+                  "Dataset kind: sim (simulator driven by the config's sim section), kitti "
+                  "(KITTI raw drive: --path ROOT --drive NAME) or euroc (--path DIR)")
       ->required();
   run->add_option("--config", run_args.config_path,
                   "YAML config file (see `fcvio config --print-defaults`); unknown keys, wrong "
-                  "types and out-of-range values are errors")
-      ->required();
+                  "types and out-of-range values are errors; required for sim, optional "
+                  "(defaults) for kitti and euroc");
   run->add_option("--out", run_args.out_dir, "Output directory")->required();
   addCommonOptions(run, run_args);
+  fcvio::app::RunRecordingArgs rec_args;
+  fcvio::app::addRunRecordingOptions(run, rec_args);
 
   bool print_defaults = false;
   CLI::App* config = app.add_subcommand("config", "Configuration utilities");
@@ -186,6 +193,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   eval->add_option("--json", eval_args.json_path, "Also write the metrics as JSON to this file");
 
+  fcvio::app::BenchArgs bench_args;
+  CLI::App* bench = fcvio::app::registerBenchCommand(app, bench_args);
+
   app.footer(kFooter);  // after the subcommands, which would otherwise inherit it
   try {
     app.parse(argc, argv);
@@ -198,7 +208,16 @@ int main(int argc, char** argv) {
   fcvio::app::ProgressPrinter progress = fcvio::app::ProgressPrinter::forStderr();
   try {
     if (demo->parsed()) return runDemo(demo_args, progress);
+    if (run->parsed() && fcvio::app::isRecordedDataset(run_args.dataset)) {
+      if (run_args.seed) throw UsageError("--seed: runs on recorded data are seeded by drive and run");
+      rec_args.dataset = run_args.dataset;
+      rec_args.out_dir = run_args.out_dir;
+      rec_args.config_path = run_args.config_path;
+      rec_args.quiet = run_args.quiet;
+      return fcvio::app::runRecordingCommand(rec_args);
+    }
     if (run->parsed()) return runDataset(run_args, progress);
+    if (bench->parsed()) return fcvio::app::benchCommand(bench_args);
     if (eval->parsed()) return fcvio::app::runEval(eval_args);
     if (config->parsed()) {
       if (!print_defaults) throw UsageError("config: nothing to do; use --print-defaults");
