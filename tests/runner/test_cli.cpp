@@ -58,9 +58,9 @@ TEST(Cli, MissingConfigFileExitsOne) {
 
 TEST(Cli, UnsupportedDatasetIsAUsageError) {
   const fcvio::test::TempDir tmp;
-  const Outcome o = runApp(tmp, "run --dataset kitti --config x.yaml --out o");
+  const Outcome o = runApp(tmp, "run --dataset tartanair --config x.yaml --out o");
   EXPECT_EQ(o.exit_code, 2);
-  EXPECT_NE(o.err.find("supported datasets: sim"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("supported datasets: sim, kitti, euroc"), std::string::npos) << o.err;
   EXPECT_EQ(lineCount(o.err), 1) << o.err;
 }
 
