@@ -12,23 +12,8 @@
 
 namespace {
 
-struct Outcome {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-/// Runs `fcvio ARGS`, capturing stdout and stderr into files of `tmp`.
-Outcome runApp(const fcvio::test::TempDir& tmp, const std::string& args) {
-  const std::string out = tmp.str("stdout.txt"), err = tmp.str("stderr.txt");
-  const std::string cmd = std::string("'") + FCVIO_APP_PATH + "' " + args + " >'" + out +
-                          "' 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  Outcome o;
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = fcvio::test::readFile(out);
-  o.err = fcvio::test::readFile(err);
-  return o;
-}
+using fcvio::test::Outcome;
+using fcvio::test::runApp;
 
 int lineCount(const std::string& s) {
   int n = 0;

@@ -3,6 +3,9 @@
 // whole-file reads.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <unistd.h>
 
 #include <filesystem>
@@ -42,5 +45,26 @@ inline std::string readFile(const std::filesystem::path& p) {
   s << in.rdbuf();
   return s.str();
 }
+
+#ifdef FCVIO_APP_PATH
+/// Exit code and captured output of the fcvio binary run as a child process.
+struct Outcome {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+/// Runs `fcvio ARGS` (FCVIO_APP_PATH), capturing stdout and stderr into files of `tmp`.
+inline Outcome runApp(const TempDir& tmp, const std::string& args) {
+  const std::string out = tmp.str("stdout.txt"), err = tmp.str("stderr.txt");
+  const std::string cmd = std::string("'") + FCVIO_APP_PATH + "' " + args + " >'" + out +
+                          "' 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  Outcome o;
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.out = readFile(out);
+  o.err = readFile(err);
+  return o;
+}
+#endif
 
 }  // namespace fcvio::test
