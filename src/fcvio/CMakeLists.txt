@@ -20,5 +20,5 @@ target_include_directories(fcvio_runner PUBLIC ${PROJECT_BINARY_DIR}/generated)
 # datasets: several readers developed side by side, one file set each.
 file(GLOB FCVIO_DATASETS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/datasets/*.cpp)
 if(FCVIO_DATASETS_SOURCES)
-  fcvio_module(datasets SOURCES ${FCVIO_DATASETS_SOURCES} DEPS fcvio::geometry fcvio::io)
+  fcvio_module(datasets SOURCES ${FCVIO_DATASETS_SOURCES} DEPS fcvio::geometry fcvio::io opencv_imgcodecs)
 endif()

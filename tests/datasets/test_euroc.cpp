@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -67,7 +70,9 @@ class EurocTest : public ::testing::Test {
     for (int k = 0; k < 10; ++k) {
       const TimestampNs t = kT0 + k * 50 * kMs;
       cam << t << "," << t << ".png\r\n";
-      writeFile(mav0 / "cam0" / "data" / (std::to_string(t) + ".png"), "");
+      // A real (tiny) PNG: the reader checks that every listed image decodes.
+      fs::create_directories(mav0 / "cam0" / "data");
+      cv::imwrite((mav0 / "cam0" / "data" / (std::to_string(t) + ".png")).string(), cv::Mat(4, 4, CV_8UC1, cv::Scalar(0)));
     }
     writeFile(mav0 / "cam0" / "data.csv", cam.str());
     writeFile(mav0 / "cam0" / "sensor.yaml",
@@ -213,6 +218,11 @@ TEST_F(EurocTest, MissingFilesNameThePath) {
   const std::string image = (seq / "mav0/cam0/data" / (std::to_string(kT0 + 100 * kMs) + ".png")).string();
   fs::remove(image);
   expectError(seq.string(), image);
+  std::ofstream(image).close();  // zero-size image
+  expectError(seq.string(), image + ": the image file is empty");
+  std::ofstream(image) << "not a png";  // text where a PNG belongs
+  expectError(seq.string(), image + ": cannot be decoded");
+  fs::remove(image);
   for (const char* f : {"mav0/imu0/sensor.yaml", "mav0/imu0/data.csv", "mav0/cam0/sensor.yaml", "mav0/cam0/data.csv"}) {
     fs::remove(seq / f);
     expectError(seq.string(), (seq / f).string());

@@ -1,4 +1,5 @@
 #include "fcvio/datasets/euroc.hpp"
+#include "fcvio/datasets/image_check.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -323,6 +324,7 @@ Recording loadEuroc(const EurocOptions& options) {
     if (!gt.empty() && f.t_ns > gt.back().t_ns) { ++after; continue; }
     const fs::path image = cam_dir / "data" / f.filename;
     if (!fs::exists(image)) throw Error(cam_csv + ": image '" + image.string() + "' does not exist");
+    checkReadableImage(image.string(), cam_csv);
     rec.frame_times.push_back(f.t_ns);
     rec.image_paths.push_back(image.string());
     if (!gt.empty()) {

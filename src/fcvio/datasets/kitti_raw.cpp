@@ -1,4 +1,5 @@
 #include "fcvio/datasets/kitti_raw.hpp"
+#include "fcvio/datasets/image_check.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -197,6 +198,7 @@ Images readImages(const fs::path& cam_dir, std::size_t n_oxts, const std::string
     if (im.paths.size() != n_oxts)
       throw Error(data.string() + ": " + std::to_string(im.paths.size()) + " images (*.png) but " + oxts_ts_path +
                   " has " + std::to_string(n_oxts) + " OXTS packets");
+    for (const auto& p : im.paths) checkReadableImage(p, "");
   }
   return im;
 }
