@@ -13,7 +13,7 @@ fcvio_module(filter SOURCES filter/window_state.cpp filter/window_manifold.cpp f
   filter/trifocal_measurement.cpp filter/vision_update.cpp filter/vio_filter.cpp
   DEPS fcvio::imu fcvio::geometry)
 fcvio_module(sim SOURCES sim/trajectory.cpp sim/pose_spline.cpp sim/imu_synth.cpp sim/road_path.cpp sim/scene.cpp sim/traffic.cpp sim/camera_sim.cpp sim/bucketing.cpp sim/simulator.cpp DEPS fcvio::geometry)
-fcvio_module(runner SOURCES runner/run.cpp runner/run_recording.cpp runner/outputs.cpp DEPS fcvio::filter fcvio::sim fcvio::io fcvio::eval fcvio::datasets nlohmann_json::nlohmann_json)
+fcvio_module(runner SOURCES runner/run.cpp runner/run_recording.cpp runner/methods.cpp runner/outputs.cpp DEPS fcvio::filter fcvio::sim fcvio::io fcvio::eval fcvio::datasets nlohmann_json::nlohmann_json)
 # The version header is generated from the project version, so the two cannot disagree.
 configure_file(runner/version.hpp.in ${PROJECT_BINARY_DIR}/generated/fcvio/runner/version.hpp @ONLY)
 target_include_directories(fcvio_runner PUBLIC ${PROJECT_BINARY_DIR}/generated)

@@ -1,4 +1,4 @@
-// runRecording (semi-synthetic runs on recorded drives) and the method registry.
+// runRecording: semi-synthetic runs on recorded drives.
 
 #include "fcvio/runner/run_recording.hpp"
 
@@ -15,12 +15,6 @@ namespace {
 
 constexpr const char* kInitialization = "ground truth pose and velocity at the first frame";
 
-std::string joined(const std::vector<std::string>& names) {
-  std::string s;
-  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
 }  // namespace
 
 std::uint64_t recordingRunSeed(const std::string& name, int run) {
@@ -31,23 +25,6 @@ std::uint64_t recordingRunSeed(const std::string& name, int run) {
     h *= 1099511628211ull;
   }
   return (h ^ (h >> 40)) & ((std::uint64_t{1} << 40) - 1);
-}
-
-const std::vector<std::string>& knownMethods() {
-  static const std::vector<std::string> names{"fcvio", "baseline"};
-  return names;
-}
-
-void applyMethod(io::Config& config, const std::string& name) {
-  if (name == "fcvio") return;  // the default measurement (null-space model)
-  if (name == "baseline") {     // Hu & Chen, = config/baseline-hu-chen.yaml
-    config.filter.measurement.model = "transfer";
-    config.filter.measurement.track_decimation = 1;
-    config.filter.measurement.pixel_sigma = 1.41;
-    config.filter.ransac.points_per_hypothesis = 1;
-    return;
-  }
-  throw Error("unknown method '" + name + "'; known methods: " + joined(knownMethods()));
 }
 
 RunResult runRecording(const io::Config& config_in, const datasets::Recording& rec,

@@ -23,6 +23,7 @@
 #include "fcvio/datasets/imu_noise.hpp"
 #include "fcvio/datasets/recording.hpp"
 #include "fcvio/io/config.hpp"
+#include "fcvio/runner/methods.hpp"
 #include "fcvio/runner/run.hpp"
 
 namespace fcvio::runner {
@@ -48,17 +49,5 @@ std::uint64_t recordingRunSeed(const std::string& name, int run);
 RunResult runRecording(const io::Config& config, const datasets::Recording& recording,
                        const RecordingRunOptions& options = {});
 
-/// Method names, in registry order: "fcvio", "baseline".
-const std::vector<std::string>& knownMethods();
-
-/// Sets the filter options of a method on `config` (its sim section is left
-/// alone, so the features stay identical across methods):
-///   fcvio     the default measurement (null-space model), unchanged;
-///   baseline  Hu & Chen: filter.measurement.model = transfer,
-///             track_decimation = 1, pixel_sigma = 1.41,
-///             filter.ransac.points_per_hypothesis = 1
-///             (= config/baseline-hu-chen.yaml).
-/// Throws fcvio::Error listing the known names for any other name.
-void applyMethod(io::Config& config, const std::string& name);
 
 }  // namespace fcvio::runner
