@@ -10,3 +10,5 @@ filter:
     pixel_sigma: 1.41   # Hu & Chen's code: variance 2 px^2 on the transferred point
   ransac:
     points_per_hypothesis: 1
+  confidence:
+    mapping: none       # uniform noise: no feature confidence

@@ -72,6 +72,10 @@ filter:
     # (windows that share pixels make the filter overconfident); 1 = every window (the paper);
     # integer [1, 10]
     track_decimation: 3
+    # add two epipolar rows per feature (Sampson distance x3-x2 and x2-x1, px, observed 0), as the
+    # baseline's public code does; they share pixels with the main rows (correlation ignored); true
+    # or false
+    epipolar_rows: false
 
   # outlier rejection with the predicted state
   ransac:
@@ -86,6 +90,10 @@ filter:
     threshold_px: 5
     # seed of the hypothesis sampler (the same seed, the same run); integer >= 0
     seed: 1
+    # local optimisation: re-estimate from all inliers of the best hypothesis and re-classify, up to
+    # this many rounds (0 = plain RANSAC as in the paper; the same for every method); integer [0,
+    # 10]
+    refine_rounds: 2
 
   # zero-velocity update at standstill
   standstill:
@@ -122,6 +130,25 @@ filter:
     accel_bias_sigma_mps2: 0.05
     # initial gyroscope bias std, rad/s; > 0; range [1e-09, 1]
     gyro_bias_sigma_radps: 0.002
+
+  # feature confidence (Lee & Yoon): noise of features near the focus of expansion
+  confidence:
+    # feature confidence c = tau * angle(motion, bearing) into the noise variance: none = uniform;
+    # intent = clamp((sin c_ref / sin c)^2, 1, max_noise_scale), noise grows as confidence falls;
+    # literal = the paper's R_m = max(c, literal_floor) R (low confidence, small noise); one of:
+    # none, intent, literal
+    mapping: intent
+    # intent: confidence c_ref (rad) from which the noise is not scaled; range [0.001,
+    # 1.5707963267948966]
+    reference_angle_rad: 0.35
+    # intent: largest factor on the noise variance (features at the focus of expansion); range [1,
+    # 1e+06]
+    max_noise_scale: 10
+    # literal: smallest factor on the noise variance (keeps R positive definite); range [1e-06, 1]
+    literal_floor: 0.05
+    # below this speed the direction of motion is undefined: every feature gets factor 1, m/s; range
+    # [1e-06, 100]
+    min_speed_mps: 0.5
 
 # street-driving simulator (fcvio::sim)
 sim:

@@ -10,7 +10,7 @@ fcvio_module(io SOURCES io/yaml_reader.cpp io/format.cpp io/config_visitors.cpp 
 fcvio_module(imu SOURCES imu/propagation.cpp DEPS fcvio::geometry)
 fcvio_module(eval SOURCES eval/alignment.cpp eval/metrics.cpp eval/kitti_odometry.cpp eval/association.cpp eval/evaluate.cpp DEPS fcvio::core)
 fcvio_module(filter SOURCES filter/window_state.cpp filter/window_manifold.cpp filter/unscented.cpp
-  filter/trifocal_measurement.cpp filter/vision_update.cpp filter/vio_filter.cpp
+  filter/trifocal_measurement.cpp filter/confidence.cpp filter/vision_update.cpp filter/vio_filter.cpp
   DEPS fcvio::imu fcvio::geometry)
 fcvio_module(sim SOURCES sim/trajectory.cpp sim/pose_spline.cpp sim/imu_synth.cpp sim/road_path.cpp sim/scene.cpp sim/traffic.cpp sim/camera_sim.cpp sim/bucketing.cpp sim/simulator.cpp DEPS fcvio::geometry)
 fcvio_module(runner SOURCES runner/run.cpp runner/run_recording.cpp runner/methods.cpp runner/outputs.cpp DEPS fcvio::filter fcvio::sim fcvio::io fcvio::eval fcvio::datasets nlohmann_json::nlohmann_json)

@@ -75,7 +75,8 @@ namespace {
 struct NeesSummary {
   double mean_final = 0.0, mean_time_avg = 0.0, mean_drift_pct = 0.0;
 };
-NeesSummary neesOverSeeds(const std::string& model, int decimation, int seeds, double pixel_sigma = 1.5) {
+NeesSummary neesOverSeeds(const std::string& model, int decimation, int seeds, double pixel_sigma = 1.5,
+                          const std::string& confidence = "intent") {
   NeesSummary s;
   for (int seed = 1; seed <= seeds; ++seed) {
     io::Config c = io::defaultConfig();
@@ -86,6 +87,7 @@ NeesSummary neesOverSeeds(const std::string& model, int decimation, int seeds, d
     c.filter.measurement.model = model;
     c.filter.measurement.track_decimation = decimation;
     c.filter.measurement.pixel_sigma = pixel_sigma;
+    c.filter.confidence.mapping = confidence;
     // The filter's model of the sensors equals the simulation's: no bias walk.
     c.filter.imu.accel_bias_random_walk = 1e-6;
     c.filter.imu.gyro_bias_random_walk = 1e-8;
@@ -103,8 +105,11 @@ TEST(EndToEnd, FilterIsConsistentOverTwentySeeds) {
   // equals the simulation's. The mean of 20 final-pose NEES (6 dof) must lie in
   // the 95 % interval of the mean of 20 chi-square(6). Measured: 4.83
   // (interval [4.58, 7.61]); slightly conservative. The paper's transfer model
-  // gives 670 (overconfident by two orders of magnitude).
-  const NeesSummary s = neesOverSeeds("nullspace", 3, 20, 1.0);
+  // gives 670 (overconfident by two orders of magnitude). Confidence off: the
+  // intent mapping inflates the noise of features near the focus of expansion
+  // beyond the simulated 1 px on purpose, which makes the filter conservative
+  // (measured 3.84 with it).
+  const NeesSummary s = neesOverSeeds("nullspace", 3, 20, 1.0, "none");
   const auto [lo, hi] = chiSquareMeanInterval95(20, 6);
   std::printf("NEES over 20 seeds: final %.2f (time-averaged %.2f), interval [%.2f, %.2f], drift %.2f %%\n",
               s.mean_final, s.mean_time_avg, lo, hi, s.mean_drift_pct);

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -61,7 +63,53 @@ TEST(Methods, RegistryAndErrors) {
   } catch (const Error& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("unknown method 'orb'"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("fcvio, baseline"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("fcvio, baseline, proposed, proposed-literal"), std::string::npos) << msg;
+  }
+}
+
+TEST(Methods, ProposedDiffersFromBaselineOnlyInRansacAndConfidence) {
+  io::Config base = io::defaultConfig();
+  applyMethod(base, "baseline");
+  EXPECT_EQ(base.filter.confidence.mapping, "none");
+  EXPECT_FALSE(base.filter.measurement.epipolar_rows);
+  for (const char* name : {"proposed", "proposed-literal"}) {
+    io::Config c = io::defaultConfig();
+    applyMethod(c, name);
+    EXPECT_EQ(c.filter.ransac.points_per_hypothesis, 3) << name;
+    EXPECT_EQ(c.filter.confidence.mapping, std::string(name) == "proposed" ? "intent" : "literal");
+    std::vector<std::string> d = io::diffConfig(c, base);
+    std::sort(d.begin(), d.end());
+    ASSERT_EQ(d.size(), 2u) << name;
+    EXPECT_EQ(d[0].rfind("filter.confidence.mapping", 0), 0u) << d[0];
+    EXPECT_EQ(d[1].rfind("filter.ransac.points_per_hypothesis", 0), 0u) << d[1];
+  }
+  // = the shipped config file of the paper's method.
+  io::Config proposed = io::defaultConfig();
+  applyMethod(proposed, "proposed");
+  EXPECT_TRUE(io::diffConfig(proposed, io::loadConfig(std::string(FCVIO_SOURCE_DIR) +
+                                                      "/config/proposed-lee-yoon.yaml")).empty());
+}
+
+TEST(Methods, ModifiersBuildTheAblationGrid) {
+  io::Config c = io::defaultConfig();
+  applyMethod(c, "baseline+ransac3+conf-literal+epipolar");
+  EXPECT_EQ(c.filter.ransac.points_per_hypothesis, 3);
+  EXPECT_EQ(c.filter.confidence.mapping, "literal");
+  EXPECT_TRUE(c.filter.measurement.epipolar_rows);
+  EXPECT_EQ(c.filter.measurement.model, "transfer");
+  io::Config p = io::defaultConfig();
+  applyMethod(p, "proposed+ransac1+conf-none");
+  io::Config b = io::defaultConfig();
+  applyMethod(b, "baseline");
+  EXPECT_TRUE(io::diffConfig(p, b).empty());  // modifiers undo the proposed switches
+  for (const char* bad : {"baseline+", "baseline+ransac4", "+ransac3", "proposed++epipolar"}) {
+    io::Config x = io::defaultConfig();
+    try {
+      applyMethod(x, bad);
+      FAIL() << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
   }
 }
 

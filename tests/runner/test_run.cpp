@@ -99,7 +99,7 @@ TEST(RunSimulated, WritesAllFilesWithValidMetrics) {
   const std::string dir = tmp.str("nested/out");  // created if missing
   writeRunOutputs(dir, shortRun());
   for (const char* f : {"trajectory_kitti.txt", "trajectory_tum.txt", "groundtruth_kitti.txt",
-                        "groundtruth_tum.txt", "frames.csv", "metrics.json", "config.yaml"}) {
+                        "groundtruth_tum.txt", "frames.csv", "features.csv", "metrics.json", "config.yaml"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(std::filesystem::path(dir) / f)) << f;
   }
   const std::size_t n = shortRun().frames.size();
@@ -118,7 +118,15 @@ TEST(RunSimulated, WritesAllFilesWithValidMetrics) {
   ASSERT_EQ(csv.size(), n + 1);
   EXPECT_EQ(csv.front(),
             "t_s,kind,features,three_view,usable,inliers,rejected,median_flow_px,"
-            "speed_est_mps,speed_gt_mps,speed_err_mps,pos_err_m,nees_pose,note");
+            "speed_est_mps,speed_gt_mps,speed_err_mps,pos_err_m,nees_pose,note,tau,accel_norm_mps2,"
+            "gyro_norm_dps,v_cam_x_mps,v_cam_y_mps,v_cam_z_mps");
+  // features.csv: one row per feature per frame, every feature of every frame.
+  const auto feats = lines(test::readFile(std::filesystem::path(dir) / "features.csv"));
+  EXPECT_EQ(feats.front(), "frame,t_s,track_id,u_px,v_px,confidence,noise_scale,status");
+  std::size_t expected_rows = 1;
+  for (const auto& f : shortRun().frames) expected_rows += f.report.features.size();
+  EXPECT_EQ(feats.size(), expected_rows);
+  EXPECT_GT(expected_rows, n);
   EXPECT_EQ(csv[1].rfind("0.000000000,initialized,", 0), 0u) << csv[1];
 
   const auto j = nlohmann::json::parse(test::readFile(std::filesystem::path(dir) / "metrics.json"));

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "fcvio/filter/confidence.hpp"
 #include "fcvio/imu/imu_params.hpp"
 
 namespace fcvio::filter {
@@ -34,6 +35,10 @@ struct MeasurementParams {
   /// 3 (default): every pixel enters exactly one window (measurements of consecutive windows
   /// independent, which keeps the filter consistent); 1: every window, as in the paper.
   int track_decimation = 3;
+  /// Append two epipolar rows per feature (x3-x2 and x2-x1, Sampson distance in px,
+  /// observed 0, the feature's pixel variance), as the baseline's public code does.
+  /// They share pixels with the main rows; the correlation is ignored, as there.
+  bool epipolar_rows = false;
 };
 
 /// Outlier rejection with the predicted state.
@@ -43,6 +48,9 @@ struct RansacParams {
   int hypotheses = 40;             ///< number of hypotheses per frame
   double threshold_px = 5.0;       ///< inlier threshold theta on the transfer error, px
   std::uint64_t seed = 1;          ///< seed of the hypothesis sampler (the same seed, the same run)
+  /// Local optimisation rounds: re-estimate from all inliers of the best
+  /// hypothesis and re-classify (0: plain RANSAC, as Hu & Chen and the paper).
+  int refine_rounds = 2;
 };
 
 /// Zero-velocity update when the image and the filter agree that the car stands.
@@ -73,6 +81,7 @@ struct FilterParams {
   RansacParams ransac;
   StandstillParams standstill;
   PriorParams prior;
+  ConfidenceParams confidence;
 };
 
 }  // namespace fcvio::filter

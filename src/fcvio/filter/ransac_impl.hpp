@@ -78,6 +78,47 @@ std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacPara
     errors_at(&step.dx, errors);
     score(errors);
   }
+
+  // Local optimisation: a hypothesis from k features carries their noise; the
+  // update from ALL its inliers is better, and re-classifying at that mean
+  // recovers inliers the k-feature hypothesis misjudged. Kept only if it does
+  // not lose support (the scoring rule above decides).
+  for (int round = 0; round < params.refine_rounds && best_count >= k && best_count > 0; ++round) {
+    std::vector<int> in;
+    for (int m = 0; m < M; ++m)
+      if (best[static_cast<std::size_t>(m)]) in.push_back(m);
+    const int n = static_cast<int>(in.size());
+    Eigen::MatrixXd Zs(D * n, n_sigma);
+    Eigen::VectorXd zs(D * n), rs(D * n);
+    bool diagonal = true;
+    for (int s = 0; s < n; ++s) {
+      const int m = in[static_cast<std::size_t>(s)];
+      Zs.middleRows(D * s, D) = pb.Z->middleRows(D * m, D);
+      zs.segment(D * s, D) = pb.z->segment(D * m, D);
+      if (pb.noise_blocks != nullptr) {
+        const Eigen::MatrixXd& B = (*pb.noise_blocks)[static_cast<std::size_t>(m)];
+        rs.segment(D * s, D) = B.diagonal();
+        diagonal = diagonal && (B - Eigen::MatrixXd(B.diagonal().asDiagonal())).isZero(0.0);
+      } else {
+        rs.segment(D * s, D).setConstant((*pb.noise_var)[static_cast<std::size_t>(m)]);
+      }
+    }
+    KalmanStep step;
+    bool ok = false;
+    if (diagonal) {
+      ok = unscentedKalmanStepDiagonal(*pb.deltas, Zs, zs, rs, *pb.weights, *pb.P, &step, nullptr);
+    } else {
+      Eigen::MatrixXd Rs = Eigen::MatrixXd::Zero(D * n, D * n);
+      for (int s = 0; s < n; ++s)
+        Rs.block(D * s, D * s, D, D) = (*pb.noise_blocks)[static_cast<std::size_t>(in[static_cast<std::size_t>(s)])];
+      ok = unscentedKalmanStep(*pb.deltas, Zs, zs, Rs, *pb.weights, *pb.P, &step, nullptr);
+    }
+    if (!ok) break;
+    const int before = best_count;
+    errors_at(&step.dx, errors);
+    score(errors);
+    if (best_count == before) break;  // converged (or the refinement did not help)
+  }
   return best;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/filter/vision_update.hpp"
@@ -42,6 +43,17 @@ VioFilter::VioFilter(const FilterParams& params, const Rig& rig)
   if (!(kErrorDim + weights_.lambda > 0.0)) {
     throw Error("ukf: alpha^2 (L + kappa) must be positive (L = 27)");
   }
+  try {
+    validate(params.confidence);
+  } catch (const std::invalid_argument& e) {
+    throw Error(std::string("filter.") + e.what());
+  }
+}
+
+Eigen::Vector3d VioFilter::cameraVelocity() const {
+  const Eigen::Vector3d omega_i = last_imu_.gyro_i - x_.bg;
+  const Eigen::Vector3d v_i = x_.q1_w.conjugate() * x_.v_w + omega_i.cross(rig_.T_i_c.p);
+  return rig_.T_i_c.q.conjugate() * v_i;
 }
 
 void VioFilter::initialize(const InitialState& init, const FrameObservations& first_frame,
@@ -174,10 +186,32 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
   predict(imu, frame.t_ns);
   ++frames_seen_;
 
-  // 2. Three-view tracks and the image motion between the two newest frames.
-  std::vector<ThreeViewFeature> tracks;
-  std::vector<double> flow;
+  // 2. Confidence of every feature from the predicted motion.
+  report.v_c = cameraVelocity();
+  report.accel_norm_mps2 = last_imu_.accel_i.norm();
+  report.gyro_norm_radps = last_imu_.gyro_i.norm();
+  report.tau = forwardMotionRatio(report.v_c.norm(), report.gyro_norm_radps);
+  const Eigen::Matrix3d K_inv = rig_.camera.K.inverse();
+  report.features.reserve(frame.features.size());
   for (const auto& f : frame.features) {
+    FeatureReport fr;
+    fr.track_id = f.track_id;
+    fr.pixel = f.pixel;
+    if (f.pixel.allFinite()) {
+      const FeatureConfidence c =
+          featureConfidence(report.v_c, K_inv * f.pixel.homogeneous(), report.gyro_norm_radps, params_.confidence);
+      fr.confidence = c.confidence;
+      fr.noise_scale = c.noise_scale;
+    }
+    report.features.push_back(fr);
+  }
+
+  // 3. Three-view tracks and the image motion between the two newest frames.
+  std::vector<ThreeViewFeature> tracks;
+  std::vector<std::size_t> track_feature;  // index into frame.features
+  std::vector<double> flow;
+  for (std::size_t fi = 0; fi < frame.features.size(); ++fi) {
+    const auto& f = frame.features[fi];
     if (!f.pixel.allFinite()) continue;
     const auto it2 = obs2_.find(f.track_id);
     if (it2 == obs2_.end()) continue;
@@ -187,6 +221,7 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
     const int dec = std::max(1, params_.measurement.track_decimation);
     if (dec > 1 && (f.track_id + static_cast<std::uint64_t>(frames_seen_)) % static_cast<std::uint64_t>(dec) != 0) continue;
     tracks.push_back({f.track_id, it3->second, it2->second, f.pixel});
+    track_feature.push_back(fi);
   }
   report.three_view_tracks = static_cast<int>(tracks.size());
   auto median = [](std::vector<double>& v) {
@@ -215,7 +250,7 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
       if (f.pixel.allFinite()) obs2_[f.track_id] = f.pixel;
   };
 
-  // 3. Standstill: the image does not move and the filter is slow.
+  // 4. Standstill: the image does not move and the filter is slow.
   const auto& ss = params_.standstill;
   if (ss.enabled && static_cast<int>(radial.size()) >= ss.min_features &&
       report.median_flow_px < ss.max_median_flow_px &&
@@ -226,7 +261,7 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
     return report;
   }
 
-  // 4. Vision update once the window holds three real frames with a baseline.
+  // 5. Vision update once the window holds three real frames with a baseline.
   if (frames_seen_ < 3) {
     report.note = "window not full";
   } else if ((x_.p2_w - x_.p3_w).norm() < params_.measurement.min_baseline_m) {
@@ -234,8 +269,9 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
   } else if (static_cast<int>(tracks.size()) < params_.measurement.min_features) {
     report.note = "too few three-view tracks";
   } else {
-    std::vector<double> variance(tracks.size(),
-                                 params_.measurement.pixel_sigma * params_.measurement.pixel_sigma);
+    const double var0 = params_.measurement.pixel_sigma * params_.measurement.pixel_sigma;
+    std::vector<double> variance(tracks.size(), var0);
+    for (std::size_t t = 0; t < tracks.size(); ++t) variance[t] = var0 * report.features[track_feature[t]].noise_scale;
     if (noise_model_) noise_model_(x_, last_imu_, tracks, variance);
     VisionUpdateInput in{&x_, &P_, &rig_.camera, &rig_.T_i_c, &tracks, &variance};
     VisionUpdateResult res = visionUpdate(in, params_, weights_, rng_);
@@ -243,6 +279,9 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
     report.inliers = res.inliers;
     report.rejected = res.usable - res.inliers + res.gated;
     report.rms_innovation_px = res.rms_innovation_px;
+    for (std::size_t t = 0; t < tracks.size() && t < res.use.size(); ++t) {
+      report.features[track_feature[t]].use = res.use[t];
+    }
     if (res.applied) {
       x_ = res.posterior;
       P_ = res.P_post;

@@ -16,6 +16,7 @@
 #include "fcvio/filter/filter_params.hpp"
 #include "fcvio/filter/trifocal_measurement.hpp"
 #include "fcvio/filter/unscented.hpp"
+#include "fcvio/filter/vision_update.hpp"
 #include "fcvio/filter/window_state.hpp"
 #include "fcvio/geometry/camera.hpp"
 
@@ -44,6 +45,18 @@ enum class UpdateKind {
 };
 const char* toString(UpdateKind kind);
 
+/// One feature of a frame as the filter saw it (for features.csv and the
+/// confidence figures).
+struct FeatureReport {
+  std::uint64_t track_id = 0;
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  double confidence = 0.0;   ///< c = tau * angle (confidence.hpp); 0 when undefined
+  double noise_scale = 1.0;  ///< factor applied to its measurement noise variance
+  /// unused: not in the update (not seen in three frames, decimated, degenerate,
+  /// or no update this frame); rejected: prior gate or RANSAC; inlier: used.
+  FeatureUse use = FeatureUse::kUnused;
+};
+
 /// What happened in one frame; the app logs it per frame.
 struct FrameReport {
   TimestampNs t_ns = 0;
@@ -57,6 +70,12 @@ struct FrameReport {
   double radial_flow_px = 0;  ///< median motion away from the image centre, oldest to newest frame
   double rms_innovation_px = 0;
   std::string note;           ///< why a frame coasted or was rejected
+  // Motion cues of the confidence (predicted state, newest IMU sample):
+  double tau = 0.0;                                    ///< forward motion ratio
+  double accel_norm_mps2 = 0.0;                        ///< |accelerometer| of the newest sample
+  double gyro_norm_radps = 0.0;                        ///< |gyroscope| of the newest sample
+  Eigen::Vector3d v_c = Eigen::Vector3d::Zero();       ///< camera velocity in the newest camera frame, m/s
+  std::vector<FeatureReport> features;                 ///< every feature of the frame, in input order
 };
 
 class VioFilter {
@@ -82,9 +101,9 @@ class VioFilter {
   const Rig& rig() const { return rig_; }
   const FilterParams& params() const { return params_; }
 
-  /// Measurement noise model: fills the x1 noise variance (px^2 per axis) of
-  /// every three-view feature from the prior. Default: pixel_sigma^2 for all.
-  /// The confidence weighting of the paper plugs in here.
+  /// Optional extra noise model: gets the x1 noise variance (px^2 per axis) of
+  /// every three-view feature, already pixel_sigma^2 times the confidence
+  /// factor of params.confidence, and may change it (tests, experiments).
   using NoiseModel = std::function<void(const WindowState& prior, const ImuSample& last_imu,
                                         const std::vector<ThreeViewFeature>& features,
                                         std::vector<double>& variance_px2)>;
@@ -106,6 +125,9 @@ class VioFilter {
   NoiseModel noise_model_;
 
   void predict(std::span<const ImuSample> imu, TimestampNs t_new_ns);
+  /// Camera velocity in the newest camera frame from the predicted state and
+  /// the newest gyro sample (lever arm included).
+  Eigen::Vector3d cameraVelocity() const;
   bool standstillUpdate(FrameReport& report);
 };
 

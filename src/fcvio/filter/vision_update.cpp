@@ -30,6 +30,7 @@ struct FeatureMeas {
   PreparedFeature pf;              ///< transfer models
   Eigen::Vector3d X3;              ///< nullspace: the point in camera 3, from the prior mean
   Eigen::Matrix<double, 6, 3> A;   ///< nullspace: orthonormal left null space of the point Jacobian
+  Eigen::Matrix<double, 6, 1> obs; ///< observed x3, x2, x1 (px)
   Eigen::VectorXd z;               ///< observed (D)
   Eigen::MatrixXd R;               ///< noise (D x D)
 };
@@ -101,7 +102,32 @@ bool triangulate(const geometry::PinholeCamera& cam, const WindowCameras& c,
   return X->allFinite() && Hf->allFinite();
 }
 
+/// Signed Sampson distance (px) of the pixel pair (xa in camera a, xb in
+/// camera b) to the epipolar geometry X_b = R X_a + t; F = K^-T [t]x R K^-1.
+/// Invariant to the scale of t, so a small baseline does not shrink it.
+bool sampsonDistance(const Eigen::Matrix3d& K_inv, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                     const Eigen::Vector2d& xa, const Eigen::Vector2d& xb, double* r) {
+  Eigen::Matrix3d tx;
+  tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+  const Eigen::Matrix3d F = K_inv.transpose() * tx * R * K_inv;
+  const Eigen::Vector3d ha = xa.homogeneous(), hb = xb.homogeneous();
+  const Eigen::Vector3d Fa = F * ha, Fb = F.transpose() * hb;
+  const double den = std::sqrt(Fa.head<2>().squaredNorm() + Fb.head<2>().squaredNorm());
+  if (!(den > 0.0)) return false;
+  *r = hb.dot(Fa) / den;
+  return std::isfinite(*r);
+}
+
 }  // namespace
+
+const char* toString(FeatureUse use) {
+  switch (use) {
+    case FeatureUse::kUnused: return "unused";
+    case FeatureUse::kRejected: return "rejected";
+    case FeatureUse::kInlier: return "inlier";
+  }
+  return "unknown";
+}
 
 VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams& params,
                                 const SigmaWeights& weights, std::mt19937_64& rng) {
@@ -109,20 +135,51 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
   const auto& features = *in.features;
   const auto& camera = *in.camera;
   const Model model = parseModel(params.measurement.model);
-  const int D = model == Model::kNullspace ? 3 : 2;
+  // Rows per feature: the model's main rows (whose norm is the RANSAC error),
+  // then the optional epipolar rows.
+  const int D_main = model == Model::kNullspace ? 3 : 2;
+  const bool epipolar = params.measurement.epipolar_rows;
+  const int D = D_main + (epipolar ? 2 : 0);
   out.inlier_mask.assign(features.size(), false);
+  out.use.assign(features.size(), FeatureUse::kUnused);
+  const Eigen::Matrix3d K_inv = camera.K.inverse();
 
   auto predict = [&](const WindowCameras& cams, const FeatureMeas& fm, Eigen::VectorXd* y) {
+    y->resize(D);
     if (model == Model::kNullspace) {
       Eigen::Matrix<double, 6, 1> px;
       if (!project3(camera, cams, fm.X3, &px)) return false;
-      *y = fm.A.transpose() * px;
-      return true;
+      y->head<3>() = fm.A.transpose() * px;
+    } else {
+      Eigen::Vector2d px;
+      if (predictPixel(camera, cams, fm.pf, &px) != GeometryStatus::kOk) return false;
+      y->head<2>() = px;
     }
-    Eigen::Vector2d px;
-    if (predictPixel(camera, cams, fm.pf, &px) != GeometryStatus::kOk) return false;
-    *y = px;
+    if (epipolar) {
+      // 3 -> 2 and 2 -> 1 (X_1 = R12 X_2 + t12).
+      const Eigen::Matrix3d R12 = cams.cam1.R * cams.cam2.R.transpose();
+      const Eigen::Vector3d t12 = cams.cam1.t - R12 * cams.cam2.t;
+      double r32 = 0.0, r21 = 0.0;
+      if (!sampsonDistance(K_inv, cams.cam2.R, cams.cam2.t, fm.obs.segment<2>(0), fm.obs.segment<2>(2), &r32) ||
+          !sampsonDistance(K_inv, R12, t12, fm.obs.segment<2>(2), fm.obs.segment<2>(4), &r21)) {
+        return false;
+      }
+      (*y)(D_main) = r32;
+      (*y)(D_main + 1) = r21;
+    }
     return true;
+  };
+  // Appends the epipolar observations (0) and noise to a prepared feature.
+  auto finishMeas = [&](FeatureMeas& fm, double var) {
+    if (!epipolar) return;
+    Eigen::VectorXd z(D);
+    z.head(D_main) = fm.z;
+    z.tail<2>().setZero();
+    Eigen::MatrixXd R = Eigen::MatrixXd::Zero(D, D);
+    R.topLeftCorner(D_main, D_main) = fm.R;
+    R(D_main, D_main) = R(D_main + 1, D_main + 1) = var;
+    fm.z = std::move(z);
+    fm.R = std::move(R);
   };
 
   // 1. Prepare at the prior mean (l2, or the triangulated point and its null
@@ -135,10 +192,10 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
     fm.feature_index = i;
     const double var = (*in.noise_var_px2)[i];
     const auto& f = features[i];
+    if (!f.x1_px.allFinite() || !f.x2_px.allFinite() || !f.x3_px.allFinite()) continue;
+    fm.obs << f.x3_px, f.x2_px, f.x1_px;
     if (model == Model::kNullspace) {
-      if (!f.x1_px.allFinite() || !f.x2_px.allFinite() || !f.x3_px.allFinite()) continue;
-      Eigen::Matrix<double, 6, 1> obs;
-      obs << f.x3_px, f.x2_px, f.x1_px;
+      const Eigen::Matrix<double, 6, 1>& obs = fm.obs;
       Eigen::Matrix<double, 6, 3> Hf;
       if (!triangulate(camera, prior_cams, obs, &fm.X3, &Hf)) continue;
       const Eigen::HouseholderQR<Eigen::Matrix<double, 6, 3>> qr(Hf);
@@ -173,10 +230,12 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
         if (!ok) continue;
       }
     }
+    finishMeas(fm, var);
     Eigen::VectorXd y0;
     if (!predict(prior_cams, fm, &y0)) continue;
-    if ((y0 - fm.z).norm() > params.measurement.max_prior_error_px) {
+    if ((y0 - fm.z).head(D_main).norm() > params.measurement.max_prior_error_px) {
       ++out.gated;
+      out.use[i] = FeatureUse::kRejected;
       continue;
     }
     prepared.push_back(std::move(fm));
@@ -233,15 +292,19 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
       Eigen::VectorXd yy;
       for (int m = 0; m < M; ++m) {
         const auto& fm = usable[static_cast<std::size_t>(m)];
-        err[static_cast<std::size_t>(m)] =
-            predict(cams, fm, &yy) ? (yy - fm.z).norm() : std::numeric_limits<double>::infinity();
+        err[static_cast<std::size_t>(m)] = predict(cams, fm, &yy)
+                                               ? (yy - fm.z).head(D_main).norm()
+                                               : std::numeric_limits<double>::infinity();
       }
     };
     inlier = ransacWithPrediction(pb, params.ransac, rng, errors_at);
   }
   std::vector<int> idx;
-  for (int m = 0; m < M; ++m)
-    if (inlier[static_cast<std::size_t>(m)]) idx.push_back(m);
+  for (int m = 0; m < M; ++m) {
+    const bool in_set = inlier[static_cast<std::size_t>(m)];
+    if (in_set) idx.push_back(m);
+    out.use[usable[static_cast<std::size_t>(m)].feature_index] = in_set ? FeatureUse::kInlier : FeatureUse::kRejected;
+  }
   const int n_in = static_cast<int>(idx.size());
   out.inliers = n_in;
   if (n_in < params.measurement.min_features) {
@@ -265,7 +328,7 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
     const Eigen::MatrixXd& B = blocks[static_cast<std::size_t>(m)];
     ri.segment(D * s, D) = B.diagonal();
     diagonal = diagonal && (B - Eigen::MatrixXd(B.diagonal().asDiagonal())).isZero(0.0);
-    sq += (Z.middleRows(D * m, D).col(0) - z.segment(D * m, D)).squaredNorm();
+    sq += (Z.middleRows(D * m, D_main).col(0) - z.segment(D * m, D_main)).squaredNorm();
     out.inlier_mask[usable[static_cast<std::size_t>(m)].feature_index] = true;
   }
   out.rms_innovation_px = std::sqrt(sq / n_in);

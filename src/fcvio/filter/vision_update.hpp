@@ -3,6 +3,7 @@
 // prior), 2. transfer every feature through every sigma point, 3. RANSAC with
 // the predicted state, 4. the unscented update with all inliers.
 
+#include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
@@ -25,6 +26,14 @@ struct VisionUpdateInput {
   const std::vector<double>* noise_var_px2 = nullptr;
 };
 
+/// What became of one three-view feature in the update.
+enum class FeatureUse : std::uint8_t {
+  kUnused,    ///< degenerate geometry (or not finite): not measured
+  kRejected,  ///< dropped by the prior gate or by RANSAC
+  kInlier,    ///< used in the final update
+};
+const char* toString(FeatureUse use);
+
 struct VisionUpdateResult {
   bool applied = false;
   WindowState posterior;
@@ -33,6 +42,7 @@ struct VisionUpdateResult {
   int gated = 0;                    ///< dropped: prior transfer error above max_prior_error_px
   int inliers = 0;
   std::vector<bool> inlier_mask;    ///< parallel to the input features
+  std::vector<FeatureUse> use;      ///< parallel to the input features
   double rms_innovation_px = 0.0;   ///< of the inliers against the prior
   double nis = 0.0;
   std::string note;

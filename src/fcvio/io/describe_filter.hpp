@@ -58,6 +58,9 @@ void describe(V& v, MeasurementParams& p) {
   v.field("track_decimation", p.track_decimation, 1, 10,
           "use a track only in every n-th window, so that a pixel enters at most one window when n = 3 "
           "(windows that share pixels make the filter overconfident); 1 = every window (the paper)");
+  v.field("epipolar_rows", p.epipolar_rows,
+          "add two epipolar rows per feature (Sampson distance x3-x2 and x2-x1, px, observed 0), as the "
+          "baseline's public code does; they share pixels with the main rows (correlation ignored)");
 }
 
 template <class V>
@@ -69,6 +72,9 @@ void describe(V& v, RansacParams& p) {
   v.field("threshold_px", p.threshold_px, 1e-3, 1000.0,
           "inlier threshold theta on the transfer error, px");
   v.field("seed", p.seed, "seed of the hypothesis sampler (the same seed, the same run)");
+  v.field("refine_rounds", p.refine_rounds, 0, 10,
+          "local optimisation: re-estimate from all inliers of the best hypothesis and re-classify, up to this "
+          "many rounds (0 = plain RANSAC as in the paper; the same for every method)");
 }
 
 template <class V>
@@ -109,6 +115,22 @@ void describe(V& v, PriorParams& p) {
 }
 
 template <class V>
+void describe(V& v, ConfidenceParams& p) {
+  v.choice("mapping", p.mapping, {"none", "intent", "literal"},
+           "feature confidence c = tau * angle(motion, bearing) into the noise variance: none = uniform; "
+           "intent = clamp((sin c_ref / sin c)^2, 1, max_noise_scale), noise grows as confidence falls; "
+           "literal = the paper's R_m = max(c, literal_floor) R (low confidence, small noise)");
+  v.field("reference_angle_rad", p.reference_angle_rad, 1e-3, 1.5707963267948966,
+          "intent: confidence c_ref (rad) from which the noise is not scaled");
+  v.field("max_noise_scale", p.max_noise_scale, 1.0, 1e6,
+          "intent: largest factor on the noise variance (features at the focus of expansion)");
+  v.field("literal_floor", p.literal_floor, 1e-6, 1.0,
+          "literal: smallest factor on the noise variance (keeps R positive definite)");
+  v.field("min_speed_mps", p.min_speed_mps, 1e-6, 100.0,
+          "below this speed the direction of motion is undefined: every feature gets factor 1, m/s");
+}
+
+template <class V>
 void describe(V& v, FilterParams& p) {
   v.section("imu", p.imu, "IMU noise model the filter believes (not the simulator's)");
   v.section("ukf", p.ukf, "scaled unscented transform (Wan & van der Merwe)");
@@ -116,6 +138,8 @@ void describe(V& v, FilterParams& p) {
   v.section("ransac", p.ransac, "outlier rejection with the predicted state");
   v.section("standstill", p.standstill, "zero-velocity update at standstill");
   v.section("prior", p.prior, "standard deviations of the initial covariance (error state)");
+  v.section("confidence", p.confidence,
+            "feature confidence (Lee & Yoon): noise of features near the focus of expansion");
 }
 
 }  // namespace fcvio::filter

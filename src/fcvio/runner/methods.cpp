@@ -1,6 +1,8 @@
-// The method registry.
+// The method registry: base methods and "+modifier" switches for ablations.
 
 #include "fcvio/runner/methods.hpp"
+
+#include <utility>
 
 #include "fcvio/core/error.hpp"
 
@@ -13,23 +15,75 @@ std::string joined(const std::vector<std::string>& names) {
   return s;
 }
 
+/// Hu & Chen's measurement (the paper's baseline and the base of its proposed
+/// method): transfer model, every track in every window, sigma 1.41 px, no
+/// confidence, no epipolar rows, 1-point RANSAC.
+void setHuChen(io::Config& config) {
+  config.filter.measurement.model = "transfer";
+  config.filter.measurement.track_decimation = 1;
+  config.filter.measurement.pixel_sigma = 1.41;
+  config.filter.measurement.epipolar_rows = false;
+  config.filter.ransac.points_per_hypothesis = 1;
+  config.filter.confidence.mapping = "none";
+}
+
+bool applyModifier(io::Config& config, const std::string& m) {
+  auto& f = config.filter;
+  if (m == "ransac1") f.ransac.points_per_hypothesis = 1;
+  else if (m == "ransac3") f.ransac.points_per_hypothesis = 3;
+  else if (m == "conf-none") f.confidence.mapping = "none";
+  else if (m == "conf-intent") f.confidence.mapping = "intent";
+  else if (m == "conf-literal") f.confidence.mapping = "literal";
+  else if (m == "epipolar") f.measurement.epipolar_rows = true;
+  else if (m == "no-epipolar") f.measurement.epipolar_rows = false;
+  else if (m == "nullspace") f.measurement.model = "nullspace";
+  else if (m == "transfer") f.measurement.model = "transfer";
+  else return false;
+  return true;
+}
+
 }  // namespace
 
 const std::vector<std::string>& knownMethods() {
-  static const std::vector<std::string> names{"fcvio", "baseline"};
+  static const std::vector<std::string> names{"fcvio", "baseline", "proposed", "proposed-literal"};
+  return names;
+}
+
+const std::vector<std::string>& knownMethodModifiers() {
+  static const std::vector<std::string> names{"ransac1",  "ransac3",     "conf-none", "conf-intent",
+                                              "conf-literal", "epipolar", "no-epipolar", "nullspace",
+                                              "transfer"};
   return names;
 }
 
 void applyMethod(io::Config& config, const std::string& name) {
-  if (name == "fcvio") return;  // the default measurement (null-space model)
-  if (name == "baseline") {     // Hu & Chen, = config/baseline-hu-chen.yaml
-    config.filter.measurement.model = "transfer";
-    config.filter.measurement.track_decimation = 1;
-    config.filter.measurement.pixel_sigma = 1.41;
-    config.filter.ransac.points_per_hypothesis = 1;
-    return;
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t plus = name.find('+', start);
+    parts.push_back(name.substr(start, plus == std::string::npos ? std::string::npos : plus - start));
+    if (plus == std::string::npos) break;
+    start = plus + 1;
   }
-  throw Error("unknown method '" + name + "'; known methods: " + joined(knownMethods()));
+  const std::string& base = parts.front();
+  if (base == "fcvio") {
+    // the config as it is (default: null-space model, intent confidence)
+  } else if (base == "baseline") {
+    setHuChen(config);
+  } else if (base == "proposed" || base == "proposed-literal") {
+    setHuChen(config);
+    config.filter.ransac.points_per_hypothesis = 3;
+    config.filter.confidence.mapping = base == "proposed" ? "intent" : "literal";
+  } else {
+    throw Error("unknown method '" + name + "'; known methods: " + joined(knownMethods()) +
+                ", each optionally followed by +MODIFIER (" + joined(knownMethodModifiers()) + ")");
+  }
+  for (std::size_t i = 1; i < parts.size(); ++i) {
+    if (!applyModifier(config, parts[i])) {
+      throw Error("method '" + name + "': unknown modifier '+" + parts[i] +
+                  "'; known: " + joined(knownMethodModifiers()));
+    }
+  }
 }
 
 }  // namespace fcvio::runner

@@ -10,17 +10,25 @@
 
 namespace fcvio::runner {
 
-/// Method names, in registry order: "fcvio", "baseline".
+/// Base method names, in registry order.
 const std::vector<std::string>& knownMethods();
+/// Modifier names accepted after a base method ("baseline+ransac3+conf-intent").
+const std::vector<std::string>& knownMethodModifiers();
 
-/// Sets the filter options of a method on `config` (its sim section is left
-/// alone, so the features stay identical across methods):
-///   fcvio     the default measurement (null-space model), unchanged;
-///   baseline  Hu & Chen: filter.measurement.model = transfer,
-///             track_decimation = 1, pixel_sigma = 1.41,
-///             filter.ransac.points_per_hypothesis = 1
-///             (= config/baseline-hu-chen.yaml).
-/// Throws fcvio::Error listing the known names for any other name.
+/// Sets the filter options of a method on `config`; the sim section is left
+/// alone, so the features stay identical across methods. Base methods:
+///   fcvio             the config as it is (default: null-space model with
+///                     decimation 3, 1-point RANSAC, intent confidence);
+///   baseline          Hu & Chen (= config/baseline-hu-chen.yaml): transfer model,
+///                     track_decimation 1, pixel_sigma 1.41, 1-point RANSAC,
+///                     confidence none, no epipolar rows;
+///   proposed          the paper: baseline + 3-point RANSAC + intent confidence;
+///   proposed-literal  the paper as printed: baseline + 3-point RANSAC + literal
+///                     confidence (R_m = c R).
+/// Modifiers, applied left to right after the base: ransac1 | ransac3 (points
+/// per hypothesis), conf-none | conf-intent | conf-literal (mapping), epipolar |
+/// no-epipolar (rows), nullspace | transfer (model). Throws fcvio::Error listing
+/// the known names for anything else.
 void applyMethod(io::Config& config, const std::string& name);
 
 }  // namespace fcvio::runner

@@ -41,8 +41,36 @@ const std::vector<std::string>& framesCsvColumns() {
   static const std::vector<std::string> columns{
       "t_s",           "kind",         "features",      "three_view", "usable",
       "inliers",       "rejected",     "median_flow_px", "speed_est_mps", "speed_gt_mps",
-      "speed_err_mps", "pos_err_m",    "nees_pose",     "note"};
+      "speed_err_mps", "pos_err_m",    "nees_pose",     "note",       "tau",
+      "accel_norm_mps2", "gyro_norm_dps", "v_cam_x_mps", "v_cam_y_mps", "v_cam_z_mps"};
   return columns;
+}
+
+const std::vector<std::string>& featuresCsvColumns() {
+  static const std::vector<std::string> columns{"frame", "t_s", "track_id", "u_px", "v_px",
+                                                "confidence", "noise_scale", "status"};
+  return columns;
+}
+
+std::string featuresCsv(const RunResult& result) {
+  std::string out;
+  const auto& cols = featuresCsvColumns();
+  for (std::size_t i = 0; i < cols.size(); ++i) out += (i ? "," : "") + cols[i];
+  out += '\n';
+  for (std::size_t k = 0; k < result.frames.size(); ++k) {
+    const FrameRecord& f = result.frames[k];
+    const std::string prefix = std::to_string(k) + ',' + io::formatSeconds(f.t_ns) + ',';
+    for (const filter::FeatureReport& fr : f.report.features) {
+      out += prefix + std::to_string(fr.track_id);
+      out += ',' + csvNumber(fr.pixel.x());
+      out += ',' + csvNumber(fr.pixel.y());
+      out += ',' + csvNumber(fr.confidence);
+      out += ',' + csvNumber(fr.noise_scale);
+      out += ',' + std::string(filter::toString(fr.use));
+      out += '\n';
+    }
+  }
+  return out;
 }
 
 std::string framesCsv(const RunResult& result) {
@@ -66,6 +94,10 @@ std::string framesCsv(const RunResult& result) {
     out += ',' + csvNumber(f.pos_err_m);
     out += ',' + csvNumber(f.nees_pose);
     out += ',' + csvText(r.note);
+    out += ',' + csvNumber(r.tau);
+    out += ',' + csvNumber(r.accel_norm_mps2);
+    out += ',' + csvNumber(r.gyro_norm_radps * 180.0 / 3.14159265358979323846);
+    for (int a = 0; a < 3; ++a) out += ',' + csvNumber(r.v_c(a));
     out += '\n';
   }
   return out;
@@ -161,6 +193,7 @@ void writeRunOutputs(const std::string& dir, const RunResult& result) {
   io::writeKittiPoses((d / "groundtruth_kitti.txt").string(), eval::toPoses(gt));
   io::writeTumPoses((d / "groundtruth_tum.txt").string(), gt);
   io::writeTextAtomic((d / "frames.csv").string(), framesCsv(result));
+  io::writeTextAtomic((d / "features.csv").string(), featuresCsv(result));
   io::writeTextAtomic((d / "metrics.json").string(), metricsJson(result));
   io::writeTextAtomic((d / "config.yaml").string(), io::dumpConfig(result.config));
 }

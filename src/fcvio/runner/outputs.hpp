@@ -7,6 +7,7 @@
 //     ground-truth line is the identity; KITTI: 12 numbers of [R | p] per line,
 //     TUM: "t x y z qx qy qz qw", t in s; see io/trajectory_io.hpp)
 //   frames.csv    one row per frame (framesCsv below)
+//   features.csv  one row per feature per frame (featuresCsv below)
 //   metrics.json  summary (metricsJson below)
 //   config.yaml   the effective config (seed override applied): `fcvio run
 //                 --dataset sim --config DIR/config.yaml` repeats the run
@@ -33,7 +34,25 @@ namespace fcvio::runner {
 ///   pos_err_m       |p_est - p_gt| of the IMU, unaligned, m
 ///   nees_pose       NEES of the newest pose (6 dof; empty when undefined)
 ///   note            the filter's note (quoted when it holds a comma or quote)
+///   tau             forward motion ratio |v| / (|gyro| + |v|) of the confidence
+///   accel_norm_mps2 |accelerometer| of the newest IMU sample, m/s^2
+///   gyro_norm_dps   |gyroscope| of the newest IMU sample, deg/s
+///   v_cam_x_mps, v_cam_y_mps, v_cam_z_mps
+///                   predicted camera velocity in the newest camera frame, m/s
 const std::vector<std::string>& framesCsvColumns();
+
+/// The column names of features.csv, in order:
+///   frame        frame index (0-based, the row of frames.csv minus the header)
+///   t_s          frame time, s
+///   track_id     the front-end's track id
+///   u_px, v_px   pixel (undistorted)
+///   confidence   c = tau * angle between the motion and the bearing (rad; 0
+///                when the motion direction is undefined, filter/confidence.hpp)
+///   noise_scale  factor applied to its measurement noise variance
+///   status       inlier (used in the update) | rejected (prior gate or RANSAC)
+///                | unused (not in an update this frame)
+const std::vector<std::string>& featuresCsvColumns();
+std::string featuresCsv(const RunResult& result);
 
 /// frames.csv content: the header row, then one row per frame. Numbers in
 /// shortest round-trip form; deterministic.
@@ -62,7 +81,7 @@ std::string metricsJson(const RunResult& result);
 /// when that fails or `dir` is not a directory. Lets the app fail before a run.
 void prepareOutputDirectory(const std::string& dir);
 
-/// prepareOutputDirectory(dir), then writes the seven files. Throws
+/// prepareOutputDirectory(dir), then writes the eight files. Throws
 /// fcvio::Error naming the path on any failure.
 void writeRunOutputs(const std::string& dir, const RunResult& result);
 
