@@ -7,6 +7,8 @@
 #include <Eigen/Cholesky>
 #include <random>
 
+#include "fcvio/io/config.hpp"
+#include "fcvio/runner/methods.hpp"
 #include "synthetic_drive.hpp"
 
 using namespace fcvio;
@@ -21,7 +23,21 @@ struct FrameFixture {
   std::vector<ImuSample> imu;
   int features = 0;
 
-  explicit FrameFixture(int max_features, bool ransac, bool paper_transfer) {
+  explicit FrameFixture(int max_features, bool ransac, bool paper_transfer)
+      : FrameFixture(max_features, paramsFor(ransac, paper_transfer), 0.0) {}
+
+  static filter::FilterParams paramsFor(bool ransac, bool paper_transfer) {
+    filter::FilterParams p;
+    p.ransac.enabled = ransac;
+    if (paper_transfer) {  // the paper's measurement: transfer, every track in every window
+      p.measurement.model = "transfer";
+      p.measurement.track_decimation = 1;
+    }
+    return p;
+  }
+
+  /// `outlier_fraction` of the features get a gross mismatch (uniform pixel).
+  FrameFixture(int max_features, const filter::FilterParams& p, double outlier_fraction) {
     testing::SyntheticDrive d;
     d.s0 = 10.0;
     d.yaw_rate = 0.05;
@@ -29,6 +45,8 @@ struct FrameFixture {
     const filter::Rig rig = testing::kittiLikeRig();
     const auto points = testing::corridorPoints(d, 4.0, rng);
     std::normal_distribution<double> n(0.0, 1.0);
+    std::bernoulli_distribution outlier(outlier_fraction);
+    std::uniform_real_distribution<double> u(0.0, 1242.0), v(0.0, 375.0);
     auto observe = [&](double t) {
       FrameObservations f;
       f.t_ns = secondsToNs(t);
@@ -36,16 +54,11 @@ struct FrameFixture {
       for (std::size_t i = 0; i < points.size() && static_cast<int>(f.features.size()) < max_features; ++i) {
         const auto px = rig.camera.project(T_c_w * points[i], 0.5);
         if (!px || !rig.camera.inside(*px) || (T_c_w * points[i]).z() > 80) continue;
-        f.features.push_back({i, *px + Eigen::Vector2d(n(rng), n(rng))});
+        const Eigen::Vector2d pixel = outlier(rng) ? Eigen::Vector2d(u(rng), v(rng)) : *px + Eigen::Vector2d(n(rng), n(rng));
+        f.features.push_back({i, pixel});
       }
       return f;
     };
-    filter::FilterParams p;
-    p.ransac.enabled = ransac;
-    if (paper_transfer) {  // the paper's measurement: transfer, every track in every window
-      p.measurement.model = "transfer";
-      p.measurement.track_decimation = 1;
-    }
     filter = filter::VioFilter(p, rig);
     filter::InitialState init;  // biases keep their zero defaults
     init.T_w_i = d.T_w_i(0);
@@ -89,6 +102,26 @@ BENCHMARK(BM_FullFrame)
     ->Args({100, 0, 1})
     ->Unit(benchmark::kMicrosecond);
 
+/// One frame of a named method (runner/methods.hpp: baseline, proposed, the
+/// ablation grid) with 100 features, 10 % of them gross outliers.
+void BM_Method(benchmark::State& state, const std::string& method) {
+  io::Config c = io::defaultConfig();
+  runner::applyMethod(c, method);
+  FrameFixture fx(100, c.filter, 0.1);
+  int inliers = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    filter::VioFilter f = fx.filter;
+    state.ResumeTiming();
+    const filter::FrameReport r = f.processFrame(fx.next, fx.imu);
+    inliers = r.inliers;
+    if (r.kind != filter::UpdateKind::kVision) state.SkipWithError(r.note.c_str());
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["features"] = fx.features;
+  state.counters["inliers"] = inliers;
+}
+
 /// Reference: a 200x200 Cholesky solve (the size of Pyy with 100 features),
 /// to quote the frame time as a ratio that carries across machines.
 void BM_ReferenceCholesky200(benchmark::State& state) {
@@ -109,4 +142,18 @@ BENCHMARK(BM_ReferenceCholesky200)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  std::vector<std::string> methods{"fcvio", "baseline", "proposed", "proposed-literal"};
+  for (const char* r : {"ransac1", "ransac3"})
+    for (const char* c : {"conf-none", "conf-literal", "conf-intent"})
+      for (const char* e : {"no-epipolar", "epipolar"})
+        methods.push_back(std::string("baseline+") + r + "+" + c + "+" + e);
+  for (const std::string& m : methods) {
+    benchmark::RegisterBenchmark(("BM_Method/" + m).c_str(), BM_Method, m)->Unit(benchmark::kMicrosecond);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

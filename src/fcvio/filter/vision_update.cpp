@@ -102,14 +102,27 @@ bool triangulate(const geometry::PinholeCamera& cam, const WindowCameras& c,
   return X->allFinite() && Hf->allFinite();
 }
 
-/// Signed Sampson distance (px) of the pixel pair (xa in camera a, xb in
-/// camera b) to the epipolar geometry X_b = R X_a + t; F = K^-T [t]x R K^-1.
-/// Invariant to the scale of t, so a small baseline does not shrink it.
-bool sampsonDistance(const Eigen::Matrix3d& K_inv, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
-                     const Eigen::Vector2d& xa, const Eigen::Vector2d& xb, double* r) {
+/// Fundamental matrices of the window (pixels): F32 maps x3 to its epipolar
+/// line in image 2, F21 x2 to image 1; F = K^-T [t]x R K^-1 for X_b = R X_a + t.
+struct EpipolarPair {
+  Eigen::Matrix3d F32, F21;
+};
+
+Eigen::Matrix3d fundamental(const Eigen::Matrix3d& K_inv, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
   Eigen::Matrix3d tx;
   tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
-  const Eigen::Matrix3d F = K_inv.transpose() * tx * R * K_inv;
+  return K_inv.transpose() * tx * R * K_inv;
+}
+
+EpipolarPair epipolarPair(const Eigen::Matrix3d& K_inv, const WindowCameras& c) {
+  const Eigen::Matrix3d R12 = c.cam1.R * c.cam2.R.transpose();
+  const Eigen::Vector3d t12 = c.cam1.t - R12 * c.cam2.t;
+  return {fundamental(K_inv, c.cam2.R, c.cam2.t), fundamental(K_inv, R12, t12)};
+}
+
+/// Signed Sampson distance (px) of the pixel pair (xa, xb) to x_b^T F x_a = 0.
+/// Invariant to the scale of F, so a small baseline does not shrink it.
+bool sampsonDistance(const Eigen::Matrix3d& F, const Eigen::Vector2d& xa, const Eigen::Vector2d& xb, double* r) {
   const Eigen::Vector3d ha = xa.homogeneous(), hb = xb.homogeneous();
   const Eigen::Vector3d Fa = F * ha, Fb = F.transpose() * hb;
   const double den = std::sqrt(Fa.head<2>().squaredNorm() + Fb.head<2>().squaredNorm());
@@ -144,7 +157,8 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
   out.use.assign(features.size(), FeatureUse::kUnused);
   const Eigen::Matrix3d K_inv = camera.K.inverse();
 
-  auto predict = [&](const WindowCameras& cams, const FeatureMeas& fm, Eigen::VectorXd* y) {
+  // `epi` holds the fundamental matrices of `cams` (needed only with epipolar rows).
+  auto predict = [&](const WindowCameras& cams, const EpipolarPair* epi, const FeatureMeas& fm, Eigen::VectorXd* y) {
     y->resize(D);
     if (model == Model::kNullspace) {
       Eigen::Matrix<double, 6, 1> px;
@@ -156,12 +170,9 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
       y->head<2>() = px;
     }
     if (epipolar) {
-      // 3 -> 2 and 2 -> 1 (X_1 = R12 X_2 + t12).
-      const Eigen::Matrix3d R12 = cams.cam1.R * cams.cam2.R.transpose();
-      const Eigen::Vector3d t12 = cams.cam1.t - R12 * cams.cam2.t;
       double r32 = 0.0, r21 = 0.0;
-      if (!sampsonDistance(K_inv, cams.cam2.R, cams.cam2.t, fm.obs.segment<2>(0), fm.obs.segment<2>(2), &r32) ||
-          !sampsonDistance(K_inv, R12, t12, fm.obs.segment<2>(2), fm.obs.segment<2>(4), &r21)) {
+      if (!sampsonDistance(epi->F32, fm.obs.segment<2>(0), fm.obs.segment<2>(2), &r32) ||
+          !sampsonDistance(epi->F21, fm.obs.segment<2>(2), fm.obs.segment<2>(4), &r21)) {
         return false;
       }
       (*y)(D_main) = r32;
@@ -185,6 +196,7 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
   // 1. Prepare at the prior mean (l2, or the triangulated point and its null
   // space), prior error gate.
   const WindowCameras prior_cams = windowCameras(*in.prior, *in.T_i_c);
+  const EpipolarPair prior_epi = epipolarPair(K_inv, prior_cams);
   std::vector<FeatureMeas> prepared;
   prepared.reserve(features.size());
   for (std::size_t i = 0; i < features.size(); ++i) {
@@ -232,7 +244,7 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
     }
     finishMeas(fm, var);
     Eigen::VectorXd y0;
-    if (!predict(prior_cams, fm, &y0)) continue;
+    if (!predict(prior_cams, &prior_epi, fm, &y0)) continue;
     if ((y0 - fm.z).head(D_main).norm() > params.measurement.max_prior_error_px) {
       ++out.gated;
       out.use[i] = FeatureUse::kRejected;
@@ -248,7 +260,12 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
   const int n_sigma = static_cast<int>(sp.points.size());
   std::vector<WindowCameras> sigma_cams;
   sigma_cams.reserve(sp.points.size());
-  for (const auto& chi : sp.points) sigma_cams.push_back(windowCameras(chi, *in.T_i_c));
+  std::vector<EpipolarPair> sigma_epi;
+  sigma_epi.reserve(sp.points.size());
+  for (const auto& chi : sp.points) {
+    sigma_cams.push_back(windowCameras(chi, *in.T_i_c));
+    sigma_epi.push_back(epipolarPair(K_inv, sigma_cams.back()));
+  }
   std::vector<FeatureMeas> usable;
   std::vector<Eigen::MatrixXd> rows;
   usable.reserve(prepared.size());
@@ -257,7 +274,7 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
     Eigen::MatrixXd zrow(D, n_sigma);
     bool ok = true;
     for (int i = 0; i < n_sigma && ok; ++i) {
-      ok = predict(sigma_cams[static_cast<std::size_t>(i)], fm, &y);
+      ok = predict(sigma_cams[static_cast<std::size_t>(i)], &sigma_epi[static_cast<std::size_t>(i)], fm, &y);
       if (ok) zrow.col(i) = y;
     }
     if (!ok) continue;
@@ -289,10 +306,11 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
     auto errors_at = [&](const Eigen::VectorXd* dx, std::vector<double>& err) {
       const WindowState x = dx ? boxplus(*in.prior, ErrorVector(*dx)) : *in.prior;
       const WindowCameras cams = windowCameras(x, *in.T_i_c);
+      const EpipolarPair epi = epipolarPair(K_inv, cams);
       Eigen::VectorXd yy;
       for (int m = 0; m < M; ++m) {
         const auto& fm = usable[static_cast<std::size_t>(m)];
-        err[static_cast<std::size_t>(m)] = predict(cams, fm, &yy)
+        err[static_cast<std::size_t>(m)] = predict(cams, &epi, fm, &yy)
                                                ? (yy - fm.z).head(D_main).norm()
                                                : std::numeric_limits<double>::infinity();
       }
