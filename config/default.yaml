@@ -76,6 +76,9 @@ filter:
     # baseline's public code does; they share pixels with the main rows (correlation ignored); true
     # or false
     epipolar_rows: false
+    # health guard: reject a vision update whose normalised innovation squared per row exceeds this
+    # (about 1 when consistent; the default only catches a broken update); range [1, 1e+12]
+    max_nis_per_row: 1000
 
   # outlier rejection with the predicted state
   ransac:

@@ -119,7 +119,7 @@ TEST(RunSimulated, WritesAllFilesWithValidMetrics) {
   EXPECT_EQ(csv.front(),
             "t_s,kind,features,three_view,usable,inliers,rejected,median_flow_px,"
             "speed_est_mps,speed_gt_mps,speed_err_mps,pos_err_m,nees_pose,note,tau,accel_norm_mps2,"
-            "gyro_norm_dps,v_cam_x_mps,v_cam_y_mps,v_cam_z_mps");
+            "gyro_norm_dps,v_cam_x_mps,v_cam_y_mps,v_cam_z_mps,nis,nis_rows");
   // features.csv: one row per feature per frame, every feature of every frame.
   const auto feats = lines(test::readFile(std::filesystem::path(dir) / "features.csv"));
   EXPECT_EQ(feats.front(), "frame,t_s,track_id,u_px,v_px,confidence,noise_scale,status");

@@ -39,6 +39,10 @@ struct MeasurementParams {
   /// observed 0, the feature's pixel variance), as the baseline's public code does.
   /// They share pixels with the main rows; the correlation is ignored, as there.
   bool epipolar_rows = false;
+  /// Health guard: an update whose NIS per measurement row exceeds this is
+  /// rejected (the frame coasts on the IMU, marked "rejected"). A consistent
+  /// filter has about 1; the default only catches a broken update.
+  double max_nis_per_row = 1000.0;
 };
 
 /// Outlier rejection with the predicted state.

@@ -31,6 +31,11 @@ std::string describeTime(TimestampNs t_ns) {
   return os.str();
 }
 
+/// Appends to the frame's note ("; " between notes) so no reason is lost.
+void addNote(FrameReport& report, const std::string& text) {
+  report.note += (report.note.empty() ? "" : "; ") + text;
+}
+
 void checkImu(const ImuSample& s) {
   if (!s.accel_i.allFinite() || !s.gyro_i.allFinite()) {
     throw Error("IMU sample at " + describeTime(s.t_ns) + " is not finite");
@@ -56,6 +61,22 @@ Eigen::Vector3d VioFilter::cameraVelocity() const {
   return rig_.T_i_c.q.conjugate() * v_i;
 }
 
+ErrorCovariance VioFilter::initialCovariance(double sigma_scale) const {
+  ErrorCovariance P = ErrorCovariance::Zero();
+  const auto& pr = params_.prior;
+  const auto setBlock = [&](int i, double sigma) {
+    P.block<3, 3>(i, i) = Eigen::Matrix3d::Identity() * (sigma * sigma * sigma_scale * sigma_scale);
+  };
+  // Poses 2 and 3 are placeholders until two more frames shift them in; they
+  // get the same sigma but no correlation (they never enter an update).
+  for (int i : {idx::kP1, idx::kP2, idx::kP3}) setBlock(i, pr.position_sigma_m);
+  for (int i : {idx::kTh1, idx::kTh2, idx::kTh3}) setBlock(i, pr.attitude_sigma_rad);
+  setBlock(idx::kV, pr.velocity_sigma_mps);
+  setBlock(idx::kBa, pr.accel_bias_sigma_mps2);
+  setBlock(idx::kBg, pr.gyro_bias_sigma_radps);
+  return P;
+}
+
 void VioFilter::initialize(const InitialState& init, const FrameObservations& first_frame,
                            const ImuSample& last_imu) {
   checkImu(last_imu);
@@ -65,18 +86,7 @@ void VioFilter::initialize(const InitialState& init, const FrameObservations& fi
   x_.v_w = init.v_w;
   x_.ba = init.ba;
   x_.bg = init.bg;
-  P_.setZero();
-  const auto& pr = params_.prior;
-  const auto setBlock = [&](int i, double sigma) {
-    P_.block<3, 3>(i, i) = Eigen::Matrix3d::Identity() * (sigma * sigma);
-  };
-  // Poses 2 and 3 are placeholders until two more frames shift them in; they
-  // get the same sigma but no correlation (they never enter an update).
-  for (int i : {idx::kP1, idx::kP2, idx::kP3}) setBlock(i, pr.position_sigma_m);
-  for (int i : {idx::kTh1, idx::kTh2, idx::kTh3}) setBlock(i, pr.attitude_sigma_rad);
-  setBlock(idx::kV, pr.velocity_sigma_mps);
-  setBlock(idx::kBa, pr.accel_bias_sigma_mps2);
-  setBlock(idx::kBg, pr.gyro_bias_sigma_radps);
+  P_ = initialCovariance(1.0);
   t_ns_ = first_frame.t_ns;
   last_imu_ = last_imu;
   obs3_.clear();
@@ -87,7 +97,7 @@ void VioFilter::initialize(const InitialState& init, const FrameObservations& fi
   initialized_ = true;
 }
 
-void VioFilter::predict(std::span<const ImuSample> imu, TimestampNs t_new_ns) {
+void VioFilter::predict(std::span<const ImuSample> imu, TimestampNs t_new_ns, FrameReport& report) {
   const Eigen::Vector3d g_w = imu::gravityWorld(params_.imu);
   const ImuSample held = last_imu_;
   const TimestampNs t_a = t_ns_;
@@ -108,9 +118,27 @@ void VioFilter::predict(std::span<const ImuSample> imu, TimestampNs t_new_ns) {
   Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(kErrorDim, kErrorDim);
   Q.topLeftCorner<15, 15>() = imu::processNoise(k0, x_.ba, x_.bg, held, imu, t_a, t_new_ns, params_.imu);
   Eigen::MatrixXd P = P_;
-  unscentedPredict<WindowManifold>(&x_, &P, f, Q, weights_);
-  enforceSymmetricPositive(P);
-  P_ = P;
+  WindowState x = x_;
+  unscentedPredict<WindowManifold>(&x, &P, f, Q, weights_);
+  // Lifting small negative eigenvalues (enforceSymmetricPositive) is routine;
+  // a non-finite result is not.
+  const bool healthy = x.allFinite() && P.allFinite() && (enforceSymmetricPositive(P), P.allFinite());
+  if (healthy) {
+    x_ = x;
+    P_ = P;
+  } else {
+    // Health guard: the sigma points failed (covariance no longer positive
+    // definite, or a non-finite result). Propagate the mean alone and restart
+    // the covariance from the prior's sigmas, inflated, plus Q: the estimate
+    // goes on, honestly uncertain, and the frame says so.
+    const WindowState mean = f(x_);
+    if (!mean.allFinite()) {
+      throw Error("filter diverged at " + describeTime(t_new_ns) + ": IMU propagation is not finite");
+    }
+    x_ = mean;
+    P_ = initialCovariance(10.0) + ErrorCovariance(Q);
+    addNote(report, "covariance reset (prediction not finite)");
+  }
   if (!imu.empty()) last_imu_ = imu.back();
   t_ns_ = t_new_ns;
 }
@@ -131,7 +159,7 @@ bool VioFilter::standstillUpdate(FrameReport& report) {
   const Eigen::Matrix<double, 6, 6> S = H * P_ * H.transpose() + R;
   Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(S);
   if (llt.info() != Eigen::Success) {
-    report.note = "standstill update: innovation covariance not positive definite";
+    addNote(report, "standstill update: innovation covariance not positive definite");
     return false;
   }
   // Gate: the filter itself must agree that the car stands; a false "rest"
@@ -139,7 +167,7 @@ bool VioFilter::standstillUpdate(FrameReport& report) {
   // zero and, through its correlation with the whole past, the position too.
   const double nis = r.dot(llt.solve(r));
   if (!(nis < sp.max_gate_nis)) {
-    report.note = "standstill update gated (NIS " + std::to_string(nis) + ")";
+    addNote(report, "standstill update gated (NIS " + std::to_string(nis) + ")");
     return false;
   }
   const Eigen::Matrix<double, kErrorDim, 6> K = llt.solve(H * P_).transpose();
@@ -148,7 +176,7 @@ bool VioFilter::standstillUpdate(FrameReport& report) {
   ErrorCovariance Pn = IKH * P_ * IKH.transpose() + K * R * K.transpose();  // Joseph form
   const WindowState xn = boxplus(x_, dx);
   if (!xn.allFinite() || !Pn.allFinite()) {
-    report.note = "standstill update not finite";
+    addNote(report, "standstill update not finite");
     return false;
   }
   x_ = xn;
@@ -183,7 +211,7 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
   report.features_in_frame = static_cast<int>(frame.features.size());
 
   // 1. Predict: window shift + IMU propagation.
-  predict(imu, frame.t_ns);
+  predict(imu, frame.t_ns, report);
   ++frames_seen_;
 
   // 2. Confidence of every feature from the predicted motion.
@@ -263,11 +291,11 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
 
   // 5. Vision update once the window holds three real frames with a baseline.
   if (frames_seen_ < 3) {
-    report.note = "window not full";
+    addNote(report, "window not full");
   } else if ((x_.p2_w - x_.p3_w).norm() < params_.measurement.min_baseline_m) {
-    report.note = "baseline too small";
+    addNote(report, "baseline too small");
   } else if (static_cast<int>(tracks.size()) < params_.measurement.min_features) {
-    report.note = "too few three-view tracks";
+    addNote(report, "too few three-view tracks");
   } else {
     const double var0 = params_.measurement.pixel_sigma * params_.measurement.pixel_sigma;
     std::vector<double> variance(tracks.size(), var0);
@@ -279,6 +307,8 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
     report.inliers = res.inliers;
     report.rejected = res.usable - res.inliers + res.gated;
     report.rms_innovation_px = res.rms_innovation_px;
+    report.nis = res.nis;
+    report.nis_rows = res.rows;
     for (std::size_t t = 0; t < tracks.size() && t < res.use.size(); ++t) {
       report.features[track_feature[t]].use = res.use[t];
     }
@@ -290,7 +320,7 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
       report.kind = res.usable >= params_.measurement.min_features && res.inliers >= params_.measurement.min_features
                         ? UpdateKind::kRejected
                         : UpdateKind::kCoasted;
-      report.note = res.note;
+      addNote(report, res.note);
     }
   }
   shiftObservations();

@@ -69,6 +69,8 @@ struct FrameReport {
   double median_flow_px = 0;  ///< median motion between the two newest frames
   double radial_flow_px = 0;  ///< median motion away from the image centre, oldest to newest frame
   double rms_innovation_px = 0;
+  double nis = 0;             ///< normalised innovation squared of the vision update (0: none)
+  int nis_rows = 0;           ///< its measurement rows (NIS / rows is about 1 when consistent)
   std::string note;           ///< why a frame coasted or was rejected
   // Motion cues of the confidence (predicted state, newest IMU sample):
   double tau = 0.0;                                    ///< forward motion ratio
@@ -124,7 +126,9 @@ class VioFilter {
   SigmaWeights weights_;
   NoiseModel noise_model_;
 
-  void predict(std::span<const ImuSample> imu, TimestampNs t_new_ns);
+  void predict(std::span<const ImuSample> imu, TimestampNs t_new_ns, FrameReport& report);
+  /// The prior's covariance with every sigma multiplied by `sigma_scale`.
+  ErrorCovariance initialCovariance(double sigma_scale) const;
   /// Camera velocity in the newest camera frame from the predicted state and
   /// the newest gyro sample (lever arm included).
   Eigen::Vector3d cameraVelocity() const;

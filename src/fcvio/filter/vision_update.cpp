@@ -368,8 +368,14 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams&
   out.posterior = boxplus(*in.prior, ErrorVector(step.dx));
   out.P_post = P_post;
   out.nis = step.nis;
-  if (!out.posterior.allFinite() || !out.P_post.allFinite()) {
+  out.rows = D * n_in;
+  if (!out.posterior.allFinite() || !out.P_post.allFinite() || !std::isfinite(step.nis)) {
     out.note = "update not finite";
+    return out;
+  }
+  if (step.nis > params.measurement.max_nis_per_row * out.rows) {
+    out.note = "update rejected: NIS " + std::to_string(step.nis) + " over " + std::to_string(out.rows) +
+               " rows exceeds measurement.max_nis_per_row";
     return out;
   }
   out.applied = true;

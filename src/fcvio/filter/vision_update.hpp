@@ -45,6 +45,7 @@ struct VisionUpdateResult {
   std::vector<FeatureUse> use;      ///< parallel to the input features
   double rms_innovation_px = 0.0;   ///< of the inliers against the prior
   double nis = 0.0;
+  int rows = 0;                     ///< measurement rows of the final update
   std::string note;
 };
 

@@ -61,6 +61,9 @@ void describe(V& v, MeasurementParams& p) {
   v.field("epipolar_rows", p.epipolar_rows,
           "add two epipolar rows per feature (Sampson distance x3-x2 and x2-x1, px, observed 0), as the "
           "baseline's public code does; they share pixels with the main rows (correlation ignored)");
+  v.field("max_nis_per_row", p.max_nis_per_row, 1.0, 1e12,
+          "health guard: reject a vision update whose normalised innovation squared per row exceeds this "
+          "(about 1 when consistent; the default only catches a broken update)");
 }
 
 template <class V>

@@ -42,7 +42,7 @@ const std::vector<std::string>& framesCsvColumns() {
       "t_s",           "kind",         "features",      "three_view", "usable",
       "inliers",       "rejected",     "median_flow_px", "speed_est_mps", "speed_gt_mps",
       "speed_err_mps", "pos_err_m",    "nees_pose",     "note",       "tau",
-      "accel_norm_mps2", "gyro_norm_dps", "v_cam_x_mps", "v_cam_y_mps", "v_cam_z_mps"};
+      "accel_norm_mps2", "gyro_norm_dps", "v_cam_x_mps", "v_cam_y_mps", "v_cam_z_mps", "nis", "nis_rows"};
   return columns;
 }
 
@@ -98,6 +98,8 @@ std::string framesCsv(const RunResult& result) {
     out += ',' + csvNumber(r.accel_norm_mps2);
     out += ',' + csvNumber(r.gyro_norm_radps * 180.0 / 3.14159265358979323846);
     for (int a = 0; a < 3; ++a) out += ',' + csvNumber(r.v_c(a));
+    out += ',' + csvNumber(r.nis);
+    out += ',' + std::to_string(r.nis_rows);
     out += '\n';
   }
   return out;

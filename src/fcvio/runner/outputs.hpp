@@ -39,6 +39,8 @@ namespace fcvio::runner {
 ///   gyro_norm_dps   |gyroscope| of the newest IMU sample, deg/s
 ///   v_cam_x_mps, v_cam_y_mps, v_cam_z_mps
 ///                   predicted camera velocity in the newest camera frame, m/s
+///   nis             normalised innovation squared of the vision update (0: none)
+///   nis_rows        its measurement rows (nis / nis_rows is about 1 when consistent)
 const std::vector<std::string>& framesCsvColumns();
 
 /// The column names of features.csv, in order:

@@ -120,6 +120,16 @@ RunResult runSimulated(const io::Config& config_in, const RunOptions& options) {
     const GroundTruth gt = groundTruthAt(data, f.t_ns);
     truth.push_back({gt.T_w_i, gt.v_w, gt.ba, gt.bg});
   }
+  if (options.dropout) {
+    std::vector<FrameObservations> frames = data.frames;
+    const TimestampNs t0 = frames.front().t_ns;
+    for (FrameObservations& f : frames) {
+      const TimestampNs dt = f.t_ns - t0;
+      if (dt > options.dropout->begin_ns && dt <= options.dropout->end_ns) f.features.clear();
+    }
+    runFilterOverFrames(rig, frames, data.imu, truth, options.progress, result);
+    return result;
+  }
   runFilterOverFrames(rig, data.frames, data.imu, truth, options.progress, result);
   return result;
 }

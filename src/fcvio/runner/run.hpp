@@ -23,11 +23,20 @@ struct Progress {
   double elapsed_s = 0;  ///< wall time since the filter started
 };
 
+/// Frames whose time since the first frame lies in (begin_ns, end_ns] lose
+/// all their features (a tunnel, a covered lens): a test of coasting.
+struct FrameDropout {
+  TimestampNs begin_ns = 0;
+  TimestampNs end_ns = 0;
+};
+
 struct RunOptions {
   /// Overrides every simulator seed and the RANSAC seed (see applySeed).
   std::optional<std::uint64_t> seed;
   /// Called after every frame; may be empty.
   std::function<void(const Progress&)> progress;
+  /// Simulated runs only: remove the features of these frames.
+  std::optional<FrameDropout> dropout;
 };
 
 /// Derives every random stream's seed from one number N: stream s (1-based,

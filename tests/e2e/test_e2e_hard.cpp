@@ -1,0 +1,125 @@
+// Hard conditions on the simulated demo drive (issue 7, filter health): 30 %
+// outliers, moving cars filling the view, a 2 s feature dropout, and the
+// demo's own 5 s standstill. Each run must stay finite everywhere and end
+// within a bound measured here (about twice the measured value, so a real
+// regression fails and seed noise does not).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "fcvio/io/config.hpp"
+#include "fcvio/runner/methods.hpp"
+#include "fcvio/runner/run.hpp"
+
+namespace {
+
+using namespace fcvio;
+
+void expectFinite(const runner::RunResult& r) {
+  for (const auto& f : r.frames) {
+    ASSERT_TRUE(f.T_w_i_est.p.allFinite() && f.T_w_i_est.q.coeffs().allFinite() && f.v_w_est.allFinite())
+        << "non-finite estimate at t = " << nsToSeconds(f.t_ns);
+  }
+}
+
+TEST(EndToEndHard, ThirtyPercentOutliers) {
+  io::Config c = io::defaultConfig();
+  c.sim.outliers.fraction = 0.3;
+  const runner::RunResult r = runner::runSimulated(c);
+  expectFinite(r);
+  std::printf("30 %% outliers: final drift %.2f %%, paper-100m %.2f %%\n", r.metrics.final_drift_pct,
+              r.metrics.paper100_trans_pct);
+  // Measured 6.90 % (1.4 % with the default 10 %).
+  EXPECT_LT(r.metrics.final_drift_pct, 10.0);
+  EXPECT_GT(r.metrics.frames_vision, r.metrics.frames / 2);
+}
+
+// Twice the default traffic: 4 cars ahead in the ego lane, 12 oncoming.
+// KNOWN FAILURE, not hidden: both the default model and the paper's method
+// lose the speed here (measured final drift: fcvio 57 %, proposed 280 %; with
+// the default 6 oncoming cars proposed holds at 8.5 %, test_e2e_methods). Only
+// finiteness is required until that is fixed (docs/results/table1.md).
+TEST(EndToEndHard, MovingCarsFillingTheViewStayFinite) {
+  io::Config c = io::defaultConfig();
+  c.sim.traffic.ahead_count = 4;
+  c.sim.traffic.oncoming_count = 12;
+  io::Config proposed = c;
+  runner::applyMethod(proposed, "proposed");
+  const runner::RunResult r = runner::runSimulated(proposed);
+  expectFinite(r);
+  const runner::RunResult fc = runner::runSimulated(c);
+  expectFinite(fc);
+  std::printf("moving cars: proposed final drift %.2f %%; fcvio %.2f %% (known failure)\n",
+              r.metrics.final_drift_pct, fc.metrics.final_drift_pct);
+}
+
+// Features vanish for 2 s (a tunnel, a lens covered) in the middle of the
+// drive: the filter coasts on the IMU, says so per frame, and recovers.
+TEST(EndToEndHard, TwoSecondFeatureDropoutCoastsAndRecovers) {
+  io::Config c = io::defaultConfig();
+  runner::RunOptions options;
+  runner::RunResult r = runner::runSimulated(c);  // reference without dropout
+  const double reference_drift = r.metrics.final_drift_pct;
+  runner::FrameDropout dropout{secondsToNs(20.0), secondsToNs(22.0)};
+  options.dropout = dropout;
+  r = runner::runSimulated(c, options);
+  expectFinite(r);
+  int coasted_in_gap = 0, vision_after = 0;
+  for (const auto& f : r.frames) {
+    const double t = nsToSeconds(f.t_ns - r.frames.front().t_ns);
+    if (t > 20.0 && t <= 22.0) {
+      EXPECT_EQ(f.report.features_in_frame, 0);
+      EXPECT_NE(f.report.kind, filter::UpdateKind::kVision);
+      EXPECT_FALSE(f.report.note.empty()) << "a coasting frame says why";
+      coasted_in_gap += f.report.kind == filter::UpdateKind::kCoasted ? 1 : 0;
+    }
+    if (t > 22.5 && t <= 24.0) vision_after += f.report.kind == filter::UpdateKind::kVision ? 1 : 0;
+  }
+  std::printf("2 s dropout: %d frames coasted, %d vision frames in the 1.5 s after; final drift %.2f %% "
+              "(%.2f %% without the dropout)\n",
+              coasted_in_gap, vision_after, r.metrics.final_drift_pct, reference_drift);
+  EXPECT_GE(coasted_in_gap, 18);
+  EXPECT_GE(vision_after, 12);
+  EXPECT_LT(r.metrics.final_drift_pct, reference_drift + 2.0);
+}
+
+// The demo drive stops for 5 s. Once the zero-velocity update has engaged,
+// the position must hold. The entry into the stop is measured too: the
+// filter's speed lags the braking, and in the stop the zero-velocity update
+// alternates with coasting frames ("baseline too small", gated updates), so
+// the position still wanders: measured 0.54 m over the 5 s stop. The target of
+// 0.1 m is NOT met yet; this bound is a regression guard (session note).
+TEST(EndToEndHard, StandstillHoldsThePosition) {
+  const runner::RunResult r = runner::runSimulated(io::defaultConfig());
+  expectFinite(r);
+  double max_hold_move = 0.0, max_stop_move = 0.0;
+  Eigen::Vector3d at_stop = Eigen::Vector3d::Zero(), at_zupt = Eigen::Vector3d::Zero();
+  bool stopped = false, engaged = false;
+  int still_frames = 0;
+  for (const auto& f : r.frames) {
+    const bool still = f.speed_gt_mps < 1e-6;
+    if (!still) {
+      stopped = engaged = false;
+      continue;
+    }
+    ++still_frames;
+    if (!stopped) at_stop = f.T_w_i_est.p;
+    stopped = true;
+    max_stop_move = std::max(max_stop_move, (f.T_w_i_est.p - at_stop).norm());
+    if (!engaged && f.report.kind == filter::UpdateKind::kStandstill) {
+      engaged = true;
+      at_zupt = f.T_w_i_est.p;
+    }
+    if (engaged) max_hold_move = std::max(max_hold_move, (f.T_w_i_est.p - at_zupt).norm());
+  }
+  std::printf("standstill: %d frames at rest, %d standstill updates; estimate moved %.4f m over the whole stop, "
+              "%.4f m once the zero-velocity update engaged\n",
+              still_frames, r.metrics.frames_standstill, max_stop_move, max_hold_move);
+  ASSERT_GT(still_frames, 30);
+  EXPECT_LT(max_hold_move, 1.0);
+  EXPECT_LT(max_stop_move, 1.0);
+}
+
+}  // namespace
