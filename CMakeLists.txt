@@ -18,7 +18,10 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc)
+# cairo draws the report's figures (PNG and SVG from one drawing code, with text).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # Warnings as errors on our own code only.
 function(fcvio_warnings target)

@@ -21,6 +21,7 @@
 #include "run_dataset.hpp"
 #include "fcvio/sim/sim_params.hpp"
 #include "progress.hpp"
+#include "report_command.hpp"
 
 namespace {
 
@@ -39,6 +40,7 @@ struct RunArgs {
   bool quiet = false;
   std::string dataset;
   std::string config_path;
+  bool no_report = false;
 };
 
 void addCommonOptions(CLI::App* cmd, RunArgs& args) {
@@ -48,6 +50,15 @@ void addCommonOptions(CLI::App* cmd, RunArgs& args) {
                   "N*16+s (s = 1..9). Without it the config's seeds are used.")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet,-q", args.quiet, "No progress display (the summary is still printed)");
+  fcvio::app::addNoReportFlag(cmd, args.no_report);
+}
+
+/// The report at the end of demo / run / bench, unless --no-report.
+void autoReport(const std::string& dir, bool no_report) {
+  if (no_report) return;
+  fcvio::app::ReportArgs report;
+  report.dir = dir;
+  fcvio::app::reportCommand(report);
 }
 
 /// Single-line message: line breaks become spaces.
@@ -91,6 +102,7 @@ int runPipeline(const std::string& title, const fcvio::io::Config& config, const
   progress.finish();
   fcvio::runner::writeRunOutputs(args.out_dir, result);
   printSummary(title, result, args.out_dir);
+  autoReport(args.out_dir, args.no_report);
   return 0;
 }
 
@@ -123,6 +135,8 @@ constexpr const char* kFooter = R"(Output files (written into --out DIR, created
                 nees_pose_mean, frames, wall_time_s, ms_per_frame, seed, fcvio_version, ...
   config.yaml   the effective config (seeds applied); `fcvio run --dataset sim
                 --config DIR/config.yaml` repeats the run bit for bit
+  figures/, report.html  figures (PNG and SVG) and the HTML report (`fcvio report DIR`;
+                skipped with --no-report)
 Runs are deterministic for a given config and seed.
 Exit status: 0 success, 1 error (bad config, I/O, filter), 2 usage error.)";
 
@@ -195,6 +209,11 @@ int main(int argc, char** argv) {
 
   fcvio::app::BenchArgs bench_args;
   CLI::App* bench = fcvio::app::registerBenchCommand(app, bench_args);
+  bool bench_no_report = false;
+  fcvio::app::addNoReportFlag(bench, bench_no_report);
+
+  fcvio::app::ReportArgs report_args;
+  CLI::App* report = fcvio::app::registerReportCommand(app, report_args);
 
   app.footer(kFooter);  // after the subcommands, which would otherwise inherit it
   try {
@@ -214,10 +233,17 @@ int main(int argc, char** argv) {
       rec_args.out_dir = run_args.out_dir;
       rec_args.config_path = run_args.config_path;
       rec_args.quiet = run_args.quiet;
-      return fcvio::app::runRecordingCommand(rec_args);
+      const int status = fcvio::app::runRecordingCommand(rec_args);
+      autoReport(rec_args.out_dir, run_args.no_report);
+      return status;
     }
     if (run->parsed()) return runDataset(run_args, progress);
-    if (bench->parsed()) return fcvio::app::benchCommand(bench_args);
+    if (bench->parsed()) {
+      const int status = fcvio::app::benchCommand(bench_args);
+      autoReport(bench_args.out_dir, bench_no_report);
+      return status;
+    }
+    if (report->parsed()) return fcvio::app::reportCommand(report_args);
     if (eval->parsed()) return fcvio::app::runEval(eval_args);
     if (config->parsed()) {
       if (!print_defaults) throw UsageError("config: nothing to do; use --print-defaults");

@@ -91,6 +91,14 @@ int runRecordingCommand(const RunRecordingArgs& args) {
                                 ? (std::filesystem::path(args.out_dir) / ("run_" + std::to_string(k))).string()
                                 : args.out_dir;
     runner::writeRunOutputs(dir, r);
+    if (!rec.image_paths.empty()) {  // images.txt "t_s path": the report draws confidence fields over them
+      std::string list;
+      for (std::size_t i = 0; i < rec.image_paths.size() && i < rec.frame_times.size(); ++i) {
+        list += std::to_string(1e-9 * static_cast<double>(rec.frame_times[i])) + ' ' +
+                std::filesystem::absolute(rec.image_paths[i]).string() + '\n';
+      }
+      io::writeTextAtomic((std::filesystem::path(dir) / "images.txt").string(), list);
+    }
     const runner::RunMetrics& m = r.metrics;
     std::printf("fcvio run %s %s, method %s, run %d: %d frames, path %.1f m\n", args.dataset.c_str(),
                 rec.name.c_str(), args.method.c_str(), k, m.frames, m.path_length_m);
