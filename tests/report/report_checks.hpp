@@ -67,7 +67,7 @@ inline ::testing::AssertionResult htmlWellFormed(const std::string& html, const 
     } else {
       open.pop_back();
     }
-    if (name == "style") p = html.find("</style>", p) - 1;  // CSS holds no tags
+    if (name == "style" && !closing) p = html.find("</style>", p) - 1;  // CSS holds no tags
   }
   if (!open.empty()) return ::testing::AssertionFailure() << "<" << open.back() << "> never closed";
   if (html.find("<script") != std::string::npos) return ::testing::AssertionFailure() << "has a script";

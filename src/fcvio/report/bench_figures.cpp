@@ -18,9 +18,17 @@ std::string shortDrive(const std::string& d) {
   return d.substr(5, p - 5) + "_" + d.substr(p + 7);
 }
 
+/// Per-run translation errors of (drive, method), paper protocol; finite only.
+std::vector<double> values(const BenchData& b, const std::string& drive, const std::string& method);
+
+/// Short drive names; drives without any 100 m segment say so, instead of an empty slot.
 std::vector<std::string> categories(const BenchData& b) {
   std::vector<std::string> out;
-  for (const std::string& d : b.drives) out.push_back(shortDrive(d));
+  for (const std::string& d : b.drives) {
+    bool any = false;
+    for (const std::string& m : b.methods) any = any || !values(b, d, m).empty();
+    out.push_back(shortDrive(d) + (any ? "" : " (no 100 m segment)"));
+  }
   return out;
 }
 
@@ -96,7 +104,7 @@ std::optional<Figure> benchSpreadFigure(const BenchData& b, std::vector<std::str
     s.color.a = 0.75;
     s.width = 3;
     Series means;
-    means.label = "";
+    means.label = m == 0 ? "mean over runs" : "";
     means.color = {0, 0, 0, 1};
     means.width = 2.5;
     const double offset = -0.4 + 0.8 * (static_cast<double>(m) + 0.5) / groups;

@@ -100,16 +100,20 @@ struct LegendEntry {
   Color color;
   bool box = false;  // bar-style square, else a line
   bool dot = false;  // scatter-style dot
+  bool dashed = false;
+  Color outline{0, 0, 0, 0};
 };
 
 std::vector<LegendEntry> legendOf(const Axes& ax) {
   std::vector<LegendEntry> out;
   for (const Series& s : ax.series) {
-    if (!s.label.empty()) out.push_back({s.label, s.color, false, s.style == Style::kScatter});
+    if (!s.label.empty()) {
+      out.push_back({s.label, s.color, false, s.style == Style::kScatter, s.dashed, s.outline});
+    }
   }
   if (ax.bars) {
     for (std::size_t g = 0; g < ax.bars->groups.size(); ++g) {
-      out.push_back({ax.bars->groups[g], ax.bars->colors.at(g), true, false});
+      out.push_back({ax.bars->groups[g], ax.bars->colors.at(g), true, false, false, {}});
     }
   }
   return out;
@@ -419,6 +423,7 @@ class PanelPainter {
   void drawMarker(const Marker& m) {
     if (!std::isfinite(m.x) || !std::isfinite(m.y)) return;
     const double x = px(m.x), y = py(m.y);
+    cairo_new_path(cr_);  // text leaves a current point; do not join it to the shape
     if (m.square) {
       cairo_rectangle(cr_, x - 5, y - 5, 10, 10);
     } else {
@@ -444,13 +449,20 @@ class PanelPainter {
           cairo_rectangle(cr_, x, y + 3, 22, 10);
           cairo_fill(cr_);
         } else if (e.dot) {
-          cairo_arc(cr_, x + 11, y + 8, 4, 0, 2 * M_PI);
-          cairo_fill(cr_);
+          cairo_new_path(cr_);
+          cairo_arc(cr_, x + 11, y + 8, 4.5, 0, 2 * M_PI);
+          cairo_fill_preserve(cr_);
+          setColor(cr_, e.outline);
+          cairo_set_line_width(cr_, 1.5);
+          cairo_stroke(cr_);
         } else {
           cairo_set_line_width(cr_, 2.5);
+          const std::array<double, 2> dash{5, 3};
+          cairo_set_dash(cr_, dash.data(), e.dashed ? 2 : 0, 0);
           cairo_move_to(cr_, x, y + 8);
           cairo_line_to(cr_, x + 22, y + 8);
           cairo_stroke(cr_);
+          cairo_set_dash(cr_, nullptr, 0, 0);
         }
         cairo_set_source_rgb(cr_, 0.1, 0.1, 0.1);
         drawText(cr_, e.text, x + 28, y + 8, 0, 0.5);
