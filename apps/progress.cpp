@@ -36,7 +36,8 @@ void ProgressPrinter::operator()(const runner::Progress& p) {
     const int filled = static_cast<int>(frac * kWidth);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(kWidth, '.');
-    std::fprintf(stream_, "\r[%s] %d/%d frames  %3d%%  ETA %-8s", bar.c_str(), p.frames_done,
+    const std::string label = label_.empty() ? "" : label_ + "  ";
+    std::fprintf(stream_, "\r%s[%s] %d/%d frames  %3d%%  ETA %-8s", label.c_str(), bar.c_str(), p.frames_done,
                  p.frames_total, static_cast<int>(100.0 * frac), formatDuration(eta).c_str());
     std::fflush(stream_);
     bar_open_ = true;
@@ -46,7 +47,8 @@ void ProgressPrinter::operator()(const runner::Progress& p) {
   }
   if (last_print_s_ < 0) last_print_s_ = 0;  // first line after ~5 s
   if (!done && p.elapsed_s - last_print_s_ < 5.0) return;
-  std::fprintf(stream_, "fcvio: frame %d/%d (%d%%), elapsed %s, ETA %s\n", p.frames_done,
+  const std::string label = label_.empty() ? "" : label_ + ", ";
+  std::fprintf(stream_, "fcvio: %sframe %d/%d (%d%%), elapsed %s, ETA %s\n", label.c_str(), p.frames_done,
                p.frames_total, static_cast<int>(100.0 * frac), formatDuration(p.elapsed_s).c_str(),
                formatDuration(eta).c_str());
   std::fflush(stream_);

@@ -84,6 +84,7 @@ int runRecordingCommand(const RunRecordingArgs& args) {
     options.features = args.features;
     options.run = k;
     ProgressPrinter progress = ProgressPrinter::forStderr();
+    if (args.runs > 1) progress.setLabel("run " + std::to_string(k + 1) + "/" + std::to_string(args.runs));
     if (!args.quiet) options.progress = [&progress](const runner::Progress& p) { progress(p); };
     const runner::RunResult r = runner::runRecording(base, rec, options);
     progress.finish();

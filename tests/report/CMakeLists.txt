@@ -12,3 +12,10 @@ target_compile_definitions(test_report_cli PRIVATE FCVIO_APP_PATH="$<TARGET_FILE
 add_dependencies(test_report_cli fcvio)
 fcvio_warnings(test_report_cli)
 gtest_discover_tests(test_report_cli PROPERTIES TIMEOUT 300)
+
+# The app's progress display.
+add_executable(test_progress test_progress.cpp ${PROJECT_SOURCE_DIR}/apps/progress.cpp)
+target_include_directories(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+target_link_libraries(test_progress PRIVATE fcvio::runner GTest::gtest_main)
+fcvio_warnings(test_progress)
+gtest_discover_tests(test_progress)
