@@ -15,7 +15,6 @@
 namespace fcvio::report {
 namespace {
 
-constexpr double kMaxConfidence = M_PI / 2;  // tau * min(c_t, pi - c_t) <= pi / 2
 constexpr double kDegToRad = M_PI / 180.0;
 
 std::uint32_t argb(double r, double g, double b) {
@@ -81,18 +80,44 @@ std::optional<Figure> confidenceFigure(const RunData& run, int frame, std::vecto
   r.argb.resize(static_cast<std::size_t>(r.width) * static_cast<std::size_t>(r.height));
   cv::Mat small;
   if (!image.empty()) cv::resize(image, small, cv::Size(r.width, r.height), 0, 0, cv::INTER_AREA);
+  // The field first: its largest value sets the colour scale (a camera sees
+  // angles up to ~45 deg, far below the bound pi/2, which would leave it dark).
+  std::vector<double> field(r.argb.size());
+  double scale = 1e-6;
   for (int y = 0; y < r.height; ++y) {
     for (int x = 0; x < r.width; ++x) {
       const Eigen::Vector3d bearing = K_inv * Eigen::Vector3d((x + 0.5) * step, (y + 0.5) * step, 1.0);
-      const filter::FeatureConfidence c = filter::featureConfidence(v_c, bearing, gyro, params);
-      Color col = colormap(c.confidence / kMaxConfidence);
+      const double c = filter::featureConfidence(v_c, bearing, gyro, params).confidence;
+      field[static_cast<std::size_t>(y) * static_cast<std::size_t>(r.width) + static_cast<std::size_t>(x)] = c;
+      scale = std::max(scale, c);
+    }
+  }
+  std::vector<double> feature_u, feature_v, feature_c;
+  std::vector<std::string> feature_status;
+  if (run.features) {
+    const CsvTable& f = *run.features;
+    const std::vector<double> fr = f.numbers("frame"), u = f.numbers("u_px"), v = f.numbers("v_px"),
+                              conf = f.numbers("confidence");
+    const std::vector<std::string> status = f.texts("status");
+    for (std::size_t i = 0; i < fr.size(); ++i) {
+      if (static_cast<int>(fr[i]) != frame) continue;
+      feature_u.push_back(u[i]);
+      feature_v.push_back(v[i]);
+      feature_c.push_back(conf[i]);
+      feature_status.push_back(status[i]);
+      if (std::isfinite(conf[i])) scale = std::max(scale, conf[i]);
+    }
+  }
+  for (int y = 0; y < r.height; ++y) {
+    for (int x = 0; x < r.width; ++x) {
+      const std::size_t at = static_cast<std::size_t>(y) * static_cast<std::size_t>(r.width) + static_cast<std::size_t>(x);
+      Color col = colormap(field[at] / scale);
       if (!small.empty()) {
-        // Field and image blended half and half: both stay readable.
+        // Field and image blended: both stay readable.
         const double grey = small.at<unsigned char>(y, x) / 255.0;
-        col = Color{0.5 * col.r + 0.5 * grey, 0.5 * col.g + 0.5 * grey, 0.5 * col.b + 0.5 * grey, 1};
+        col = Color{0.6 * col.r + 0.4 * grey, 0.6 * col.g + 0.4 * grey, 0.6 * col.b + 0.4 * grey, 1};
       }
-      r.argb[static_cast<std::size_t>(y) * static_cast<std::size_t>(r.width) + static_cast<std::size_t>(x)] =
-          argb(col.r, col.g, col.b);
+      r.argb[at] = argb(col.r, col.g, col.b);
     }
   }
 
@@ -109,12 +134,8 @@ std::optional<Figure> confidenceFigure(const RunData& run, int frame, std::vecto
   ax.y_down = true;
   ax.equal_aspect = true;
   ax.image = std::move(r);
-  ax.colorbar = ColorBar{0, kMaxConfidence, "confidence (rad)"};
-  if (run.features) {
-    const CsvTable& f = *run.features;
-    const std::vector<double> fr = f.numbers("frame"), u = f.numbers("u_px"), v = f.numbers("v_px"),
-                              conf = f.numbers("confidence");
-    const std::vector<std::string> status = f.texts("status");
+  ax.colorbar = ColorBar{0, scale, "confidence (rad)"};
+  {
     Series inliers, rejected, unused;
     inliers.label = "inlier";
     rejected.label = "rejected";
@@ -124,17 +145,18 @@ std::optional<Figure> confidenceFigure(const RunData& run, int frame, std::vecto
       s->width = 4.5;
     }
     inliers.color = {1, 1, 1, 1};
+    inliers.outline = {1, 1, 1, 1};
+    inliers.outline_width = 1.5;
     rejected.color = {1, 0.2, 0.2, 1};
     rejected.outline = {1, 0.1, 0.1, 1};
     rejected.outline_width = 2;
     unused.width = 2.5;
     unused.color = {0.7, 0.7, 0.7, 1};
-    for (std::size_t i = 0; i < fr.size(); ++i) {
-      if (static_cast<int>(fr[i]) != frame) continue;
-      Series& s = status[i] == "inlier" ? inliers : status[i] == "rejected" ? rejected : unused;
-      s.x.push_back(u[i]);
-      s.y.push_back(v[i]);
-      s.point_colors.push_back(colormap(conf[i] / kMaxConfidence));
+    for (std::size_t i = 0; i < feature_u.size(); ++i) {
+      Series& s = feature_status[i] == "inlier" ? inliers : feature_status[i] == "rejected" ? rejected : unused;
+      s.x.push_back(feature_u[i]);
+      s.y.push_back(feature_v[i]);
+      s.point_colors.push_back(colormap(feature_c[i] / scale));
     }
     for (Series* s : {&inliers, &rejected, &unused}) {
       if (!s->x.empty()) ax.series.push_back(std::move(*s));
@@ -142,7 +164,8 @@ std::optional<Figure> confidenceFigure(const RunData& run, int frame, std::vecto
   }
   Figure fig;
   fig.width = 1280;
-  fig.height = static_cast<int>(std::lround(1200.0 * height / width)) + 150;
+  // The plot is the figure's width less the margins and the colour bar (166 px).
+  fig.height = static_cast<int>(std::lround((fig.width - 166.0) * height / width)) + 118;
   fig.panels.push_back(std::move(ax));
   return fig;
 }

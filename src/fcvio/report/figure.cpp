@@ -108,7 +108,9 @@ std::vector<LegendEntry> legendOf(const Axes& ax) {
   std::vector<LegendEntry> out;
   for (const Series& s : ax.series) {
     if (!s.label.empty()) {
-      out.push_back({s.label, s.color, false, s.style == Style::kScatter, s.dashed, s.outline});
+      // Dots coloured per point show a mid colour of the map in the legend.
+      const Color c = s.point_colors.empty() ? s.color : colormap(0.6);
+      out.push_back({s.label, c, false, s.style == Style::kScatter, s.dashed, s.outline});
     }
   }
   if (ax.bars) {
@@ -223,6 +225,7 @@ class PanelPainter {
     legend_top_ = top;
     top += 18.0 * static_cast<double>(legend_.size());
     double bottom = 24;  // tick labels
+    tick_extent_ = 18;
     if (!ax_.x_label.empty()) bottom += 20;
     category_angle_ = 0;
     if (!ax_.x_categories.empty()) {
@@ -233,6 +236,7 @@ class PanelPainter {
       if (widest + 6 > spacing) {
         category_angle_ = -M_PI / 4;
         bottom += widest * std::sin(M_PI / 4);
+        tick_extent_ += widest * std::sin(M_PI / 4);
       }
     }
     const double left = 74, right = ax_.colorbar ? 92 : 18;
@@ -313,7 +317,9 @@ class PanelPainter {
     setFont(cr_, kLabelFont);
     cairo_set_source_rgb(cr_, 0.1, 0.1, 0.1);
     if (!ax_.x_label.empty()) {
-      drawText(cr_, ax_.x_label, plot_.x + plot_.w / 2, cell_.y + cell_.h - 8, 0.5, 1);
+      // Below the tick labels, not at the cell's bottom: equal-aspect images
+      // shrink the plot, and the label stays with it.
+      drawText(cr_, ax_.x_label, plot_.x + plot_.w / 2, plot_.y + plot_.h + 6 + tick_extent_, 0.5, 0);
     }
     if (!ax_.y_label.empty()) {
       cairo_save(cr_);
@@ -455,6 +461,10 @@ class PanelPainter {
           setColor(cr_, e.outline);
           cairo_set_line_width(cr_, 1.5);
           cairo_stroke(cr_);
+          cairo_arc(cr_, x + 11, y + 8, 5.5, 0, 2 * M_PI);  // a dark rim keeps light rings visible
+          cairo_set_source_rgba(cr_, 0, 0, 0, 0.5);
+          cairo_set_line_width(cr_, 0.6);
+          cairo_stroke(cr_);
         } else {
           cairo_set_line_width(cr_, 2.5);
           const std::array<double, 2> dash{5, 3};
@@ -509,6 +519,7 @@ class PanelPainter {
   Range xr_, yr_;
   bool has_data_ = false;
   double category_angle_ = 0;
+  double tick_extent_ = 0;  // height of the x tick labels below the plot
   double legend_top_ = 0;
   std::vector<std::vector<LegendEntry>> legend_;
 };
