@@ -41,6 +41,20 @@ std::vector<double> values(const BenchData& b, const std::string& drive, const s
   return v;
 }
 
+/// An upper axis limit that keeps typical values readable when a few drives
+/// diverge (values above it are cut, bars carry their value); none otherwise.
+std::optional<std::pair<double, double>> robustRange(const BenchData& b) {
+  std::vector<double> v;
+  for (const BenchResult& r : b.results) {
+    if (std::isfinite(r.paper_trans_pct)) v.push_back(r.paper_trans_pct);
+  }
+  if (v.size() < 4) return std::nullopt;
+  std::sort(v.begin(), v.end());
+  const double q75 = v[v.size() * 3 / 4];
+  if (v.back() <= 4 * q75 || q75 <= 0) return std::nullopt;
+  return std::make_pair(0.0, 2.5 * q75);
+}
+
 }  // namespace
 
 std::optional<Figure> benchBarsFigure(const BenchData& b, std::vector<std::string>& notes) {
@@ -76,6 +90,8 @@ std::optional<Figure> benchBarsFigure(const BenchData& b, std::vector<std::strin
   ax.y_label = "translation error (%)";
   ax.x_categories = categories(b);
   ax.bars = std::move(bars);
+  ax.y_range = robustRange(b);
+  if (ax.y_range) ax.title += " (axis cut, values on the cut bars)";
   Figure f;
   f.width = std::max(900, 70 * static_cast<int>(b.drives.size()) + 200);
   f.height = 520;
@@ -129,6 +145,15 @@ std::optional<Figure> benchSpreadFigure(const BenchData& b, std::vector<std::str
     }
     ax.series.push_back(std::move(s));
     ax.series.push_back(std::move(means));
+  }
+  ax.y_range = robustRange(b);
+  if (ax.y_range) {
+    const double cut = ax.y_range->second;
+    const auto above = std::count_if(b.results.begin(), b.results.end(),
+                                     [cut](const BenchResult& r) { return r.paper_trans_pct > cut; });
+    char note[96];
+    std::snprintf(note, sizeof note, " (%d runs above %.0f %% not shown)", static_cast<int>(above), cut);
+    ax.title += note;
   }
   Figure f;
   f.width = std::max(900, 70 * static_cast<int>(b.drives.size()) + 200);

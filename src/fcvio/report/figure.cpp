@@ -369,8 +369,17 @@ class PanelPainter {
         if (!std::isfinite(v)) continue;
         const double x0 = static_cast<double>(c) - 0.4 + bw * static_cast<double>(g);
         setColor(cr_, b.colors.at(g));
-        cairo_rectangle(cr_, px(x0), py(v), px(x0 + bw) - px(x0), py(0) - py(v));
+        const double top = std::min(v, yr_.hi);
+        cairo_rectangle(cr_, px(x0), py(top), px(x0 + bw) - px(x0), py(0) - py(top));
         cairo_fill(cr_);
+        if (v > yr_.hi) {
+          // A bar cut by the axis range: its value written at the top.
+          char buf[32];
+          std::snprintf(buf, sizeof buf, "%.0f", v);
+          setFont(cr_, kTickFont, true);
+          cairo_set_source_rgb(cr_, 1, 1, 1);
+          drawText(cr_, buf, px(x0 + bw / 2), py(top) + 4, 0.5, 0);
+        }
         const double lo = g < b.err_lo.size() && c < b.err_lo[g].size() ? b.err_lo[g][c] : kNaN;
         const double hi = g < b.err_hi.size() && c < b.err_hi[g].size() ? b.err_hi[g][c] : kNaN;
         if (std::isfinite(lo) && std::isfinite(hi)) {
