@@ -23,12 +23,7 @@ if(FCVIO_DATASETS_SOURCES)
   fcvio_module(datasets SOURCES ${FCVIO_DATASETS_SOURCES} DEPS fcvio::geometry fcvio::io opencv_imgcodecs)
 endif()
 # report: figures (cairo) and the HTML page of `fcvio report`.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/filter/confidence.hpp)
-  set(FCVIO_REPORT_CONFIDENCE report/confidence_figure.cpp)
-else()
-  set(FCVIO_REPORT_CONFIDENCE report/confidence_figure_missing.cpp)
-endif()
 fcvio_module(report SOURCES report/figure.cpp report/figure_draw.cpp report/figure_panel.cpp report/run_data.cpp report/run_figures.cpp
-  report/bench_figures.cpp ${FCVIO_REPORT_CONFIDENCE} report/html_report.cpp report/report.cpp
+  report/bench_figures.cpp report/confidence_figure.cpp report/html_report.cpp report/report.cpp
   DEPS fcvio::filter fcvio::io fcvio::eval nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc
   PkgConfig::CAIRO)

@@ -1,5 +1,5 @@
 # The report module on fabricated run and bench directories, and `fcvio report` as a child process.
-add_executable(test_report test_report.cpp)
+add_executable(test_report test_report.cpp test_confidence_figure.cpp)
 target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/tests/runner)
 target_link_libraries(test_report PRIVATE fcvio::report fcvio::io opencv_imgcodecs GTest::gtest_main)
 fcvio_warnings(test_report)
