@@ -95,17 +95,14 @@ std::optional<Figure> confidenceFigure(const RunData& run, int frame, std::vecto
   std::vector<double> feature_u, feature_v, feature_c;
   std::vector<std::string> feature_status;
   if (run.features) {
-    const CsvTable& f = *run.features;
-    const std::vector<double> fr = f.numbers("frame"), u = f.numbers("u_px"), v = f.numbers("v_px"),
-                              conf = f.numbers("confidence");
-    const std::vector<std::string> status = f.texts("status");
-    for (std::size_t i = 0; i < fr.size(); ++i) {
-      if (static_cast<int>(fr[i]) != frame) continue;
-      feature_u.push_back(u[i]);
-      feature_v.push_back(v[i]);
-      feature_c.push_back(conf[i]);
-      feature_status.push_back(status[i]);
-      if (std::isfinite(conf[i])) scale = std::max(scale, conf[i]);
+    const FeatureTable& f = *run.features;
+    for (std::size_t i = 0; i < f.frame.size(); ++i) {
+      if (f.frame[i] != frame) continue;
+      feature_u.push_back(f.u_px[i]);
+      feature_v.push_back(f.v_px[i]);
+      feature_c.push_back(f.confidence[i]);
+      feature_status.push_back(f.status[i]);
+      if (std::isfinite(f.confidence[i])) scale = std::max(scale, f.confidence[i]);
     }
   }
   for (int y = 0; y < r.height; ++y) {

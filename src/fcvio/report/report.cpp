@@ -119,7 +119,11 @@ void addRunSections(const std::vector<RunData>& runs, const ReportOptions& optio
                                      "error of the IMU."));
   sections.push_back(std::move(frames));
 
-  const RunData& first = runs.front();
+  // Confidence fields of the first run that weights by confidence (else the first run).
+  const auto weighted = std::find_if(runs.begin(), runs.end(), [](const RunData& r) {
+    return r.config && r.config->filter.confidence.mapping != "none";
+  });
+  const RunData& first = weighted == runs.end() ? runs.front() : *weighted;
   std::vector<int> chosen = options.confidence_frames;
   if (chosen.empty()) chosen = chooseConfidenceFrames(first, options.auto_confidence_frames);
   HtmlSection conf{"Confidence fields", "", {}};

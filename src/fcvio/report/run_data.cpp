@@ -172,7 +172,16 @@ RunData readRunDirectory(const std::string& dir) {
   } else {
     run.notes.push_back("config.yaml is missing (no camera model: no confidence fields)");
   }
-  if (fs::exists(d / "features.csv")) run.features = readCsv((d / "features.csv").string());
+  if (fs::exists(d / "features.csv")) {
+    const CsvTable t = readCsv((d / "features.csv").string());
+    FeatureTable f;
+    for (const double v : t.numbers("frame")) f.frame.push_back(std::isfinite(v) ? static_cast<int>(v) : -1);
+    f.u_px = t.numbers("u_px");
+    f.v_px = t.numbers("v_px");
+    f.confidence = t.numbers("confidence");
+    f.status = t.texts("status");
+    run.features = std::move(f);
+  }
   if (fs::exists(d / "images.txt")) run.images = readImageList(d / "images.txt");
   std::string name = fs::weakly_canonical(d).filename().string();
   if (run.metrics.contains("method") && run.metrics["method"].is_string()) {

@@ -34,6 +34,13 @@ struct CsvTable {
 /// Reads a CSV file; every row must have the header's field count.
 CsvTable readCsv(const std::string& path);
 
+/// features.csv (runner/outputs.hpp), parsed once: one entry per feature per frame.
+struct FeatureTable {
+  std::vector<int> frame;                 ///< row of frames.csv
+  std::vector<double> u_px, v_px, confidence;
+  std::vector<std::string> status;        ///< inlier | rejected | unused
+};
+
 /// One run directory (`fcvio run|demo --out DIR`).
 struct RunData {
   std::string dir;
@@ -42,7 +49,7 @@ struct RunData {
   std::vector<Eigen::Matrix4d> est, gt;   ///< trajectory_kitti.txt, groundtruth_kitti.txt
   nlohmann::json metrics;                 ///< metrics.json (empty object when missing)
   std::optional<io::Config> config;       ///< config.yaml when present
-  std::optional<CsvTable> features;       ///< features.csv when present
+  std::optional<FeatureTable> features;   ///< features.csv when present
   /// images.txt when present: (t_s, image path) of every camera frame of the recording.
   std::vector<std::pair<double, std::string>> images;
   std::vector<std::string> notes;         ///< what was missing (shown in the report)

@@ -55,6 +55,17 @@ std::array<int, 2> groundPlaneAxes(const std::vector<Eigen::Matrix4d>& gt) {
 
 Color runColor(std::size_t i) { return paletteColor(static_cast<int>(i)); }
 
+/// The column with NaN on "initialized" frames: no IMU sample precedes the
+/// first frame, so its IMU magnitudes and tau are 0 placeholders, not data.
+std::vector<double> withoutInitialFrame(const RunData& run, const std::string& column) {
+  std::vector<double> v = run.frames.numbers(column);
+  const std::vector<std::string> kind = run.frames.texts("kind");
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (kind[i] == "initialized") v[i] = kNaN;
+  }
+  return v;
+}
+
 }  // namespace
 
 std::optional<Figure> trajectoryFigure(const std::vector<RunData>& runs, std::vector<std::string>& notes) {
@@ -183,13 +194,13 @@ std::optional<Figure> imuTauFigure(const std::vector<RunData>& runs, std::vector
   tau.x_label = "time (s)";
   tau.y_range = std::make_pair(0.0, 1.05);
   const std::vector<double> t = secondsFromStart(first);
-  acc.series.push_back(line("", t, first.frames.numbers("accel_norm_mps2"), {0.85, 0.1, 0.1, 1}, 1.2));
-  gyro.series.push_back(line("", t, first.frames.numbers("gyro_norm_dps"), {0.1, 0.6, 0.1, 1}, 1.2));
+  acc.series.push_back(line("", t, withoutInitialFrame(first, "accel_norm_mps2"), {0.85, 0.1, 0.1, 1}, 1.2));
+  gyro.series.push_back(line("", t, withoutInitialFrame(first, "gyro_norm_dps"), {0.1, 0.6, 0.1, 1}, 1.2));
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (!runs[i].frames.has("tau")) continue;
     const Color c = runs.size() == 1 ? Color{0.1, 0.2, 0.85, 1} : runColor(i);
     tau.series.push_back(line(runs.size() == 1 ? "" : runs[i].label, secondsFromStart(runs[i]),
-                              runs[i].frames.numbers("tau"), c, 1.2));
+                              withoutInitialFrame(runs[i], "tau"), c, 1.2));
   }
   Figure f;
   f.width = 1100;
@@ -250,10 +261,15 @@ Figure speedErrorFigure(const std::vector<RunData>& runs) {
 }
 
 std::vector<int> chooseConfidenceFrames(const RunData& run, int count) {
+  // Frames with features, preferably ones the vision update used.
   const std::vector<double> features = run.frames.numbers("features");
+  const std::vector<std::string> kind = run.frames.texts("kind");
   std::vector<int> candidates;
-  for (std::size_t i = 0; i < features.size(); ++i) {
-    if (features[i] > 0) candidates.push_back(static_cast<int>(i));
+  for (const bool vision_only : {true, false}) {
+    for (std::size_t i = 0; i < features.size(); ++i) {
+      if (features[i] > 0 && (!vision_only || kind[i] == "vision")) candidates.push_back(static_cast<int>(i));
+    }
+    if (!candidates.empty()) break;
   }
   if (candidates.empty() || count <= 0) return {};
   std::vector<int> out;
