@@ -18,7 +18,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc features2d video calib3d)
 
 # Warnings as errors on our own code only.
 function(fcvio_warnings target)

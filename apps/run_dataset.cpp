@@ -33,8 +33,14 @@ void addRunRecordingOptions(CLI::App* cmd, RunRecordingArgs& args) {
                   "EuRoC: TUM ground-truth file replacing state_groundtruth_estimate0");
   cmd->add_option("--features", args.features,
                   "Feature source: sim (semi-synthetic: simulated features along the real "
-                  "motion, real IMU plus noise); images is not implemented yet")
+                  "motion, real IMU plus noise) or images (the recording's images through the "
+                  "image front-end, real IMU plus noise)")
+      ->check(CLI::IsMember({"sim", "images"}))
       ->capture_default_str();
+  cmd->add_option("--frontend", args.frontend,
+                  "Image front-end for --features images: sift (SIFT matching, the paper) or klt "
+                  "(corners + Lucas-Kanade); default: the config's frontend.type (sift)")
+      ->check(CLI::IsMember({"sift", "klt"}));
   cmd->add_option("--method", args.method, "Method: fcvio or baseline (Hu & Chen)")
       ->capture_default_str();
   cmd->add_option("--runs", args.runs, "Monte Carlo runs (seeds derived from drive and run)")
@@ -66,10 +72,13 @@ datasets::Recording loadRecording(const std::string& dataset, const std::string&
 int runRecordingCommand(const RunRecordingArgs& args) {
   io::Config base = args.config_path.empty() ? io::defaultConfig() : io::loadConfig(args.config_path);
   runner::applyMethod(base, args.method);
-  if (args.features == "images") {
-    throw Error("--features images: the image front-end is not implemented yet (issue 5)");
+  if (args.features != "sim" && args.features != "images") {
+    throw Error("unknown --features '" + args.features + "'; known: sim, images");
   }
-  if (args.features != "sim") throw Error("unknown --features '" + args.features + "'; known: sim");
+  if (!args.frontend.empty()) {
+    if (args.features != "images") throw Error("--frontend needs --features images");
+    base.frontend.type = args.frontend;
+  }
   if (args.runs < 1) throw Error("--runs must be >= 1");
   runner::prepareOutputDirectory(args.out_dir);  // fail before loading
   const datasets::Recording rec =
@@ -83,6 +92,8 @@ int runRecordingCommand(const RunRecordingArgs& args) {
     options.method = args.method;
     options.features = args.features;
     options.run = k;
+    runner::FrontendSummary frontend;
+    if (args.features == "images") options.frontend_summary = &frontend;
     ProgressPrinter progress = ProgressPrinter::forStderr();
     if (!args.quiet) options.progress = [&progress](const runner::Progress& p) { progress(p); };
     const runner::RunResult r = runner::runRecording(base, rec, options);
@@ -100,6 +111,16 @@ int runRecordingCommand(const RunRecordingArgs& args) {
                 100 * m.devkit_rot_deg_per_m, m.devkit_pairs);
     std::printf("  ATE RMSE (SE3)      %.3f m, final drift %.2f %%, IMU-only drift %.2f %%\n",
                 m.ate_rmse_m, m.final_drift_pct, m.imu_only_final_drift_pct);
+    if (args.features == "images") {
+      std::printf("  front-end %-9s %.1f features, %.1f three-view tracks a frame; %.1f ms/frame "
+                  "tracking + %.1f decoding (%.0f fps end to end with the filter)\n",
+                  frontend.type.c_str(), frontend.mean_reported, frontend.mean_three_view,
+                  frontend.track_ms_per_frame, frontend.decode_ms_per_frame,
+                  m.frames / (r.sim_wall_time_s + r.wall_time_s));
+    }
+    std::printf("  end point error     %.3f m (%.2f %% of %.1f m), IMU only %.3f m; rotation at the end %.3f deg\n",
+                m.end_error_m, m.final_drift_pct, m.path_length_m, m.imu_only_end_error_m,
+                m.rotation_error_end_deg);
     std::printf("  output              %s\n", dir.c_str());
     std::fflush(stdout);
     runs.push_back(nlohmann::json::parse(runner::metricsJson(r)));

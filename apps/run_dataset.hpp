@@ -18,6 +18,7 @@ struct RunRecordingArgs {
   int camera = 0;               ///< KITTI rectified camera 0 or 2
   std::string groundtruth;      ///< EuRoC: optional TUM ground-truth file
   std::string features = "sim";
+  std::string frontend;         ///< --features images: sift | klt ("" = the config's frontend.type)
   std::string method = "fcvio";
   int runs = 1;
   std::string config_path;      ///< optional YAML config ("" = defaults)
@@ -28,7 +29,7 @@ struct RunRecordingArgs {
 /// True for the datasets runRecordingCommand handles (kitti, euroc).
 bool isRecordedDataset(const std::string& dataset);
 
-/// Adds --path, --drive, --camera, --groundtruth, --features, --method and
+/// Adds --path, --drive, --camera, --groundtruth, --features, --frontend, --method and
 /// --runs to `run_cmd` (dataset, config, out and quiet are the caller's).
 void addRunRecordingOptions(CLI::App* run_cmd, RunRecordingArgs& args);
 

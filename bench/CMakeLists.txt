@@ -3,3 +3,9 @@ add_executable(bench_update bench_update.cpp)
 target_include_directories(bench_update PRIVATE ${PROJECT_SOURCE_DIR}/tests/filter)
 target_link_libraries(bench_update PRIVATE fcvio::filter benchmark::benchmark)
 fcvio_warnings(bench_update)
+
+# Image front-ends on real frames against plain OpenCV SIFT (README "Speed").
+add_executable(bench_frontend bench_frontend.cpp)
+target_link_libraries(bench_frontend PRIVATE fcvio::frontend opencv_imgcodecs benchmark::benchmark)
+target_compile_definitions(bench_frontend PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+fcvio_warnings(bench_frontend)

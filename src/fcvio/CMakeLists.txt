@@ -12,8 +12,11 @@ fcvio_module(eval SOURCES eval/alignment.cpp eval/metrics.cpp eval/kitti_odometr
 fcvio_module(filter SOURCES filter/window_state.cpp filter/window_manifold.cpp filter/unscented.cpp
   filter/trifocal_measurement.cpp filter/vision_update.cpp filter/vio_filter.cpp
   DEPS fcvio::imu fcvio::geometry)
+fcvio_module(frontend SOURCES frontend/bucketing.cpp frontend/undistort.cpp frontend/tracker_base.cpp
+  frontend/lk_flow.cpp frontend/sift_tracker.cpp frontend/klt_tracker.cpp frontend/tracker.cpp
+  DEPS fcvio::geometry opencv_core opencv_imgproc opencv_features2d opencv_video opencv_calib3d)
 fcvio_module(sim SOURCES sim/trajectory.cpp sim/pose_spline.cpp sim/imu_synth.cpp sim/road_path.cpp sim/scene.cpp sim/traffic.cpp sim/camera_sim.cpp sim/bucketing.cpp sim/simulator.cpp DEPS fcvio::geometry)
-fcvio_module(runner SOURCES runner/run.cpp runner/run_recording.cpp runner/methods.cpp runner/outputs.cpp DEPS fcvio::filter fcvio::sim fcvio::io fcvio::eval fcvio::datasets nlohmann_json::nlohmann_json)
+fcvio_module(runner SOURCES runner/run.cpp runner/run_recording.cpp runner/image_frames.cpp runner/methods.cpp runner/outputs.cpp DEPS fcvio::filter fcvio::sim fcvio::io fcvio::eval fcvio::datasets fcvio::frontend opencv_imgcodecs nlohmann_json::nlohmann_json)
 # The version header is generated from the project version, so the two cannot disagree.
 configure_file(runner/version.hpp.in ${PROJECT_BINARY_DIR}/generated/fcvio/runner/version.hpp @ONLY)
 target_include_directories(fcvio_runner PUBLIC ${PROJECT_BINARY_DIR}/generated)

@@ -345,4 +345,24 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(fcvio::io::flatten(p).size(), 6u + 3u + 6u + 5u + 8u + 5u);
 }
 
+// The same for the front-end structs and io/describe_frontend.hpp.
+TEST(Config, FrontendStructsAreFullyDescribed) {
+  struct Bucketing { int a, b, c, d; };
+  struct Sift { int a, b; double c, d, e; bool f; double g, h; int i; };
+  struct Klt { int a; double b, c; int d, e; double f; };
+  struct Frontend { std::string a; Bucketing b; Sift c; Klt d; double e; };
+  const char* msg = "a field was added: describe it in src/fcvio/io/describe_frontend.hpp";
+  EXPECT_EQ(sizeof(fcvio::frontend::BucketingParams), sizeof(Bucketing)) << msg;
+  EXPECT_EQ(sizeof(fcvio::frontend::SiftParams), sizeof(Sift)) << msg;
+  EXPECT_EQ(sizeof(fcvio::frontend::KltParams), sizeof(Klt)) << msg;
+  EXPECT_EQ(sizeof(fcvio::frontend::FrontendParams), sizeof(Frontend)) << msg;
+  fcvio::frontend::FrontendParams p;
+  EXPECT_EQ(fcvio::io::flatten(p).size(), 1u + 4u + 9u + 6u + 1u);
+  // Keys as documented, and strict reading.
+  const fcvio::io::Config c = fcvio::io::parseConfig("frontend: {type: klt, bucketing: {max_features: 50}}", "t");
+  EXPECT_EQ(c.frontend.type, "klt");
+  EXPECT_EQ(c.frontend.bucketing.max_features, 50);
+  EXPECT_THROW(fcvio::io::parseConfig("frontend: {type: orb}", "t"), fcvio::Error);
+}
+
 }  // namespace

@@ -1,4 +1,4 @@
-// runRecording: semi-synthetic runs on recorded drives.
+// runRecording: runs on recorded drives, with semi-synthetic or image features.
 
 #include "fcvio/runner/run_recording.hpp"
 
@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/runner/image_frames.hpp"
 #include "fcvio/sim/imu_synth.hpp"
 #include "fcvio/sim/pose_spline.hpp"
 #include "fcvio/sim/simulator.hpp"
@@ -27,43 +28,14 @@ std::uint64_t recordingRunSeed(const std::string& name, int run) {
   return (h ^ (h >> 40)) & ((std::uint64_t{1} << 40) - 1);
 }
 
-RunResult runRecording(const io::Config& config_in, const datasets::Recording& rec,
-                       const RecordingRunOptions& options) {
-  if (options.features == "images") {
-    throw Error("--features images: the image front-end is not implemented yet (issue 5); "
-                "use --features sim");
-  }
-  if (options.features != "sim") {
-    throw Error("unknown features mode '" + options.features + "'; known: sim, images");
-  }
-  if (options.run < 0) throw Error("run index must be >= 0");
-  if (rec.gt_T_w_i.size() != rec.frame_times.size() || rec.gt_v_w.size() != rec.frame_times.size()) {
-    throw Error("recording '" + rec.name +
-                "' has no ground truth at every frame; the semi-synthetic mode needs it");
-  }
-  const std::size_t first = rec.first_valid_frame;
-  if (rec.frame_times.size() < first + 2) {
-    throw Error("recording '" + rec.name + "' has " +
-                std::to_string(rec.frame_times.size() - std::min(first, rec.frame_times.size())) +
-                " usable frames; at least 2 are needed");
-  }
-  const std::size_t n = rec.frame_times.size() - first;
+namespace {
 
-  RunResult result;
-  const std::uint64_t seed = recordingRunSeed(rec.name, options.run);
-  result.config = config_in;
-  applySeed(result.config, seed);
+/// Semi-synthetic features: sim::simulate along the recorded motion (file
+/// comment of run_recording.hpp). Sets the simulator's config and its time.
+std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec, std::size_t first,
+                                                 const filter::Rig& rig, RunResult& result) {
   io::Config& config = result.config;
-
-  // The rig is the recording's; config.camera is made to describe it too, so
-  // config.yaml holds what was used.
-  const filter::Rig rig{rec.camera, rec.T_i_c};
-  config.camera.projection.setZero();
-  config.camera.projection.leftCols<3>() = rec.camera.K;
-  config.camera.width = rec.camera.width;
-  config.camera.height = rec.camera.height;
-  config.camera.T_cam_imu = rec.T_i_c.inverse().matrix();
-
+  const std::size_t n = rec.frame_times.size() - first;
   // Virtual clock: frame k at t0 + k * dt, dt near the recording's mean period.
   const TimestampNs t0 = rec.frame_times[first];
   const double mean_rate =
@@ -85,28 +57,83 @@ RunResult runRecording(const io::Config& config_in, const datasets::Recording& r
     throw Error("semi-synthetic features: the simulator made " + std::to_string(data.frames.size()) +
                 " frames for " + std::to_string(n) + " recorded frames");
   }
+  // Real frame times.
+  for (std::size_t k = 0; k < n; ++k) data.frames[k].t_ns = rec.frame_times[first + k];
+  return std::move(data.frames);
+}
 
-  // Real frame times, real ground truth (zero biases: the recording has none).
-  std::vector<FrameTruth> truth;
-  truth.reserve(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    data.frames[k].t_ns = rec.frame_times[first + k];
-    FrameTruth gt;
-    gt.T_w_i = rec.gt_T_w_i[first + k].pose;
-    gt.v_w = rec.gt_v_w[first + k];
-    truth.push_back(gt);
+}  // namespace
+
+RunResult runRecording(const io::Config& config_in, const datasets::Recording& rec,
+                       const RecordingRunOptions& options) {
+  if (options.features != "sim" && options.features != "images") {
+    throw Error("unknown features mode '" + options.features + "'; known: sim, images");
   }
+  if (options.run < 0) throw Error("run index must be >= 0");
+  if (rec.gt_T_w_i.size() != rec.frame_times.size() || rec.gt_v_w.size() != rec.frame_times.size()) {
+    throw Error("recording '" + rec.name +
+                "' has no ground truth at every frame; runs on recordings need it");
+  }
+  const std::size_t first = rec.first_valid_frame;
+  if (rec.frame_times.size() < first + 2) {
+    throw Error("recording '" + rec.name + "' has " +
+                std::to_string(rec.frame_times.size() - std::min(first, rec.frame_times.size())) +
+                " usable frames; at least 2 are needed");
+  }
+  if (options.features == "images" && rec.image_paths.size() != rec.frame_times.size()) {
+    throw Error("recording '" + rec.name + "' has no images for its " +
+                std::to_string(rec.frame_times.size()) + " frames; use --features sim");
+  }
+  const std::size_t n = rec.frame_times.size() - first;
+
+  RunResult result;
+  const std::uint64_t seed = recordingRunSeed(rec.name, options.run);
+  result.config = config_in;
+  applySeed(result.config, seed);
+  io::Config& config = result.config;
+
+  // The rig is the recording's; config.camera is made to describe it too, so
+  // config.yaml holds what was used.
+  const filter::Rig rig{rec.camera, rec.T_i_c};
+  config.camera.projection.setZero();
+  config.camera.projection.leftCols<3>() = rec.camera.K;
+  config.camera.width = rec.camera.width;
+  config.camera.height = rec.camera.height;
+  config.camera.T_cam_imu = rec.T_i_c.inverse().matrix();
 
   // The recorded IMU plus injected noise, seeded by (recording, run).
   datasets::ImuNoiseInjection noise = options.imu_noise;
   noise.seed = seed * 16 + 10;
   const std::vector<ImuSample> imu = datasets::injectImuNoise(rec.imu, noise);
 
+  std::vector<FrameObservations> frames;
+  if (options.features == "sim") {
+    frames = simulatedFeatures(rec, first, rig, result);
+  } else {
+    // The same noisy gyroscope the filter integrates gives the front-end's rotation hints.
+    ImageFrames tracked = trackRecordingImages(config.frontend, rec, first, imu);
+    result.sim_wall_time_s = tracked.decode_s + tracked.track_s;
+    if (options.frontend_summary != nullptr) {
+      *options.frontend_summary = summarize(config.frontend.type, tracked);
+    }
+    frames = std::move(tracked.frames);
+  }
+
+  // Real ground truth (zero biases: the recording has none).
+  std::vector<FrameTruth> truth;
+  truth.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    FrameTruth gt;
+    gt.T_w_i = rec.gt_T_w_i[first + k].pose;
+    gt.v_w = rec.gt_v_w[first + k];
+    truth.push_back(gt);
+  }
+
   RecordingInfo info;
   info.dataset = options.dataset;
   info.recording = rec.name;
   info.method = options.method;
-  info.features = options.features;
+  info.features = options.features == "images" ? "images/" + config.frontend.type : options.features;
   info.run = options.run;
   info.run_seed = seed;
   info.imu_noise_seed = noise.seed;
@@ -119,7 +146,7 @@ RunResult runRecording(const io::Config& config_in, const datasets::Recording& r
   result.recording = std::move(info);
   result.seed = seed;
 
-  runFilterOverFrames(rig, data.frames, imu, truth, options.progress, result);
+  runFilterOverFrames(rig, frames, imu, truth, options.progress, result);
   return result;
 }
 

@@ -1,7 +1,13 @@
 #pragma once
 // Runs on recorded datasets (KITTI raw, EuRoC) and the method registry.
 //
-// Semi-synthetic mode (features = "sim", the only one for now): the
+// Image mode (features = "images"): the features come from the recording's
+// images through the image front-end of config.frontend (runner/image_frames.hpp,
+// the gyroscope of the noisy IMU as its rotation hint); IMU, noise, seeds and
+// initialisation exactly as in the semi-synthetic mode below. The front-end
+// time (decoding included) is reported as RunResult::sim_wall_time_s.
+//
+// Semi-synthetic mode (features = "sim"): the
 // recording's real ground-truth motion (gt_T_w_i through a
 // sim::PoseSplineTrajectory) and its real recorded IMU with injected white
 // noise (datasets::injectImuNoise, the paper's 0.25 m/s^2 and 0.26 deg/s by
@@ -23,6 +29,7 @@
 #include "fcvio/datasets/imu_noise.hpp"
 #include "fcvio/datasets/recording.hpp"
 #include "fcvio/io/config.hpp"
+#include "fcvio/runner/image_frames.hpp"
 #include "fcvio/runner/methods.hpp"
 #include "fcvio/runner/run.hpp"
 
@@ -31,12 +38,13 @@ namespace fcvio::runner {
 struct RecordingRunOptions {
   std::string dataset = "kitti";  ///< recorded in metrics.json
   std::string method = "fcvio";   ///< recorded in metrics.json (applyMethod is the caller's)
-  std::string features = "sim";   ///< "sim"; "images" is not implemented yet (issue 5)
+  std::string features = "sim";   ///< "sim" (semi-synthetic) | "images" (the image front-end)
   int run = 0;                    ///< Monte Carlo run index, >= 0
   /// Noise added to the recorded IMU; its seed is replaced by the one derived
   /// from (recording, run).
   datasets::ImuNoiseInjection imu_noise;
   std::function<void(const Progress&)> progress;  ///< may be empty
+  FrontendSummary* frontend_summary = nullptr;    ///< features = "images": filled when set
 };
 
 /// The seed of run `run` of recording `name` (FNV-1a of "name#run", 40 bits):
@@ -45,7 +53,7 @@ struct RecordingRunOptions {
 std::uint64_t recordingRunSeed(const std::string& name, int run);
 
 /// See the file comment. Throws fcvio::Error: unknown or unimplemented
-/// features mode, no ground truth, fewer than 2 frames, filter input errors.
+/// features mode, no ground truth, no images (images mode), fewer than 2 frames, filter input errors.
 RunResult runRecording(const io::Config& config, const datasets::Recording& recording,
                        const RecordingRunOptions& options = {});
 

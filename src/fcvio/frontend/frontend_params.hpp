@@ -1,0 +1,61 @@
+#pragma once
+// Parameters of the image front-end (fcvio::frontend). Plain structs with
+// defaults; their YAML keys (frontend.*) are listed in io/describe_frontend.hpp.
+
+#include <string>
+
+namespace fcvio::frontend {
+
+/// Which features leave the front-end: at most `max_features` a frame, spread
+/// over a grid, continuing tracks first (so that three-view tracks survive).
+struct BucketingParams {
+  int max_features = 100;  ///< features per output frame (the paper: 100)
+  int grid_rows = 4;       ///< grid cells over the image height
+  int grid_cols = 8;       ///< grid cells over the image width
+  int max_per_cell = 8;    ///< at most this many features of one frame in one cell
+};
+
+/// SIFT detection and descriptor matching between consecutive frames.
+struct SiftParams {
+  int max_keypoints = 800;          ///< strongest SIFT keypoints kept a frame (cv::SIFT nfeatures)
+  int octave_layers = 3;            ///< cv::SIFT nOctaveLayers
+  double contrast_threshold = 0.03; ///< cv::SIFT contrastThreshold (OpenCV default 0.04)
+  double edge_threshold = 10.0;     ///< cv::SIFT edgeThreshold
+  double sigma = 1.6;               ///< cv::SIFT sigma
+  /// true: detect on the half-size image (cv::SIFT in OpenCV 4.6 always doubles
+  /// its input first, so this makes the first octave full size instead of 2x
+  /// upsampled: about 4x less work); keypoints are scaled back to full size.
+  bool skip_upsampled_octave = true;
+  double ratio = 0.8;               ///< Lowe ratio test: best < ratio * second best, both directions
+  /// A match must lie within this radius of the predicted pixel (the previous
+  /// pixel, rotated by the IMU hint when one is given), px.
+  double search_radius_px = 120.0;
+  /// A reported track that finds no SIFT match (its keypoint was not
+  /// re-detected, SIFT's repeatability between KITTI frames is ~60 %) is
+  /// followed by Lucas-Kanade (forward-backward checked, klt.* window and
+  /// levels) for up to this many consecutive frames, keeping its last
+  /// descriptor for the next match; 0 = pure SIFT matching.
+  int lk_bridge_frames = 2;
+};
+
+/// Corners (good features to track) with pyramidal Lucas-Kanade.
+struct KltParams {
+  int max_corners = 300;         ///< tracked corners kept a frame (new ones top up to this)
+  double quality_level = 0.01;   ///< cv::goodFeaturesToTrack qualityLevel
+  double min_distance_px = 12.0; ///< minimum distance between corners, px
+  int window_px = 21;            ///< Lucas-Kanade window side, px (odd)
+  int pyramid_levels = 3;        ///< pyramid levels above the image
+  double max_fb_error_px = 0.5;  ///< forward-backward error above which a track ends, px
+};
+
+struct FrontendParams {
+  std::string type = "sift";  ///< "sift" | "klt"
+  BucketingParams bucketing;
+  SiftParams sift;
+  KltParams klt;
+  /// Epipolar outlier check between consecutive frames (cv::findFundamentalMat,
+  /// RANSAC, fixed seed inside OpenCV): max distance to the epipolar line, px; 0 = off.
+  double epipolar_threshold_px = 2.0;
+};
+
+}  // namespace fcvio::frontend

@@ -1,0 +1,100 @@
+#include "fcvio/frontend/klt_tracker.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/frontend/lk_flow.hpp"
+
+namespace fcvio::frontend {
+namespace {
+
+void checkParams(const KltParams& p) {
+  const auto bad = [](const std::string& key, const std::string& why) {
+    throw Error("frontend.klt." + key + ": " + why);
+  };
+  if (p.max_corners < 1) bad("max_corners", "must be >= 1");
+  if (!(p.quality_level > 0.0 && p.quality_level < 1.0)) bad("quality_level", "must be in (0, 1)");
+  if (!(p.min_distance_px >= 0.0)) bad("min_distance_px", "must be >= 0");
+  if (p.window_px < 5 || p.window_px % 2 == 0) bad("window_px", "must be odd and >= 5");
+  if (p.pyramid_levels < 0 || p.pyramid_levels > 8) bad("pyramid_levels", "must be in [0, 8]");
+  if (!(p.max_fb_error_px > 0.0)) bad("max_fb_error_px", "must be > 0");
+}
+
+}  // namespace
+
+KltTracker::KltTracker(const FrontendParams& params, const CameraModel& camera)
+    : TrackerBase(params, camera) {
+  checkParams(params.klt);
+}
+
+void KltTracker::trackPrevious(const std::vector<cv::Mat>& pyramid,
+                               const std::optional<Eigen::Matrix3d>& R_cur_prev,
+                               std::vector<cv::Point2f>& tracked, std::vector<int>& prev_index) const {
+  if (raw_.empty()) return;
+  // Initial guess: the raw pixel moved by the rotation-predicted motion of its
+  // undistorted pixel (exact without distortion, close enough with it).
+  std::vector<cv::Point2f> guess = raw_;
+  if (R_cur_prev) {
+    const std::vector<Eigen::Vector2d> predicted = predict(undistorted_, R_cur_prev);
+    for (std::size_t i = 0; i < guess.size(); ++i) {
+      const Eigen::Vector2d d = predicted[i] - undistorted_[i];
+      guess[i] += cv::Point2f(static_cast<float>(d.x()), static_cast<float>(d.y()));
+    }
+  }
+  const std::vector<bool> ok = lkTrack(pyramid_, pyramid, raw_, guess, params_.klt,
+                                       cv::Size(camera_.pinhole.width, camera_.pinhole.height));
+  for (std::size_t i = 0; i < raw_.size(); ++i) {
+    if (!ok[i]) continue;
+    tracked.push_back(guess[i]);
+    prev_index.push_back(static_cast<int>(i));
+  }
+}
+
+FrameObservations KltTracker::track(TimestampNs t_ns, const cv::Mat& image,
+                                    const std::optional<Eigen::Matrix3d>& R_cur_prev,
+                                    const std::string& source) {
+  const cv::Mat grey = greyImage(image, source);
+  const KltParams& p = params_.klt;
+  std::vector<cv::Mat> pyramid = lkPyramid(grey, p);
+
+  std::vector<cv::Point2f> raw;
+  std::vector<int> prev_index;
+  if (has_previous_) trackPrevious(pyramid, R_cur_prev, raw, prev_index);
+  std::vector<Eigen::Vector2d> current = undistorter_.undistort(raw);
+  const int rejected = rejectEpipolarOutliers(current, prev_index);
+  // Epipolar outliers end their track: drop them rather than restart them.
+  std::vector<cv::Point2f> kept;
+  std::vector<int> kept_index;
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    if (prev_index[i] < 0) continue;
+    kept.push_back(raw[i]);
+    kept_index.push_back(prev_index[i]);
+  }
+  // Tracked points keep their rank ahead of new corners (bucketing prefers them anyway).
+  std::vector<float> strength(kept.size(), 2.0f);
+
+  const int wanted = p.max_corners - static_cast<int>(kept.size());
+  if (wanted > 0) {
+    cv::Mat mask(grey.size(), CV_8U, cv::Scalar(255));
+    const int radius = std::max(1, static_cast<int>(p.min_distance_px));
+    for (const cv::Point2f& q : kept) cv::circle(mask, q, radius, cv::Scalar(0), cv::FILLED);
+    std::vector<cv::Point2f> corners;
+    cv::goodFeaturesToTrack(grey, corners, wanted, p.quality_level, p.min_distance_px, mask, 3);
+    if (!corners.empty()) {
+      cv::cornerSubPix(grey, corners, cv::Size(3, 3), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 0.01));
+    }
+    // goodFeaturesToTrack returns the strongest first.
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      kept.push_back(corners[k]);
+      kept_index.push_back(-1);
+      strength.push_back(1.0f - static_cast<float>(k) / static_cast<float>(corners.size()));
+    }
+  }
+  raw_ = kept;
+  pyramid_ = std::move(pyramid);
+  return finishFrame(t_ns, undistorter_.undistort(kept), kept_index, strength, rejected);
+}
+
+}  // namespace fcvio::frontend

@@ -1,0 +1,188 @@
+#include "fcvio/frontend/sift_tracker.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/frontend/lk_flow.hpp"
+
+namespace fcvio::frontend {
+namespace {
+
+void checkParams(const SiftParams& p) {
+  const auto bad = [](const std::string& key, const std::string& why) {
+    throw Error("frontend.sift." + key + ": " + why);
+  };
+  if (p.max_keypoints < 1) bad("max_keypoints", "must be >= 1");
+  if (p.octave_layers < 1 || p.octave_layers > 10) bad("octave_layers", "must be in [1, 10]");
+  if (!(p.contrast_threshold > 0.0)) bad("contrast_threshold", "must be > 0");
+  if (!(p.edge_threshold > 0.0)) bad("edge_threshold", "must be > 0");
+  if (!(p.sigma > 0.0)) bad("sigma", "must be > 0");
+  if (!(p.ratio > 0.0 && p.ratio <= 1.0)) bad("ratio", "must be in (0, 1]");
+  if (!(p.search_radius_px > 0.0)) bad("search_radius_px", "must be > 0");
+  if (p.lk_bridge_frames < 0) bad("lk_bridge_frames", "must be >= 0");
+}
+
+/// Best match per query row that passes the ratio test (-1: none). A query
+/// with a single candidate in the search radius has no second best: kept.
+std::vector<int> bestPassingRatio(const std::vector<std::vector<cv::DMatch>>& knn, std::size_t rows,
+                                  double ratio) {
+  std::vector<int> best(rows, -1);
+  for (const auto& m : knn) {
+    if (m.empty()) continue;
+    if (m.size() >= 2 && !(static_cast<double>(m[0].distance) < ratio * static_cast<double>(m[1].distance))) continue;
+    best[static_cast<std::size_t>(m[0].queryIdx)] = m[0].trainIdx;
+  }
+  return best;
+}
+
+}  // namespace
+
+SiftTracker::SiftTracker(const FrontendParams& params, const CameraModel& camera)
+    : TrackerBase(params, camera) {
+  checkParams(params.sift);
+  const SiftParams& p = params.sift;
+  sift_ = cv::SIFT::create(p.max_keypoints, p.octave_layers, p.contrast_threshold, p.edge_threshold,
+                           p.sigma);
+}
+
+void SiftTracker::detect(const cv::Mat& grey, std::vector<cv::KeyPoint>& keypoints,
+                         cv::Mat& descriptors) const {
+  keypoints.clear();
+  // cv::SIFT (4.6) doubles its input with INTER_LINEAR and reports pixel j of
+  // the doubled image at j / 2, though it samples the input at j / 2 - 0.25:
+  // its keypoints sit 0.25 input pixel off.
+  if (!params_.sift.skip_upsampled_octave) {
+    sift_->detectAndCompute(grey, cv::noArray(), keypoints, descriptors);
+    for (cv::KeyPoint& k : keypoints) k.pt -= cv::Point2f(0.25f, 0.25f);
+    return;
+  }
+  // OpenCV 4.6 has no firstOctave = 0: cv::SIFT always doubles its input.
+  // Doubling the half-size image gives a full-size first octave instead.
+  cv::Mat half;
+  cv::resize(grey, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+  sift_->detectAndCompute(half, cv::noArray(), keypoints, descriptors);
+  for (cv::KeyPoint& k : keypoints) {
+    // Half-image coordinate h is full-image 2 h + 0.5 (INTER_AREA), and the
+    // true h is the reported one - 0.25 (above): full = 2 * reported.
+    k.pt *= 2.0f;
+    k.size *= 2.0f;
+  }
+}
+
+std::vector<int> SiftTracker::match(const std::vector<Eigen::Vector2d>& current,
+                                    const cv::Mat& descriptors,
+                                    const std::optional<Eigen::Matrix3d>& R_cur_prev) const {
+  const std::size_t n_prev = undistorted_.size();
+  const std::size_t n_cur = current.size();
+  std::vector<int> prev_index(n_cur, -1);
+  if (n_prev == 0 || n_cur == 0) return prev_index;
+
+  const std::vector<Eigen::Vector2d> predicted = predict(undistorted_, R_cur_prev);
+  const double r2 = params_.sift.search_radius_px * params_.sift.search_radius_px;
+  cv::Mat mask(static_cast<int>(n_prev), static_cast<int>(n_cur), CV_8U);
+  for (std::size_t i = 0; i < n_prev; ++i) {
+    uchar* row = mask.ptr<uchar>(static_cast<int>(i));
+    for (std::size_t j = 0; j < n_cur; ++j) {
+      row[j] = (current[j] - predicted[i]).squaredNorm() < r2 ? 255 : 0;
+    }
+  }
+  const cv::Mat mask_t = mask.t();
+  cv::BFMatcher matcher(cv::NORM_L2);
+  std::vector<std::vector<cv::DMatch>> forward, backward;
+  matcher.knnMatch(descriptors_, descriptors, forward, 2, mask, true);
+  matcher.knnMatch(descriptors, descriptors_, backward, 2, mask_t, true);
+  const std::vector<int> prev_to_cur = bestPassingRatio(forward, n_prev, params_.sift.ratio);
+  const std::vector<int> cur_to_prev = bestPassingRatio(backward, n_cur, params_.sift.ratio);
+  for (std::size_t j = 0; j < n_cur; ++j) {
+    const int i = cur_to_prev[j];
+    if (i >= 0 && prev_to_cur[static_cast<std::size_t>(i)] == static_cast<int>(j)) prev_index[j] = i;
+  }
+  return prev_index;
+}
+
+void SiftTracker::bridge(const std::vector<cv::Mat>& pyramid,
+                         const std::optional<Eigen::Matrix3d>& R_cur_prev, FramePoints& points) const {
+  std::vector<bool> matched(tracks_.size(), false);
+  for (const int i : points.prev_index) {
+    if (i >= 0) matched[static_cast<std::size_t>(i)] = true;
+  }
+  std::vector<std::size_t> which;
+  std::vector<cv::Point2f> from;
+  std::vector<Eigen::Vector2d> from_undistorted;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    if (matched[i] || tracks_[i].reported_age == 0 || bridged_[i] >= params_.sift.lk_bridge_frames) continue;
+    which.push_back(i);
+    from.push_back(raw_[i]);
+    from_undistorted.push_back(undistorted_[i]);
+  }
+  if (which.empty()) return;
+  std::vector<cv::Point2f> to = from;
+  const std::vector<Eigen::Vector2d> predicted = predict(from_undistorted, R_cur_prev);
+  for (std::size_t k = 0; k < to.size(); ++k) {
+    const Eigen::Vector2d d = predicted[k] - from_undistorted[k];
+    to[k] += cv::Point2f(static_cast<float>(d.x()), static_cast<float>(d.y()));
+  }
+  const std::vector<bool> ok = lkTrack(pyramid_, pyramid, from, to, params_.klt,
+                                       cv::Size(camera_.pinhole.width, camera_.pinhole.height));
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    if (!ok[k]) continue;
+    const std::size_t i = which[k];
+    points.raw.push_back(to[k]);
+    points.strength.push_back(strength_[i]);
+    points.bridged.push_back(bridged_[i] + 1);
+    points.prev_index.push_back(static_cast<int>(i));
+    points.descriptors.push_back(descriptors_.row(static_cast<int>(i)));
+  }
+}
+
+FrameObservations SiftTracker::track(TimestampNs t_ns, const cv::Mat& image,
+                                     const std::optional<Eigen::Matrix3d>& R_cur_prev,
+                                     const std::string& source) {
+  const cv::Mat grey = greyImage(image, source);
+  std::vector<cv::KeyPoint> keypoints;
+  FramePoints points;
+  detect(grey, keypoints, points.descriptors);
+  for (const cv::KeyPoint& k : keypoints) {
+    points.raw.push_back(k.pt);
+    points.strength.push_back(k.response);
+  }
+  points.bridged.assign(points.raw.size(), 0);
+  std::vector<Eigen::Vector2d> current = undistorter_.undistort(points.raw);
+  points.prev_index = has_previous_ ? match(current, points.descriptors, R_cur_prev)
+                                    : std::vector<int>(current.size(), -1);
+  const std::size_t detected = points.raw.size();
+  std::vector<cv::Mat> pyramid;
+  if (params_.sift.lk_bridge_frames > 0) {
+    pyramid = lkPyramid(grey, params_.klt);
+    if (has_previous_) bridge(pyramid, R_cur_prev, points);
+    if (points.raw.size() > detected) current = undistorter_.undistort(points.raw);
+  }
+  const int rejected = rejectEpipolarOutliers(current, points.prev_index);
+
+  // A bridged point that fails the epipolar check has no detection of its own: drop it.
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < points.raw.size(); ++i) {
+    if (i < detected || points.prev_index[i] >= 0) keep.push_back(i);
+  }
+  std::vector<Eigen::Vector2d> kept_undistorted;
+  std::vector<int> kept_prev;
+  std::vector<float> kept_strength;
+  raw_.clear();
+  bridged_.clear();
+  cv::Mat kept_descriptors;
+  for (const std::size_t i : keep) {
+    kept_undistorted.push_back(current[i]);
+    kept_prev.push_back(points.prev_index[i]);
+    kept_strength.push_back(points.strength[i]);
+    raw_.push_back(points.raw[i]);
+    bridged_.push_back(points.bridged[i]);
+    kept_descriptors.push_back(points.descriptors.row(static_cast<int>(i)));
+  }
+  descriptors_ = kept_descriptors;
+  strength_ = kept_strength;
+  pyramid_ = std::move(pyramid);
+  return finishFrame(t_ns, std::move(kept_undistorted), kept_prev, kept_strength, rejected);
+}
+
+}  // namespace fcvio::frontend
