@@ -409,3 +409,65 @@ sim:
     max_per_cell: 6
     # seed of the bucketing tie-break stream; integer >= 0
     seed: 8
+
+# image front-end for --features images (fcvio::frontend)
+frontend:
+  # image front-end of --features images: sift = SIFT descriptors matched frame to frame (the
+  # paper); klt = good-features-to-track corners with pyramidal Lucas-Kanade (faster); one of: sift,
+  # klt
+  type: sift
+
+  # selection of the reported features over an image grid
+  bucketing:
+    # features reported a frame (the paper: 100); integer [1, 100000]
+    max_features: 100
+    # bucketing grid cells over the image height; integer [1, 100]
+    grid_rows: 4
+    # bucketing grid cells over the image width; integer [1, 100]
+    grid_cols: 8
+    # at most this many reported features in one cell; integer [1, 100000]
+    max_per_cell: 8
+
+  # SIFT front-end
+  sift:
+    # strongest SIFT keypoints kept a frame and matched (cv::SIFT nfeatures); integer [1, 100000]
+    max_keypoints: 800
+    # cv::SIFT nOctaveLayers; integer [1, 10]
+    octave_layers: 3
+    # cv::SIFT contrastThreshold (OpenCV default 0.04; smaller finds more in low contrast); range
+    # [1e-06, 1]
+    contrast_threshold: 0.03
+    # cv::SIFT edgeThreshold; range [0.001, 1000]
+    edge_threshold: 10
+    # cv::SIFT sigma of the first octave; range [0.1, 10]
+    sigma: 1.6
+    # detect on the half-size image, so that cv::SIFT's doubled first octave is full size (OpenCV
+    # 4.6 cannot skip the doubling; about 4x faster, keypoints scaled back); true or false
+    skip_upsampled_octave: true
+    # Lowe ratio test in both directions: best < ratio * second best; range [0.001, 1]
+    ratio: 0.8
+    # a match lies within this radius of the predicted pixel (the previous one, rotated by the
+    # gyroscope), px; range [1, 1e+05]
+    search_radius_px: 120
+    # a reported track without a SIFT match is followed by Lucas-Kanade (forward-backward checked)
+    # for up to this many consecutive frames, keeping its descriptor; 0 = pure SIFT matching;
+    # integer [0, 100]
+    lk_bridge_frames: 2
+
+  # corner + optical-flow front-end
+  klt:
+    # corners followed a frame (new ones top up to this); integer [1, 100000]
+    max_corners: 300
+    # cv::goodFeaturesToTrack qualityLevel; range [1e-06, 0.999]
+    quality_level: 0.01
+    # minimum distance between corners, px; range [0, 1000]
+    min_distance_px: 12
+    # Lucas-Kanade window side, px (odd); integer [5, 101]
+    window_px: 21
+    # pyramid levels above the image; integer [0, 8]
+    pyramid_levels: 3
+    # forward-backward error above which a track ends, px; range [0.001, 100]
+    max_fb_error_px: 0.5
+  # epipolar check between consecutive frames (RANSAC fundamental matrix, OpenCV's fixed seed): max
+  # distance to the epipolar line, px; 0 = off; range [0, 100]
+  epipolar_threshold_px: 2
