@@ -62,8 +62,8 @@ void frontendBench(benchmark::State& state, const FrameSet& set, const std::stri
     }
   }
   const auto n = static_cast<double>(set.frames.size());
-  state.counters["ms_per_frame"] =
-      benchmark::Counter(n * 1e-3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["time_per_frame"] =
+      benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["three_view_per_frame"] =
       static_cast<double>(tracks) / (n * static_cast<double>(state.iterations()));
 }
@@ -78,8 +78,8 @@ void siftReferenceBench(benchmark::State& state, const FrameSet& set) {
       benchmark::DoNotOptimize(descriptors.data);
     }
   }
-  state.counters["ms_per_frame"] = benchmark::Counter(
-      static_cast<double>(set.frames.size()) * 1e-3,
+  state.counters["time_per_frame"] = benchmark::Counter(
+      static_cast<double>(set.frames.size()),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
@@ -88,14 +88,15 @@ class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
-      const auto it = r.counters.find("ms_per_frame");
-      if (it != r.counters.end()) ms_[r.benchmark_name()] = it->second.value;
+      const auto it = r.counters.find("time_per_frame");
+      // The counter is seconds per frame (an inverted rate).
+      if (it != r.counters.end()) ms_[r.benchmark_name()] = 1000.0 * it->second.value;
     }
     ConsoleReporter::ReportRuns(runs);
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    std::printf("\n%-34s %10s %8s %14s\n", "front-end / frames", "ms/frame", "fps", "x SIFT ref time");
+    std::printf("\n%-34s %10s %8s %14s\n", "front-end / frames", "ms/frame", "fps", "time / SIFT ref");
     for (const auto& [name, ms] : ms_) {
       const std::string set = name.substr(name.find('/') + 1);
       const auto ref = ms_.find("sift_reference/" + set);

@@ -468,6 +468,9 @@ frontend:
     pyramid_levels: 3
     # forward-backward error above which a track ends, px; range [0.001, 100]
     max_fb_error_px: 0.5
+    # detect new corners only when fewer than this fraction of max_corners are still tracked (corner
+    # detection costs ~4x the tracking); 1 = every frame; range [0, 1]
+    redetect_fraction: 0.85
   # epipolar check between consecutive frames (RANSAC fundamental matrix, OpenCV's fixed seed): max
   # distance to the epipolar line, px; 0 = off; range [0, 100]
   epipolar_threshold_px: 2

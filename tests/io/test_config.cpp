@@ -349,7 +349,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
 TEST(Config, FrontendStructsAreFullyDescribed) {
   struct Bucketing { int a, b, c, d; };
   struct Sift { int a, b; double c, d, e; bool f; double g, h; int i; };
-  struct Klt { int a; double b, c; int d, e; double f; };
+  struct Klt { int a; double b, c; int d, e; double f, g; };
   struct Frontend { std::string a; Bucketing b; Sift c; Klt d; double e; };
   const char* msg = "a field was added: describe it in src/fcvio/io/describe_frontend.hpp";
   EXPECT_EQ(sizeof(fcvio::frontend::BucketingParams), sizeof(Bucketing)) << msg;
@@ -357,7 +357,7 @@ TEST(Config, FrontendStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::frontend::KltParams), sizeof(Klt)) << msg;
   EXPECT_EQ(sizeof(fcvio::frontend::FrontendParams), sizeof(Frontend)) << msg;
   fcvio::frontend::FrontendParams p;
-  EXPECT_EQ(fcvio::io::flatten(p).size(), 1u + 4u + 9u + 6u + 1u);
+  EXPECT_EQ(fcvio::io::flatten(p).size(), 1u + 4u + 9u + 7u + 1u);
   // Keys as documented, and strict reading.
   const fcvio::io::Config c = fcvio::io::parseConfig("frontend: {type: klt, bucketing: {max_features: 50}}", "t");
   EXPECT_EQ(c.frontend.type, "klt");

@@ -65,16 +65,18 @@ TEST(Methods, RegistryAndErrors) {
   }
 }
 
-TEST(RunRecording, ImagesModeIsAClearError) {
+TEST(RunRecording, ImagesModeWithoutFramesIsAClearError) {
   datasets::Recording empty;
   RecordingRunOptions o;
-  o.features = "images";
+  o.features = "images";  // implemented (issue 5): tests/frontend run it on real images
   try {
     runRecording(io::defaultConfig(), empty, o);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("not implemented yet (issue 5)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("usable frames"), std::string::npos) << e.what();
   }
+  o.features = "video";
+  EXPECT_THROW(runRecording(io::defaultConfig(), empty, o), Error);
   o.features = "sim";
   EXPECT_THROW(runRecording(io::defaultConfig(), empty, o), Error);  // no frames, no ground truth
 }

@@ -46,6 +46,9 @@ struct KltParams {
   int window_px = 21;            ///< Lucas-Kanade window side, px (odd)
   int pyramid_levels = 3;        ///< pyramid levels above the image
   double max_fb_error_px = 0.5;  ///< forward-backward error above which a track ends, px
+  /// New corners are detected only when fewer than this fraction of
+  /// max_corners survive tracking: corner detection costs ~4x the tracking.
+  double redetect_fraction = 0.85;
 };
 
 struct FrontendParams {

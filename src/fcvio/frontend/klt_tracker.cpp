@@ -19,6 +19,7 @@ void checkParams(const KltParams& p) {
   if (p.window_px < 5 || p.window_px % 2 == 0) bad("window_px", "must be odd and >= 5");
   if (p.pyramid_levels < 0 || p.pyramid_levels > 8) bad("pyramid_levels", "must be in [0, 8]");
   if (!(p.max_fb_error_px > 0.0)) bad("max_fb_error_px", "must be > 0");
+  if (!(p.redetect_fraction >= 0.0 && p.redetect_fraction <= 1.0)) bad("redetect_fraction", "must be in [0, 1]");
 }
 
 }  // namespace
@@ -75,7 +76,8 @@ FrameObservations KltTracker::track(TimestampNs t_ns, const cv::Mat& image,
   std::vector<float> strength(kept.size(), 2.0f);
 
   const int wanted = p.max_corners - static_cast<int>(kept.size());
-  if (wanted > 0) {
+  const bool detect = static_cast<double>(kept.size()) < p.redetect_fraction * p.max_corners;
+  if (wanted > 0 && (detect || kept.empty())) {
     cv::Mat mask(grey.size(), CV_8U, cv::Scalar(255));
     const int radius = std::max(1, static_cast<int>(p.min_distance_px));
     for (const cv::Point2f& q : kept) cv::circle(mask, q, radius, cv::Scalar(0), cv::FILLED);

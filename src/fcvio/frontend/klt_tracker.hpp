@@ -1,8 +1,9 @@
 #pragma once
 // Corner front-end: good-features-to-track corners followed by pyramidal
 // Lucas-Kanade, kept only when tracking back lands within max_fb_error_px of
-// the start (forward-backward check), then the epipolar check; new corners top
-// the set up to max_corners away from the tracked ones.
+// the start (forward-backward check), then the epipolar check; when fewer than
+// klt.redetect_fraction of max_corners remain, new corners top the set up to
+// max_corners away from the tracked ones.
 
 #include <opencv2/core.hpp>
 #include <vector>
