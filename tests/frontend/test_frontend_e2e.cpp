@@ -1,10 +1,9 @@
 // Runs end to end on real images (skipped when ../shared/data is absent):
 // runner::runRecording with --features images (SIFT front-end, the real IMU
-// plus the paper's injected noise, seeded by recording and run), against
-// bounds measured on 2026-12-13 times 1.5. The bounds guard against
-// regressions of the image pipeline; they are far from the issue's targets
-// (fcvio below VISO2-M's 11.6 % / 17.6 % and IMU-only), which the filter does
-// not reach yet on real images (see the frontend report: the speed drifts).
+// plus the paper's injected noise, seeded by recording and run) and the
+// settings for real images (config/kitti-images.yaml, config/real-images.yaml),
+// against bounds measured on 2026-12-13 times 1.5: they guard the image
+// pipeline against regressions (each run is deterministic).
 
 #include <gtest/gtest.h>
 
@@ -19,8 +18,11 @@ using namespace fcvio;
 
 namespace {
 
-runner::RunResult runImages(const datasets::Recording& rec, const std::string& method) {
-  io::Config config = io::defaultConfig();
+runner::RunResult runImages(const datasets::Recording& rec, const std::string& method,
+                            const std::string& config_file = "") {
+  io::Config config = config_file.empty()
+                          ? io::defaultConfig()
+                          : io::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/" + config_file);
   runner::applyMethod(config, method);
   runner::RecordingRunOptions options;
   options.method = method;
@@ -48,7 +50,7 @@ TEST_P(RealImagesE2e, EndPointErrorWithinTheMeasuredBound) {
   const Bound& b = GetParam();
   FCVIO_SKIP_WITHOUT(frontend_test::haveKitti(b.date, b.drive, 0), b.drive + " images");
   const datasets::Recording rec = frontend_test::loadKitti(b.drive, 0);
-  const runner::RunResult r = runImages(rec, b.method);
+  const runner::RunResult r = runImages(rec, b.method, "kitti-images.yaml");
   EXPECT_EQ(r.metrics.frames, static_cast<int>(rec.frame_times.size() - rec.first_valid_frame));
   EXPECT_GT(r.metrics.frames_vision, r.metrics.frames * 3 / 4) << "the images drive the filter";
   EXPECT_LT(r.metrics.final_drift_pct, 1.5 * b.measured_pct) << b.drive << " " << b.method;
@@ -58,29 +60,38 @@ TEST_P(RealImagesE2e, EndPointErrorWithinTheMeasuredBound) {
               r.metrics.imu_only_final_drift_pct);
 }
 
-// Measured: 0005 fcvio 28.64 %, baseline 22.12 %; 0027 (frames 14..90) fcvio
-// 12.87 %, baseline 2.52 % (IMU only with the same noise: 23.26 % and 2.67 %).
+// Measured with kitti-images.yaml: 0005 fcvio 17.57 %, baseline 10.19 %;
+// 0027 (frames 14..90) fcvio 2.95 %, baseline 7.02 % (IMU only with the same
+// noise: 23.26 % and 2.67 %; VISO2-M: 11.6 % and 17.6 %).
 INSTANTIATE_TEST_SUITE_P(Frontend, RealImagesE2e,
-                         ::testing::Values(Bound{"2011_09_26", "2011_09_26_drive_0005", "fcvio", 28.64},
-                                           Bound{"2011_09_26", "2011_09_26_drive_0005", "baseline", 22.12},
-                                           Bound{"2011_10_03", "2011_10_03_drive_0027", "fcvio", 12.87},
-                                           Bound{"2011_10_03", "2011_10_03_drive_0027", "baseline", 2.52}),
+                         ::testing::Values(Bound{"2011_09_26", "2011_09_26_drive_0005", "fcvio", 17.57},
+                                           Bound{"2011_09_26", "2011_09_26_drive_0005", "baseline", 10.19},
+                                           Bound{"2011_10_03", "2011_10_03_drive_0027", "fcvio", 2.95},
+                                           Bound{"2011_10_03", "2011_10_03_drive_0027", "baseline", 7.02}),
                          [](const auto& p) { return p.param.drive.substr(17) + "_" + p.param.method; });
 
-// 0052: the car stands from frame ~53 to the end (78 frames). The filter's
-// zero-velocity update engages at frame 54 and pulls the position back by
-// ~3 m (the speed had overshot while braking); from frame 55 on the estimate
-// should stay put. Measured drift 55..77: 0.33 m (fcvio), bound 1.5x; above the issue's
-// 0.1 m target, a filter matter (report of issue 5).
+// 0052: the car stops near frame 53 and stands to the end (78 frames); the
+// zero-velocity update must hold it. Measured drift over frames 53..77:
+// 0.078 m (the issue's target: 0.1 m; the OXTS itself creeps 0.10 m).
 TEST(RealImagesE2eStandstill, Drive0052StaysPutOnceStopped) {
   FCVIO_SKIP_WITHOUT(frontend_test::haveKitti("2011_09_26", "2011_09_26_drive_0052", 2), "0052 images");
   const datasets::Recording rec = frontend_test::loadKitti("2011_09_26_drive_0052", 2);
-  const runner::RunResult r = runImages(rec, "fcvio");
+  const runner::RunResult r = runImages(rec, "fcvio", "kitti-images.yaml");
   ASSERT_EQ(r.frames.size(), 78u);
   int standstill = 0;
   for (std::size_t k = 55; k < 78; ++k) standstill += r.frames[k].report.kind == filter::UpdateKind::kStandstill;
   EXPECT_GE(standstill, 20) << "zero-velocity updates while the car stands";
-  const double drift = displacementError(r, 55, 77);
-  EXPECT_LT(drift, 0.5);
-  std::printf("0052 standstill drift frames 55..77: %.3f m; 53..77: %.3f m\n", drift, displacementError(r, 53, 77));
+  const double drift = displacementError(r, 53, 77);
+  EXPECT_LT(drift, 1.5 * 0.078);
+  std::printf("0052 standstill drift frames 53..77: %.3f m\n", drift);
+}
+
+// EuRoC: the drone sits on the ground for the whole excerpt (ground truth
+// moves 1.7 cm). Measured drift with real-images.yaml: 0.009 m.
+TEST(RealImagesE2eStandstill, EurocDroneStaysOnTheGround) {
+  FCVIO_SKIP_WITHOUT(std::filesystem::is_directory(frontend_test::kEuroc), "EuRoC excerpt");
+  const runner::RunResult r = runImages(frontend_test::loadEuroc(), "fcvio", "real-images.yaml");
+  const double drift = displacementError(r, 0, r.frames.size() - 1);
+  EXPECT_LT(drift, 0.1) << "the issue's target";
+  std::printf("EuRoC standstill drift: %.3f m\n", drift);
 }
