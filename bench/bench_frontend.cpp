@@ -3,6 +3,8 @@
 // frames measured in the same run, so that speed is quoted as a ratio (README
 // "Speed"). Frames: KITTI 2011_09_26_drive_0005 camera 0 (1242x375) and the
 // EuRoC V1_01_easy excerpt cam0 (752x480), decoded before timing.
+// Times are wall-clock (UseRealTime: OpenCV runs SIFT on all cores, and the
+// counters then follow real time too); on a shared machine compare the ratio.
 // Usage: bench_frontend [google benchmark flags]; skips a set whose folder is missing.
 
 #include <benchmark/benchmark.h>
@@ -130,11 +132,13 @@ int main(int argc, char** argv) {
     const FrameSet* s = &set;
     benchmark::RegisterBenchmark(("sift_reference/" + set.name).c_str(),
                                  [s](benchmark::State& st) { siftReferenceBench(st, *s); })
-        ->Unit(benchmark::kMillisecond);
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     for (const std::string type : {"sift", "klt"}) {
       benchmark::RegisterBenchmark(("frontend_" + type + "/" + set.name).c_str(),
                                    [s, type](benchmark::State& st) { frontendBench(st, *s, type); })
-          ->Unit(benchmark::kMillisecond);
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
     }
   }
   benchmark::Initialize(&argc, argv);
