@@ -427,7 +427,7 @@ CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
   b->add_option("--runs", a.runs, "Monte Carlo runs per drive and method")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  b->add_option("--methods", a.methods, "Comma-separated methods: fcvio, baseline")->capture_default_str();
+  b->add_option("--methods", a.methods, "Comma-separated methods: fcvio, baseline, proposed, proposed-literal, each optionally with +MODIFIER (see fcvio run --help)")->capture_default_str();
   b->add_option("--features", a.features, "Feature source: sim (semi-synthetic)")->capture_default_str();
   b->add_option("--camera", a.camera, "KITTI rectified camera: 0 or 2")
       ->check(CLI::IsMember({0, 2}))
