@@ -37,8 +37,20 @@ function(fcvio_module name)
   fcvio_warnings(fcvio_${name})
 endfunction()
 
+# libFuzzer builds (clang; `make fuzz`): every target gets coverage
+# instrumentation and AddressSanitizer + UndefinedBehaviorSanitizer.
+option(FCVIO_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(FCVIO_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 enable_testing()
 add_subdirectory(src/fcvio)
 add_subdirectory(apps)
 add_subdirectory(tests)
 add_subdirectory(bench)
+if(FCVIO_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -2,8 +2,16 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# `make test-sanitize`: AddressSanitizer + UndefinedBehaviorSanitizer build of the whole suite.
+ASAN_BUILD_DIR ?= build-asan
+SANITIZE_FLAGS ?= -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+# `make fuzz`: libFuzzer targets (clang), each run for FUZZ_RUNS executions or
+# FUZZ_SECONDS seconds, whichever ends first (0 = no limit), from fuzz/seeds/.
+FUZZ_BUILD_DIR ?= build-fuzz
+FUZZ_RUNS ?= 100000
+FUZZ_SECONDS ?= 30
 
-.PHONY: deps configure build demo test test-all bench clean
+.PHONY: deps configure build demo test test-all test-sanitize fuzz bench clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -24,6 +32,23 @@ test: build
 # Everything, including slow statistical tests.
 test-all: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# The CI suite (everything except `slow`) built with ASan + UBSan: any
+# sanitizer report fails its test (halt_on_error, no recovery).
+test-sanitize: deps
+	@cmake -S . -B $(ASAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=Sanitize \
+	  -DCMAKE_CXX_FLAGS_SANITIZE="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+	  $(CMAKE_FLAGS) > /dev/null
+	@cmake --build $(ASAN_BUILD_DIR) -j $(JOBS)
+	cd $(ASAN_BUILD_DIR) && ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) -LE slow
+
+# Builds the libFuzzer targets with clang and runs each (see fuzz/README.md).
+fuzz:
+	@bash scripts/install-deps.sh fuzz
+	@CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD_DIR) -DFCVIO_FUZZ=ON -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) > /dev/null
+	@cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target fuzz_all
+	bash fuzz/run_fuzzers.sh $(FUZZ_BUILD_DIR)/fuzz $(FUZZ_RUNS) $(FUZZ_SECONDS)
 
 bench: build
 	./$(BUILD_DIR)/bench/bench_update --benchmark_min_time=0.5

@@ -70,9 +70,9 @@ class EurocTest : public ::testing::Test {
     for (int k = 0; k < 10; ++k) {
       const TimestampNs t = kT0 + k * 50 * kMs;
       cam << t << "," << t << ".png\r\n";
-      // A real (tiny) PNG: the reader checks that every listed image decodes.
+      // A real PNG of the calibrated size: the reader checks that every listed image decodes.
       fs::create_directories(mav0 / "cam0" / "data");
-      cv::imwrite((mav0 / "cam0" / "data" / (std::to_string(t) + ".png")).string(), cv::Mat(4, 4, CV_8UC1, cv::Scalar(0)));
+      cv::imwrite((mav0 / "cam0" / "data" / (std::to_string(t) + ".png")).string(), cv::Mat(480, 752, CV_8UC1, cv::Scalar(0)));
     }
     writeFile(mav0 / "cam0" / "data.csv", cam.str());
     writeFile(mav0 / "cam0" / "sensor.yaml",

@@ -32,10 +32,10 @@ std::string_view trim(std::string_view s) {
   return s.substr(first, last - first + 1);
 }
 
-/// Calls `row(line_number, cells)` for every data row with exactly `columns` cells.
-void forEachCsvRow(const std::string& path, std::size_t columns, const char* header,
+/// Calls `row(line_number, cells)` for every data row of `text` (the file
+/// `path`) with exactly `columns` cells.
+void forEachCsvRow(const std::string& text, const std::string& path, std::size_t columns, const char* header,
                    const std::function<void(std::size_t, const std::vector<std::string_view>&)>& row) {
-  const std::string text = io::readTextFile(path);
   std::string_view rest(text);
   std::size_t line_no = 0;
   std::vector<std::string_view> cells;
@@ -90,8 +90,7 @@ void checkIncreasing(TimestampNs t, const TimestampNs* previous, const std::stri
 
 /// EuRoC's sensor.yaml files start with OpenCV's "%YAML:1.0", which is not a
 /// YAML directive; blank that line (keeping line numbers) and parse the rest.
-io::YamlSection loadSensorYaml(const std::string& path, YAML::Node& storage) {
-  std::string text = io::readTextFile(path);
+io::YamlSection loadSensorYaml(std::string text, const std::string& path, YAML::Node& storage) {
   if (text.rfind("%YAML", 0) == 0) text.erase(0, text.find('\n'));
   storage = io::parseYamlText(text, path);
   return io::YamlSection(storage, "", path);
@@ -115,7 +114,8 @@ Pose readTBS(io::YamlSection& root) {
     for (int c = 0; c < 4; ++c) m(r, c) = d[static_cast<std::size_t>(4 * r + c)];
   const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
   const double ortho = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (ortho > 1e-4 || R.determinant() < 0.0) t.fail("data", "the rotation part is not a rotation matrix");
+  // Negated tests, so that a NaN from overflowing products is rejected too.
+  if (!(ortho <= 1e-4) || !(R.determinant() > 0.0)) t.fail("data", "the rotation part is not a rotation matrix");
   if (!m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1))) t.fail("data", "the last row must be 0 0 0 1");
   return Pose::fromMatrix(m);
 }
@@ -134,8 +134,12 @@ std::string fmt(double v, int precision = 3) {
 }  // namespace
 
 std::vector<EurocFrame> readEurocCameraCsv(const std::string& path) {
+  return parseEurocCameraCsv(io::readTextFile(path), path);
+}
+
+std::vector<EurocFrame> parseEurocCameraCsv(const std::string& text, const std::string& path) {
   std::vector<EurocFrame> frames;
-  forEachCsvRow(path, 2, "timestamp [ns], filename", [&](std::size_t line, const auto& cells) {
+  forEachCsvRow(text, path, 2, "timestamp [ns], filename", [&](std::size_t line, const auto& cells) {
     EurocFrame f{parseTimestamp(cells[0], path, line), std::string(cells[1])};
     if (f.filename.empty()) failAt(path, line, "empty filename");
     checkIncreasing(f.t_ns, frames.empty() ? nullptr : &frames.back().t_ns, path, line);
@@ -145,8 +149,12 @@ std::vector<EurocFrame> readEurocCameraCsv(const std::string& path) {
 }
 
 std::vector<ImuSample> readEurocImuCsv(const std::string& path) {
+  return parseEurocImuCsv(io::readTextFile(path), path);
+}
+
+std::vector<ImuSample> parseEurocImuCsv(const std::string& text, const std::string& path) {
   std::vector<ImuSample> imu;
-  forEachCsvRow(path, 7, "timestamp [ns], w_RS_S xyz [rad/s], a_RS_S xyz [m/s^2]",
+  forEachCsvRow(text, path, 7, "timestamp [ns], w_RS_S xyz [rad/s], a_RS_S xyz [m/s^2]",
                 [&](std::size_t line, const auto& cells) {
                   ImuSample s;
                   s.t_ns = parseTimestamp(cells[0], path, line);
@@ -162,8 +170,12 @@ std::vector<ImuSample> readEurocImuCsv(const std::string& path) {
 }
 
 std::vector<GroundTruthSample> readEurocGroundTruthCsv(const std::string& path) {
+  return parseEurocGroundTruthCsv(io::readTextFile(path), path);
+}
+
+std::vector<GroundTruthSample> parseEurocGroundTruthCsv(const std::string& text, const std::string& path) {
   std::vector<GroundTruthSample> gt;
-  forEachCsvRow(path, 17, "timestamp, p_RS_R xyz, q_RS_R wxyz, v_RS_R xyz, b_w xyz, b_a xyz",
+  forEachCsvRow(text, path, 17, "timestamp, p_RS_R xyz, q_RS_R wxyz, v_RS_R xyz, b_w xyz, b_a xyz",
                 [&](std::size_t line, const auto& cells) {
                   GroundTruthSample s;
                   s.t_ns = parseTimestamp(cells[0], path, line);
@@ -183,14 +195,22 @@ std::vector<GroundTruthSample> readEurocGroundTruthCsv(const std::string& path) 
 }
 
 Pose readEurocSensorExtrinsics(const std::string& path) {
+  return parseEurocSensorExtrinsics(io::readTextFile(path), path);
+}
+
+Pose parseEurocSensorExtrinsics(const std::string& text, const std::string& path) {
   YAML::Node storage;
-  io::YamlSection root = loadSensorYaml(path, storage);
+  io::YamlSection root = loadSensorYaml(text, path, storage);
   return readTBS(root);
 }
 
 EurocCameraCalib readEurocCameraYaml(const std::string& path) {
+  return parseEurocCameraYaml(io::readTextFile(path), path);
+}
+
+EurocCameraCalib parseEurocCameraYaml(const std::string& text, const std::string& path) {
   YAML::Node storage;
-  io::YamlSection root = loadSensorYaml(path, storage);
+  io::YamlSection root = loadSensorYaml(text, path, storage);
   EurocCameraCalib calib;
   calib.T_B_S = readTBS(root);
   std::string model = "pinhole", distortion = "radial-tangential";
@@ -325,6 +345,8 @@ Recording loadEuroc(const EurocOptions& options) {
     const fs::path image = cam_dir / "data" / f.filename;
     if (!fs::exists(image)) throw Error(cam_csv + ": image '" + image.string() + "' does not exist");
     checkReadableImage(image.string(), cam_csv);
+    checkImageSize(image.string(), calib.camera.width, calib.camera.height,
+                   (cam_dir / "sensor.yaml").string() + " (resolution)");
     rec.frame_times.push_back(f.t_ns);
     rec.image_paths.push_back(image.string());
     if (!gt.empty()) {

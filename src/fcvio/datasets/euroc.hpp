@@ -78,6 +78,13 @@ Pose readEurocSensorExtrinsics(const std::string& path);
 /// camera_model must be pinhole and distortion_model radial-tangential.
 EurocCameraCalib readEurocCameraYaml(const std::string& path);
 
+// The same on a file's text; `source` (the path) names it in error messages.
+std::vector<EurocFrame> parseEurocCameraCsv(const std::string& text, const std::string& source);
+std::vector<ImuSample> parseEurocImuCsv(const std::string& text, const std::string& source);
+std::vector<GroundTruthSample> parseEurocGroundTruthCsv(const std::string& text, const std::string& source);
+Pose parseEurocSensorExtrinsics(const std::string& text, const std::string& source);
+EurocCameraCalib parseEurocCameraYaml(const std::string& text, const std::string& source);
+
 /// Ground truth from poses (a TUM file): velocity by central differences
 /// (one-sided at the ends). Needs at least two poses.
 std::vector<GroundTruthSample> groundTruthFromPoses(const std::vector<StampedPose>& poses);

@@ -38,13 +38,13 @@ bool parseFinite(const std::string& tok, double* out) {
   const char* first = tok.data();
   const char* last = first + tok.size();
   if (first != last && *first == '+') ++first;
+  if (first != last && *first == '-' && tok[0] == '+') return false;  // "+-1": one sign at most
   const auto [ptr, ec] = std::from_chars(first, last, *out);
   return ec == std::errc() && ptr == last && std::isfinite(*out);
 }
 
-/// Non-empty lines of a file with their 1-based line numbers.
-std::vector<std::pair<int, std::string>> contentLines(const std::string& path) {
-  const std::string text = io::readTextFile(path);
+/// Non-empty lines of a file's text with their 1-based line numbers.
+std::vector<std::pair<int, std::string>> contentLines(const std::string& text, const std::string& path) {
   std::vector<std::pair<int, std::string>> out;
   std::istringstream in(text);
   std::string line;
@@ -93,6 +93,8 @@ bool parseKittiTimestamp(const std::string& text, TimestampNs* t_ns) {
   if (M < 1 || M > 12 || D < 1 || D > kDaysIn[M - 1] || h > 23 || m > 59 || sec > 60) return false;
   const bool leap = (Y % 4 == 0 && Y % 100 != 0) || Y % 400 == 0;
   if (M == 2 && D == 29 && !leap) return false;
+  // Nanoseconds since 1970 in an int64 span 1678..2262; keep well inside it.
+  if (Y < 1900 || Y > 2200) return false;
   std::int64_t frac_ns = 0;
   if (s.size() > 19) {
     if (s[19] != '.' || s.size() == 20 || s.size() > 29) return false;
@@ -110,8 +112,12 @@ bool parseKittiTimestamp(const std::string& text, TimestampNs* t_ns) {
 }
 
 std::vector<TimestampNs> readKittiTimestamps(const std::string& path) {
+  return parseKittiTimestamps(io::readTextFile(path), path);
+}
+
+std::vector<TimestampNs> parseKittiTimestamps(const std::string& text, const std::string& path) {
   std::vector<TimestampNs> out;
-  for (const auto& [n, line] : contentLines(path)) {
+  for (const auto& [n, line] : contentLines(text, path)) {
     TimestampNs t = 0;
     if (!parseKittiTimestamp(line, &t))
       throw Error(path + ":" + std::to_string(n) + ": cannot parse timestamp '" + trim(line) +
@@ -141,7 +147,11 @@ OxtsPacket parseOxtsLine(const std::string& line, const std::string& where) {
 }
 
 OxtsPacket readOxtsFile(const std::string& path, std::string* raw) {
-  const auto lines = contentLines(path);
+  return parseOxtsFile(io::readTextFile(path), path, raw);
+}
+
+OxtsPacket parseOxtsFile(const std::string& text, const std::string& path, std::string* raw) {
+  const auto lines = contentLines(text, path);
   if (lines.size() != 1)
     throw Error(path + ":" + std::to_string(lines[1].first) + ": expected one OXTS line, got " +
                 std::to_string(lines.size()));
@@ -149,8 +159,17 @@ OxtsPacket readOxtsFile(const std::string& path, std::string* raw) {
   return parseOxtsLine(lines[0].second, path + ":" + std::to_string(lines[0].first));
 }
 
-KittiCalibFile::KittiCalibFile(const std::string& path) : path_(path) {
-  for (const auto& [n, line] : contentLines(path)) {
+KittiCalibFile::KittiCalibFile(const std::string& path) : path_(path) { parseText(io::readTextFile(path)); }
+
+KittiCalibFile KittiCalibFile::parse(const std::string& text, const std::string& source) {
+  KittiCalibFile f;
+  f.path_ = source;
+  f.parseText(text);
+  return f;
+}
+
+void KittiCalibFile::parseText(const std::string& text) {
+  for (const auto& [n, line] : contentLines(text, path_)) {
     const std::size_t colon = line.find(':');
     if (colon == std::string::npos) continue;  // not a "key: values" line; unknown content is tolerated
     const std::string key = trim(line.substr(0, colon));
@@ -164,7 +183,10 @@ KittiCalibFile::KittiCalibFile(const std::string& path) : path_(path) {
       }
       e.numbers.push_back(x);
     }
-    entries_[key] = e;
+    const auto [it, inserted] = entries_.emplace(key, e);
+    if (!inserted)  // two values for one key: which one the devkit would use is unclear
+      throw Error(path_ + ":" + std::to_string(n) + ": key '" + key + "' repeats line " +
+                  std::to_string(it->second.line));
   }
 }
 
@@ -177,6 +199,11 @@ std::vector<double> KittiCalibFile::get(const std::string& key, std::size_t coun
     throw Error(where + ": key '" + key + "': expected " + std::to_string(count) + " numbers, got " +
                 std::to_string(it->second.numbers.size()));
   return it->second.numbers;
+}
+
+std::string KittiCalibFile::where(const std::string& key) const {
+  const auto it = entries_.find(key);
+  return it == entries_.end() ? path_ : path_ + ":" + std::to_string(it->second.line);
 }
 
 double kittiLatToScale(double lat0_deg) { return std::cos(lat0_deg * std::numbers::pi / 180.0); }

@@ -15,13 +15,16 @@ namespace fcvio::datasets {
 
 /// "YYYY-MM-DD HH:MM:SS.nnnnnnnnn" (UTC; 0..9 fraction digits) to nanoseconds
 /// since 1970-01-01 00:00:00 UTC, exact to the nanosecond. Returns false on
-/// anything else (range-checked fields, trailing junk, missing parts).
+/// anything else (range-checked fields, years outside 1900..2200 whose
+/// nanoseconds would near the int64 limit, trailing junk, missing parts).
 bool parseKittiTimestamp(const std::string& text, TimestampNs* t_ns);
 
 /// The non-empty lines of a KITTI timestamps.txt, parsed; an unparsable line
 /// throws "path:line: cannot parse timestamp '...'". A missing or empty file
 /// throws. Order is NOT checked here.
 std::vector<TimestampNs> readKittiTimestamps(const std::string& path);
+/// The same on text; `source` (the path) names it in error messages.
+std::vector<TimestampNs> parseKittiTimestamps(const std::string& text, const std::string& source);
 
 /// One OXTS packet (dataformat.txt of the KITTI raw data), all 30 fields.
 struct OxtsPacket {
@@ -55,6 +58,8 @@ OxtsPacket parseOxtsLine(const std::string& line, const std::string& where);
 /// `parseOxtsLine`. The raw line is returned in `raw` when given (used to
 /// recognise exact duplicates in the unsynced layout).
 OxtsPacket readOxtsFile(const std::string& path, std::string* raw = nullptr);
+/// The same on the file's text; `source` (the path) names it in error messages.
+OxtsPacket parseOxtsFile(const std::string& text, const std::string& source, std::string* raw = nullptr);
 
 /// A "key: n1 n2 ..." calibration file (calib_*.txt). Lines whose values are
 /// not all numbers (e.g. "calib_time: 09-Jan-2012 13:57:47") are kept as
@@ -62,11 +67,15 @@ OxtsPacket readOxtsFile(const std::string& path, std::string* raw = nullptr);
 class KittiCalibFile {
  public:
   explicit KittiCalibFile(const std::string& path);
+  /// The same on the file's text; `source` (the path) names it in error messages.
+  static KittiCalibFile parse(const std::string& text, const std::string& source);
   /// The numbers of `key`, which must hold exactly `count` numbers; throws
   /// "path: key 'P_rect_02' missing" or "path:line: key 'P_rect_02': expected
   /// 12 numbers, got 11".
   std::vector<double> get(const std::string& key, std::size_t count) const;
   bool has(const std::string& key) const { return entries_.count(key) != 0; }
+  /// "path:line" of `key` ("path" when absent), to prefix errors about its values.
+  std::string where(const std::string& key) const;
   const std::string& path() const { return path_; }
 
  private:
@@ -75,6 +84,8 @@ class KittiCalibFile {
     bool numeric = true;
     int line = 0;
   };
+  KittiCalibFile() = default;
+  void parseText(const std::string& text);
   std::string path_;
   std::map<std::string, Entry> entries_;
 };

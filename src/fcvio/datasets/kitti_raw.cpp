@@ -46,12 +46,24 @@ std::string formatRanges(const std::vector<std::size_t>& idx) {
   return out;
 }
 
-Eigen::Matrix4d rigid(const std::vector<double>& R, const std::vector<double>& t) {
+/// [R t; 0 1] from the 9 numbers of `rotation_key` (checked to be a rotation:
+/// the calibration files give 7 significant digits, so |R^T R - I| stays far
+/// below 1e-4) and the 3 numbers of `translation_key` ("" = zero).
+Eigen::Matrix4d rigid(const KittiCalibFile& calib, const std::string& rotation_key,
+                      const std::string& translation_key) {
+  const std::vector<double> R = calib.get(rotation_key, 9);
+  const std::vector<double> t =
+      translation_key.empty() ? std::vector<double>{0.0, 0.0, 0.0} : calib.get(translation_key, 3);
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) T(r, c) = R[static_cast<std::size_t>(3 * r + c)];
     T(r, 3) = t[static_cast<std::size_t>(r)];
   }
+  const Eigen::Matrix3d rot = T.topLeftCorner<3, 3>();
+  const double err = (rot.transpose() * rot - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(err <= 1e-4) || !(rot.determinant() > 0.0))
+    throw Error(calib.where(rotation_key) + ": key '" + rotation_key +
+                "': not a rotation matrix (orthonormal with det +1)");
   return T;
 }
 
@@ -210,9 +222,9 @@ Eigen::Matrix4d readKittiTCam0Imu(const std::string& date_dir) {
   const KittiCalibFile imu_velo((d / "calib_imu_to_velo.txt").string());
   const KittiCalibFile velo_cam((d / "calib_velo_to_cam.txt").string());
   const KittiCalibFile cam_cam((d / "calib_cam_to_cam.txt").string());
-  const Eigen::Matrix4d T_velo_imu = rigid(imu_velo.get("R", 9), imu_velo.get("T", 3));
-  const Eigen::Matrix4d T_cam_velo = rigid(velo_cam.get("R", 9), velo_cam.get("T", 3));
-  const Eigen::Matrix4d R_rect = rigid(cam_cam.get("R_rect_00", 9), {0.0, 0.0, 0.0});
+  const Eigen::Matrix4d T_velo_imu = rigid(imu_velo, "R", "T");
+  const Eigen::Matrix4d T_cam_velo = rigid(velo_cam, "R", "T");
+  const Eigen::Matrix4d R_rect = rigid(cam_cam, "R_rect_00", "");
   return R_rect * T_cam_velo * T_velo_imu;
 }
 
@@ -293,13 +305,23 @@ Recording loadKittiRaw(const KittiRawOptions& o) {
   const std::string id = "0" + std::to_string(o.camera);
   const std::vector<double> P = cam_cam.get("P_rect_" + id, 12);
   const std::vector<double> S = cam_cam.get("S_rect_" + id, 2);
-  if (S[0] < 1.0 || S[1] < 1.0 || S[0] != std::floor(S[0]) || S[1] != std::floor(S[1]))
-    throw Error(cam_cam.path() + ": key 'S_rect_" + id + "': image size must be two positive integers");
+  if (S[0] < 1.0 || S[1] < 1.0 || S[0] > 100000.0 || S[1] > 100000.0 || S[0] != std::floor(S[0]) ||
+      S[1] != std::floor(S[1]))
+    throw Error(cam_cam.where("S_rect_" + id) + ": key 'S_rect_" + id +
+                "': image size must be two integers in 1..100000");
   geometry::Matrix34d P34;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 4; ++c) P34(r, c) = P[static_cast<std::size_t>(4 * r + c)];
+  // A rectified projection is K [I | t] with K upper triangular, positive focal lengths.
+  if (!(P34(0, 0) > 0.0) || !(P34(1, 1) > 0.0) || P34(1, 0) != 0.0 || P34(2, 0) != 0.0 || P34(2, 1) != 0.0 ||
+      !(P34(2, 2) > 0.0))
+    throw Error(cam_cam.where("P_rect_" + id) + ": key 'P_rect_" + id +
+                "': not a rectified projection K [I | t] (upper-triangular K, positive focal lengths)");
   Eigen::Vector3d t_c_r = Eigen::Vector3d::Zero();
   rec.camera = geometry::PinholeCamera::fromProjection(P34, static_cast<int>(S[0]), static_cast<int>(S[1]), &t_c_r);
+  const std::string size_source = cam_cam.where("S_rect_" + id) + " (S_rect_" + id + ")";
+  for (const std::string& image : rec.image_paths)
+    checkImageSize(image, rec.camera.width, rec.camera.height, size_source);
   Pose T_c_i = Pose::fromMatrix(readKittiTCam0Imu(date_dir.string()));
   T_c_i.p += t_c_r;
   rec.T_i_c = T_c_i.inverse();

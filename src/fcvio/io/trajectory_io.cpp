@@ -57,6 +57,7 @@ double parseNumber(const std::string& tok, const std::string& source, const Line
   const char* begin = tok.data();
   const char* end = tok.data() + tok.size();
   if (begin != end && *begin == '+') ++begin;
+  if (begin != end && *begin == '-' && tok[0] == '+') begin = end;  // "+-1": one sign at most
   double v = 0.0;
   const auto res = std::from_chars(begin, end, v);
   const std::string which = "field " + std::to_string(index + 1) + " '" + tok + "'";
@@ -105,6 +106,8 @@ TimestampNs parseSeconds(const std::string& token) {
     if (int_digits > 10) throw Error("timestamp '" + token + "' is out of range");
     std::int64_t sec = 0;
     for (std::size_t k = i; k < i + int_digits; ++k) sec = sec * 10 + (token[k] - '0');
+    // 10 digits reach 9999999999 s, whose nanoseconds overflow int64 (as the double path's bound).
+    if (sec > 9200000000LL) throw Error("timestamp '" + token + "' is out of range");
     const std::size_t f0 = i + int_digits + (has_dot ? 1 : 0);
     std::int64_t ns = 0;
     for (std::size_t k = 0; k < 9; ++k) ns = ns * 10 + (k < frac_digits ? token[f0 + k] - '0' : 0);
@@ -115,6 +118,7 @@ TimestampNs parseSeconds(const std::string& token) {
   // Scientific notation and the like: through double (ns precision not guaranteed).
   const char* begin = token.data() + i;
   const char* end = token.data() + token.size();
+  if (begin != end && (*begin == '-' || *begin == '+')) throw junk();  // "--1": one sign at most
   double v = 0.0;
   const auto res = std::from_chars(begin, end, v);
   if (res.ec != std::errc() || res.ptr != end) throw junk();
@@ -155,7 +159,8 @@ std::vector<Pose> parseKittiPoses(const std::string& text, const std::string& so
     }
     const Eigen::Matrix3d R = M.leftCols<3>();
     const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-    if (err > kMaxRotationError || R.determinant() <= 0.0) {
+    // Negated tests, so that a NaN from overflowing products is rejected too.
+    if (!(err <= kMaxRotationError) || !(R.determinant() > 0.0)) {
       std::ostringstream os;
       os << "rotation is not orthonormal with det +1 (max |R^T R - I| = " << err
          << ", det = " << R.determinant() << ")";
@@ -222,7 +227,7 @@ std::vector<StampedPose> parseTumPoses(const std::string& text, const std::strin
     for (std::size_t k = 0; k < 7; ++k) v[k] = parseNumber(line.tokens[k + 1], source_name, line, k + 1);
     const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);  // (w, x, y, z)
     const double norm = q.norm();
-    if (std::abs(norm - 1.0) > kMaxQuaternionNormError) {
+    if (!(std::abs(norm - 1.0) <= kMaxQuaternionNormError)) {
       std::ostringstream os;
       os << (norm == 0.0 ? "zero quaternion" : "quaternion is not unit") << " (norm " << norm << ")";
       failLine(source_name, line.number, os.str());

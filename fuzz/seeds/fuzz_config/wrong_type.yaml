@@ -1,0 +1,3 @@
+sim:
+  camera:
+    rate_hz: fast

@@ -1,0 +1,3 @@
+sim:
+  camera:
+    max_depth_m: [80]

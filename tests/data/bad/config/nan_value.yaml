@@ -1,0 +1,3 @@
+sim:
+  imu:
+    gravity_mps2: .nan

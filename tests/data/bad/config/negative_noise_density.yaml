@@ -1,0 +1,4 @@
+# a noise density below zero
+filter:
+  imu:
+    accel_noise_density: -0.01

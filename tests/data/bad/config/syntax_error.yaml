@@ -1,0 +1,2 @@
+filter:
+  ukf: {alpha: 0.5

@@ -1,0 +1,3 @@
+filter:
+  imu:
+    acel_noise_density: 0.01
