@@ -24,6 +24,9 @@
 #include "fcvio/io/text_file.hpp"
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run_recording.hpp"
+#include "fcvio/runner/version.hpp"
+#include "bench_resume.hpp"
+#include "bench_sim.hpp"
 #include "run_dataset.hpp"
 
 namespace fcvio::app {
@@ -121,6 +124,15 @@ class TaskProgress {
   bool quiet_, tty_;
   double last_ = -1;
 };
+
+/// The files written when a bench finishes: removed when one starts, so that
+/// a bench cut short never leaves an earlier bench's tables looking current.
+void removeFinalOutputs(const std::string& out_dir) {
+  std::error_code ec;
+  for (const char* name : {"results.csv", "table.md", "summary.json", "conditions.csv"}) {
+    std::filesystem::remove(std::filesystem::path(out_dir) / name, ec);
+  }
+}
 
 }  // namespace
 
@@ -283,19 +295,41 @@ std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std:
   return out;
 }
 
+namespace {
+
+/// What determines a task's row, for bench_resume: a persisted row is reused
+/// only when this matches.
+std::string taskFingerprint(const BenchArgs& args, const BenchRow& row, const std::string& config_hash) {
+  std::string f = std::string("fcvio ") + kVersion + "|dataset=" + args.dataset + "|features=" + args.features +
+                  "|method=" + row.method + "|run=" + std::to_string(row.run) + "|config=" + config_hash;
+  if (args.dataset == "sim") {
+    f += "|seed=" + std::to_string(args.seed) + "|hard=" + (args.hard_conditions ? "1" : "0");
+  } else {
+    f += "|path=" + args.path + "|drive=" + row.drive + "|camera=" + std::to_string(args.camera);
+  }
+  return f;
+}
+
+}  // namespace
+
 std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::string>& drives,
                                const std::vector<std::string>& methods) {
   io::Config base = args.config_path.empty() ? io::defaultConfig() : io::loadConfig(args.config_path);
   std::vector<io::Config> configs;
+  std::vector<std::string> config_hashes;
   for (const std::string& m : methods) {
     configs.push_back(base);
     runner::applyMethod(configs.back(), m);  // unknown names fail before any work
+    config_hashes.push_back(fnv1aHex(io::dumpConfig(configs.back())));
   }
   if (args.features == "images") {
     throw Error("--features images: the image front-end is not implemented yet (issue 5)");
   }
   if (args.features != "sim") throw Error("unknown --features '" + args.features + "'; known: sim");
   if (args.runs < 1) throw Error("--runs must be >= 1");
+  const bool simulated = args.dataset == "sim";
+  std::optional<BenchRunStore> store;
+  if (!args.out_dir.empty()) store.emplace(args.out_dir, args.resume);
 
   // Each drive is loaded once, by the first task that needs it.
   struct Drive {
@@ -310,37 +344,56 @@ std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::str
       for (int r = 0; r < args.runs; ++r) rows.push_back({drives[d], methods[m], r, false, "", {}, 0});
   const int per_drive = static_cast<int>(methods.size()) * args.runs;
 
-  std::atomic<int> next{0}, done{0};
+  /// One task of a recorded drive.
+  const auto runRecorded = [&](BenchRow& row, std::size_t d, std::size_t m) {
+    Drive& drive = loaded[d];
+    std::call_once(drive.once, [&]() {
+      try {
+        drive.rec = std::make_shared<const datasets::Recording>(
+            loadRecording("kitti", args.path, drives[d], args.camera, ""));
+      } catch (const std::exception& e) {
+        drive.error = std::string("load failed: ") + e.what();
+      }
+    });
+    if (!drive.rec) throw Error(drive.error);
+    runner::RecordingRunOptions o;
+    o.method = methods[m];
+    o.features = args.features;
+    o.run = row.run;
+    return runner::runRecording(configs[m], *drive.rec, o).metrics;
+  };
+  /// One simulated task: the run's seed, then its hard conditions.
+  const auto runSim = [&](const BenchRow& row, std::size_t m) {
+    io::Config config = configs[m];
+    runner::applySeed(config, simRunSeed(args.seed, row.run));
+    if (!args.hard_conditions) return runSimulatedTask(config, 0.0, 0.0);
+    const HardConditions c = drawHardConditions(args.seed, row.run);
+    applyHardConditions(c, config);
+    return runSimulatedTask(config, c.dropout_start, c.dropout_s);
+  };
+
+  std::atomic<int> next{0}, done{0}, resumed{0};
   const auto worker = [&]() {
     for (int i = next++; i < static_cast<int>(rows.size()); i = next++) {
       BenchRow& row = rows[static_cast<std::size_t>(i)];
       const std::size_t d = static_cast<std::size_t>(i / per_drive);
       const std::size_t m = static_cast<std::size_t>((i % per_drive) / args.runs);
-      Drive& drive = loaded[d];
-      std::call_once(drive.once, [&]() {
-        try {
-          drive.rec = std::make_shared<const datasets::Recording>(
-              loadRecording("kitti", args.path, drives[d], args.camera, ""));
-        } catch (const std::exception& e) {
-          drive.error = std::string("load failed: ") + e.what();
-        }
-      });
+      const std::string fingerprint = taskFingerprint(args, row, config_hashes[m]);
+      if (std::optional<BenchRow> stored = store ? store->load(row, fingerprint) : std::nullopt) {
+        row = *stored;
+        ++resumed;
+        ++done;
+        continue;
+      }
       const Clock::time_point t0 = Clock::now();
-      if (!drive.rec) {
-        row.error = drive.error;
-      } else {
-        try {
-          runner::RecordingRunOptions o;
-          o.method = methods[m];
-          o.features = args.features;
-          o.run = row.run;
-          row.metrics = runner::runRecording(configs[m], *drive.rec, o).metrics;
-          row.ok = true;
-        } catch (const std::exception& e) {
-          row.error = e.what();
-        }
+      try {
+        row.metrics = simulated ? runSim(row, m) : runRecorded(row, d, m);
+        row.ok = true;
+      } catch (const std::exception& e) {
+        row.error = e.what();
       }
       row.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (store) store->save(row, fingerprint);  // as soon as it finishes: an interruption keeps it
       ++done;
     }
   };
@@ -357,15 +410,24 @@ std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::str
   }
   for (std::thread& t : threads) t.join();
   progress.show(total, total, std::chrono::duration<double>(Clock::now() - start).count(), true);
+  if (args.resume) {
+    std::printf("fcvio bench: resumed %d of %d tasks from %s\n", resumed.load(), total,
+                store ? (std::filesystem::path(args.out_dir) / "runs").string().c_str() : "-");
+  }
   return rows;
 }
 
 int benchCommand(const BenchArgs& args) {
-  if (args.path.empty()) throw Error("bench needs --path (KITTI raw root)");
-  const std::vector<std::string> drives = resolveDrives(args.path, args.drives);
+  const bool simulated = args.dataset == "sim";
+  if (!simulated && args.dataset != "kitti") throw Error("--dataset '" + args.dataset + "': known: kitti, sim");
+  if (!simulated && args.path.empty()) throw Error("bench needs --path (KITTI raw root)");
+  if (!simulated && args.hard_conditions) throw Error("--hard-conditions needs --dataset sim");
+  const std::vector<std::string> drives =
+      simulated ? std::vector<std::string>{"sim"} : resolveDrives(args.path, args.drives);
   const std::vector<std::string> methods = splitList(args.methods);
   if (methods.empty()) throw Error("--methods: empty list");
   runner::prepareOutputDirectory(args.out_dir);
+  removeFinalOutputs(args.out_dir);
   const Clock::time_point start = Clock::now();
   const std::vector<BenchRow> rows = runBench(args, drives, methods);
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
@@ -403,11 +465,22 @@ int benchCommand(const BenchArgs& args) {
                            {"kitti_devkit_rot_deg_per_m", mean(c.dev_r, c.dev_pairs)}};
   }
   s["failed"] = failed;
+  if (simulated) {
+    s["seed"] = args.seed;
+    s["hard_conditions"] = args.hard_conditions;
+    s["soak"] = soakSummary(rows);
+    if (args.hard_conditions) {
+      std::vector<HardConditions> conditions;
+      for (int r = 0; r < args.runs; ++r) conditions.push_back(drawHardConditions(args.seed, r));
+      io::writeTextAtomic((dir / "conditions.csv").string(), conditionsCsv(conditions));
+    }
+  }
   s["paper"] = {{"trans_pct_baseline", 7.19}, {"trans_pct_proposed", 5.63}, {"rot_deg_per_m", 0.0045}};
   io::writeTextAtomic((dir / "summary.json").string(), s.dump(2) + "\n");
   if (!args.quiet) std::printf("%s", table.c_str());
   std::printf("fcvio bench: %zu tasks (%zu failed) in %.1f s; output %s\n", rows.size(), failed.size(),
               wall, args.out_dir.c_str());
+  if (simulated) std::printf("fcvio bench: %s\n", soakLine(s["soak"]).c_str());
   for (const auto& f : failed) {
     std::fprintf(stderr, "fcvio: error: %s %s run %d: %s\n", f["drive"].get<std::string>().c_str(),
                  f["method"].get<std::string>().c_str(), f["run"].get<int>(),
@@ -421,7 +494,11 @@ CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
   CLI::App* b = app.add_subcommand(
       "bench", "Monte Carlo benchmark over KITTI raw drives: every (drive, method, run) in "
                "parallel; writes results.csv, table.md (the paper's Table I) and summary.json");
-  b->add_option("--path", a.path, "KITTI raw root (holds <date>/<date>_drive_NNNN_sync/)")->required();
+  b->add_option("--dataset", a.dataset, "kitti (recorded drives under --path) or sim (the simulator: the "
+                                        "config's sim section, default the demo drive)")
+      ->check(CLI::IsMember({"kitti", "sim"}))
+      ->capture_default_str();
+  b->add_option("--path", a.path, "KITTI raw root (holds <date>/<date>_drive_NNNN_sync/); needed for kitti");
   b->add_option("--drives", a.drives, "all, paper (the paper's 16 drives) or a comma-separated list")
       ->capture_default_str();
   b->add_option("--runs", a.runs, "Monte Carlo runs per drive and method")
@@ -438,6 +515,14 @@ CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
   b->add_option("--config", a.config_path, "YAML config applied before each method");
   b->add_option("--out", a.out_dir, "Output directory")->required();
   b->add_flag("--quiet,-q", a.quiet, "No progress display and no table on stdout");
+  b->add_option("--seed", a.seed, "sim: seed of the runs (run r uses a seed derived from it and r)")
+      ->capture_default_str();
+  b->add_flag("--hard-conditions", a.hard_conditions,
+              "sim: draw per run (from the seed) outliers up to 30 %, moving cars, a standstill, a "
+              "feature dropout and an IMU noise scale; writes conditions.csv");
+  b->add_flag("--resume", a.resume,
+              "Reuse the finished tasks of an interrupted bench into the same --out (OUT/runs/) whose "
+              "parameters match; run the others");
   return b;
 }
 

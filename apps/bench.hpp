@@ -9,8 +9,12 @@
 //   summary.json  pooled numbers per method, failures, wall time
 // A drive that fails to load (or a run that fails) is a row with status
 // "failed" and its error; the bench goes on and exits 1 at the end.
+// --dataset sim runs the simulator instead of recorded drives (bench_sim.hpp);
+// every finished task is persisted in OUT/runs/ and --resume picks an
+// interrupted bench up where it stopped (bench_resume.hpp).
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -29,6 +33,10 @@ struct BenchArgs {
   std::string config_path;                 ///< optional YAML config
   std::string out_dir;
   bool quiet = false;
+  std::string dataset = "kitti";           ///< kitti (drives under --path) | sim (the simulator)
+  std::uint64_t seed = 1;                  ///< sim: seed of every run (simRunSeed)
+  bool hard_conditions = false;            ///< sim: randomised hard conditions per run
+  bool resume = false;                     ///< load the persisted tasks of an interrupted bench
 };
 
 /// The paper's 16 residential drives (Table I), without the _sync suffix.
@@ -58,7 +66,9 @@ std::string benchCsv(const std::vector<BenchRow>& rows, bool with_seconds = true
 std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std::string>& drives,
                        const std::vector<std::string>& methods);
 
-/// Runs every task; returns the rows in (drive, method, run) order.
+/// Runs every task; returns the rows in (drive, method, run) order. With
+/// args.out_dir set, each finished task is persisted in OUT/runs/ and, with
+/// args.resume, the matching persisted ones are loaded instead of run.
 std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::string>& drives,
                                const std::vector<std::string>& methods);
 

@@ -10,7 +10,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const datasets::KittiCalibFile calib = datasets::KittiCalibFile::parse(text, fuzz::kSource);
     const std::pair<const char*, std::size_t> wanted[] = {
         {"R", 9}, {"T", 3}, {"R_rect_00", 9}, {"P_rect_00", 12}, {"S_rect_00", 2}, {"P_rect_02", 12}};
-    for (const auto& [key, count] : wanted) {
+    for (const auto& entry : wanted) {
+      const char* key = entry.first;
+      const std::size_t count = entry.second;
       fuzz::expectResultOrNamedError([&] {
         for (const double v : calib.get(key, count)) fuzz::expectFinite(v, key);
       });
