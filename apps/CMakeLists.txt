@@ -1,5 +1,5 @@
 # The command-line app: build/apps/fcvio (in whatever build tree is used).
-add_executable(fcvio main.cpp progress.cpp eval_command.cpp run_dataset.cpp bench.cpp bench_resume.cpp
+add_executable(fcvio main.cpp progress.cpp eval_command.cpp run_dataset.cpp bench.cpp bench_tasks.cpp bench_resume.cpp
   bench_sim.cpp)
 target_link_libraries(fcvio PRIVATE fcvio::runner fcvio::io fcvio::eval nlohmann_json::nlohmann_json
   CLI11::CLI11)

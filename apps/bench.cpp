@@ -1,10 +1,8 @@
-// `fcvio bench`: Monte Carlo harness over KITTI raw drives.
+// `fcvio bench`: Monte Carlo harness over KITTI raw drives or the simulator;
+// the tables and the command (the tasks run in bench_tasks.cpp).
 
 #include "bench.hpp"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,22 +10,14 @@
 #include <filesystem>
 #include <limits>
 #include <map>
-#include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
-#include <optional>
-#include <thread>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/io/config.hpp"
 #include "fcvio/io/format.hpp"
 #include "fcvio/io/text_file.hpp"
 #include "fcvio/runner/outputs.hpp"
-#include "fcvio/runner/run_recording.hpp"
-#include "fcvio/runner/version.hpp"
-#include "bench_resume.hpp"
 #include "bench_sim.hpp"
-#include "run_dataset.hpp"
 
 namespace fcvio::app {
 namespace {
@@ -94,36 +84,6 @@ std::string fixed(double v, int digits) {
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;
 }
-
-/// Progress of the tasks on stderr: a bar on a terminal, a line every ~5 s otherwise.
-class TaskProgress {
- public:
-  explicit TaskProgress(bool quiet) : quiet_(quiet), tty_(isatty(2) != 0) {}
-  void show(int done, int total, double elapsed, bool final) {
-    if (quiet_ || total <= 0) return;
-    if (!tty_ && !final && elapsed - last_ < 5.0) return;
-    if (!tty_ && final && last_ < 0) return;  // short bench: no line
-    last_ = elapsed;
-    const double frac = static_cast<double>(done) / total;
-    const double eta = done > 0 ? elapsed * (total - done) / done : -1;
-    const std::string eta_s = eta >= 0 ? fixed(eta, 0) + " s" : "--";
-    if (tty_) {
-      std::string bar(static_cast<std::size_t>(frac * 30), '#');
-      bar.resize(30, '.');
-      std::fprintf(stderr, "\r[%s] %d/%d tasks  elapsed %.0f s  ETA %-8s", bar.c_str(), done, total,
-                   elapsed, eta_s.c_str());
-      if (final) std::fputc('\n', stderr);
-    } else {
-      std::fprintf(stderr, "fcvio bench: %d/%d tasks, elapsed %.0f s, ETA %s\n", done, total,
-                   elapsed, eta_s.c_str());
-    }
-    std::fflush(stderr);
-  }
-
- private:
-  bool quiet_, tty_;
-  double last_ = -1;
-};
 
 /// The files written when a bench finishes: removed when one starts, so that
 /// a bench cut short never leaves an earlier bench's tables looking current.
@@ -295,127 +255,6 @@ std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std:
   return out;
 }
 
-namespace {
-
-/// What determines a task's row, for bench_resume: a persisted row is reused
-/// only when this matches.
-std::string taskFingerprint(const BenchArgs& args, const BenchRow& row, const std::string& config_hash) {
-  std::string f = std::string("fcvio ") + kVersion + "|dataset=" + args.dataset + "|features=" + args.features +
-                  "|method=" + row.method + "|run=" + std::to_string(row.run) + "|config=" + config_hash;
-  if (args.dataset == "sim") {
-    f += "|seed=" + std::to_string(args.seed) + "|hard=" + (args.hard_conditions ? "1" : "0");
-  } else {
-    f += "|path=" + args.path + "|drive=" + row.drive + "|camera=" + std::to_string(args.camera);
-  }
-  return f;
-}
-
-}  // namespace
-
-std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::string>& drives,
-                               const std::vector<std::string>& methods) {
-  io::Config base = args.config_path.empty() ? io::defaultConfig() : io::loadConfig(args.config_path);
-  std::vector<io::Config> configs;
-  std::vector<std::string> config_hashes;
-  for (const std::string& m : methods) {
-    configs.push_back(base);
-    runner::applyMethod(configs.back(), m);  // unknown names fail before any work
-    config_hashes.push_back(fnv1aHex(io::dumpConfig(configs.back())));
-  }
-  if (args.features == "images") {
-    throw Error("--features images: the image front-end is not implemented yet (issue 5)");
-  }
-  if (args.features != "sim") throw Error("unknown --features '" + args.features + "'; known: sim");
-  if (args.runs < 1) throw Error("--runs must be >= 1");
-  const bool simulated = args.dataset == "sim";
-  std::optional<BenchRunStore> store;
-  if (!args.out_dir.empty()) store.emplace(args.out_dir, args.resume);
-
-  // Each drive is loaded once, by the first task that needs it.
-  struct Drive {
-    std::once_flag once;
-    std::shared_ptr<const datasets::Recording> rec;
-    std::string error;
-  };
-  std::vector<Drive> loaded(drives.size());
-  std::vector<BenchRow> rows;
-  for (std::size_t d = 0; d < drives.size(); ++d)
-    for (std::size_t m = 0; m < methods.size(); ++m)
-      for (int r = 0; r < args.runs; ++r) rows.push_back({drives[d], methods[m], r, false, "", {}, 0});
-  const int per_drive = static_cast<int>(methods.size()) * args.runs;
-
-  /// One task of a recorded drive.
-  const auto runRecorded = [&](BenchRow& row, std::size_t d, std::size_t m) {
-    Drive& drive = loaded[d];
-    std::call_once(drive.once, [&]() {
-      try {
-        drive.rec = std::make_shared<const datasets::Recording>(
-            loadRecording("kitti", args.path, drives[d], args.camera, ""));
-      } catch (const std::exception& e) {
-        drive.error = std::string("load failed: ") + e.what();
-      }
-    });
-    if (!drive.rec) throw Error(drive.error);
-    runner::RecordingRunOptions o;
-    o.method = methods[m];
-    o.features = args.features;
-    o.run = row.run;
-    return runner::runRecording(configs[m], *drive.rec, o).metrics;
-  };
-  /// One simulated task: the run's seed, then its hard conditions.
-  const auto runSim = [&](const BenchRow& row, std::size_t m) {
-    io::Config config = configs[m];
-    runner::applySeed(config, simRunSeed(args.seed, row.run));
-    if (!args.hard_conditions) return runSimulatedTask(config, 0.0, 0.0);
-    const HardConditions c = drawHardConditions(args.seed, row.run);
-    applyHardConditions(c, config);
-    return runSimulatedTask(config, c.dropout_start, c.dropout_s);
-  };
-
-  std::atomic<int> next{0}, done{0}, resumed{0};
-  const auto worker = [&]() {
-    for (int i = next++; i < static_cast<int>(rows.size()); i = next++) {
-      BenchRow& row = rows[static_cast<std::size_t>(i)];
-      const std::size_t d = static_cast<std::size_t>(i / per_drive);
-      const std::size_t m = static_cast<std::size_t>((i % per_drive) / args.runs);
-      const std::string fingerprint = taskFingerprint(args, row, config_hashes[m]);
-      if (std::optional<BenchRow> stored = store ? store->load(row, fingerprint) : std::nullopt) {
-        row = *stored;
-        ++resumed;
-        ++done;
-        continue;
-      }
-      const Clock::time_point t0 = Clock::now();
-      try {
-        row.metrics = simulated ? runSim(row, m) : runRecorded(row, d, m);
-        row.ok = true;
-      } catch (const std::exception& e) {
-        row.error = e.what();
-      }
-      row.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-      if (store) store->save(row, fingerprint);  // as soon as it finishes: an interruption keeps it
-      ++done;
-    }
-  };
-  unsigned jobs = args.jobs > 0 ? static_cast<unsigned>(args.jobs) : std::thread::hardware_concurrency();
-  jobs = std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(rows.size())));
-  const Clock::time_point start = Clock::now();
-  std::vector<std::thread> threads;
-  for (unsigned j = 0; j < jobs; ++j) threads.emplace_back(worker);
-  TaskProgress progress(args.quiet);
-  const int total = static_cast<int>(rows.size());
-  while (done.load() < total) {
-    progress.show(done.load(), total, std::chrono::duration<double>(Clock::now() - start).count(), false);
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  for (std::thread& t : threads) t.join();
-  progress.show(total, total, std::chrono::duration<double>(Clock::now() - start).count(), true);
-  if (args.resume) {
-    std::printf("fcvio bench: resumed %d of %d tasks from %s\n", resumed.load(), total,
-                store ? (std::filesystem::path(args.out_dir) / "runs").string().c_str() : "-");
-  }
-  return rows;
-}
 
 int benchCommand(const BenchArgs& args) {
   const bool simulated = args.dataset == "sim";

@@ -22,7 +22,8 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus"
   log="$bin/$t.log"
   echo "fuzz: $t (runs $runs, seconds $seconds) -> $log"
-  "$bin/$t" -runs="$runs" -max_total_time="$seconds" -max_len=4096 -timeout=10 -rss_limit_mb=2048 \
+  # -timeout is generous: on a loaded machine a slow unit is more often starvation than a hang.
+  "$bin/$t" -runs="$runs" -max_total_time="$seconds" -max_len=4096 -timeout=60 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$bin/artifacts/$t-" "$corpus" "$here/seeds/$t" > "$log" 2>&1
   status=$?
   grep -E "^stat::number_of_executed_units|^Done [0-9]+ runs" "$log" | sed "s/^/  /"

@@ -9,7 +9,8 @@ gtest_discover_tests(test_bad_inputs PROPERTIES TIMEOUT 120)
 
 # `fcvio bench --resume` and the simulated (hard-conditions) bench, the bench compiled in.
 add_executable(test_bench_resume test_bench_resume.cpp ${PROJECT_SOURCE_DIR}/apps/bench.cpp
-  ${PROJECT_SOURCE_DIR}/apps/bench_resume.cpp ${PROJECT_SOURCE_DIR}/apps/bench_sim.cpp
+  ${PROJECT_SOURCE_DIR}/apps/bench_tasks.cpp ${PROJECT_SOURCE_DIR}/apps/bench_resume.cpp
+  ${PROJECT_SOURCE_DIR}/apps/bench_sim.cpp
   ${PROJECT_SOURCE_DIR}/apps/run_dataset.cpp ${PROJECT_SOURCE_DIR}/apps/progress.cpp)
 target_include_directories(test_bench_resume PRIVATE ${PROJECT_SOURCE_DIR}/apps ${PROJECT_SOURCE_DIR}/tests/runner)
 target_link_libraries(test_bench_resume PRIVATE fcvio::runner nlohmann_json::nlohmann_json CLI11::CLI11

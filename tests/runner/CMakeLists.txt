@@ -21,7 +21,8 @@ gtest_discover_tests(test_recording PROPERTIES TIMEOUT 300)
 
 # The bench harness of the app, compiled in.
 add_executable(test_bench test_bench.cpp ${PROJECT_SOURCE_DIR}/apps/bench.cpp
-  ${PROJECT_SOURCE_DIR}/apps/bench_resume.cpp ${PROJECT_SOURCE_DIR}/apps/bench_sim.cpp
+  ${PROJECT_SOURCE_DIR}/apps/bench_tasks.cpp ${PROJECT_SOURCE_DIR}/apps/bench_resume.cpp
+  ${PROJECT_SOURCE_DIR}/apps/bench_sim.cpp
   ${PROJECT_SOURCE_DIR}/apps/run_dataset.cpp ${PROJECT_SOURCE_DIR}/apps/progress.cpp)
 target_include_directories(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(test_bench PRIVATE fcvio::runner nlohmann_json::nlohmann_json CLI11::CLI11
