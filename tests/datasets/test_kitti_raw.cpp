@@ -350,7 +350,14 @@ TEST(KittiRawFixture, BadInputThrowsWithFileAndLine) {
   EXPECT_NE(errorOf([&] { load(tmp.path, "2011_09_30_drive_0001", 0, true); }).find("require_images"), std::string::npos);
   EXPECT_NE(errorOf([&] { load(tmp.path, "2011_09_30_drive_0001", 4); }).find("camera index 4"), std::string::npos);
   EXPECT_NE(errorOf([&] { load(tmp.path, "drive_0001"); }).find("drive name 'drive_0001'"), std::string::npos);
-  writeFile(drive.parent_path() / "calib_cam_to_cam.txt", std::string(test::kCalibCamToCam) + P02);  // P_rect_02 redefined with 11
+  // A key given twice is an error (which value would count is unclear) ...
+  writeFile(drive.parent_path() / "calib_cam_to_cam.txt", std::string(test::kCalibCamToCam) + P02);
+  EXPECT_NE(errorOf([&] { load(tmp.path, "2011_09_30_drive_0001", 0); }).find("calib_cam_to_cam.txt:6: key 'P_rect_02' repeats line 5"),
+            std::string::npos);
+  // ... and P_rect_02 with 11 numbers only matters for camera 2.
+  std::string calib = test::kCalibCamToCam;
+  calib.replace(calib.find("P_rect_02"), std::string::npos, P02);
+  writeFile(drive.parent_path() / "calib_cam_to_cam.txt", calib);
   EXPECT_NE(errorOf([&] { load(tmp.path, "2011_09_30_drive_0001", 2); }).find("key 'P_rect_02': expected 12 numbers, got 11"),
             std::string::npos);
   EXPECT_NO_THROW(load(tmp.path, "2011_09_30_drive_0001", 0));
