@@ -4,7 +4,9 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 # `make test-sanitize`: AddressSanitizer + UndefinedBehaviorSanitizer build of the whole suite.
 ASAN_BUILD_DIR ?= build-asan
-SANITIZE_FLAGS ?= -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+# GCC 12 reports false -Wmaybe-uninitialized in libstdc++'s <regex> under the sanitizers at -O1.
+SANITIZE_FLAGS ?= -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all \
+  -Wno-maybe-uninitialized
 # `make fuzz`: libFuzzer targets (clang), each run for FUZZ_RUNS executions or
 # FUZZ_SECONDS seconds, whichever ends first (0 = no limit), from fuzz/seeds/.
 FUZZ_BUILD_DIR ?= build-fuzz
