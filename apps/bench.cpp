@@ -1,10 +1,8 @@
-// `fcvio bench`: Monte Carlo harness over KITTI raw drives.
+// `fcvio bench`: Monte Carlo harness over KITTI raw drives or the simulator;
+// the tables and the command (the tasks run in bench_tasks.cpp).
 
 #include "bench.hpp"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,19 +10,14 @@
 #include <filesystem>
 #include <limits>
 #include <map>
-#include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
-#include <optional>
-#include <thread>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/io/config.hpp"
 #include "fcvio/io/format.hpp"
 #include "fcvio/io/text_file.hpp"
 #include "fcvio/runner/outputs.hpp"
-#include "fcvio/runner/run_recording.hpp"
-#include "run_dataset.hpp"
+#include "bench_sim.hpp"
 
 namespace fcvio::app {
 namespace {
@@ -92,35 +85,14 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
-/// Progress of the tasks on stderr: a bar on a terminal, a line every ~5 s otherwise.
-class TaskProgress {
- public:
-  explicit TaskProgress(bool quiet) : quiet_(quiet), tty_(isatty(2) != 0) {}
-  void show(int done, int total, double elapsed, bool final) {
-    if (quiet_ || total <= 0) return;
-    if (!tty_ && !final && elapsed - last_ < 5.0) return;
-    if (!tty_ && final && last_ < 0) return;  // short bench: no line
-    last_ = elapsed;
-    const double frac = static_cast<double>(done) / total;
-    const double eta = done > 0 ? elapsed * (total - done) / done : -1;
-    const std::string eta_s = eta >= 0 ? fixed(eta, 0) + " s" : "--";
-    if (tty_) {
-      std::string bar(static_cast<std::size_t>(frac * 30), '#');
-      bar.resize(30, '.');
-      std::fprintf(stderr, "\r[%s] %d/%d tasks  elapsed %.0f s  ETA %-8s", bar.c_str(), done, total,
-                   elapsed, eta_s.c_str());
-      if (final) std::fputc('\n', stderr);
-    } else {
-      std::fprintf(stderr, "fcvio bench: %d/%d tasks, elapsed %.0f s, ETA %s\n", done, total,
-                   elapsed, eta_s.c_str());
-    }
-    std::fflush(stderr);
+/// The files written when a bench finishes: removed when one starts, so that
+/// a bench cut short never leaves an earlier bench's tables looking current.
+void removeFinalOutputs(const std::string& out_dir) {
+  std::error_code ec;
+  for (const char* name : {"results.csv", "table.md", "summary.json", "conditions.csv"}) {
+    std::filesystem::remove(std::filesystem::path(out_dir) / name, ec);
   }
-
- private:
-  bool quiet_, tty_;
-  double last_ = -1;
-};
+}
 
 }  // namespace
 
@@ -283,89 +255,18 @@ std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std:
   return out;
 }
 
-std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::string>& drives,
-                               const std::vector<std::string>& methods) {
-  io::Config base = args.config_path.empty() ? io::defaultConfig() : io::loadConfig(args.config_path);
-  std::vector<io::Config> configs;
-  for (const std::string& m : methods) {
-    configs.push_back(base);
-    runner::applyMethod(configs.back(), m);  // unknown names fail before any work
-  }
-  if (args.features == "images") {
-    throw Error("--features images: the image front-end is not implemented yet (issue 5)");
-  }
-  if (args.features != "sim") throw Error("unknown --features '" + args.features + "'; known: sim");
-  if (args.runs < 1) throw Error("--runs must be >= 1");
-
-  // Each drive is loaded once, by the first task that needs it.
-  struct Drive {
-    std::once_flag once;
-    std::shared_ptr<const datasets::Recording> rec;
-    std::string error;
-  };
-  std::vector<Drive> loaded(drives.size());
-  std::vector<BenchRow> rows;
-  for (std::size_t d = 0; d < drives.size(); ++d)
-    for (std::size_t m = 0; m < methods.size(); ++m)
-      for (int r = 0; r < args.runs; ++r) rows.push_back({drives[d], methods[m], r, false, "", {}, 0});
-  const int per_drive = static_cast<int>(methods.size()) * args.runs;
-
-  std::atomic<int> next{0}, done{0};
-  const auto worker = [&]() {
-    for (int i = next++; i < static_cast<int>(rows.size()); i = next++) {
-      BenchRow& row = rows[static_cast<std::size_t>(i)];
-      const std::size_t d = static_cast<std::size_t>(i / per_drive);
-      const std::size_t m = static_cast<std::size_t>((i % per_drive) / args.runs);
-      Drive& drive = loaded[d];
-      std::call_once(drive.once, [&]() {
-        try {
-          drive.rec = std::make_shared<const datasets::Recording>(
-              loadRecording("kitti", args.path, drives[d], args.camera, ""));
-        } catch (const std::exception& e) {
-          drive.error = std::string("load failed: ") + e.what();
-        }
-      });
-      const Clock::time_point t0 = Clock::now();
-      if (!drive.rec) {
-        row.error = drive.error;
-      } else {
-        try {
-          runner::RecordingRunOptions o;
-          o.method = methods[m];
-          o.features = args.features;
-          o.run = row.run;
-          row.metrics = runner::runRecording(configs[m], *drive.rec, o).metrics;
-          row.ok = true;
-        } catch (const std::exception& e) {
-          row.error = e.what();
-        }
-      }
-      row.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-      ++done;
-    }
-  };
-  unsigned jobs = args.jobs > 0 ? static_cast<unsigned>(args.jobs) : std::thread::hardware_concurrency();
-  jobs = std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(rows.size())));
-  const Clock::time_point start = Clock::now();
-  std::vector<std::thread> threads;
-  for (unsigned j = 0; j < jobs; ++j) threads.emplace_back(worker);
-  TaskProgress progress(args.quiet);
-  const int total = static_cast<int>(rows.size());
-  while (done.load() < total) {
-    progress.show(done.load(), total, std::chrono::duration<double>(Clock::now() - start).count(), false);
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  for (std::thread& t : threads) t.join();
-  progress.show(total, total, std::chrono::duration<double>(Clock::now() - start).count(), true);
-  return rows;
-}
 
 int benchCommand(const BenchArgs& args) {
-  if (args.path.empty()) throw Error("bench needs --path (KITTI raw root)");
-  const std::vector<std::string> drives = resolveDrives(args.path, args.drives);
+  const bool simulated = args.dataset == "sim";
+  if (!simulated && args.dataset != "kitti") throw Error("--dataset '" + args.dataset + "': known: kitti, sim");
+  if (!simulated && args.path.empty()) throw Error("bench needs --path (KITTI raw root)");
+  if (!simulated && args.hard_conditions) throw Error("--hard-conditions needs --dataset sim");
+  const std::vector<std::string> drives =
+      simulated ? std::vector<std::string>{"sim"} : resolveDrives(args.path, args.drives);
   const std::vector<std::string> methods = splitList(args.methods);
   if (methods.empty()) throw Error("--methods: empty list");
   runner::prepareOutputDirectory(args.out_dir);
+  removeFinalOutputs(args.out_dir);
   const Clock::time_point start = Clock::now();
   const std::vector<BenchRow> rows = runBench(args, drives, methods);
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
@@ -403,11 +304,22 @@ int benchCommand(const BenchArgs& args) {
                            {"kitti_devkit_rot_deg_per_m", mean(c.dev_r, c.dev_pairs)}};
   }
   s["failed"] = failed;
+  if (simulated) {
+    s["seed"] = args.seed;
+    s["hard_conditions"] = args.hard_conditions;
+    s["soak"] = soakSummary(rows);
+    if (args.hard_conditions) {
+      std::vector<HardConditions> conditions;
+      for (int r = 0; r < args.runs; ++r) conditions.push_back(drawHardConditions(args.seed, r));
+      io::writeTextAtomic((dir / "conditions.csv").string(), conditionsCsv(conditions));
+    }
+  }
   s["paper"] = {{"trans_pct_baseline", 7.19}, {"trans_pct_proposed", 5.63}, {"rot_deg_per_m", 0.0045}};
   io::writeTextAtomic((dir / "summary.json").string(), s.dump(2) + "\n");
   if (!args.quiet) std::printf("%s", table.c_str());
   std::printf("fcvio bench: %zu tasks (%zu failed) in %.1f s; output %s\n", rows.size(), failed.size(),
               wall, args.out_dir.c_str());
+  if (simulated) std::printf("fcvio bench: %s\n", soakLine(s["soak"]).c_str());
   for (const auto& f : failed) {
     std::fprintf(stderr, "fcvio: error: %s %s run %d: %s\n", f["drive"].get<std::string>().c_str(),
                  f["method"].get<std::string>().c_str(), f["run"].get<int>(),
@@ -421,7 +333,11 @@ CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
   CLI::App* b = app.add_subcommand(
       "bench", "Monte Carlo benchmark over KITTI raw drives: every (drive, method, run) in "
                "parallel; writes results.csv, table.md (the paper's Table I) and summary.json");
-  b->add_option("--path", a.path, "KITTI raw root (holds <date>/<date>_drive_NNNN_sync/)")->required();
+  b->add_option("--dataset", a.dataset, "kitti (recorded drives under --path) or sim (the simulator: the "
+                                        "config's sim section, default the demo drive)")
+      ->check(CLI::IsMember({"kitti", "sim"}))
+      ->capture_default_str();
+  b->add_option("--path", a.path, "KITTI raw root (holds <date>/<date>_drive_NNNN_sync/); needed for kitti");
   b->add_option("--drives", a.drives, "all, paper (the paper's 16 drives) or a comma-separated list")
       ->capture_default_str();
   b->add_option("--runs", a.runs, "Monte Carlo runs per drive and method")
@@ -438,6 +354,14 @@ CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
   b->add_option("--config", a.config_path, "YAML config applied before each method");
   b->add_option("--out", a.out_dir, "Output directory")->required();
   b->add_flag("--quiet,-q", a.quiet, "No progress display and no table on stdout");
+  b->add_option("--seed", a.seed, "sim: seed of the runs (run r uses a seed derived from it and r)")
+      ->capture_default_str();
+  b->add_flag("--hard-conditions", a.hard_conditions,
+              "sim: draw per run (from the seed) outliers up to 30 %, moving cars, a standstill, a "
+              "feature dropout and an IMU noise scale; writes conditions.csv");
+  b->add_flag("--resume", a.resume,
+              "Reuse the finished tasks of an interrupted bench into the same --out (OUT/runs/) whose "
+              "parameters match; run the others");
   return b;
 }
 
