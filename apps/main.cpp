@@ -13,6 +13,7 @@
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/io/config.hpp"
+#include "fcvio/runner/methods.hpp"
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run.hpp"
 #include "fcvio/runner/version.hpp"
@@ -112,13 +113,14 @@ int runDemo(const RunArgs& args, fcvio::app::ProgressPrinter& progress) {
   return runPipeline("fcvio demo", config, args, progress);
 }
 
-int runDataset(const RunArgs& args, fcvio::app::ProgressPrinter& progress) {
+int runDataset(const RunArgs& args, const std::string& method, fcvio::app::ProgressPrinter& progress) {
   if (args.dataset != "sim") {
     throw UsageError("--dataset '" + args.dataset +
                      "' is not supported; supported datasets: sim, kitti, euroc");
   }
   if (args.config_path.empty()) throw UsageError("--dataset sim needs --config");
-  const fcvio::io::Config config = fcvio::io::loadConfig(args.config_path);
+  fcvio::io::Config config = fcvio::io::loadConfig(args.config_path);
+  fcvio::runner::applyMethod(config, method);  // "fcvio" leaves the config as it is
   return runPipeline("fcvio run", config, args, progress);
 }
 
@@ -237,7 +239,7 @@ int main(int argc, char** argv) {
       autoReport(rec_args.out_dir, run_args.no_report);
       return status;
     }
-    if (run->parsed()) return runDataset(run_args, progress);
+    if (run->parsed()) return runDataset(run_args, rec_args.method, progress);
     if (bench->parsed()) {
       const int status = fcvio::app::benchCommand(bench_args);
       autoReport(bench_args.out_dir, bench_no_report);

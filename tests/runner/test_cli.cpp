@@ -33,6 +33,24 @@ TEST(Cli, UnknownConfigKeyExitsOneNamingTheKey) {
   EXPECT_EQ(lineCount(o.err), 1) << o.err;
 }
 
+TEST(Cli, SimulatedRunTakesAMethodAndRejectsUnknownOnes) {
+  const fcvio::test::TempDir tmp;
+  const std::string cfg = tmp.str("short.yaml");
+  std::ofstream(cfg) << "sim:\n  trajectory:\n    segments:\n      - {kind: straight, duration_s: 4}\n";
+  Outcome o = runApp(tmp, "run --dataset sim --config '" + cfg + "' --method bogus --out '" + tmp.str("b") +
+                              "' --quiet --no-report");
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.err.find("unknown method 'bogus'"), std::string::npos) << o.err;
+  EXPECT_EQ(lineCount(o.err), 1) << o.err;
+  o = runApp(tmp, "run --dataset sim --config '" + cfg + "' --method proposed --out '" + tmp.str("p") +
+                      "' --quiet --no-report");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const std::string used = fcvio::test::readFile(tmp.str("p") + "/config.yaml");
+  EXPECT_NE(used.find("points_per_hypothesis: 3"), std::string::npos);
+  EXPECT_NE(used.find("mapping: intent"), std::string::npos);
+  EXPECT_NE(used.find("model: transfer"), std::string::npos);
+}
+
 TEST(Cli, MissingConfigFileExitsOne) {
   const fcvio::test::TempDir tmp;
   const Outcome o = runApp(tmp, "run --dataset sim --config '" + tmp.str("nope.yaml") +
