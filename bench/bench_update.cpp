@@ -76,8 +76,9 @@ struct FrameFixture {
   }
 };
 
-void BM_FullFrame(benchmark::State& state) {
-  FrameFixture fx(static_cast<int>(state.range(0)), state.range(1) != 0, state.range(2) != 0);
+/// Times processFrame on the fixture's next frame, from a fresh copy of its
+/// filter each iteration (the copy is not timed).
+void timeNextFrame(benchmark::State& state, const FrameFixture& fx) {
   int inliers = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -90,6 +91,11 @@ void BM_FullFrame(benchmark::State& state) {
   }
   state.counters["features"] = fx.features;
   state.counters["inliers"] = inliers;
+}
+
+void BM_FullFrame(benchmark::State& state) {
+  FrameFixture fx(static_cast<int>(state.range(0)), state.range(1) != 0, state.range(2) != 0);
+  timeNextFrame(state, fx);
 }
 // paper = 0: the default null-space model (a third of the tracks per window);
 // paper = 1: the paper's transfer model with every track in every window.
@@ -108,18 +114,7 @@ void BM_Method(benchmark::State& state, const std::string& method) {
   io::Config c = io::defaultConfig();
   runner::applyMethod(c, method);
   FrameFixture fx(100, c.filter, 0.1);
-  int inliers = 0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    filter::VioFilter f = fx.filter;
-    state.ResumeTiming();
-    const filter::FrameReport r = f.processFrame(fx.next, fx.imu);
-    inliers = r.inliers;
-    if (r.kind != filter::UpdateKind::kVision) state.SkipWithError(r.note.c_str());
-    benchmark::DoNotOptimize(r);
-  }
-  state.counters["features"] = fx.features;
-  state.counters["inliers"] = inliers;
+  timeNextFrame(state, fx);
 }
 
 /// Reference: a 200x200 Cholesky solve (the size of Pyy with 100 features),

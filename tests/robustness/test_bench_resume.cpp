@@ -45,22 +45,8 @@ BenchArgs simBench(const test::TempDir& tmp, const std::string& out, int runs) {
   return a;
 }
 
-/// results.csv without its last (seconds) column.
-std::string withoutSeconds(const std::string& csv) {
-  std::string out, line;
-  for (const char c : csv) {
-    if (c != '\n') {
-      line += c;
-      continue;
-    }
-    out += line.substr(0, line.rfind(',')) + '\n';
-    line.clear();
-  }
-  return out;
-}
-
 void expectSameTables(const fs::path& a, const fs::path& b) {
-  EXPECT_EQ(withoutSeconds(test::readFile(a / "results.csv")), withoutSeconds(test::readFile(b / "results.csv")));
+  EXPECT_EQ(test::withoutSeconds(test::readFile(a / "results.csv")), test::withoutSeconds(test::readFile(b / "results.csv")));
   EXPECT_EQ(test::readFile(a / "table.md"), test::readFile(b / "table.md"));
 }
 

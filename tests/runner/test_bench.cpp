@@ -33,20 +33,6 @@ BenchArgs shortBench(int jobs, const std::string& out) {
   return a;
 }
 
-/// results.csv without its last (seconds) column.
-std::string withoutSeconds(const std::string& csv) {
-  std::string out, line;
-  for (const char c : csv) {
-    if (c != '\n') {
-      line += c;
-      continue;
-    }
-    out += line.substr(0, line.rfind(',')) + '\n';
-    line.clear();
-  }
-  return out;
-}
-
 TEST(Bench, DriveLists) {
   EXPECT_EQ(paperDrives().size(), 16u);
   EXPECT_EQ(resolveDrives("", "paper"), paperDrives());
@@ -105,7 +91,7 @@ TEST(Bench, ResultsDoNotDependOnJobs) {
   ASSERT_EQ(benchCommand(shortBench(2, tmp.str("j2"))), 0);
   const std::string c1 = test::readFile(tmp.path() / "j1" / "results.csv");
   const std::string c2 = test::readFile(tmp.path() / "j2" / "results.csv");
-  EXPECT_EQ(withoutSeconds(c1), withoutSeconds(c2));
+  EXPECT_EQ(test::withoutSeconds(c1), test::withoutSeconds(c2));
   EXPECT_EQ(test::readFile(tmp.path() / "j1" / "table.md"), test::readFile(tmp.path() / "j2" / "table.md"));
   // 2 drives x 2 methods x 2 runs, in order.
   EXPECT_EQ(std::count(c1.begin(), c1.end(), '\n'), 9);

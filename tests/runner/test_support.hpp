@@ -67,4 +67,19 @@ inline Outcome runApp(const TempDir& tmp, const std::string& args) {
 }
 #endif
 
+/// A bench results.csv without its last (seconds) column: the part that must
+/// not depend on timing.
+inline std::string withoutSeconds(const std::string& csv) {
+  std::string out, line;
+  for (const char c : csv) {
+    if (c != '\n') {
+      line += c;
+      continue;
+    }
+    out += line.substr(0, line.rfind(',')) + '\n';
+    line.clear();
+  }
+  return out;
+}
+
 }  // namespace fcvio::test

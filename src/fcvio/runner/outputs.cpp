@@ -32,6 +32,13 @@ std::string csvText(const std::string& s) {
   return out + "\"";
 }
 
+/// The header row of a CSV file.
+std::string csvHeader(const std::vector<std::string>& columns) {
+  std::string out;
+  for (std::size_t i = 0; i < columns.size(); ++i) out += (i ? "," : "") + columns[i];
+  return out + '\n';
+}
+
 /// JSON number, or null when not finite (JSON has no NaN).
 nlohmann::json jsonNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
@@ -53,10 +60,7 @@ const std::vector<std::string>& featuresCsvColumns() {
 }
 
 std::string featuresCsv(const RunResult& result) {
-  std::string out;
-  const auto& cols = featuresCsvColumns();
-  for (std::size_t i = 0; i < cols.size(); ++i) out += (i ? "," : "") + cols[i];
-  out += '\n';
+  std::string out = csvHeader(featuresCsvColumns());
   for (std::size_t k = 0; k < result.frames.size(); ++k) {
     const FrameRecord& f = result.frames[k];
     const std::string prefix = std::to_string(k) + ',' + io::formatSeconds(f.t_ns) + ',';
@@ -74,10 +78,7 @@ std::string featuresCsv(const RunResult& result) {
 }
 
 std::string framesCsv(const RunResult& result) {
-  std::string out;
-  const auto& cols = framesCsvColumns();
-  for (std::size_t i = 0; i < cols.size(); ++i) out += (i ? "," : "") + cols[i];
-  out += '\n';
+  std::string out = csvHeader(framesCsvColumns());
   for (const FrameRecord& f : result.frames) {
     const filter::FrameReport& r = f.report;
     out += io::formatSeconds(f.t_ns);
