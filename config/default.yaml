@@ -79,6 +79,10 @@ filter:
     # health guard: reject a vision update whose normalised innovation squared per row exceeds this
     # (about 1 when consistent; the default only catches a broken update); range [1, 1e+12]
     max_nis_per_row: 1000
+    # vision and zero-velocity updates leave the oldest window pose's position where it is (a
+    # Schmidt-style consider update: no measurement observes the absolute position, and shifting it
+    # through the position-velocity correlation is overconfident on real data); true or false
+    anchor_window: true
 
   # outlier rejection with the predicted state
   ransac:
@@ -114,12 +118,22 @@ filter:
     # flow statistics need at least this many tracks; integer [1, 100000]
     min_features: 10
     # std of the zero-velocity pseudo-measurement, m/s; range [1e-06, 10]
-    velocity_sigma_mps: 0.1
+    velocity_sigma_mps: 0.01
     # std of the 'no motion since the last frame' pseudo-measurement, m; range [1e-06, 10]
-    position_sigma_m: 0.01
-    # the zero-velocity update is applied only if its normalised innovation squared (6 dof) is below
-    # this (16.81 = chi-square 99 %): the filter must agree that the car stands; range [0, 1e+06]
-    max_gate_nis: 16.81
+    position_sigma_m: 0.001
+    # std of the 'no rotation since the last frame' pseudo-measurement, rad (at rest it makes the
+    # gyroscope bias observable); range [1e-06, 1]
+    rotation_sigma_rad: 0.002
+    # the zero-velocity update is applied only if its normalised innovation squared (9 dof) is below
+    # this (21.67 = chi-square 99 %): the filter must agree that the car stands...; range [0, 1e+06]
+    max_gate_nis: 21.67
+    # ...until the image has said 'at rest' for this many consecutive frames; from then on the
+    # update is applied whatever its NIS, the image outvoting a filter that drifted while slowing
+    # down (0 = always gated); integer [0, 1000]
+    ungate_after_frames: 3
+    # hysteresis: while the previous frame was at rest, the radial test uses this multiple of
+    # max_radial_flow_px, so that pixel noise does not break a stop into pieces; range [1, 100]
+    stay_radial_factor: 2
 
   # standard deviations of the initial covariance (error state)
   prior:

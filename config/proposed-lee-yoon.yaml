@@ -8,6 +8,7 @@ filter:
   measurement:
     model: transfer
     track_decimation: 1
+    anchor_window: false   # Hu & Chen's filter moves the whole window
     pixel_sigma: 1.41
   ransac:
     points_per_hypothesis: 3

@@ -27,6 +27,9 @@ io::Config noiseFreeConfig(const std::string& model, int decimation) {
   // Without pixel noise, "at rest" can be told from slow rolling much earlier:
   // the radial-flow threshold scales with the pixel noise it must exceed.
   c.filter.standstill.max_radial_flow_px = 0.02;
+  // The estimator as derived: the anchored window (a consider update that
+  // gives up the absolute-position correction on purpose) is checked below.
+  c.filter.measurement.anchor_window = false;
   return c;
 }
 
@@ -41,6 +44,21 @@ TEST(EndToEnd, NoiseFreeDemoDriveDriftsLessThanATenthOfAPercent) {
     EXPECT_GT(r.standstill_frames, 30) << model;  // the 5 s stop is detected
     EXPECT_LT(r.final_drift_pct, 0.1) << model;
   }
+}
+
+TEST(EndToEnd, NoiseFreeDemoDriveWithTheAnchoredWindowDriftsLessThanAQuarterOfAPercent) {
+  // The default anchored window gives up the position correction that a
+  // velocity correction implies through the filter's correlations: exact when
+  // the model is exact (this test), overconfident on real data (README).
+  // Measured: 0.185 % against 0.051 % without the anchor.
+  const E2eResult r = runOnSimulation([] {
+    io::Config c = noiseFreeConfig("nullspace", 3);
+    c.filter.measurement.anchor_window = true;
+    return c;
+  }());
+  print("nullspace, anchored", r);
+  EXPECT_GT(r.standstill_frames, 30);
+  EXPECT_LT(r.final_drift_pct, 0.25);
 }
 
 TEST(EndToEnd, DefaultNoisyDemoDriveStaysWithinItsBound) {
@@ -76,7 +94,7 @@ struct NeesSummary {
   double mean_final = 0.0, mean_time_avg = 0.0, mean_drift_pct = 0.0;
 };
 NeesSummary neesOverSeeds(const std::string& model, int decimation, int seeds, double pixel_sigma = 1.5,
-                          const std::string& confidence = "intent") {
+                          const std::string& confidence = "intent", bool anchor_window = false) {
   NeesSummary s;
   for (int seed = 1; seed <= seeds; ++seed) {
     io::Config c = io::defaultConfig();
@@ -88,6 +106,7 @@ NeesSummary neesOverSeeds(const std::string& model, int decimation, int seeds, d
     c.filter.measurement.track_decimation = decimation;
     c.filter.measurement.pixel_sigma = pixel_sigma;
     c.filter.confidence.mapping = confidence;
+    c.filter.measurement.anchor_window = anchor_window;
     // The filter's model of the sensors equals the simulation's: no bias walk.
     c.filter.imu.accel_bias_random_walk = 1e-6;
     c.filter.imu.gyro_bias_random_walk = 1e-8;
@@ -103,8 +122,10 @@ NeesSummary neesOverSeeds(const std::string& model, int decimation, int seeds, d
 TEST(EndToEnd, FilterIsConsistentOverTwentySeeds) {
   // IMU and pixel noise, no outliers or moving cars; the filter's noise model
   // equals the simulation's. The mean of 20 final-pose NEES (6 dof) must lie in
-  // the 95 % interval of the mean of 20 chi-square(6). Measured: 4.83
-  // (interval [4.58, 7.61]); slightly conservative. The paper's transfer model
+  // the 95 % interval of the mean of 20 chi-square(6), for the filter as
+  // derived (window not anchored). Measured: 6.18 (interval [4.58, 7.61]);
+  // the anchored default: 4.47, conservative (drift 1.60 % against 0.98 %:
+  // where the model is exact, the anchor gives up information). The paper's transfer model
   // gives 670 (overconfident by two orders of magnitude). Confidence off: the
   // intent mapping inflates the noise of features near the focus of expansion
   // beyond the simulated 1 px on purpose, which makes the filter conservative
@@ -115,4 +136,10 @@ TEST(EndToEnd, FilterIsConsistentOverTwentySeeds) {
               s.mean_final, s.mean_time_avg, lo, hi, s.mean_drift_pct);
   EXPECT_GT(s.mean_final, lo);
   EXPECT_LT(s.mean_final, hi);
+  // The default anchored window keeps the absolute position's uncertainty that
+  // its consider update does not use: conservative, never overconfident.
+  const NeesSummary a = neesOverSeeds("nullspace", 3, 20, 1.0, "none", true);
+  std::printf("anchored window: NEES %.2f, drift %.2f %%\n", a.mean_final, a.mean_drift_pct);
+  EXPECT_GT(a.mean_final, 0.5 * lo);
+  EXPECT_LT(a.mean_final, hi);
 }

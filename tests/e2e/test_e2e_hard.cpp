@@ -86,11 +86,12 @@ TEST(EndToEndHard, TwoSecondFeatureDropoutCoastsAndRecovers) {
 }
 
 // The demo drive stops for 5 s. Once the zero-velocity update has engaged,
-// the position must hold. The entry into the stop is measured too: the
-// filter's speed lags the braking, and in the stop the zero-velocity update
-// alternates with coasting frames ("baseline too small", gated updates), so
-// the position still wanders: measured 0.54 m over the 5 s stop. The target of
-// 0.1 m is NOT met yet; this bound is a regression guard (session note).
+// the position must hold; the entry into the stop is measured too. The update
+// is told apart from slow rolling by the image (median and radial flow over
+// every three-view track, with hysteresis), gated by its NIS until the image
+// has said "at rest" for 3 frames, and anchored (it cannot move the window's
+// oldest position). Measured: 0.003 m over the whole stop (0.54 m before
+// these changes); the target is 0.1 m.
 TEST(EndToEndHard, StandstillHoldsThePosition) {
   const runner::RunResult r = runner::runSimulated(io::defaultConfig());
   expectFinite(r);
@@ -118,8 +119,8 @@ TEST(EndToEndHard, StandstillHoldsThePosition) {
               "%.4f m once the zero-velocity update engaged\n",
               still_frames, r.metrics.frames_standstill, max_stop_move, max_hold_move);
   ASSERT_GT(still_frames, 30);
-  EXPECT_LT(max_hold_move, 1.0);
-  EXPECT_LT(max_stop_move, 1.0);
+  EXPECT_LT(max_hold_move, 0.1);
+  EXPECT_LT(max_stop_move, 0.1);
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 // Runs end to end on real images (skipped when ../shared/data is absent):
 // runner::runRecording with --features images (SIFT front-end, the real IMU
-// plus the paper's injected noise, seeded by recording and run) and the
-// settings for real images (config/kitti-images.yaml, config/real-images.yaml),
-// against bounds measured on 2026-12-13 times 1.5: they guard the image
-// pipeline against regressions (each run is deterministic).
+// plus the paper's injected noise, seeded by recording and run; the default
+// config for KITTI, config/euroc.yaml for EuRoC), against bounds measured on
+// 2026-12-13 times 1.5: they guard the image pipeline against regressions
+// (each run is deterministic).
 
 #include <gtest/gtest.h>
 
@@ -50,7 +50,7 @@ TEST_P(RealImagesE2e, EndPointErrorWithinTheMeasuredBound) {
   const Bound& b = GetParam();
   FCVIO_SKIP_WITHOUT(frontend_test::haveKitti(b.date, b.drive, 0), b.drive + " images");
   const datasets::Recording rec = frontend_test::loadKitti(b.drive, 0);
-  const runner::RunResult r = runImages(rec, b.method, "kitti-images.yaml");
+  const runner::RunResult r = runImages(rec, b.method);
   EXPECT_EQ(r.metrics.frames, static_cast<int>(rec.frame_times.size() - rec.first_valid_frame));
   EXPECT_GT(r.metrics.frames_vision, r.metrics.frames * 3 / 4) << "the images drive the filter";
   EXPECT_LT(r.metrics.final_drift_pct, 1.5 * b.measured_pct) << b.drive << " " << b.method;
@@ -60,38 +60,46 @@ TEST_P(RealImagesE2e, EndPointErrorWithinTheMeasuredBound) {
               r.metrics.imu_only_final_drift_pct);
 }
 
-// Measured with kitti-images.yaml: 0005 fcvio 17.57 %, baseline 10.19 %;
-// 0027 (frames 14..90) fcvio 2.95 %, baseline 7.02 % (IMU only with the same
-// noise: 23.26 % and 2.67 %; VISO2-M: 11.6 % and 17.6 %).
+// Measured run 0 with the default config (anchored window; the runner adds
+// the injected IMU noise to the filter's densities): 0005 fcvio 12.17 %
+// (its worst of 5 runs; mean of 5: 5.07 %), baseline 8.65 %; 0027 (frames
+// 14..90) fcvio 2.58 %, baseline 6.74 % (IMU only with the same noise:
+// 23.26 % and 2.67 %; VISO2-M: 11.6 % and 17.6 %).
 INSTANTIATE_TEST_SUITE_P(Frontend, RealImagesE2e,
-                         ::testing::Values(Bound{"2011_09_26", "2011_09_26_drive_0005", "fcvio", 17.57},
-                                           Bound{"2011_09_26", "2011_09_26_drive_0005", "baseline", 10.19},
-                                           Bound{"2011_10_03", "2011_10_03_drive_0027", "fcvio", 2.95},
-                                           Bound{"2011_10_03", "2011_10_03_drive_0027", "baseline", 7.02}),
+                         ::testing::Values(Bound{"2011_09_26", "2011_09_26_drive_0005", "fcvio", 12.17},
+                                           Bound{"2011_09_26", "2011_09_26_drive_0005", "baseline", 8.65},
+                                           Bound{"2011_10_03", "2011_10_03_drive_0027", "fcvio", 2.58},
+                                           Bound{"2011_10_03", "2011_10_03_drive_0027", "baseline", 6.74}),
                          [](const auto& p) { return p.param.drive.substr(17) + "_" + p.param.method; });
 
 // 0052: the car stops near frame 53 and stands to the end (78 frames); the
-// zero-velocity update must hold it. Measured drift over frames 53..77:
-// 0.078 m (the target: 0.1 m; the OXTS itself creeps 0.10 m).
+// zero-velocity update must hold it. Measured over frames 53..77: the
+// estimate moves 0.005 m (the target: 0.1 m); the OXTS itself creeps
+// 0.102 m, so the difference to it is 0.099 m.
 TEST(RealImagesE2eStandstill, Drive0052StaysPutOnceStopped) {
   FCVIO_SKIP_WITHOUT(frontend_test::haveKitti("2011_09_26", "2011_09_26_drive_0052", 2), "0052 images");
   const datasets::Recording rec = frontend_test::loadKitti("2011_09_26_drive_0052", 2);
-  const runner::RunResult r = runImages(rec, "fcvio", "kitti-images.yaml");
+  const runner::RunResult r = runImages(rec, "fcvio");
   ASSERT_EQ(r.frames.size(), 78u);
   int standstill = 0;
   for (std::size_t k = 55; k < 78; ++k) standstill += r.frames[k].report.kind == filter::UpdateKind::kStandstill;
   EXPECT_GE(standstill, 20) << "zero-velocity updates while the car stands";
   const double drift = displacementError(r, 53, 77);
-  EXPECT_LT(drift, 1.5 * 0.078);
-  std::printf("0052 standstill drift frames 53..77: %.3f m\n", drift);
+  EXPECT_LT(drift, 1.5 * 0.099);
+  const double moved = (r.frames[77].T_w_c_est.p - r.frames[53].T_w_c_est.p).norm();
+  EXPECT_LT(moved, 0.1) << "the issue's target";
+  std::printf("0052 frames 53..77: the estimate moved %.3f m, the OXTS %.3f m (difference %.3f m)\n", moved,
+              (r.frames[77].T_w_c_gt.p - r.frames[53].T_w_c_gt.p).norm(), drift);
 }
 
 // EuRoC: the drone sits on the ground for the whole excerpt (ground truth
-// moves 1.7 cm). Measured drift with real-images.yaml: 0.009 m.
+// moves 1.7 cm). Measured with config/euroc.yaml: 0.003 m, 0.46 deg at the end.
 TEST(RealImagesE2eStandstill, EurocDroneStaysOnTheGround) {
   FCVIO_SKIP_WITHOUT(std::filesystem::is_directory(frontend_test::kEuroc), "EuRoC excerpt");
-  const runner::RunResult r = runImages(frontend_test::loadEuroc(), "fcvio", "real-images.yaml");
+  const runner::RunResult r = runImages(frontend_test::loadEuroc(), "fcvio", "euroc.yaml");
   const double drift = displacementError(r, 0, r.frames.size() - 1);
   EXPECT_LT(drift, 0.1) << "the issue's target";
-  std::printf("EuRoC standstill drift: %.3f m\n", drift);
+  EXPECT_LT(r.metrics.rotation_error_end_deg, 1.0) << "the gyroscope bias is learnt at rest";
+  std::printf("EuRoC standstill drift: %.3f m, rotation at the end %.2f deg\n", drift,
+              r.metrics.rotation_error_end_deg);
 }

@@ -43,6 +43,12 @@ struct MeasurementParams {
   /// rejected (the frame coasts on the IMU, marked "rejected"). A consistent
   /// filter has about 1; the default only catches a broken update.
   double max_nis_per_row = 1000.0;
+  /// Anchor the window: vision and zero-velocity updates do not move the
+  /// oldest pose's position (a Schmidt "consider" update of the absolute
+  /// position, which no measurement here observes). Without it, a velocity
+  /// correction moves the whole window through the position-velocity
+  /// correlation, which on real data is overconfident.
+  bool anchor_window = true;
 };
 
 /// Outlier rejection with the predicted state.
@@ -64,9 +70,20 @@ struct StandstillParams {
   double max_radial_flow_px = 0.3;  ///< |median radial motion| (away from the image centre) between the oldest and newest frame, px
   double max_speed_mps = 1.5;       ///< the filter's own speed must be below this too
   int min_features = 10;            ///< flow statistics need at least this many tracks
-  double velocity_sigma_mps = 0.1;  ///< std of the zero-velocity pseudo-measurement
-  double position_sigma_m = 0.01;   ///< std of the "no motion since last frame" pseudo-measurement
-  double max_gate_nis = 16.81;      ///< apply only if the update's NIS (6 dof) is below this (chi-square 99 %)
+  double velocity_sigma_mps = 0.01; ///< std of the zero-velocity pseudo-measurement
+  double position_sigma_m = 0.001;  ///< std of the "no motion since last frame" pseudo-measurement
+  /// std of the "no rotation since the last frame" pseudo-measurement, rad: at
+  /// rest the gyroscope then measures its own bias, which motion hides.
+  double rotation_sigma_rad = 0.002;
+  double max_gate_nis = 21.67;      ///< apply only if the update's NIS (9 dof) is below this (chi-square 99 %)...
+  /// ...until the image has said "at rest" for this many consecutive frames:
+  /// from then on the update is applied whatever its NIS, because the image
+  /// outvotes a filter that drifted while slowing down (0: always gated).
+  int ungate_after_frames = 3;
+  /// Hysteresis: while the previous frame was at rest, the radial test uses
+  /// this multiple of max_radial_flow_px, so that pixel noise does not break a
+  /// stop into pieces (each break a coasting frame and a reset of the count).
+  double stay_radial_factor = 2.0;
 };
 
 /// Standard deviations of the initial covariance (error state).

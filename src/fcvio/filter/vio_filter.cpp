@@ -8,6 +8,7 @@
 #include "fcvio/core/error.hpp"
 #include "fcvio/filter/vision_update.hpp"
 #include "fcvio/filter/window_manifold.hpp"
+#include "fcvio/geometry/so3.hpp"
 #include "fcvio/imu/propagation.hpp"
 
 namespace fcvio::filter {
@@ -41,6 +42,23 @@ void checkImu(const ImuSample& s) {
     throw Error("IMU sample at " + describeTime(s.t_ns) + " is not finite");
   }
 }
+// Anchored update (MeasurementParams::anchor_window): the optimal step dx with
+// gain K is replaced by (I - A) dx, where A copies the oldest pose's position
+// correction into all three position blocks, so the oldest position stays.
+// For any gain K' = (I - A) K the exact posterior covariance is
+// P - K' Pxy^T - Pxy K'^T + K' Pyy K'^T = P+ + A (P - P+) A^T, with P+ the
+// optimal posterior: only the optimal P+ is needed.
+void anchorOldestPosition(const WindowState& prior, const Eigen::MatrixXd& P_prior, WindowState* posterior,
+                          Eigen::MatrixXd* P_posterior) {
+  ErrorVector dx = boxminus(*posterior, prior);
+  const Eigen::Vector3d dp3 = dx.segment<3>(idx::kP3);
+  for (const int k : {idx::kP1, idx::kP2, idx::kP3}) dx.segment<3>(k) -= dp3;
+  const Eigen::Matrix3d M33 = P_prior.block<3, 3>(idx::kP3, idx::kP3) - P_posterior->block<3, 3>(idx::kP3, idx::kP3);
+  for (const int a : {idx::kP1, idx::kP2, idx::kP3})
+    for (const int b : {idx::kP1, idx::kP2, idx::kP3}) P_posterior->block<3, 3>(a, b) += M33;
+  *posterior = boxplus(prior, dx);
+}
+
 }  // namespace
 
 VioFilter::VioFilter(const FilterParams& params, const Rig& rig)
@@ -93,6 +111,7 @@ void VioFilter::initialize(const InitialState& init, const FrameObservations& fi
   obs2_.clear();
   for (const auto& f : first_frame.features) obs2_[f.track_id] = f.pixel;
   frames_seen_ = 1;
+  rest_frames_ = 0;
   rng_.seed(params_.ransac.seed);
   initialized_ = true;
 }
@@ -144,20 +163,29 @@ void VioFilter::predict(std::span<const ImuSample> imu, TimestampNs t_new_ns, Fr
 }
 
 bool VioFilter::standstillUpdate(FrameReport& report) {
-  // Linear pseudo-measurement y = [v; p1 - p2] = 0 (EKF form is exact here).
-  Eigen::Matrix<double, 6, kErrorDim> H = Eigen::Matrix<double, 6, kErrorDim>::Zero();
+  // Pseudo-measurement y = [v; p1 - p2; Log(q2^-1 q1)] = 0: no velocity, no
+  // motion and no rotation since the last frame. Linear in v and p (exact);
+  // the rotation rows use the first-order Jacobian of the right perturbation
+  // (d/dth1 = I, d/dth2 = -R(q2^-1 q1)^T, exact at rest).
+  constexpr int kRows = 9;
+  const Eigen::Quaterniond q21 = x_.q2_w.conjugate() * x_.q1_w;
+  Eigen::Matrix<double, kRows, kErrorDim> H = Eigen::Matrix<double, kRows, kErrorDim>::Zero();
   H.block<3, 3>(0, idx::kV).setIdentity();
   H.block<3, 3>(3, idx::kP1).setIdentity();
   H.block<3, 3>(3, idx::kP2) = -Eigen::Matrix3d::Identity();
-  Eigen::Matrix<double, 6, 1> r;
+  H.block<3, 3>(6, idx::kTh1).setIdentity();
+  H.block<3, 3>(6, idx::kTh2) = -q21.toRotationMatrix().transpose();
+  Eigen::Matrix<double, kRows, 1> r;
   r.head<3>() = -x_.v_w;
-  r.tail<3>() = -(x_.p1_w - x_.p2_w);
-  Eigen::Matrix<double, 6, 6> R = Eigen::Matrix<double, 6, 6>::Zero();
+  r.segment<3>(3) = -(x_.p1_w - x_.p2_w);
+  r.tail<3>() = -geometry::boxminus(x_.q1_w, x_.q2_w);
+  Eigen::Matrix<double, kRows, kRows> R = Eigen::Matrix<double, kRows, kRows>::Zero();
   const auto& sp = params_.standstill;
-  R.topLeftCorner<3, 3>().diagonal().setConstant(sp.velocity_sigma_mps * sp.velocity_sigma_mps);
-  R.bottomRightCorner<3, 3>().diagonal().setConstant(sp.position_sigma_m * sp.position_sigma_m);
-  const Eigen::Matrix<double, 6, 6> S = H * P_ * H.transpose() + R;
-  Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(S);
+  R.block<3, 3>(0, 0).diagonal().setConstant(sp.velocity_sigma_mps * sp.velocity_sigma_mps);
+  R.block<3, 3>(3, 3).diagonal().setConstant(sp.position_sigma_m * sp.position_sigma_m);
+  R.block<3, 3>(6, 6).diagonal().setConstant(sp.rotation_sigma_rad * sp.rotation_sigma_rad);
+  const Eigen::Matrix<double, kRows, kRows> S = H * P_ * H.transpose() + R;
+  Eigen::LLT<Eigen::Matrix<double, kRows, kRows>> llt(S);
   if (llt.info() != Eigen::Success) {
     addNote(report, "standstill update: innovation covariance not positive definite");
     return false;
@@ -165,12 +193,18 @@ bool VioFilter::standstillUpdate(FrameReport& report) {
   // Gate: the filter itself must agree that the car stands; a false "rest"
   // (slow motion with little image flow) would otherwise pull the velocity to
   // zero and, through its correlation with the whole past, the position too.
+  // Once the image has said "at rest" long enough, it outvotes the filter.
   const double nis = r.dot(llt.solve(r));
-  if (!(nis < sp.max_gate_nis)) {
+  const bool confirmed = sp.ungate_after_frames > 0 && rest_frames_ >= sp.ungate_after_frames;
+  if (!(nis < sp.max_gate_nis) && !confirmed) {
     addNote(report, "standstill update gated (NIS " + std::to_string(nis) + ")");
     return false;
   }
-  const Eigen::Matrix<double, kErrorDim, 6> K = llt.solve(H * P_).transpose();
+  if (!std::isfinite(nis)) {
+    addNote(report, "standstill update not finite");
+    return false;
+  }
+  const Eigen::Matrix<double, kErrorDim, kRows> K = llt.solve(H * P_).transpose();
   const ErrorVector dx = K * r;
   const ErrorCovariance IKH = ErrorCovariance::Identity() - K * H;
   ErrorCovariance Pn = IKH * P_ * IKH.transpose() + K * R * K.transpose();  // Joseph form
@@ -179,10 +213,14 @@ bool VioFilter::standstillUpdate(FrameReport& report) {
     addNote(report, "standstill update not finite");
     return false;
   }
-  x_ = xn;
+  WindowState xa = xn;
   Eigen::MatrixXd Pd = Pn;
+  if (params_.measurement.anchor_window) anchorOldestPosition(x_, P_, &xa, &Pd);
   enforceSymmetricPositive(Pd);
+  x_ = xa;
   P_ = Pd;
+  report.nis = nis;
+  report.nis_rows = kRows;
   return true;
 }
 
@@ -238,6 +276,7 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
   std::vector<ThreeViewFeature> tracks;
   std::vector<std::size_t> track_feature;  // index into frame.features
   std::vector<double> flow;
+  std::vector<ThreeViewFeature> all_three_view;  // before decimation: the rest test uses every track
   for (std::size_t fi = 0; fi < frame.features.size(); ++fi) {
     const auto& f = frame.features[fi];
     if (!f.pixel.allFinite()) continue;
@@ -246,6 +285,7 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
     flow.push_back((f.pixel - it2->second).norm());
     const auto it3 = obs3_.find(f.track_id);
     if (it3 == obs3_.end()) continue;
+    all_three_view.push_back({f.track_id, it3->second, it2->second, f.pixel});
     const int dec = std::max(1, params_.measurement.track_decimation);
     if (dec > 1 && (f.track_id + static_cast<std::uint64_t>(frames_seen_)) % static_cast<std::uint64_t>(dec) != 0) continue;
     tracks.push_back({f.track_id, it3->second, it2->second, f.pixel});
@@ -263,9 +303,9 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
   // tracks averages the pixel noise down, so it separates slow driving from
   // rest far better than the per-track flow.
   std::vector<double> radial;
-  radial.reserve(tracks.size());
+  radial.reserve(all_three_view.size());
   const Eigen::Vector2d centre(rig_.camera.K(0, 2), rig_.camera.K(1, 2));
-  for (const auto& t : tracks) {
+  for (const auto& t : all_three_view) {
     const Eigen::Vector2d out = t.x3_px - centre;
     if (out.norm() < 1.0) continue;
     radial.push_back((t.x1_px - t.x3_px).dot(out.normalized()));
@@ -280,10 +320,12 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
 
   // 4. Standstill: the image does not move and the filter is slow.
   const auto& ss = params_.standstill;
-  if (ss.enabled && static_cast<int>(radial.size()) >= ss.min_features &&
-      report.median_flow_px < ss.max_median_flow_px &&
-      std::abs(report.radial_flow_px) < ss.max_radial_flow_px && x_.v_w.norm() < ss.max_speed_mps &&
-      standstillUpdate(report)) {
+  const bool image_at_rest = static_cast<int>(radial.size()) >= ss.min_features &&
+                             report.median_flow_px < ss.max_median_flow_px &&
+                             std::abs(report.radial_flow_px) <
+                                 ss.max_radial_flow_px * (rest_frames_ > 0 ? ss.stay_radial_factor : 1.0);
+  rest_frames_ = image_at_rest ? rest_frames_ + 1 : 0;
+  if (ss.enabled && image_at_rest && x_.v_w.norm() < ss.max_speed_mps && standstillUpdate(report)) {
     report.kind = UpdateKind::kStandstill;
     shiftObservations();
     return report;
@@ -313,6 +355,12 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
       report.features[track_feature[t]].use = res.use[t];
     }
     if (res.applied) {
+      if (params_.measurement.anchor_window) {
+        Eigen::MatrixXd Pa = res.P_post;
+        anchorOldestPosition(x_, P_, &res.posterior, &Pa);
+        enforceSymmetricPositive(Pa);
+        res.P_post = Pa;
+      }
       x_ = res.posterior;
       P_ = res.P_post;
       report.kind = UpdateKind::kVision;

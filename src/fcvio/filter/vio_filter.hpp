@@ -122,6 +122,7 @@ class VioFilter {
   // Observations of the two previous frames, by track id (index 0: frame 2, 1: frame 3).
   std::unordered_map<std::uint64_t, Eigen::Vector2d> obs2_, obs3_;
   int frames_seen_ = 0;
+  int rest_frames_ = 0;  ///< consecutive frames in which the image says 'at rest'
   std::mt19937_64 rng_;
   SigmaWeights weights_;
   NoiseModel noise_model_;

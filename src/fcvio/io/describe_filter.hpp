@@ -64,6 +64,10 @@ void describe(V& v, MeasurementParams& p) {
   v.field("max_nis_per_row", p.max_nis_per_row, 1.0, 1e12,
           "health guard: reject a vision update whose normalised innovation squared per row exceeds this "
           "(about 1 when consistent; the default only catches a broken update)");
+  v.field("anchor_window", p.anchor_window,
+          "vision and zero-velocity updates leave the oldest window pose's position where it is (a Schmidt-style "
+          "consider update: no measurement observes the absolute position, and shifting it through the "
+          "position-velocity correlation is overconfident on real data)");
 }
 
 template <class V>
@@ -98,9 +102,18 @@ void describe(V& v, StandstillParams& p) {
           "std of the zero-velocity pseudo-measurement, m/s");
   v.field("position_sigma_m", p.position_sigma_m, 1e-6, 10.0,
           "std of the 'no motion since the last frame' pseudo-measurement, m");
+  v.field("rotation_sigma_rad", p.rotation_sigma_rad, 1e-6, 1.0,
+          "std of the 'no rotation since the last frame' pseudo-measurement, rad (at rest it makes the gyroscope "
+          "bias observable)");
   v.field("max_gate_nis", p.max_gate_nis, 0.0, 1e6,
-          "the zero-velocity update is applied only if its normalised innovation squared (6 dof) is below this "
-          "(16.81 = chi-square 99 %): the filter must agree that the car stands");
+          "the zero-velocity update is applied only if its normalised innovation squared (9 dof) is below this "
+          "(21.67 = chi-square 99 %): the filter must agree that the car stands...");
+  v.field("ungate_after_frames", p.ungate_after_frames, 0, 1000,
+          "...until the image has said 'at rest' for this many consecutive frames; from then on the update is "
+          "applied whatever its NIS, the image outvoting a filter that drifted while slowing down (0 = always gated)");
+  v.field("stay_radial_factor", p.stay_radial_factor, 1.0, 100.0,
+          "hysteresis: while the previous frame was at rest, the radial test uses this multiple of "
+          "max_radial_flow_px, so that pixel noise does not break a stop into pieces");
 }
 
 template <class V>

@@ -17,7 +17,7 @@ std::string joined(const std::vector<std::string>& names) {
 
 /// Hu & Chen's measurement (the paper's baseline and the base of its proposed
 /// method): transfer model, every track in every window, sigma 1.41 px, no
-/// confidence, no epipolar rows, 1-point RANSAC.
+/// confidence, no epipolar rows, 1-point RANSAC, window not anchored.
 void setHuChen(io::Config& config) {
   config.filter.measurement.model = "transfer";
   config.filter.measurement.track_decimation = 1;
@@ -25,6 +25,7 @@ void setHuChen(io::Config& config) {
   config.filter.measurement.epipolar_rows = false;
   config.filter.ransac.points_per_hypothesis = 1;
   config.filter.confidence.mapping = "none";
+  config.filter.measurement.anchor_window = false;
 }
 
 bool applyModifier(io::Config& config, const std::string& m) {
@@ -38,6 +39,8 @@ bool applyModifier(io::Config& config, const std::string& m) {
   else if (m == "no-epipolar") f.measurement.epipolar_rows = false;
   else if (m == "nullspace") f.measurement.model = "nullspace";
   else if (m == "transfer") f.measurement.model = "transfer";
+  else if (m == "anchor") f.measurement.anchor_window = true;
+  else if (m == "no-anchor") f.measurement.anchor_window = false;
   else return false;
   return true;
 }
@@ -52,7 +55,7 @@ const std::vector<std::string>& knownMethods() {
 const std::vector<std::string>& knownMethodModifiers() {
   static const std::vector<std::string> names{"ransac1",  "ransac3",     "conf-none", "conf-intent",
                                               "conf-literal", "epipolar", "no-epipolar", "nullspace",
-                                              "transfer"};
+                                              "transfer", "anchor",   "no-anchor"};
   return names;
 }
 

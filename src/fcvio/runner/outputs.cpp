@@ -171,6 +171,8 @@ std::string metricsJson(const RunResult& result) {
                       {"accel_sigma_mps2", r.imu_noise_accel_sigma_mps2},
                       {"gyro_sigma_dps", r.imu_noise_gyro_sigma_dps},
                       {"seed", r.imu_noise_seed}};
+    j["filter_imu_noise_density"] = {{"accel_mps2_per_sqrt_hz", r.filter_accel_noise_density},
+                                     {"gyro_radps_per_sqrt_hz", r.filter_gyro_noise_density}};
     j["warnings"] = r.warnings;
   }
   return j.dump(2) + "\n";
@@ -195,6 +197,7 @@ void writeRunOutputs(const std::string& dir, const RunResult& result) {
   io::writeTumPoses((d / "trajectory_tum.txt").string(), est);
   io::writeKittiPoses((d / "groundtruth_kitti.txt").string(), eval::toPoses(gt));
   io::writeTumPoses((d / "groundtruth_tum.txt").string(), gt);
+  io::writeTumPoses((d / "imu_only_tum.txt").string(), imuOnlyCameraTrajectory(result));
   io::writeTextAtomic((d / "frames.csv").string(), framesCsv(result));
   io::writeTextAtomic((d / "features.csv").string(), featuresCsv(result));
   io::writeTextAtomic((d / "metrics.json").string(), metricsJson(result));

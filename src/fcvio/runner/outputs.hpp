@@ -6,6 +6,7 @@
 //     (both in the frame c0 of the FIRST GROUND-TRUTH camera pose, so the first
 //     ground-truth line is the identity; KITTI: 12 numbers of [R | p] per line,
 //     TUM: "t x y z qx qy qz qw", t in s; see io/trajectory_io.hpp)
+//   imu_only_tum.txt  IMU-only dead reckoning over the same noisy IMU, same frame
 //   frames.csv    one row per frame (framesCsv below)
 //   features.csv  one row per feature per frame (featuresCsv below)
 //   metrics.json  summary (metricsJson below)

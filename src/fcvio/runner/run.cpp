@@ -72,14 +72,12 @@ Eigen::Matrix<double, 6, 6> poseCovariance(const filter::ErrorCovariance& P) {
   return C;
 }
 
-std::vector<StampedPose> inFirstGtCameraFrame(const RunResult& r, bool estimate) {
+std::vector<StampedPose> inFirstGtCameraFrame(const RunResult& r, Pose FrameRecord::*camera_pose) {
   std::vector<StampedPose> out;
   if (r.frames.empty()) return out;
   const Pose T_c0_w = r.frames.front().T_w_c_gt.inverse();
   out.reserve(r.frames.size());
-  for (const FrameRecord& f : r.frames) {
-    out.push_back({f.t_ns, T_c0_w * (estimate ? f.T_w_c_est : f.T_w_c_gt)});
-  }
+  for (const FrameRecord& f : r.frames) out.push_back({f.t_ns, T_c0_w * (f.*camera_pose)});
   return out;
 }
 
@@ -304,11 +302,15 @@ RunMetrics computeMetrics(const std::vector<FrameRecord>& frames) {
 }
 
 std::vector<StampedPose> estimatedCameraTrajectory(const RunResult& result) {
-  return inFirstGtCameraFrame(result, true);
+  return inFirstGtCameraFrame(result, &FrameRecord::T_w_c_est);
+}
+
+std::vector<StampedPose> imuOnlyCameraTrajectory(const RunResult& result) {
+  return inFirstGtCameraFrame(result, &FrameRecord::T_w_c_imu_only);
 }
 
 std::vector<StampedPose> groundTruthCameraTrajectory(const RunResult& result) {
-  return inFirstGtCameraFrame(result, false);
+  return inFirstGtCameraFrame(result, &FrameRecord::T_w_c_gt);
 }
 
 }  // namespace fcvio::runner

@@ -109,6 +109,9 @@ struct RecordingInfo {
   std::uint64_t imu_noise_seed = 0;
   double imu_noise_accel_sigma_mps2 = 0, imu_noise_gyro_sigma_dps = 0;
   bool imu_noise_enabled = true;
+  /// The white noise densities the filter used: the config's, plus the
+  /// injected noise in quadrature (runner/run_recording.hpp).
+  double filter_accel_noise_density = 0, filter_gyro_noise_density = 0;
   int first_frame = 0;         ///< index of the first recording frame used
   std::string initialization;
   std::vector<std::string> warnings;  ///< the reader's warnings
@@ -156,5 +159,7 @@ RunMetrics computeMetrics(const std::vector<FrameRecord>& frames);
 /// pose (so the first ground-truth pose is the identity, as in KITTI).
 std::vector<StampedPose> estimatedCameraTrajectory(const RunResult& result);
 std::vector<StampedPose> groundTruthCameraTrajectory(const RunResult& result);
+/// IMU-only dead reckoning over the same noisy IMU (FrameRecord::T_w_c_imu_only).
+std::vector<StampedPose> imuOnlyCameraTrajectory(const RunResult& result);
 
 }  // namespace fcvio::runner

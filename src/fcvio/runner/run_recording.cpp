@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <numbers>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/runner/image_frames.hpp"
@@ -60,6 +62,16 @@ std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec,
   // Real frame times.
   for (std::size_t k = 0; k < n; ++k) data.frames[k].t_ns = rec.frame_times[first + k];
   return std::move(data.frames);
+}
+
+/// Median spacing of the IMU samples, s (0 with fewer than two samples).
+double medianPeriodSeconds(const std::vector<ImuSample>& imu) {
+  if (imu.size() < 2) return 0.0;
+  std::vector<TimestampNs> dt;
+  dt.reserve(imu.size() - 1);
+  for (std::size_t k = 1; k < imu.size(); ++k) dt.push_back(imu[k].t_ns - imu[k - 1].t_ns);
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  return nsToSeconds(dt[dt.size() / 2]);
 }
 
 }  // namespace
@@ -146,7 +158,22 @@ RunResult runRecording(const io::Config& config_in, const datasets::Recording& r
   result.recording = std::move(info);
   result.seed = seed;
 
+  // The filter is told about the noise the runner itself adds: its white
+  // densities become sqrt(configured^2 + sigma^2 dt) (dt the median IMU
+  // period), so that the default config fits a run with injected noise.
+  // config.yaml keeps the configured values: re-running it does the same.
+  const io::Config configured = config;
+  if (noise.enabled) {
+    const double dt = medianPeriodSeconds(rec.imu);
+    auto& fi = config.filter.imu;
+    fi.accel_noise_density = std::hypot(fi.accel_noise_density, noise.accel_sigma_mps2 * std::sqrt(dt));
+    fi.gyro_noise_density =
+        std::hypot(fi.gyro_noise_density, noise.gyro_sigma_dps * std::numbers::pi / 180.0 * std::sqrt(dt));
+  }
+  result.recording->filter_accel_noise_density = config.filter.imu.accel_noise_density;
+  result.recording->filter_gyro_noise_density = config.filter.imu.gyro_noise_density;
   runFilterOverFrames(rig, frames, imu, truth, options.progress, result);
+  result.config = configured;
   return result;
 }
 
