@@ -344,7 +344,11 @@ CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   b->add_option("--methods", a.methods, "Comma-separated methods: fcvio, baseline, proposed, proposed-literal, each optionally with +MODIFIER (see fcvio run --help)")->capture_default_str();
-  b->add_option("--features", a.features, "Feature source: sim (semi-synthetic)")->capture_default_str();
+  b->add_option("--features", a.features,
+                "Feature source: sim (semi-synthetic) or images (the drive's images through the config's "
+                "frontend.type; drives without images fail with a message in their rows)")
+      ->check(CLI::IsMember({"sim", "images"}))
+      ->capture_default_str();
   b->add_option("--camera", a.camera, "KITTI rectified camera: 0 or 2")
       ->check(CLI::IsMember({0, 2}))
       ->capture_default_str();

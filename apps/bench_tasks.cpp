@@ -84,10 +84,12 @@ std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::str
     runner::applyMethod(configs.back(), m);  // unknown names fail before any work
     config_hashes.push_back(fnv1aHex(io::dumpConfig(configs.back())));
   }
-  if (args.features == "images") {
-    throw Error("--features images: the image front-end is not implemented yet (issue 5)");
+  if (args.features != "sim" && args.features != "images") {
+    throw Error("unknown --features '" + args.features + "'; known: sim, images");
   }
-  if (args.features != "sim") throw Error("unknown --features '" + args.features + "'; known: sim");
+  if (args.features == "images" && args.dataset == "sim") {
+    throw Error("--features images needs a recorded dataset (--dataset kitti): the simulator has no images");
+  }
   if (args.runs < 1) throw Error("--runs must be >= 1");
   const bool simulated = args.dataset == "sim";
   std::optional<BenchRunStore> store;

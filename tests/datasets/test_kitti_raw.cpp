@@ -166,7 +166,11 @@ TEST(KittiRawReal, Drive0005Camera0UsesImageTimestamps) {
   const Recording r = load(kRaw, "2011_09_26_drive_0005", 0, true);
   ASSERT_EQ(r.frame_times.size(), 91u);
   ASSERT_EQ(r.image_paths.size(), 91u);
-  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  // 0005's OXTS positions and velocities disagree: 33.5 m against 34.9 m
+  // (+4.2 %), which is said once.
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("OXTS positions give a path of 33."), std::string::npos) << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("(+4."), std::string::npos) << r.warnings[0];
   const auto img_t = readKittiTimestamps((kRaw / "2011_09_26/2011_09_26_drive_0005_sync/image_00/timestamps.txt").string());
   const auto oxts_t = readKittiTimestamps((kRaw / "2011_09_26/2011_09_26_drive_0005_sync/oxts/timestamps.txt").string());
   for (std::size_t k = 0; k < 91; ++k) {

@@ -31,17 +31,19 @@ TEST(EndToEndHard, ThirtyPercentOutliers) {
   expectFinite(r);
   std::printf("30 %% outliers: final drift %.2f %%, paper-100m %.2f %%\n", r.metrics.final_drift_pct,
               r.metrics.paper100_trans_pct);
-  // Measured 6.90 % (1.4 % with the default 10 %).
-  EXPECT_LT(r.metrics.final_drift_pct, 10.0);
+  // Measured 1.64 % (6.90 % before the anchored window; 1.36 % with the default 10 %).
+  EXPECT_LT(r.metrics.final_drift_pct, 4.0);
   EXPECT_GT(r.metrics.frames_vision, r.metrics.frames / 2);
 }
 
-// Twice the default traffic: 4 cars ahead in the ego lane, 12 oncoming.
-// KNOWN FAILURE, not hidden: both the default model and the paper's method
-// lose the speed here (measured final drift: fcvio 57 %, proposed 280 %; with
-// the default 6 oncoming cars proposed holds at 8.5 %, test_e2e_methods). Only
-// finiteness is required until that is fixed (docs/results/table1.md).
-TEST(EndToEndHard, MovingCarsFillingTheViewStayFinite) {
+// Twice the default traffic: 4 cars ahead in the ego lane, 12 oncoming,
+// passing the car during its 5 s stop too. This was a known failure (fcvio
+// 57 %, proposed 280 % final drift) until the standstill test used every
+// three-view track with hysteresis and the anchored window. Measured over
+// seeds 1..10 (fcvio run --dataset sim --seed N with this traffic): fcvio
+// 1.75 % mean, 3.93 % worst; proposed 3.27 %, 5.09 %; baseline 6.61 %,
+// 18.4 %. Default seed, here: fcvio 1.99 %, proposed 3.33 %.
+TEST(EndToEndHard, MovingCarsFillingTheViewStayBounded) {
   io::Config c = io::defaultConfig();
   c.sim.traffic.ahead_count = 4;
   c.sim.traffic.oncoming_count = 12;
@@ -51,8 +53,10 @@ TEST(EndToEndHard, MovingCarsFillingTheViewStayFinite) {
   expectFinite(r);
   const runner::RunResult fc = runner::runSimulated(c);
   expectFinite(fc);
-  std::printf("moving cars: proposed final drift %.2f %%; fcvio %.2f %% (known failure)\n",
-              r.metrics.final_drift_pct, fc.metrics.final_drift_pct);
+  std::printf("moving cars: proposed final drift %.2f %%; fcvio %.2f %%\n", r.metrics.final_drift_pct,
+              fc.metrics.final_drift_pct);
+  EXPECT_LT(fc.metrics.final_drift_pct, 4.0);
+  EXPECT_LT(r.metrics.final_drift_pct, 6.0);
 }
 
 // Features vanish for 2 s (a tunnel, a lens covered) in the middle of the

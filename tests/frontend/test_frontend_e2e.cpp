@@ -1,7 +1,7 @@
 // Runs end to end on real images (skipped when ../shared/data is absent):
 // runner::runRecording with --features images (SIFT front-end, the real IMU
 // plus the paper's injected noise, seeded by recording and run; the default
-// config for KITTI, config/euroc.yaml for EuRoC), against bounds measured on
+// config), against bounds measured on
 // 2026-12-13 times 1.5: they guard the image pipeline against regressions
 // (each run is deterministic).
 
@@ -93,10 +93,11 @@ TEST(RealImagesE2eStandstill, Drive0052StaysPutOnceStopped) {
 }
 
 // EuRoC: the drone sits on the ground for the whole excerpt (ground truth
-// moves 1.7 cm). Measured with config/euroc.yaml: 0.003 m, 0.46 deg at the end.
+// moves 1.7 cm). The default config (the EuRoC reader raises the bias prior
+// for its MEMS IMU). Measured: 0.003 m, 0.46 deg at the end.
 TEST(RealImagesE2eStandstill, EurocDroneStaysOnTheGround) {
   FCVIO_SKIP_WITHOUT(std::filesystem::is_directory(frontend_test::kEuroc), "EuRoC excerpt");
-  const runner::RunResult r = runImages(frontend_test::loadEuroc(), "fcvio", "euroc.yaml");
+  const runner::RunResult r = runImages(frontend_test::loadEuroc(), "fcvio");
   const double drift = displacementError(r, 0, r.frames.size() - 1);
   EXPECT_LT(drift, 0.1) << "the issue's target";
   EXPECT_LT(r.metrics.rotation_error_end_deg, 1.0) << "the gyroscope bias is learnt at rest";

@@ -61,13 +61,39 @@ TEST(Bench, UnknownMethodAndImagesAreClearErrors) {
         << e.what();
   }
   a.methods = "fcvio";
-  a.features = "images";
+  a.features = "video";
   try {
     benchCommand(a);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("not implemented yet (issue 5)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown --features 'video'; known: sim, images"), std::string::npos)
+        << e.what();
   }
+  a.features = "images";
+  a.dataset = "sim";
+  try {
+    benchCommand(a);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the simulator has no images"), std::string::npos) << e.what();
+  }
+}
+
+// --features images: the drive's own images through the front-end; a drive
+// without images is a failed row that says so, the others are kept.
+TEST(Bench, ImagesRunTheFrontEndAndADriveWithoutImagesFailsItsRow) {
+  if (!std::filesystem::is_directory(kRaw / "2011_09_26" / "2011_09_26_drive_0005_sync" / "image_00") ||
+      !std::filesystem::is_directory(kRaw / "2011_09_26" / "2011_09_26_drive_0002_sync"))
+    GTEST_SKIP() << "no KITTI raw images under " << kRaw.string();
+  test::TempDir tmp;
+  BenchArgs a = shortBench(2, tmp.str("out"));
+  a.features = "images";
+  a.runs = 1;
+  a.methods = "fcvio";
+  EXPECT_EQ(benchCommand(a), 1);  // drive 0002 has no images
+  const std::string csv = test::readFile(tmp.path() / "out" / "results.csv");
+  EXPECT_NE(csv.find("\n2011_09_26_drive_0005,fcvio,0,ok,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("no images"), std::string::npos) << csv;
 }
 
 TEST(Bench, MissingDriveIsAFailedRowAndExitOne) {

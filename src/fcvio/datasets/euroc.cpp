@@ -296,6 +296,11 @@ Recording loadEuroc(const EurocOptions& options) {
   fs::path name = fs::path(options.path).lexically_normal();
   if (name.filename().empty()) name = name.parent_path();  // "seq/" -> "seq"
   rec.name = name.filename().string();
+  // The ADIS16448's turn-on biases are not in the dataset; V1_01_easy's gyro
+  // bias is about 0.08 rad/s (4.6 deg/s) about z, 40 sigma of the default
+  // prior, which the zero-velocity update would then take minutes to learn.
+  rec.gyro_bias_hint_radps = 0.1;
+  rec.accel_bias_hint_mps2 = 0.2;
 
   // 2. Camera: frames, images, calibration.
   const std::string cam_csv = (cam_dir / "data.csv").string();

@@ -299,6 +299,23 @@ Recording loadKittiRaw(const KittiRawOptions& o) {
     rec.gt_T_w_i.push_back({t_frame, T_w_i});
     rec.gt_v_w.push_back(v_w);
   }
+  // The OXTS positions (GPS/INS blend) and velocities (inertial) need not
+  // agree over a short drive; when they do not, no estimator can agree with
+  // both, and the user should know the ground truth's own uncertainty.
+  double from_positions = 0.0, from_velocities = 0.0;
+  for (std::size_t k = 1; k < rec.gt_T_w_i.size(); ++k) {
+    from_positions += (rec.gt_T_w_i[k].pose.p - rec.gt_T_w_i[k - 1].pose.p).norm();
+    from_velocities += 0.5 * (rec.gt_v_w[k].norm() + rec.gt_v_w[k - 1].norm()) *
+                       nsToSeconds(rec.gt_T_w_i[k].t_ns - rec.gt_T_w_i[k - 1].t_ns);
+  }
+  if (from_positions > 1.0 && std::abs(from_velocities / from_positions - 1.0) > 0.01) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  ": the OXTS positions give a path of %.2f m, its velocities %.2f m (%+.1f %%): the ground truth "
+                  "is uncertain at that level",
+                  from_positions, from_velocities, 100.0 * (from_velocities / from_positions - 1.0));
+    rec.warnings.push_back(oxts_dir.string() + buf);
+  }
 
   // 5. Camera: intrinsics and T_i_c from this drive's calibration.
   const KittiCalibFile cam_cam((date_dir / "calib_cam_to_cam.txt").string());

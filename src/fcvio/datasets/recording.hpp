@@ -35,6 +35,11 @@ struct Recording {
   /// measurements (KITTI: leading OXTS packets with modes -1 are skipped).
   std::size_t first_valid_frame = 0;
   std::vector<std::string> warnings;      ///< repairs and oddities, one line each, naming file and line
+  /// What the IMU's class says about its initial biases (1-sigma; 0 = no
+  /// hint): a filter prior must not be tighter. KITTI's OXTS: none (the
+  /// defaults fit it); EuRoC's MEMS ADIS16448: degrees per second.
+  double gyro_bias_hint_radps = 0.0;
+  double accel_bias_hint_mps2 = 0.0;
 };
 
 }  // namespace fcvio::datasets

@@ -173,6 +173,8 @@ std::string metricsJson(const RunResult& result) {
                       {"seed", r.imu_noise_seed}};
     j["filter_imu_noise_density"] = {{"accel_mps2_per_sqrt_hz", r.filter_accel_noise_density},
                                      {"gyro_radps_per_sqrt_hz", r.filter_gyro_noise_density}};
+    j["filter_bias_prior_sigma"] = {{"gyro_radps", r.filter_gyro_bias_prior_radps},
+                                    {"accel_mps2", r.filter_accel_bias_prior_mps2}};
     j["warnings"] = r.warnings;
   }
   return j.dump(2) + "\n";

@@ -112,6 +112,9 @@ struct RecordingInfo {
   /// The white noise densities the filter used: the config's, plus the
   /// injected noise in quadrature (runner/run_recording.hpp).
   double filter_accel_noise_density = 0, filter_gyro_noise_density = 0;
+  /// The bias prior sigmas the filter used: the config's, raised to the
+  /// recording's hint (datasets::Recording::gyro_bias_hint_radps).
+  double filter_gyro_bias_prior_radps = 0, filter_accel_bias_prior_mps2 = 0;
   int first_frame = 0;         ///< index of the first recording frame used
   std::string initialization;
   std::vector<std::string> warnings;  ///< the reader's warnings

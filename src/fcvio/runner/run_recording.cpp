@@ -170,6 +170,13 @@ RunResult runRecording(const io::Config& config_in, const datasets::Recording& r
     fi.gyro_noise_density =
         std::hypot(fi.gyro_noise_density, noise.gyro_sigma_dps * std::numbers::pi / 180.0 * std::sqrt(dt));
   }
+  // A bias prior tighter than the recording's IMU class allows would pin the
+  // biases near zero (datasets::Recording::gyro_bias_hint_radps).
+  auto& prior = config.filter.prior;
+  prior.gyro_bias_sigma_radps = std::max(prior.gyro_bias_sigma_radps, rec.gyro_bias_hint_radps);
+  prior.accel_bias_sigma_mps2 = std::max(prior.accel_bias_sigma_mps2, rec.accel_bias_hint_mps2);
+  result.recording->filter_gyro_bias_prior_radps = prior.gyro_bias_sigma_radps;
+  result.recording->filter_accel_bias_prior_mps2 = prior.accel_bias_sigma_mps2;
   result.recording->filter_accel_noise_density = config.filter.imu.accel_noise_density;
   result.recording->filter_gyro_noise_density = config.filter.imu.gyro_noise_density;
   runFilterOverFrames(rig, frames, imu, truth, options.progress, result);
