@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "fcvio/core/allocator.hpp"
 #include "fcvio/core/error.hpp"
 #include "fcvio/io/config.hpp"
 #include "fcvio/runner/methods.hpp"
@@ -145,6 +146,7 @@ Exit status: 0 success, 1 error (bad config, I/O, filter), 2 usage error.)";
 }  // namespace
 
 int main(int argc, char** argv) {
+  fcvio::keepLargeBuffersInTheHeap();
   CLI::App app{
       "fcvio: monocular visual-inertial odometry with feature confidence (window UKF with "
       "trifocal point transfer), evaluated on simulated drives.",

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "fcvio/core/allocator.hpp"
 #include "fcvio/frontend/tracker.hpp"
 
 namespace {
@@ -114,6 +115,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
+  fcvio::keepLargeBuffersInTheHeap();
   const fs::path data = fs::path(FCVIO_SHARED_DATA);
   std::vector<FrameSet> sets = {
       loadFrames("kitti_1242x375", data / "kitti_raw/2011_09_26/2011_09_26_drive_0005_sync/image_00/data", 30,

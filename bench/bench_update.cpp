@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <random>
 
+#include "fcvio/core/allocator.hpp"
 #include "fcvio/io/config.hpp"
 #include "fcvio/runner/methods.hpp"
 #include "synthetic_drive.hpp"
@@ -138,6 +139,7 @@ BENCHMARK(BM_ReferenceCholesky200)->Unit(benchmark::kMicrosecond);
 }  // namespace
 
 int main(int argc, char** argv) {
+  fcvio::keepLargeBuffersInTheHeap();
   std::vector<std::string> methods{"fcvio", "baseline", "proposed", "proposed-literal"};
   for (const char* r : {"ransac1", "ransac3"})
     for (const char* c : {"conf-none", "conf-literal", "conf-intent"})
