@@ -42,23 +42,6 @@ void checkImu(const ImuSample& s) {
     throw Error("IMU sample at " + describeTime(s.t_ns) + " is not finite");
   }
 }
-// Anchored update (MeasurementParams::anchor_window): the optimal step dx with
-// gain K is replaced by (I - A) dx, where A copies the oldest pose's position
-// correction into all three position blocks, so the oldest position stays.
-// For any gain K' = (I - A) K the exact posterior covariance is
-// P - K' Pxy^T - Pxy K'^T + K' Pyy K'^T = P+ + A (P - P+) A^T, with P+ the
-// optimal posterior: only the optimal P+ is needed.
-void anchorOldestPosition(const WindowState& prior, const Eigen::MatrixXd& P_prior, WindowState* posterior,
-                          Eigen::MatrixXd* P_posterior) {
-  ErrorVector dx = boxminus(*posterior, prior);
-  const Eigen::Vector3d dp3 = dx.segment<3>(idx::kP3);
-  for (const int k : {idx::kP1, idx::kP2, idx::kP3}) dx.segment<3>(k) -= dp3;
-  const Eigen::Matrix3d M33 = P_prior.block<3, 3>(idx::kP3, idx::kP3) - P_posterior->block<3, 3>(idx::kP3, idx::kP3);
-  for (const int a : {idx::kP1, idx::kP2, idx::kP3})
-    for (const int b : {idx::kP1, idx::kP2, idx::kP3}) P_posterior->block<3, 3>(a, b) += M33;
-  *posterior = boxplus(prior, dx);
-}
-
 }  // namespace
 
 VioFilter::VioFilter(const FilterParams& params, const Rig& rig)

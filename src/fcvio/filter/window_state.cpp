@@ -40,4 +40,15 @@ ErrorVector boxminus(const WindowState& x, const WindowState& x_ref) {
   return d;
 }
 
+void anchorOldestPosition(const WindowState& prior, const Eigen::MatrixXd& P_prior, WindowState* posterior,
+                          Eigen::MatrixXd* P_posterior) {
+  ErrorVector dx = boxminus(*posterior, prior);
+  const Eigen::Vector3d dp3 = dx.segment<3>(idx::kP3);
+  for (const int k : {idx::kP1, idx::kP2, idx::kP3}) dx.segment<3>(k) -= dp3;
+  const Eigen::Matrix3d M33 = P_prior.block<3, 3>(idx::kP3, idx::kP3) - P_posterior->block<3, 3>(idx::kP3, idx::kP3);
+  for (const int a : {idx::kP1, idx::kP2, idx::kP3})
+    for (const int b : {idx::kP1, idx::kP2, idx::kP3}) P_posterior->block<3, 3>(a, b) += M33;
+  *posterior = boxplus(prior, dx);
+}
+
 }  // namespace fcvio::filter

@@ -45,4 +45,15 @@ WindowState boxplus(const WindowState& x, const ErrorVector& dx);
 /// x (-) x_ref, so that boxplus(x_ref, boxminus(x, x_ref)) == x.
 ErrorVector boxminus(const WindowState& x, const WindowState& x_ref);
 
+/// Anchored update (MeasurementParams::anchor_window): replaces the optimal
+/// step dx = K nu of an update from (prior, P_prior) to (*posterior,
+/// *P_posterior) by (I - A) dx, where A copies the oldest pose's position
+/// correction into all three position blocks, so the oldest position stays.
+/// For any gain K' = (I - A) K the exact posterior covariance is
+/// P - K' Pxy^T - Pxy K'^T + K' Pyy K'^T = P+ + A (P - P+) A^T with P+ the
+/// optimal posterior, so only P+ is needed (test_window_state checks it
+/// against the Joseph form).
+void anchorOldestPosition(const WindowState& prior, const Eigen::MatrixXd& P_prior, WindowState* posterior,
+                          Eigen::MatrixXd* P_posterior);
+
 }  // namespace fcvio::filter
