@@ -36,13 +36,15 @@ test-all: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
 # The CI suite (everything except `slow`) built with ASan + UBSan: any
-# sanitizer report fails its test (halt_on_error, no recovery).
+# sanitizer report fails its test (halt_on_error, no recovery). fontconfig's
+# process-lifetime caches are suppressed (scripts/lsan-suppressions.txt).
 test-sanitize: deps
-	@cmake -S . -B $(ASAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=Sanitize \
+	@cmake -S . -B $(ASAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=Sanitize -DFCVIO_TEST_TIMEOUT_SCALE=10 \
 	  -DCMAKE_CXX_FLAGS_SANITIZE="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
 	  $(CMAKE_FLAGS) > /dev/null
 	@cmake --build $(ASAN_BUILD_DIR) -j $(JOBS)
 	cd $(ASAN_BUILD_DIR) && ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan-suppressions.txt:print_suppressions=0 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) -LE slow
 
 # Builds the libFuzzer targets with clang and runs each (see fuzz/README.md).

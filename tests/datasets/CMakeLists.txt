@@ -7,5 +7,5 @@ foreach(src ${FCVIO_DATASET_TESTS})
   target_compile_definitions(${name} PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     FCVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   fcvio_warnings(${name})
-  gtest_discover_tests(${name} PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} PROPERTIES TIMEOUT ${FCVIO_TIMEOUT_300})
 endforeach()

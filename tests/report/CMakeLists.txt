@@ -11,7 +11,7 @@ target_link_libraries(test_report_cli PRIVATE fcvio::report fcvio::io opencv_img
 target_compile_definitions(test_report_cli PRIVATE FCVIO_APP_PATH="$<TARGET_FILE:fcvio>")
 add_dependencies(test_report_cli fcvio)
 fcvio_warnings(test_report_cli)
-gtest_discover_tests(test_report_cli PROPERTIES TIMEOUT 300)
+gtest_discover_tests(test_report_cli PROPERTIES TIMEOUT ${FCVIO_TIMEOUT_300})
 
 # The app's progress display.
 add_executable(test_progress test_progress.cpp ${PROJECT_SOURCE_DIR}/apps/progress.cpp)

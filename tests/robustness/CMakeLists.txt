@@ -5,7 +5,7 @@ target_compile_definitions(test_bad_inputs PRIVATE FCVIO_APP_PATH="$<TARGET_FILE
   FCVIO_BAD_INPUTS="${PROJECT_SOURCE_DIR}/tests/data/bad")
 add_dependencies(test_bad_inputs fcvio)
 fcvio_warnings(test_bad_inputs)
-gtest_discover_tests(test_bad_inputs PROPERTIES TIMEOUT 120)
+gtest_discover_tests(test_bad_inputs PROPERTIES TIMEOUT ${FCVIO_TIMEOUT_120})
 
 # `fcvio bench --resume` and the simulated (hard-conditions) bench, the bench compiled in.
 add_executable(test_bench_resume test_bench_resume.cpp ${PROJECT_SOURCE_DIR}/apps/bench.cpp
@@ -18,4 +18,4 @@ target_link_libraries(test_bench_resume PRIVATE fcvio::runner nlohmann_json::nlo
 target_compile_definitions(test_bench_resume PRIVATE FCVIO_APP_PATH="$<TARGET_FILE:fcvio>")
 add_dependencies(test_bench_resume fcvio)
 fcvio_warnings(test_bench_resume)
-gtest_discover_tests(test_bench_resume PROPERTIES TIMEOUT 300)
+gtest_discover_tests(test_bench_resume PROPERTIES TIMEOUT ${FCVIO_TIMEOUT_300})

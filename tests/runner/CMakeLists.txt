@@ -17,7 +17,7 @@ target_link_libraries(test_recording PRIVATE fcvio::runner nlohmann_json::nlohma
 target_compile_definitions(test_recording PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   FCVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fcvio_warnings(test_recording)
-gtest_discover_tests(test_recording PROPERTIES TIMEOUT 300)
+gtest_discover_tests(test_recording PROPERTIES TIMEOUT ${FCVIO_TIMEOUT_300})
 
 # The bench harness of the app, compiled in.
 add_executable(test_bench test_bench.cpp ${PROJECT_SOURCE_DIR}/apps/bench.cpp
@@ -29,4 +29,4 @@ target_link_libraries(test_bench PRIVATE fcvio::runner nlohmann_json::nlohmann_j
   GTest::gtest_main)
 target_compile_definitions(test_bench PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 fcvio_warnings(test_bench)
-gtest_discover_tests(test_bench PROPERTIES TIMEOUT 300)
+gtest_discover_tests(test_bench PROPERTIES TIMEOUT ${FCVIO_TIMEOUT_300})
