@@ -77,28 +77,32 @@ Color colormap(double t) {
                k[i][2] + f * (k[i + 1][2] - k[i][2]), 1};
 }
 
-void writePng(const Figure& figure, const std::string& path) {
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, figure.width, figure.height),
-      &cairo_surface_destroy);
+namespace {
+
+using Surface = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
+
+/// Takes ownership of `raw`, draws the figure on it; cairo errors name `path`.
+Surface drawOn(cairo_surface_t* raw, const Figure& figure, const std::string& path) {
+  Surface surface(raw, &cairo_surface_destroy);
   check(cairo_surface_status(surface.get()), path);
   cairo_t* cr = cairo_create(surface.get());
   render(cr, figure);
   const cairo_status_t drawn = cairo_status(cr);
   cairo_destroy(cr);
   check(drawn, path);
+  return surface;
+}
+
+}  // namespace
+
+void writePng(const Figure& figure, const std::string& path) {
+  const Surface surface =
+      drawOn(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, figure.width, figure.height), figure, path);
   check(cairo_surface_write_to_png(surface.get(), path.c_str()), path);
 }
 
 void writeSvg(const Figure& figure, const std::string& path) {
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      cairo_svg_surface_create(path.c_str(), figure.width, figure.height), &cairo_surface_destroy);
-  check(cairo_surface_status(surface.get()), path);
-  cairo_t* cr = cairo_create(surface.get());
-  render(cr, figure);
-  const cairo_status_t drawn = cairo_status(cr);
-  cairo_destroy(cr);
-  check(drawn, path);
+  const Surface surface = drawOn(cairo_svg_surface_create(path.c_str(), figure.width, figure.height), figure, path);
   cairo_surface_finish(surface.get());
   check(cairo_surface_status(surface.get()), path);
 }
