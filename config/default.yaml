@@ -131,9 +131,14 @@ filter:
     # update is applied whatever its NIS, the image outvoting a filter that drifted while slowing
     # down (0 = always gated); integer [0, 1000]
     ungate_after_frames: 3
-    # hysteresis: while the previous frame was at rest, the radial test uses this multiple of
-    # max_radial_flow_px, so that pixel noise does not break a stop into pieces; range [1, 100]
-    stay_radial_factor: 2
+    # ...and the speed test (max_speed_mps) is dropped once the image has said 'at rest' for this
+    # many consecutive frames: zero image motion fits any speed, so a filter whose speed ran ahead
+    # while braking would otherwise drive on through the stop (0 = never); integer [0, 1000]
+    ungate_speed_after_frames: 10
+    # hysteresis: while the previous frame was at rest, both flow tests use this multiple of
+    # max_median_flow_px and max_radial_flow_px, so that pixel noise and outliers do not break a
+    # stop into pieces; range [1, 100]
+    stay_factor: 2
 
   # standard deviations of the initial covariance (error state)
   prior:

@@ -332,7 +332,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   struct Ukf { double a, b, c; };
   struct Meas { double a; int b; double c, d; std::string f; int g; bool h; double i; bool j; };
   struct Ransac { bool a; int b, c; double d; std::uint64_t e; int f; };
-  struct Stand { bool a; double b, c, c2; int d; double e, f, r, g; int u; double s; };
+  struct Stand { bool a; double b, c, c2; int d; double e, f, r, g; int u, u2; double s; };
   struct Prior { double a, b, c, d, e; };
   struct Conf { std::string a; double b, c, d, e; };
   const char* msg = "a field was added: describe it in src/fcvio/io/describe_filter.hpp";
@@ -344,7 +344,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::PriorParams), sizeof(Prior)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::ConfidenceParams), sizeof(Conf)) << msg;
   fcvio::filter::FilterParams p;
-  EXPECT_EQ(fcvio::io::flatten(p).size(), 6u + 3u + 9u + 6u + 11u + 5u + 5u);
+  EXPECT_EQ(fcvio::io::flatten(p).size(), 6u + 3u + 9u + 6u + 12u + 5u + 5u);
 }
 
 // The same for the front-end structs and io/describe_frontend.hpp.

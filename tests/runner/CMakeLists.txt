@@ -20,7 +20,7 @@ fcvio_warnings(test_recording)
 gtest_discover_tests(test_recording PROPERTIES TIMEOUT ${FCVIO_TIMEOUT_300})
 
 # The bench harness of the app, compiled in.
-add_executable(test_bench test_bench.cpp ${PROJECT_SOURCE_DIR}/apps/bench.cpp
+add_executable(test_bench test_bench.cpp test_soak_regressions.cpp ${PROJECT_SOURCE_DIR}/apps/bench.cpp
   ${PROJECT_SOURCE_DIR}/apps/bench_tasks.cpp ${PROJECT_SOURCE_DIR}/apps/bench_resume.cpp
   ${PROJECT_SOURCE_DIR}/apps/bench_sim.cpp
   ${PROJECT_SOURCE_DIR}/apps/run_dataset.cpp ${PROJECT_SOURCE_DIR}/apps/progress.cpp)

@@ -80,10 +80,17 @@ struct StandstillParams {
   /// from then on the update is applied whatever its NIS, because the image
   /// outvotes a filter that drifted while slowing down (0: always gated).
   int ungate_after_frames = 3;
-  /// Hysteresis: while the previous frame was at rest, the radial test uses
-  /// this multiple of max_radial_flow_px, so that pixel noise does not break a
-  /// stop into pieces (each break a coasting frame and a reset of the count).
-  double stay_radial_factor = 2.0;
+  /// ...and the speed test (max_speed_mps) is dropped once the image has said
+  /// "at rest" for this many consecutive frames (0: never). Vision cannot see a
+  /// stop: zero image motion fits any speed when the filter takes every point
+  /// to be far away, so a filter whose speed ran ahead while braking would
+  /// otherwise drive on through the whole stop on the IMU alone.
+  int ungate_speed_after_frames = 10;
+  /// Hysteresis: while the previous frame was at rest, both flow tests use
+  /// this multiple of their thresholds, so that pixel noise and outliers (which
+  /// lift the median flow of a standing car towards max_median_flow_px) do not
+  /// break a stop into pieces (each break a vision frame and a reset of the counts).
+  double stay_factor = 2.0;
 };
 
 /// Standard deviations of the initial covariance (error state).

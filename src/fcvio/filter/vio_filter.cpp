@@ -303,12 +303,18 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
 
   // 4. Standstill: the image does not move and the filter is slow.
   const auto& ss = params_.standstill;
+  const double stay = rest_frames_ > 0 ? ss.stay_factor : 1.0;
   const bool image_at_rest = static_cast<int>(radial.size()) >= ss.min_features &&
-                             report.median_flow_px < ss.max_median_flow_px &&
-                             std::abs(report.radial_flow_px) <
-                                 ss.max_radial_flow_px * (rest_frames_ > 0 ? ss.stay_radial_factor : 1.0);
+                             report.median_flow_px < ss.max_median_flow_px * stay &&
+                             std::abs(report.radial_flow_px) < ss.max_radial_flow_px * stay;
   rest_frames_ = image_at_rest ? rest_frames_ + 1 : 0;
-  if (ss.enabled && image_at_rest && x_.v_w.norm() < ss.max_speed_mps && standstillUpdate(report)) {
+  const double speed = x_.v_w.norm();
+  const bool speed_overruled = ss.ungate_speed_after_frames > 0 && rest_frames_ >= ss.ungate_speed_after_frames;
+  if (ss.enabled && image_at_rest && speed >= ss.max_speed_mps && speed_overruled) {
+    addNote(report, "image at rest for " + std::to_string(rest_frames_) + " frames: the filter's speed " +
+                        std::to_string(speed) + " m/s is overruled");
+  }
+  if (ss.enabled && image_at_rest && (speed < ss.max_speed_mps || speed_overruled) && standstillUpdate(report)) {
     report.kind = UpdateKind::kStandstill;
     shiftObservations();
     return report;

@@ -111,9 +111,14 @@ void describe(V& v, StandstillParams& p) {
   v.field("ungate_after_frames", p.ungate_after_frames, 0, 1000,
           "...until the image has said 'at rest' for this many consecutive frames; from then on the update is "
           "applied whatever its NIS, the image outvoting a filter that drifted while slowing down (0 = always gated)");
-  v.field("stay_radial_factor", p.stay_radial_factor, 1.0, 100.0,
-          "hysteresis: while the previous frame was at rest, the radial test uses this multiple of "
-          "max_radial_flow_px, so that pixel noise does not break a stop into pieces");
+  v.field("ungate_speed_after_frames", p.ungate_speed_after_frames, 0, 1000,
+          "...and the speed test (max_speed_mps) is dropped once the image has said 'at rest' for this many "
+          "consecutive frames: zero image motion fits any speed, so a filter whose speed ran ahead while braking "
+          "would otherwise drive on through the stop (0 = never)");
+  v.field("stay_factor", p.stay_factor, 1.0, 100.0,
+          "hysteresis: while the previous frame was at rest, both flow tests use this multiple of "
+          "max_median_flow_px and max_radial_flow_px, so that pixel noise and outliers do not break a stop into "
+          "pieces");
 }
 
 template <class V>
