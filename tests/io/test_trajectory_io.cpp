@@ -187,6 +187,7 @@ TEST_F(TrajectoryIo, BadKittiLinesAreRejectedWithPathAndLine) {
       {"2 0 0 0 0 1 0 0 0 0 1 0", "rotation is not orthonormal with det +1"},
       {"1 0 0 0 0 1 0 0 0 0 -1 0", "rotation is not orthonormal with det +1"},
       {"0 0 0 0 0 0 0 0 0 0 0 0", "rotation is not orthonormal with det +1"},
+      {"1 0 0 1e9 0 1 0 0 0 0 1 -1.5e9", "field 12 '-1.5e9' is beyond the position limit of 1e+09 m"},
   };
   for (const auto& [line, what] : cases) {
     writeTextAtomic(file, good + "# comment\n" + line + "\n" + good);
@@ -208,6 +209,10 @@ TEST_F(TrajectoryIo, BadTumLinesAreRejectedWithPathAndLine) {
       {"11.0 0 0 0 0 0 0 inf", "field 8 'inf' is not finite"},
       {"11.0 0 0 0 0 0 0 0", "zero quaternion"},
       {"11.0 0 0 0 0 0 0 2", "quaternion is not unit (norm 2)"},
+      // fuzz_tum_poses: a finite 220-digit coordinate whose square overflows.
+      {"11.0 " + std::string(220, '4') + " 0 0 0 0 0 1",
+       "field 2 '" + std::string(40, '4') + "...' is beyond the position limit of 1e+09 m"},
+      {"11.0 0 0 1000000001 0 0 0 1", "field 4 '1000000001' is beyond the position limit of 1e+09 m"},
       {"11.0 0 0 0 0.5 0.5 0.5 0.4", "quaternion is not unit"},
       {"9.0 0 0 0 0 0 0 1", "timestamp 9.000000000 is not after the previous 10.000000000"},
       {"10.0 0 0 0 0 0 0 1", "timestamp 10.000000000 is not after the previous 10.000000000"},

@@ -15,6 +15,11 @@ namespace {
 
 constexpr double kMaxRotationError = 1e-4;
 constexpr double kMaxQuaternionNormError = 1e-3;
+/// Positions beyond this are rejected: no vehicle trajectory, even in ECEF or
+/// UTM coordinates (1e7 m), comes near it, and far larger values overflow the
+/// squared distances of the metrics to inf (found by fuzz_tum_poses: a
+/// 220-digit coordinate).
+constexpr double kMaxPositionM = 1e9;
 
 void appendNumber(std::string& out, double v) {
   std::array<char, 40> buf{};
@@ -63,6 +68,18 @@ double parseNumber(const std::string& tok, const std::string& source, const Line
   const std::string which = "field " + std::to_string(index + 1) + " '" + tok + "'";
   if (res.ec != std::errc() || res.ptr != end) failLine(source, line.number, which + " is not a number");
   if (!std::isfinite(v)) failLine(source, line.number, which + " is not finite");
+  return v;
+}
+
+/// A position coordinate: a finite number within kMaxPositionM.
+double parsePosition(const std::string& tok, const std::string& source, const Line& line, std::size_t index) {
+  const double v = parseNumber(tok, source, line, index);
+  if (std::abs(v) > kMaxPositionM) {
+    std::ostringstream os;
+    os << "field " << index + 1 << " '" << tok.substr(0, 40) << (tok.size() > 40 ? "..." : "")
+       << "' is beyond the position limit of " << kMaxPositionM << " m";
+    failLine(source, line.number, os.str());
+  }
   return v;
 }
 
@@ -155,7 +172,9 @@ std::vector<Pose> parseKittiPoses(const std::string& text, const std::string& so
     checkCount(source_name, line, 12, "row-major 3x4 [R | p]");
     Eigen::Matrix<double, 3, 4> M;
     for (std::size_t k = 0; k < 12; ++k) {
-      M(static_cast<int>(k / 4), static_cast<int>(k % 4)) = parseNumber(line.tokens[k], source_name, line, k);
+      M(static_cast<int>(k / 4), static_cast<int>(k % 4)) = k % 4 == 3
+                                                                ? parsePosition(line.tokens[k], source_name, line, k)
+                                                                : parseNumber(line.tokens[k], source_name, line, k);
     }
     const Eigen::Matrix3d R = M.leftCols<3>();
     const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
@@ -224,7 +243,10 @@ std::vector<StampedPose> parseTumPoses(const std::string& text, const std::strin
       failLine(source_name, line.number, e.what());
     }
     std::array<double, 7> v{};
-    for (std::size_t k = 0; k < 7; ++k) v[k] = parseNumber(line.tokens[k + 1], source_name, line, k + 1);
+    for (std::size_t k = 0; k < 7; ++k) {
+      v[k] = k < 3 ? parsePosition(line.tokens[k + 1], source_name, line, k + 1)
+                   : parseNumber(line.tokens[k + 1], source_name, line, k + 1);
+    }
     const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);  // (w, x, y, z)
     const double norm = q.norm();
     if (!(std::abs(norm - 1.0) <= kMaxQuaternionNormError)) {
