@@ -77,6 +77,12 @@ double parseFinite(std::string_view cell, const std::string& path, std::size_t l
     failAt(path, line, "column " + std::to_string(column + 1) + ": '" + std::string(cell) +
                            "' is not a finite number");
   }
+  // No EuRoC quantity (m, m/s, m/s^2, rad/s, quaternion) comes near 1e9;
+  // larger finite values would overflow the squared norms downstream to inf.
+  if (std::abs(v) > 1e9) {
+    failAt(path, line, "column " + std::to_string(column + 1) + ": '" + std::string(cell.substr(0, 40)) +
+                           (cell.size() > 40 ? "..." : "") + "' is beyond the limit of 1e9");
+  }
   return v;
 }
 

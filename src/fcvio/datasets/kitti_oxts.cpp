@@ -136,6 +136,11 @@ OxtsPacket parseOxtsLine(const std::string& line, const std::string& where) {
   for (std::size_t i = 0; i < words.size(); ++i) {
     if (!parseFinite(words[i], &p.v[i]))
       throw Error(where + ": OXTS field " + std::to_string(i + 1) + " is not a finite number: '" + words[i] + "'");
+    // No OXTS quantity comes near 1e9 (degrees, m, m/s, m/s^2, rad/s); larger
+    // finite values would overflow the squared norms downstream to inf.
+    if (std::abs(p.v[i]) > 1e9)
+      throw Error(where + ": OXTS field " + std::to_string(i + 1) + " is beyond the limit of 1e9: '" +
+                  words[i].substr(0, 40) + (words[i].size() > 40 ? "..." : "") + "'");
   }
   for (int i = 25; i < OxtsPacket::kFields; ++i) {  // navstat numsats posmode velmode orimode
     const double x = p.v[static_cast<std::size_t>(i)];
