@@ -86,6 +86,14 @@ runner::RunMetrics runSimulatedTask(const io::Config& config, double dropout_sta
   return result.metrics;
 }
 
+runner::RunMetrics runSimulatedBenchRun(io::Config config, std::uint64_t seed, int run, bool hard_conditions) {
+  runner::applySeed(config, simRunSeed(seed, run));
+  if (!hard_conditions) return runSimulatedTask(config, 0.0, 0.0);
+  const HardConditions c = drawHardConditions(seed, run);
+  applyHardConditions(c, config);
+  return runSimulatedTask(config, c.dropout_start, c.dropout_s);
+}
+
 std::string conditionsCsv(const std::vector<HardConditions>& conditions) {
   std::string out =
       "run,outlier_fraction,cars_ahead,cars_oncoming,standstill_s,dropout_start_fraction,dropout_s,"

@@ -44,6 +44,11 @@ void applyHardConditions(const HardConditions& c, io::Config& config);
 /// non-finite estimate (naming the frame) and for the runner's errors.
 runner::RunMetrics runSimulatedTask(const io::Config& config, double dropout_start, double dropout_s);
 
+/// Run `run` of a simulated bench seeded `seed`, exactly as `fcvio bench
+/// --dataset sim` runs it: the run's seed on `config`, then (with
+/// `hard_conditions`) its drawn conditions and dropout.
+runner::RunMetrics runSimulatedBenchRun(io::Config config, std::uint64_t seed, int run, bool hard_conditions);
+
 /// conditions.csv of a hard-conditions bench: one row per run.
 std::string conditionsCsv(const std::vector<HardConditions>& conditions);
 

@@ -126,14 +126,8 @@ std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::str
     o.run = row.run;
     return runner::runRecording(configs[m], *drive.rec, o).metrics;
   };
-  /// One simulated task: the run's seed, then its hard conditions.
   const auto runSim = [&](const BenchRow& row, std::size_t m) {
-    io::Config config = configs[m];
-    runner::applySeed(config, simRunSeed(args.seed, row.run));
-    if (!args.hard_conditions) return runSimulatedTask(config, 0.0, 0.0);
-    const HardConditions c = drawHardConditions(args.seed, row.run);
-    applyHardConditions(c, config);
-    return runSimulatedTask(config, c.dropout_start, c.dropout_s);
+    return runSimulatedBenchRun(configs[m], args.seed, row.run, args.hard_conditions);
   };
 
   std::atomic<int> next{0}, done{0}, resumed{0};

@@ -17,16 +17,15 @@ namespace {
 
 constexpr std::uint64_t kSoakSeed = 2026;
 
-/// One soak task exactly as `fcvio bench` runs it, with `tweak` applied last.
+/// One soak task as `fcvio bench` runs it, `tweak` applied to the method's
+/// config first (it changes filter parameters, which the seed and the hard
+/// conditions do not touch).
 template <class Tweak>
 runner::RunMetrics soakRun(int run, Tweak tweak) {
   io::Config config = io::defaultConfig();
   runner::applyMethod(config, "fcvio");
-  runner::applySeed(config, simRunSeed(kSoakSeed, run));
-  const HardConditions c = drawHardConditions(kSoakSeed, run);
-  applyHardConditions(c, config);
   tweak(config);
-  return runSimulatedTask(config, c.dropout_start, c.dropout_s);
+  return runSimulatedBenchRun(config, kSoakSeed, run, true);
 }
 
 // Run 237: IMU noise 1.55x what the filter assumes, a 13.5 s stop. The filter

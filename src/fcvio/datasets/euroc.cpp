@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/io/format.hpp"
 #include "fcvio/io/text_file.hpp"
 #include "fcvio/io/trajectory_io.hpp"
 #include "fcvio/io/yaml_reader.hpp"
@@ -77,11 +78,9 @@ double parseFinite(std::string_view cell, const std::string& path, std::size_t l
     failAt(path, line, "column " + std::to_string(column + 1) + ": '" + std::string(cell) +
                            "' is not a finite number");
   }
-  // No EuRoC quantity (m, m/s, m/s^2, rad/s, quaternion) comes near 1e9;
-  // larger finite values would overflow the squared norms downstream to inf.
-  if (std::abs(v) > 1e9) {
-    failAt(path, line, "column " + std::to_string(column + 1) + ": '" + std::string(cell.substr(0, 40)) +
-                           (cell.size() > 40 ? "..." : "") + "' is beyond the limit of 1e9");
+  if (std::abs(v) > io::kMaxPlausibleMagnitude) {
+    failAt(path, line, "column " + std::to_string(column + 1) + ": '" + io::abbreviate(cell) +
+                           "' is beyond the limit of 1e9");
   }
   return v;
 }

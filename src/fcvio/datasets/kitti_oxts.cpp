@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/io/format.hpp"
 #include "fcvio/io/text_file.hpp"
 
 namespace fcvio::datasets {
@@ -136,11 +137,9 @@ OxtsPacket parseOxtsLine(const std::string& line, const std::string& where) {
   for (std::size_t i = 0; i < words.size(); ++i) {
     if (!parseFinite(words[i], &p.v[i]))
       throw Error(where + ": OXTS field " + std::to_string(i + 1) + " is not a finite number: '" + words[i] + "'");
-    // No OXTS quantity comes near 1e9 (degrees, m, m/s, m/s^2, rad/s); larger
-    // finite values would overflow the squared norms downstream to inf.
-    if (std::abs(p.v[i]) > 1e9)
+    if (std::abs(p.v[i]) > io::kMaxPlausibleMagnitude)
       throw Error(where + ": OXTS field " + std::to_string(i + 1) + " is beyond the limit of 1e9: '" +
-                  words[i].substr(0, 40) + (words[i].size() > 40 ? "..." : "") + "'");
+                  io::abbreviate(words[i]) + "'");
   }
   for (int i = 25; i < OxtsPacket::kFields; ++i) {  // navstat numsats posmode velmode orimode
     const double x = p.v[static_cast<std::size_t>(i)];

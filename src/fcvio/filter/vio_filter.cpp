@@ -309,15 +309,18 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
                              std::abs(report.radial_flow_px) < ss.max_radial_flow_px * stay;
   rest_frames_ = image_at_rest ? rest_frames_ + 1 : 0;
   const double speed = x_.v_w.norm();
+  const bool speed_agrees = speed < ss.max_speed_mps;
   const bool speed_overruled = ss.ungate_speed_after_frames > 0 && rest_frames_ >= ss.ungate_speed_after_frames;
-  if (ss.enabled && image_at_rest && speed >= ss.max_speed_mps && speed_overruled) {
-    addNote(report, "image at rest for " + std::to_string(rest_frames_) + " frames: the filter's speed " +
-                        std::to_string(speed) + " m/s is overruled");
-  }
-  if (ss.enabled && image_at_rest && (speed < ss.max_speed_mps || speed_overruled) && standstillUpdate(report)) {
-    report.kind = UpdateKind::kStandstill;
-    shiftObservations();
-    return report;
+  if (ss.enabled && image_at_rest && (speed_agrees || speed_overruled)) {
+    if (!speed_agrees) {
+      addNote(report, "image at rest for " + std::to_string(rest_frames_) + " frames: the filter's speed " +
+                          std::to_string(speed) + " m/s is overruled");
+    }
+    if (standstillUpdate(report)) {
+      report.kind = UpdateKind::kStandstill;
+      shiftObservations();
+      return report;
+    }
   }
 
   // 5. Vision update once the window holds three real frames with a baseline.

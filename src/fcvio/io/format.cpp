@@ -36,4 +36,9 @@ std::string rangeText(std::int64_t min, std::int64_t max) {
   return "";
 }
 
+std::string abbreviate(std::string_view token, std::size_t max_chars) {
+  if (token.size() <= max_chars) return std::string(token);
+  return std::string(token.substr(0, max_chars)) + "...";
+}
+
 }  // namespace fcvio::io

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/io/format.hpp"
 
 namespace fcvio::io {
 
@@ -15,11 +16,6 @@ namespace {
 
 constexpr double kMaxRotationError = 1e-4;
 constexpr double kMaxQuaternionNormError = 1e-3;
-/// Positions beyond this are rejected: no vehicle trajectory, even in ECEF or
-/// UTM coordinates (1e7 m), comes near it, and far larger values overflow the
-/// squared distances of the metrics to inf (found by fuzz_tum_poses: a
-/// 220-digit coordinate).
-constexpr double kMaxPositionM = 1e9;
 
 void appendNumber(std::string& out, double v) {
   std::array<char, 40> buf{};
@@ -71,13 +67,13 @@ double parseNumber(const std::string& tok, const std::string& source, const Line
   return v;
 }
 
-/// A position coordinate: a finite number within kMaxPositionM.
+/// A position coordinate: a finite number within kMaxPlausibleMagnitude.
 double parsePosition(const std::string& tok, const std::string& source, const Line& line, std::size_t index) {
   const double v = parseNumber(tok, source, line, index);
-  if (std::abs(v) > kMaxPositionM) {
+  if (std::abs(v) > kMaxPlausibleMagnitude) {
     std::ostringstream os;
-    os << "field " << index + 1 << " '" << tok.substr(0, 40) << (tok.size() > 40 ? "..." : "")
-       << "' is beyond the position limit of " << kMaxPositionM << " m";
+    os << "field " << index + 1 << " '" << abbreviate(tok) << "' is beyond the position limit of "
+       << kMaxPlausibleMagnitude << " m";
     failLine(source, line.number, os.str());
   }
   return v;
