@@ -5,6 +5,8 @@
 # limit). Each target keeps its growing corpus in BIN_DIR/corpus/TARGET
 # (seeded from fuzz/seeds/TARGET) and writes crash inputs to
 # BIN_DIR/artifacts/; the script exits 1 when any target found one.
+# FUZZ_FLAGS adds libFuzzer flags (e.g. "-entropic=0" for throughput on long
+# runs); ASAN_OPTIONS from the environment reaches the targets unchanged.
 set -uo pipefail
 bin=$1 runs=$2 seconds=$3
 shift 3
@@ -24,7 +26,7 @@ for t in "${targets[@]}"; do
   echo "fuzz: $t (runs $runs, seconds $seconds) -> $log"
   # -timeout is generous: on a loaded machine a slow unit is more often starvation than a hang.
   "$bin/$t" -runs="$runs" -max_total_time="$seconds" -max_len=4096 -timeout=60 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$bin/artifacts/$t-" "$corpus" "$here/seeds/$t" > "$log" 2>&1
+    -print_final_stats=1 -artifact_prefix="$bin/artifacts/$t-" ${FUZZ_FLAGS:-} "$corpus" "$here/seeds/$t" > "$log" 2>&1
   status=$?
   grep -E "^stat::number_of_executed_units|^Done [0-9]+ runs" "$log" | sed "s/^/  /"
   if [ $status -ne 0 ]; then
