@@ -7,13 +7,21 @@ ASAN_BUILD_DIR ?= build-asan
 # GCC 12 reports false -Wmaybe-uninitialized in libstdc++'s <regex> under the sanitizers at -O1.
 SANITIZE_FLAGS ?= -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all \
   -Wno-maybe-uninitialized
+# `make test` also builds the estimator's tests (SANITIZE_MODULES) with ASan + UBSan
+# in SANITIZE_CORE_DIR and runs them: every submission is checked, not only nightly.
+SANITIZE_CORE_DIR ?= build-asan-core
+SANITIZE_MODULES ?= geometry;imu;filter
+SANITIZE_TARGETS ?= test_geometry test_imu test_filter
+SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=1 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan-suppressions.txt:print_suppressions=0 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # `make fuzz`: libFuzzer targets (clang), each run for FUZZ_RUNS executions or
 # FUZZ_SECONDS seconds, whichever ends first (0 = no limit), from fuzz/seeds/.
 FUZZ_BUILD_DIR ?= build-fuzz
 FUZZ_RUNS ?= 100000
 FUZZ_SECONDS ?= 30
 
-.PHONY: deps configure build demo test test-all test-sanitize fuzz bench clean
+.PHONY: deps configure build demo test test-all test-sanitize test-sanitize-estimator fuzz bench clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -27,9 +35,21 @@ build: configure
 demo: build
 	./$(BUILD_DIR)/apps/fcvio demo --out fcvio-demo
 
-# The CI suite: everything except the `slow` label.
+# The CI suite: everything except the `slow` label, then the estimator's
+# tests under the sanitizers.
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -LE slow
+	@$(MAKE) --no-print-directory test-sanitize-estimator
+
+# The estimator's tests (geometry, IMU, filter) built with ASan + UBSan, every
+# report fatal; part of `make test`.
+test-sanitize-estimator: deps
+	@cmake -S . -B $(SANITIZE_CORE_DIR) -DCMAKE_BUILD_TYPE=Sanitize -DFCVIO_TEST_TIMEOUT_SCALE=10 \
+	  -DFCVIO_TEST_MODULES="$(SANITIZE_MODULES)" \
+	  -DCMAKE_CXX_FLAGS_SANITIZE="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+	  $(CMAKE_FLAGS) > /dev/null
+	@cmake --build $(SANITIZE_CORE_DIR) -j $(JOBS) --target $(SANITIZE_TARGETS)
+	cd $(SANITIZE_CORE_DIR) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS) -LE slow
 
 # Everything, including slow statistical tests.
 test-all: build
@@ -43,9 +63,7 @@ test-sanitize: deps
 	  -DCMAKE_CXX_FLAGS_SANITIZE="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
 	  $(CMAKE_FLAGS) > /dev/null
 	@cmake --build $(ASAN_BUILD_DIR) -j $(JOBS)
-	cd $(ASAN_BUILD_DIR) && ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=1 \
-	  LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan-suppressions.txt:print_suppressions=0 \
-	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) -LE slow
+	cd $(ASAN_BUILD_DIR) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS) -LE slow
 
 # Builds the libFuzzer targets with clang and runs each (see fuzz/README.md).
 fuzz:
