@@ -27,6 +27,12 @@ bool contains(const std::string& s, const std::string& what) {
   return s.find(what) != std::string::npos;
 }
 
+/// `fcvio eval` of two reference files, the metrics also written to tmp/m.json.
+Outcome evalWithJson(const fcvio::test::TempDir& tmp, const std::string& gt, const std::string& est) {
+  return runApp(tmp, "eval --gt '" + reference(gt) + "' --est '" + reference(est) + "' --json '" +
+                         tmp.str("m.json") + "'");
+}
+
 #define FCVIO_REQUIRE_FILE(path)                                                   \
   if (!std::filesystem::is_regular_file(path)) GTEST_SKIP() << "reference data absent: " << (path)
 
@@ -35,9 +41,7 @@ TEST(CliEval, KittiReferenceReproducesTheDevkit) {
   FCVIO_REQUIRE_FILE(reference("KITTI_00_ORB.txt"));
   FCVIO_REQUIRE_FILE(reference("KITTI_00_SPTAM.txt"));
   const fcvio::test::TempDir tmp;
-  const Outcome o = runApp(tmp, "eval --gt '" + reference("KITTI_00_gt.txt") + "' --est '" +
-                                    reference("KITTI_00_ORB.txt") + "' --json '" +
-                                    tmp.str("m.json") + "'");
+  const Outcome o = evalWithJson(tmp, "KITTI_00_gt.txt", "KITTI_00_ORB.txt");
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_TRUE(contains(o.out, "t 0.6997 %   r 0.002534 deg/m   (3283 pairs)")) << o.out;
   for (const char* w : {"kitti", "paper (100 m", "ATE (se3)", "RMSE", "RPE (1 frame)", " 800 m"}) {
@@ -62,9 +66,7 @@ TEST(CliEval, TumReferenceIsAssociatedByTime) {
   FCVIO_REQUIRE_FILE(reference("V101_gt.txt"));
   FCVIO_REQUIRE_FILE(reference("V101_openvins.txt"));
   const fcvio::test::TempDir tmp;
-  const Outcome o = runApp(tmp, "eval --gt '" + reference("V101_gt.txt") + "' --est '" +
-                                    reference("V101_openvins.txt") + "' --json '" +
-                                    tmp.str("m.json") + "'");
+  const Outcome o = evalWithJson(tmp, "V101_gt.txt", "V101_openvins.txt");
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_TRUE(contains(o.out, "tum, 2776 estimated")) << o.out;
   const auto j = nlohmann::json::parse(fcvio::test::readFile(tmp.path() / "m.json"));

@@ -49,35 +49,37 @@ Errors propagateAnalytic(const AnalyticTurn& traj, double rate_hz, double durati
 
 }  // namespace
 
+namespace {
+
+/// Propagates the analytic turn over 10 s at `rate_hz`, prints the errors and
+/// checks them against the bounds (position m, velocity m/s, attitude rad).
+Errors expectAnalyticWithin(double rate_hz, bool zero_order_hold, double max_position, double max_velocity,
+                            double max_attitude) {
+  const Errors e = propagateAnalytic(AnalyticTurn{}, rate_hz, 10.0, zero_order_hold);
+  std::printf("%g Hz %s: position %.4g m, velocity %.4g m/s, attitude %.3g rad\n", rate_hz,
+              zero_order_hold ? "zero-order hold" : "linear", e.position, e.velocity, e.attitude);
+  EXPECT_LT(e.position, max_position);
+  EXPECT_LT(e.velocity, max_velocity);
+  EXPECT_LT(e.attitude, max_attitude);
+  return e;
+}
+
+}  // namespace
+
 TEST(Propagation, ReproducesAnalyticTrajectoryAt100Hz) {
   // Over 10 s (about 110 m, 86 deg of turn), linear interpolation between
   // samples (the default). Measured: 1.9e-5 m, 2.0e-6 m/s.
-  const Errors lin = propagateAnalytic(AnalyticTurn{}, 100.0, 10.0, false);
-  std::printf("100 Hz linear: position %.4g m, velocity %.4g m/s, attitude %.3g rad\n", lin.position, lin.velocity, lin.attitude);
-  EXPECT_LT(lin.position, 1e-4);
-  EXPECT_LT(lin.velocity, 1e-5);
-  EXPECT_LT(lin.attitude, 1e-9);
+  expectAnalyticWithin(100.0, false, 1e-4, 1e-5, 1e-9);
   // Zero-order hold (the paper). Measured: 0.021 m, 0.0041 m/s, 1e-14 rad:
   // the hold of a reading that ramps within each interval.
-  const Errors e = propagateAnalytic(AnalyticTurn{}, 100.0, 10.0, true);
-  std::printf("100 Hz: position %.4g m, velocity %.4g m/s, attitude %.3g rad\n", e.position, e.velocity, e.attitude);
-  EXPECT_LT(e.position, 0.03);
-  EXPECT_LT(e.velocity, 0.006);
-  EXPECT_LT(e.attitude, 1e-9);
+  expectAnalyticWithin(100.0, true, 0.03, 0.006, 1e-9);
 }
 
 TEST(Propagation, ReproducesAnalyticTrajectoryAt10Hz) {
   // Zero-order hold of 10 Hz samples (KITTI synced OXTS) is first order in dt
   // because the readings change within each interval: measured 0.21 m, 0.041 m/s.
-  const Errors lin = propagateAnalytic(AnalyticTurn{}, 10.0, 10.0, false);
-  std::printf("10 Hz linear: position %.4g m, velocity %.4g m/s, attitude %.3g rad\n", lin.position, lin.velocity, lin.attitude);
-  EXPECT_LT(lin.position, 1e-2);
-  EXPECT_LT(lin.velocity, 1e-3);
-  const Errors e = propagateAnalytic(AnalyticTurn{}, 10.0, 10.0, true);
-  std::printf("10 Hz: position %.4g m, velocity %.4g m/s, attitude %.3g rad\n", e.position, e.velocity, e.attitude);
-  EXPECT_LT(e.position, 0.3);
-  EXPECT_LT(e.velocity, 0.06);
-  EXPECT_LT(e.attitude, 1e-9);
+  expectAnalyticWithin(10.0, false, 1e-2, 1e-3, 1e-9);
+  const Errors e = expectAnalyticWithin(10.0, true, 0.3, 0.06, 1e-9);
   // And the error shrinks ~10x from 10 Hz to 100 Hz (first-order convergence).
   const Errors fine = propagateAnalytic(AnalyticTurn{}, 100.0, 10.0, true);
   EXPECT_GT(e.position / fine.position, 7.0);

@@ -21,6 +21,16 @@ inline Pose kittiTic() {
   return Pose::fromMatrix(m);
 }
 
+/// A 90 degree left turn at a constant 10 m/s and yaw rate: no ramp, no undulation.
+inline SimTrajectoryParams quarterTurnAt10mps() {
+  SimTrajectoryParams p;
+  p.initial_speed_mps = 10.0;
+  p.turn_ramp_s = 0.0;
+  p.undulation_amplitude_m = 0.0;
+  p.segments = {makeSegment("turn", 0.0, 90.0, 20.0)};
+  return p;
+}
+
 inline const SimulatedDataset& demoDataset() {
   static const SimulatedDataset data = simulate(demoSimParams(), kittiLikeCamera(), kittiTic());
   return data;

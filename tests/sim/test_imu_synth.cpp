@@ -35,11 +35,7 @@ TEST(ImuSynth, LevelImuAtRestReadsGravityUp) {
 }
 
 TEST(ImuSynth, ConstantRateTurnReadsTheYawRate) {
-  SimTrajectoryParams tp;
-  tp.initial_speed_mps = 10.0;
-  tp.turn_ramp_s = 0.0;
-  tp.undulation_amplitude_m = 0.0;
-  tp.segments = {makeSegment("turn", 0.0, 90.0, 20.0)};
+  const SimTrajectoryParams tp = fcvio::sim::test::quarterTurnAt10mps();
   const SegmentTrajectory traj(tp, 0);
   const ImuSynthesis imu = synthesizeImu(traj, quietImu(), traj.startTime(), traj.endTime());
   for (std::size_t k = 1; k + 1 < imu.clean.size(); ++k) {

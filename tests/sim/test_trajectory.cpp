@@ -48,11 +48,7 @@ TEST(SegmentTrajectory, BodyXIsAlongVelocity) {
 }
 
 TEST(SegmentTrajectory, ConstantRateTurnIsAQuarterCircle) {
-  SimTrajectoryParams p;
-  p.initial_speed_mps = 10.0;
-  p.turn_ramp_s = 0.0;
-  p.undulation_amplitude_m = 0.0;
-  p.segments = {makeSegment("turn", 0.0, 90.0, 20.0)};
+  const SimTrajectoryParams p = fcvio::sim::test::quarterTurnAt10mps();
   const SegmentTrajectory traj(p, 0);
   EXPECT_NEAR(traj.durationSeconds(), 20.0 * kPi / 2.0 / 10.0, 1e-12);
   const TrajectoryState mid = traj.evaluateRelative(1.0);

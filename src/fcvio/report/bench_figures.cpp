@@ -92,11 +92,7 @@ std::optional<Figure> benchBarsFigure(const BenchData& b, std::vector<std::strin
   ax.bars = std::move(bars);
   ax.y_range = robustRange(b);
   if (ax.y_range) ax.title += " (axis cut, values on the cut bars)";
-  Figure f;
-  f.width = std::max(900, 70 * static_cast<int>(b.drives.size()) + 200);
-  f.height = 520;
-  f.panels.push_back(std::move(ax));
-  return f;
+  return figureOf(std::max(900, 70 * static_cast<int>(b.drives.size()) + 200), 520, {std::move(ax)});
 }
 
 std::optional<Figure> benchSpreadFigure(const BenchData& b, std::vector<std::string>& notes) {
@@ -155,11 +151,7 @@ std::optional<Figure> benchSpreadFigure(const BenchData& b, std::vector<std::str
     std::snprintf(note, sizeof note, " (%d runs above %.0f %% not shown)", static_cast<int>(above), cut);
     ax.title += note;
   }
-  Figure f;
-  f.width = std::max(900, 70 * static_cast<int>(b.drives.size()) + 200);
-  f.height = 520;
-  f.panels.push_back(std::move(ax));
-  return f;
+  return figureOf(std::max(900, 70 * static_cast<int>(b.drives.size()) + 200), 520, {std::move(ax)});
 }
 
 }  // namespace fcvio::report

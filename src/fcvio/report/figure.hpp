@@ -80,12 +80,31 @@ struct Axes {
   std::string empty_note;          ///< shown when the panel has no data
 };
 
+/// An empty panel with its title and axis labels.
+inline Axes axesOf(std::string title, std::string y_label, std::string x_label = "") {
+  Axes a;
+  a.title = std::move(title);
+  a.x_label = std::move(x_label);
+  a.y_label = std::move(y_label);
+  return a;
+}
+
 struct Figure {
   int width = 960, height = 540;   ///< px (PNG size, SVG points)
   std::string title;
   int columns = 1;                 ///< panels fill the grid row by row
   std::vector<Axes> panels;
 };
+
+/// A figure of `panels`, `columns` to a row, without a title.
+inline Figure figureOf(int width, int height, std::vector<Axes> panels, int columns = 1) {
+  Figure f;
+  f.width = width;
+  f.height = height;
+  f.columns = columns;
+  f.panels = std::move(panels);
+  return f;
+}
 
 /// Write the figure; throw fcvio::Error naming the path when cairo fails.
 void writePng(const Figure& figure, const std::string& path);

@@ -110,20 +110,12 @@ std::optional<Figure> trajectoryFigure(const std::vector<RunData>& runs, std::ve
     ax.markers.front().text = "start";
     ax.markers[1].text = "end";  // ground truth's (or the first estimate's) end
   }
-  Figure f;
-  f.width = 820;
-  f.height = 720;
-  f.panels.push_back(std::move(ax));
-  return f;
+  return figureOf(820, 720, {std::move(ax)});
 }
 
 std::optional<Figure> segmentErrorFigure(const std::vector<RunData>& runs, std::vector<std::string>& notes) {
-  Axes trans, rot;
-  trans.title = "Translation error per segment length";
-  trans.x_label = rot.x_label = "segment length (m)";
-  trans.y_label = "translation error (%)";
-  rot.title = "Rotation error per segment length";
-  rot.y_label = "rotation error (deg/100 m)";
+  Axes trans = axesOf("Translation error per segment length", "translation error (%)", "segment length (m)");
+  Axes rot = axesOf("Rotation error per segment length", "rotation error (deg/100 m)", "segment length (m)");
   bool any = false;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunData& r = runs[i];
@@ -169,12 +161,7 @@ std::optional<Figure> segmentErrorFigure(const std::vector<RunData>& runs, std::
     rot.series.push_back(std::move(qdots));
   }
   if (!any) return std::nullopt;
-  Figure f;
-  f.width = 1100;
-  f.height = 440;
-  f.columns = 2;
-  f.panels = {std::move(trans), std::move(rot)};
-  return f;
+  return figureOf(1100, 440, {std::move(trans), std::move(rot)}, 2);
 }
 
 std::optional<Figure> imuTauFigure(const std::vector<RunData>& runs, std::vector<std::string>& notes) {
@@ -184,14 +171,9 @@ std::optional<Figure> imuTauFigure(const std::vector<RunData>& runs, std::vector
     return std::nullopt;
   }
   // As the paper's Fig. 7: acceleration red, gyro green, tau blue.
-  Axes acc, gyro, tau;
-  acc.title = "Acceleration magnitude";
-  acc.y_label = "|a| (m/s^2)";
-  gyro.title = "Angular rate magnitude";
-  gyro.y_label = "|w| (deg/s)";
-  tau.title = "Forward motion ratio tau";
-  tau.y_label = "tau";
-  tau.x_label = "time (s)";
+  Axes acc = axesOf("Acceleration magnitude", "|a| (m/s^2)");
+  Axes gyro = axesOf("Angular rate magnitude", "|w| (deg/s)");
+  Axes tau = axesOf("Forward motion ratio tau", "tau", "time (s)");
   tau.y_range = std::make_pair(0.0, 1.05);
   const std::vector<double> t = secondsFromStart(first);
   acc.series.push_back(line("", t, withoutInitialFrame(first, "accel_norm_mps2"), {0.85, 0.1, 0.1, 1}, 1.2));
@@ -202,20 +184,12 @@ std::optional<Figure> imuTauFigure(const std::vector<RunData>& runs, std::vector
     tau.series.push_back(line(runs.size() == 1 ? "" : runs[i].label, secondsFromStart(runs[i]),
                               withoutInitialFrame(runs[i], "tau"), c, 1.2));
   }
-  Figure f;
-  f.width = 1100;
-  f.height = 720;
-  f.panels = {std::move(acc), std::move(gyro), std::move(tau)};
-  return f;
+  return figureOf(1100, 720, {std::move(acc), std::move(gyro), std::move(tau)});
 }
 
 Figure featureCountsFigure(const std::vector<RunData>& runs) {
-  Axes counts, rejected;
-  counts.title = "Features per frame";
-  counts.y_label = "count";
-  rejected.title = "RANSAC / gate rejections per frame";
-  rejected.y_label = "rejected";
-  rejected.x_label = "time (s)";
+  Axes counts = axesOf("Features per frame", "count");
+  Axes rejected = axesOf("RANSAC / gate rejections per frame", "rejected", "time (s)");
   const RunData& first = runs.front();
   const std::vector<double> t0 = secondsFromStart(first);
   counts.series.push_back(line("features", t0, first.frames.numbers("features"), {0.55, 0.55, 0.55, 1}));
@@ -229,20 +203,12 @@ Figure featureCountsFigure(const std::vector<RunData>& runs) {
     counts.series.push_back(line("inliers" + suffix, t, runs[i].frames.numbers("inliers"), runColor(i)));
     rejected.series.push_back(line("rejected" + suffix, t, runs[i].frames.numbers("rejected"), runColor(i)));
   }
-  Figure f;
-  f.width = 1100;
-  f.height = 600;
-  f.panels = {std::move(counts), std::move(rejected)};
-  return f;
+  return figureOf(1100, 600, {std::move(counts), std::move(rejected)});
 }
 
 Figure speedErrorFigure(const std::vector<RunData>& runs) {
-  Axes speed, pos;
-  speed.title = "Speed error (estimate - ground truth)";
-  speed.y_label = "speed error (m/s)";
-  pos.title = "Position error (unaligned)";
-  pos.y_label = "position error (m)";
-  pos.x_label = "time (s)";
+  Axes speed = axesOf("Speed error (estimate - ground truth)", "speed error (m/s)");
+  Axes pos = axesOf("Position error (unaligned)", "position error (m)", "time (s)");
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::vector<double> t = secondsFromStart(runs[i]);
     if (runs[i].frames.has("speed_err_mps")) {
@@ -253,11 +219,7 @@ Figure speedErrorFigure(const std::vector<RunData>& runs) {
     }
   }
   speed.empty_note = pos.empty_note = "no ground truth in frames.csv";
-  Figure f;
-  f.width = 1100;
-  f.height = 600;
-  f.panels = {std::move(speed), std::move(pos)};
-  return f;
+  return figureOf(1100, 600, {std::move(speed), std::move(pos)});
 }
 
 std::vector<int> chooseConfidenceFrames(const RunData& run, int count) {
