@@ -33,16 +33,7 @@ void KltTracker::trackPrevious(const std::vector<cv::Mat>& pyramid,
                                const std::optional<Eigen::Matrix3d>& R_cur_prev,
                                std::vector<cv::Point2f>& tracked, std::vector<int>& prev_index) const {
   if (raw_.empty()) return;
-  // Initial guess: the raw pixel moved by the rotation-predicted motion of its
-  // undistorted pixel (exact without distortion, close enough with it).
-  std::vector<cv::Point2f> guess = raw_;
-  if (R_cur_prev) {
-    const std::vector<Eigen::Vector2d> predicted = predict(undistorted_, R_cur_prev);
-    for (std::size_t i = 0; i < guess.size(); ++i) {
-      const Eigen::Vector2d d = predicted[i] - undistorted_[i];
-      guess[i] += cv::Point2f(static_cast<float>(d.x()), static_cast<float>(d.y()));
-    }
-  }
+  std::vector<cv::Point2f> guess = guessAfterRotation(raw_, undistorted_, R_cur_prev);
   const std::vector<bool> ok = lkTrack(pyramid_, pyramid, raw_, guess, params_.klt,
                                        cv::Size(camera_.pinhole.width, camera_.pinhole.height));
   for (std::size_t i = 0; i < raw_.size(); ++i) {

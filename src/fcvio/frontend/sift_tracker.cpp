@@ -117,12 +117,7 @@ void SiftTracker::bridge(const std::vector<cv::Mat>& pyramid,
     from_undistorted.push_back(undistorted_[i]);
   }
   if (which.empty()) return;
-  std::vector<cv::Point2f> to = from;
-  const std::vector<Eigen::Vector2d> predicted = predict(from_undistorted, R_cur_prev);
-  for (std::size_t k = 0; k < to.size(); ++k) {
-    const Eigen::Vector2d d = predicted[k] - from_undistorted[k];
-    to[k] += cv::Point2f(static_cast<float>(d.x()), static_cast<float>(d.y()));
-  }
+  std::vector<cv::Point2f> to = guessAfterRotation(from, from_undistorted, R_cur_prev);
   const std::vector<bool> ok = lkTrack(pyramid_, pyramid, from, to, params_.klt,
                                        cv::Size(camera_.pinhole.width, camera_.pinhole.height));
   for (std::size_t k = 0; k < which.size(); ++k) {

@@ -56,6 +56,19 @@ std::vector<Eigen::Vector2d> TrackerBase::predict(const std::vector<Eigen::Vecto
   return out;
 }
 
+std::vector<cv::Point2f> TrackerBase::guessAfterRotation(const std::vector<cv::Point2f>& raw,
+                                                         const std::vector<Eigen::Vector2d>& undistorted,
+                                                         const std::optional<Eigen::Matrix3d>& R_cur_prev) const {
+  std::vector<cv::Point2f> guess = raw;
+  if (!R_cur_prev) return guess;
+  const std::vector<Eigen::Vector2d> predicted = predict(undistorted, R_cur_prev);
+  for (std::size_t i = 0; i < guess.size(); ++i) {
+    const Eigen::Vector2d d = predicted[i] - undistorted[i];
+    guess[i] += cv::Point2f(static_cast<float>(d.x()), static_cast<float>(d.y()));
+  }
+  return guess;
+}
+
 int TrackerBase::rejectEpipolarOutliers(const std::vector<Eigen::Vector2d>& current,
                                         std::vector<int>& prev_index) const {
   if (params_.epipolar_threshold_px <= 0.0) return 0;

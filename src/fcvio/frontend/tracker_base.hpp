@@ -32,6 +32,13 @@ class TrackerBase : public FeatureTracker {
   std::vector<Eigen::Vector2d> predict(const std::vector<Eigen::Vector2d>& undistorted,
                                        const std::optional<Eigen::Matrix3d>& R_cur_prev) const;
 
+  /// Initial guesses for tracking `raw` into the current image: each raw pixel
+  /// moved by the rotation-predicted motion of its undistorted pixel (exact
+  /// without distortion, close enough with it); `raw` itself without a rotation.
+  std::vector<cv::Point2f> guessAfterRotation(const std::vector<cv::Point2f>& raw,
+                                              const std::vector<Eigen::Vector2d>& undistorted,
+                                              const std::optional<Eigen::Matrix3d>& R_cur_prev) const;
+
   /// Sets prev_index[i] = -1 for continuations (prev_index[i] >= 0) that fail
   /// the epipolar check between the previous and the current undistorted
   /// pixels; returns how many. Needs 8 continuations, else keeps all.
