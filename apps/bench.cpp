@@ -12,8 +12,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
-#include "fcvio/io/config.hpp"
 #include "fcvio/io/format.hpp"
 #include "fcvio/io/text_file.hpp"
 #include "fcvio/runner/outputs.hpp"

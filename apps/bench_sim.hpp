@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "bench.hpp"
-#include "fcvio/io/config.hpp"
+#include "fcvio/config/config.hpp"
 #include "fcvio/runner/run.hpp"
 
 namespace fcvio::app {

@@ -11,9 +11,9 @@
 #include <optional>
 #include <string>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/core/allocator.hpp"
 #include "fcvio/core/error.hpp"
-#include "fcvio/io/config.hpp"
 #include "fcvio/runner/methods.hpp"
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run.hpp"

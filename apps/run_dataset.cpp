@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
 #include "fcvio/datasets/euroc.hpp"
 #include "fcvio/datasets/kitti_raw.hpp"
-#include "fcvio/io/config.hpp"
 #include "fcvio/io/text_file.hpp"
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run_recording.hpp"

@@ -7,8 +7,8 @@
 #include <Eigen/Cholesky>
 #include <random>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/core/allocator.hpp"
-#include "fcvio/io/config.hpp"
 #include "fcvio/runner/methods.hpp"
 #include "synthetic_drive.hpp"
 

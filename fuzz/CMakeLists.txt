@@ -5,7 +5,7 @@ set(FCVIO_FUZZ_TARGETS fuzz_oxts fuzz_kitti_timestamps fuzz_kitti_calib fuzz_eur
   fuzz_euroc_yaml fuzz_config fuzz_kitti_poses fuzz_tum_poses)
 foreach(name ${FCVIO_FUZZ_TARGETS})
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE fcvio::datasets fcvio::io)
+  target_link_libraries(${name} PRIVATE fcvio::config fcvio::datasets fcvio::io)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   fcvio_warnings(${name})
 endforeach()

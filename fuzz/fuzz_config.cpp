@@ -1,6 +1,6 @@
 // libFuzzer target: the fcvio config YAML (strict reader over every parameter struct).
-#include "fcvio/io/config.hpp"
 #include "fuzz_support.hpp"
+#include "fcvio/config/config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace fcvio;

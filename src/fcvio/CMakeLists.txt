@@ -6,7 +6,9 @@ target_link_libraries(fcvio_core INTERFACE Eigen3::Eigen)
 
 fcvio_module(geometry SOURCES geometry/so3.cpp geometry/camera.cpp geometry/trifocal.cpp
   DEPS fcvio::core)
-fcvio_module(io SOURCES io/yaml_reader.cpp io/format.cpp io/config_visitors.cpp io/config.cpp io/text_file.cpp io/trajectory_io.cpp DEPS fcvio::core fcvio::geometry yaml-cpp)
+fcvio_module(io SOURCES io/yaml_reader.cpp io/format.cpp io/config_visitors.cpp io/text_file.cpp io/trajectory_io.cpp DEPS fcvio::core fcvio::geometry yaml-cpp)
+# config: the top-level Config over every module's parameter structs.
+fcvio_module(config SOURCES config/config.cpp DEPS fcvio::io fcvio::filter fcvio::sim fcvio::frontend)
 fcvio_module(imu SOURCES imu/propagation.cpp DEPS fcvio::geometry)
 fcvio_module(eval SOURCES eval/alignment.cpp eval/metrics.cpp eval/kitti_odometry.cpp eval/association.cpp eval/evaluate.cpp DEPS fcvio::core)
 fcvio_module(filter SOURCES filter/window_state.cpp filter/window_manifold.cpp filter/unscented.cpp
@@ -16,7 +18,7 @@ fcvio_module(frontend SOURCES frontend/bucketing.cpp frontend/undistort.cpp fron
   frontend/lk_flow.cpp frontend/sift_tracker.cpp frontend/klt_tracker.cpp frontend/tracker.cpp
   DEPS fcvio::geometry opencv_core opencv_imgproc opencv_features2d opencv_video opencv_calib3d)
 fcvio_module(sim SOURCES sim/trajectory.cpp sim/pose_spline.cpp sim/imu_synth.cpp sim/road_path.cpp sim/scene.cpp sim/traffic.cpp sim/camera_sim.cpp sim/bucketing.cpp sim/simulator.cpp DEPS fcvio::geometry)
-fcvio_module(runner SOURCES runner/run.cpp runner/run_recording.cpp runner/image_frames.cpp runner/methods.cpp runner/outputs.cpp DEPS fcvio::filter fcvio::sim fcvio::io fcvio::eval fcvio::datasets fcvio::frontend opencv_imgcodecs nlohmann_json::nlohmann_json)
+fcvio_module(runner SOURCES runner/run.cpp runner/run_recording.cpp runner/image_frames.cpp runner/methods.cpp runner/outputs.cpp DEPS fcvio::config fcvio::filter fcvio::sim fcvio::io fcvio::eval fcvio::datasets fcvio::frontend opencv_imgcodecs nlohmann_json::nlohmann_json)
 # The version header is generated from the project version, so the two cannot disagree.
 configure_file(runner/version.hpp.in ${PROJECT_BINARY_DIR}/generated/fcvio/runner/version.hpp @ONLY)
 target_include_directories(fcvio_runner PUBLIC ${PROJECT_BINARY_DIR}/generated)
@@ -28,5 +30,5 @@ endif()
 # report: figures (cairo) and the HTML page of `fcvio report`.
 fcvio_module(report SOURCES report/figure.cpp report/figure_draw.cpp report/figure_panel.cpp report/run_data.cpp report/run_figures.cpp
   report/bench_figures.cpp report/confidence_figure.cpp report/html_report.cpp report/report.cpp
-  DEPS fcvio::filter fcvio::io fcvio::eval nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc
+  DEPS fcvio::config fcvio::filter fcvio::io fcvio::eval nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc
   PkgConfig::CAIRO)

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <utility>
 
-#include "fcvio/io/config.hpp"
+#include "fcvio/config/config.hpp"
 #include "fcvio/runner/run.hpp"
 
 namespace fcvio::testing {

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "fcvio/io/config.hpp"
+#include "fcvio/config/config.hpp"
 #include "fcvio/runner/methods.hpp"
 #include "fcvio/runner/run.hpp"
 

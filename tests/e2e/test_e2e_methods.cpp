@@ -7,7 +7,7 @@
 
 #include <cstdio>
 
-#include "fcvio/io/config.hpp"
+#include "fcvio/config/config.hpp"
 #include "fcvio/runner/methods.hpp"
 #include "fcvio/runner/run.hpp"
 

@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-#include "fcvio/io/config.hpp"
+#include "fcvio/config/config.hpp"
 #include "fcvio/runner/methods.hpp"
 #include "fcvio/runner/run_recording.hpp"
 #include "real_recordings.hpp"

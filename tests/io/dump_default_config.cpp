@@ -3,8 +3,8 @@
 // (tests/io checks that the committed file equals dumpConfig(defaultConfig())).
 #include <cstdio>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
-#include "fcvio/io/config.hpp"
 #include "fcvio/io/text_file.hpp"
 
 int main(int argc, char** argv) {

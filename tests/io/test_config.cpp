@@ -9,8 +9,8 @@
 #include <sstream>
 #include <string>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
-#include "fcvio/io/config.hpp"
 #include "fcvio/io/config_visitors.hpp"
 #include "fcvio/io/text_file.hpp"
 

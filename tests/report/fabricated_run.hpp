@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/core/types.hpp"
-#include "fcvio/io/config.hpp"
 #include "fcvio/io/trajectory_io.hpp"
 
 namespace fcvio::test {

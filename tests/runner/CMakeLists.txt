@@ -5,7 +5,7 @@ gtest_discover_tests(test_runner)
 
 # The command-line app, run as a child process.
 add_executable(test_cli test_cli.cpp)
-target_link_libraries(test_cli PRIVATE fcvio::io GTest::gtest_main)
+target_link_libraries(test_cli PRIVATE fcvio::config fcvio::io GTest::gtest_main)
 target_compile_definitions(test_cli PRIVATE FCVIO_APP_PATH="$<TARGET_FILE:fcvio>")
 add_dependencies(test_cli fcvio)
 fcvio_warnings(test_cli)

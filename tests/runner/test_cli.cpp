@@ -7,8 +7,8 @@
 #include <fstream>
 #include <string>
 
-#include "fcvio/io/config.hpp"
 #include "test_support.hpp"
+#include "fcvio/config/config.hpp"
 
 namespace {
 

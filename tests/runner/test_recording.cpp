@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
 #include "fcvio/datasets/kitti_raw.hpp"
-#include "fcvio/io/config.hpp"
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run_recording.hpp"
 #include "test_support.hpp"

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
-#include "fcvio/io/config.hpp"
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run.hpp"
 #include "fcvio/runner/version.hpp"

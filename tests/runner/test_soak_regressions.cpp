@@ -8,7 +8,7 @@
 #include <string>
 
 #include "bench_sim.hpp"
-#include "fcvio/io/config.hpp"
+#include "fcvio/config/config.hpp"
 #include "fcvio/runner/methods.hpp"
 #include "fcvio/runner/run.hpp"
 

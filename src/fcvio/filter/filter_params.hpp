@@ -1,6 +1,6 @@
 #pragma once
 // Parameters of the window UKF. Plain structs with defaults; parsed from YAML in
-// io/config.cpp (key names = field names).
+// config/describe_filter.hpp (key names = field names).
 
 #include <cstdint>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 // Parameters of the image front-end (fcvio::frontend). Plain structs with
-// defaults; their YAML keys (frontend.*) are listed in io/describe_frontend.hpp.
+// defaults; their YAML keys (frontend.*) are listed in config/describe_frontend.hpp.
 
 #include <string>
 

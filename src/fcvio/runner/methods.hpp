@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "fcvio/io/config.hpp"
+#include "fcvio/config/config.hpp"
 
 namespace fcvio::runner {
 

@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <system_error>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
 #include "fcvio/eval/metrics.hpp"
-#include "fcvio/io/config.hpp"
 #include "fcvio/io/format.hpp"
 #include "fcvio/io/text_file.hpp"
 #include "fcvio/io/trajectory_io.hpp"

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/core/types.hpp"
 #include "fcvio/filter/vio_filter.hpp"
-#include "fcvio/io/config.hpp"
 
 namespace fcvio::runner {
 

@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/datasets/imu_noise.hpp"
 #include "fcvio/datasets/recording.hpp"
-#include "fcvio/io/config.hpp"
 #include "fcvio/runner/image_frames.hpp"
 #include "fcvio/runner/methods.hpp"
 #include "fcvio/runner/run.hpp"

@@ -1,14 +1,20 @@
-#include "fcvio/io/config.hpp"
+#include "fcvio/config/config.hpp"
 
 #include <cmath>
 #include <sstream>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/io/config_visitors.hpp"
-#include "fcvio/io/describe_filter.hpp"
+#include "fcvio/config/describe_filter.hpp"
 #include "fcvio/io/text_file.hpp"
 
-namespace fcvio::io {
+namespace fcvio::config {
+
+using io::lineSuffix;
+using io::parseYamlText;
+using io::Reader;
+using io::Writer;
+using io::YamlSection;
 
 geometry::Matrix34d kittiProjection() {
   geometry::Matrix34d P;
@@ -147,7 +153,7 @@ Config applyOverrides(const Config& base, const std::vector<std::string>& assign
   return config;
 }
 
-Config loadConfig(const std::string& path) { return parseConfig(readTextFile(path), path); }
+Config loadConfig(const std::string& path) { return parseConfig(io::readTextFile(path), path); }
 
 std::string dumpConfig(const Config& config) {
   Writer writer;
@@ -164,12 +170,12 @@ std::string dumpConfig(const Config& config) {
 
 std::vector<std::string> diffConfig(const Config& a, const Config& b) {
   Config ca = a, cb = b;
-  Flattener fa, fb;
+  io::Flattener fa, fb;
   describe(fa, ca);
   describe(fb, cb);
-  return diffEntries(fa.entries(), fb.entries());
+  return io::diffEntries(fa.entries(), fb.entries());
 }
 
 bool operator==(const Config& a, const Config& b) { return diffConfig(a, b).empty(); }
 
-}  // namespace fcvio::io
+}  // namespace fcvio::config
