@@ -8,26 +8,20 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
-#include "fcvio/io/config_visitors.hpp"
 #include "fcvio/io/text_file.hpp"
 
 namespace {
 
-using fcvio::io::Config;
-using fcvio::io::defaultConfig;
-using fcvio::io::diffConfig;
-using fcvio::io::dumpConfig;
-using fcvio::io::loadConfig;
-using fcvio::io::parseConfig;
-
-std::string joined(const std::vector<std::string>& lines) {
-  std::string s;
-  for (const auto& l : lines) s += l + "\n";
-  return s;
-}
+using fcvio::config::Config;
+using fcvio::config::defaultConfig;
+using fcvio::config::dumpConfig;
+using fcvio::config::loadConfig;
+using fcvio::config::parseConfig;
 
 std::string errorOf(const std::string& text) {
   try {
@@ -40,7 +34,7 @@ std::string errorOf(const std::string& text) {
 
 TEST(Config, DefaultsAreTheStructDefaults) {
   const Config c = defaultConfig();
-  EXPECT_TRUE(diffConfig(c, Config{}).empty());
+  EXPECT_EQ(dumpConfig(c), dumpConfig(Config{}));
   EXPECT_EQ(c.filter.ukf.alpha, fcvio::filter::UkfParams{}.alpha);
   EXPECT_EQ(c.sim.trajectory.segments.size(), fcvio::sim::demoSegments().size());
   EXPECT_EQ(c.camera.width, 1242);
@@ -50,8 +44,8 @@ TEST(Config, DefaultsAreTheStructDefaults) {
 }
 
 TEST(Config, EmptyTextGivesDefaults) {
-  EXPECT_TRUE(diffConfig(parseConfig("", "empty.yaml"), defaultConfig()).empty());
-  EXPECT_TRUE(diffConfig(parseConfig("filter: {}\nsim:\n", "x.yaml"), defaultConfig()).empty());
+  EXPECT_EQ(dumpConfig(parseConfig("", "empty.yaml")), dumpConfig(defaultConfig()));
+  EXPECT_EQ(dumpConfig(parseConfig("filter: {}\nsim:\n", "x.yaml")), dumpConfig(defaultConfig()));
 }
 
 TEST(Config, RoundTripOfChangedNestedValues) {
@@ -76,12 +70,11 @@ TEST(Config, RoundTripOfChangedNestedValues) {
   c.sim.trajectory.segments[1].duration_s = 7.25;
   c.sim.trajectory.segments.push_back(fcvio::sim::makeSegment("turn", 0.0, -45.0, 40.0));
 
-  ASSERT_FALSE(diffConfig(c, defaultConfig()).empty());
   const std::string text = dumpConfig(c);
+  ASSERT_NE(text, dumpConfig(defaultConfig()));
   const Config back = parseConfig(text, "dump.yaml");
-  EXPECT_TRUE(diffConfig(back, c).empty()) << joined(diffConfig(back, c));
-  EXPECT_TRUE(back == c);
-  // Spot checks with ==, independent of the flattener.
+  EXPECT_EQ(dumpConfig(back), text);
+  // Spot checks with ==, independent of the writer.
   EXPECT_EQ(back.camera.width, 640);
   EXPECT_EQ(back.camera.projection, c.camera.projection);
   EXPECT_EQ(back.camera.T_cam_imu, c.camera.T_cam_imu);
@@ -108,94 +101,42 @@ TEST(Config, PartialFileChangesOnlyItsKeys) {
   expected.filter.ukf.alpha = 0.3;
   expected.sim.trajectory.segments = {fcvio::sim::SimSegmentParams{}};
   expected.sim.trajectory.segments[0].kind = "stop";
-  EXPECT_TRUE(diffConfig(c, expected).empty()) << joined(diffConfig(c, expected));
+  EXPECT_EQ(dumpConfig(c), dumpConfig(expected));
 }
 
-TEST(Config, LayersAndOverrides) {
-  Config base = defaultConfig();
-  base.filter.ukf.beta = 3.0;
-  const Config layered = fcvio::io::parseConfigOver(base, "filter: {ukf: {alpha: 0.25}}", "l.yaml");
-  EXPECT_EQ(layered.filter.ukf.alpha, 0.25);
-  EXPECT_EQ(layered.filter.ukf.beta, 3.0);  // kept from the base
-
-  const Config c = fcvio::io::applyOverrides(
-      defaultConfig(), {"filter.ukf.alpha=0.3", "filter.ransac.enabled=false", "camera.width=640",
-                        "sim.imu.accel_bias_mps2=[0.1, 0, 0]",
-                        "sim.trajectory.segments=[{kind: stop, duration_s: 4}]", "filter.ukf.alpha=0.35"});
-  EXPECT_EQ(c.filter.ukf.alpha, 0.35);  // in order: the last assignment wins
-  EXPECT_FALSE(c.filter.ransac.enabled);
-  EXPECT_EQ(c.camera.width, 640);
-  EXPECT_EQ(c.sim.imu.accel_bias_mps2, Eigen::Vector3d(0.1, 0, 0));
-  ASSERT_EQ(c.sim.trajectory.segments.size(), 1u);
-  EXPECT_EQ(c.sim.trajectory.segments[0].kind, "stop");
-  EXPECT_EQ(c.sim.trajectory.segments[0].duration_s, 4.0);
-  Config expected = defaultConfig();
-  expected.filter.ukf.alpha = 0.35;
-  expected.filter.ransac.enabled = false;
-  expected.camera.width = 640;
-  expected.sim.imu.accel_bias_mps2.x() = 0.1;
-  expected.sim.trajectory.segments = {fcvio::sim::makeSegment("stop", 4.0, 90.0)};
-  EXPECT_TRUE(diffConfig(c, expected).empty()) << joined(diffConfig(c, expected));
-
-  const auto overrideError = [](const std::string& a) -> std::string {
-    try {
-      fcvio::io::applyOverrides(defaultConfig(), {a});
-    } catch (const fcvio::Error& e) {
-      return e.what();
-    }
-    return "<no error>";
+// The reader's error paths are tested on a small struct in test_visitors.cpp;
+// these check that the real keys carry their full dotted path and range.
+TEST(Config, ErrorsNameTheFullKeyAndItsRange) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"filter:\n  ukf:\n    alpah: 0.3\n", "cfg.yaml:3: unknown key 'filter.ukf.alpah'"},
+      {"camera: {}\nfilters: {}\n", "cfg.yaml:2: unknown key 'filters'"},
+      {"sim:\n  trajectory:\n    segments:\n      - kind: turn\n        angel_deg: 3\n",
+       "cfg.yaml:5: unknown key 'sim.trajectory.segments[0].angel_deg'"},
+      {"filter:\n  ransac:\n    hypotheses: many\n",
+       "cfg.yaml:3: key 'filter.ransac.hypotheses': expected an integer, got 'many'"},
+      {"filter: {standstill: {enabled: 2}}",
+       "cfg.yaml:1: key 'filter.standstill.enabled': expected true or false, got '2'"},
+      {"camera: {width: 12.5}", "cfg.yaml:1: key 'camera.width': expected an integer, got '12.5'"},
+      {"sim: {outliers: {mode: sometimes}}",
+       "cfg.yaml:1: key 'sim.outliers.mode': 'sometimes' is not one of: offset, uniform"},
+      {"filter:\n  imu:\n    accel_noise_density: -0.01\n",
+       "cfg.yaml:3: key 'filter.imu.accel_noise_density': value -0.01 outside [0, 10]"},
+      {"filter: {ukf: {alpha: 0}}", "cfg.yaml:1: key 'filter.ukf.alpha': value 0 outside [1e-04, 1]"},
+      {"filter: {ukf: {alpha: 1.5}}", "cfg.yaml:1: key 'filter.ukf.alpha': value 1.5 outside [1e-04, 1]"},
+      {"filter: {ransac: {hypotheses: 10001}}",
+       "cfg.yaml:1: key 'filter.ransac.hypotheses': value 10001 outside [1, 10000]"},
+      {"filter: {ransac: {points_per_hypothesis: 0}}",
+       "cfg.yaml:1: key 'filter.ransac.points_per_hypothesis': value 0 outside [1, 10]"},
+      {"filter: {prior: {position_sigma_m: 0}}",
+       "cfg.yaml:1: key 'filter.prior.position_sigma_m': value 0 outside [1e-09, 1000]"},
+      {"filter: {imu: {gyro_noise_density: .inf}}",
+       "cfg.yaml:1: key 'filter.imu.gyro_noise_density': must be finite, got '.inf'"},
+      {"camera:\n  projection: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n",
+       "cfg.yaml:2: key 'camera.projection': expected 12 numbers (row-major), got 11"},
+      {"camera: {T_cam_imu: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0]}",
+       "cfg.yaml:1: key 'camera.T_cam_imu': expected 16 numbers (row-major), got 12"},
   };
-  EXPECT_EQ(overrideError("filter.ukf.alpha=abc"),
-            "override 'filter.ukf.alpha=abc': key 'filter.ukf.alpha': expected a number, got 'abc'");
-  EXPECT_EQ(overrideError("filter.ukf.alpah=0.3"),
-            "override 'filter.ukf.alpah=0.3': unknown key 'filter.ukf.alpah'");
-  EXPECT_EQ(overrideError("filter.ukf.alpha"), "override 'filter.ukf.alpha': expected key=value");
-  EXPECT_EQ(overrideError("filter..alpha=1"),
-            "override 'filter..alpha=1': 'filter..alpha' is not a dotted key (a.b.c)");
-  EXPECT_EQ(overrideError("filter.ukf.alpha=0"),
-            "override 'filter.ukf.alpha=0': key 'filter.ukf.alpha': value 0 outside [1e-04, 1]");
-}
-
-TEST(Config, UnknownKeyNamesFullDottedKey) {
-  EXPECT_EQ(errorOf("filter:\n  ukf:\n    alpah: 0.3\n"), "cfg.yaml:3: unknown key 'filter.ukf.alpah'");
-  EXPECT_EQ(errorOf("camera: {}\nfilters: {}\n"), "cfg.yaml:2: unknown key 'filters'");
-  EXPECT_EQ(errorOf("sim:\n  trajectory:\n    segments:\n      - kind: turn\n        angel_deg: 3\n"),
-            "cfg.yaml:5: unknown key 'sim.trajectory.segments[0].angel_deg'");
-}
-
-TEST(Config, WrongTypeNamesKey) {
-  EXPECT_EQ(errorOf("filter:\n  ransac:\n    hypotheses: many\n"),
-            "cfg.yaml:3: key 'filter.ransac.hypotheses': expected an integer, got 'many'");
-  EXPECT_EQ(errorOf("filter: {standstill: {enabled: 2}}"),
-            "cfg.yaml:1: key 'filter.standstill.enabled': expected true or false, got '2'");
-  EXPECT_EQ(errorOf("camera: {width: 12.5}"),
-            "cfg.yaml:1: key 'camera.width': expected an integer, got '12.5'");
-  EXPECT_EQ(errorOf("sim: {outliers: {mode: sometimes}}"),
-            "cfg.yaml:1: key 'sim.outliers.mode': 'sometimes' is not one of: offset, uniform");
-}
-
-TEST(Config, OutOfRangeNamesKey) {
-  EXPECT_EQ(errorOf("filter:\n  imu:\n    accel_noise_density: -0.01\n"),
-            "cfg.yaml:3: key 'filter.imu.accel_noise_density': value -0.01 outside [0, 10]");
-  EXPECT_EQ(errorOf("filter: {ukf: {alpha: 0}}"),
-            "cfg.yaml:1: key 'filter.ukf.alpha': value 0 outside [1e-04, 1]");
-  EXPECT_EQ(errorOf("filter: {ukf: {alpha: 1.5}}"),
-            "cfg.yaml:1: key 'filter.ukf.alpha': value 1.5 outside [1e-04, 1]");
-  EXPECT_EQ(errorOf("filter: {ransac: {hypotheses: 10001}}"),
-            "cfg.yaml:1: key 'filter.ransac.hypotheses': value 10001 outside [1, 10000]");
-  EXPECT_EQ(errorOf("filter: {ransac: {points_per_hypothesis: 0}}"),
-            "cfg.yaml:1: key 'filter.ransac.points_per_hypothesis': value 0 outside [1, 10]");
-  EXPECT_EQ(errorOf("filter: {prior: {position_sigma_m: 0}}"),
-            "cfg.yaml:1: key 'filter.prior.position_sigma_m': value 0 outside [1e-09, 1000]");
-  EXPECT_EQ(errorOf("filter: {imu: {gyro_noise_density: .inf}}"),
-            "cfg.yaml:1: key 'filter.imu.gyro_noise_density': must be finite, got '.inf'");
-}
-
-TEST(Config, MatrixWithWrongCountIsRejected) {
-  EXPECT_EQ(errorOf("camera:\n  projection: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n"),
-            "cfg.yaml:2: key 'camera.projection': expected 12 numbers (row-major), got 11");
-  EXPECT_EQ(errorOf("camera: {T_cam_imu: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0]}"),
-            "cfg.yaml:1: key 'camera.T_cam_imu': expected 16 numbers (row-major), got 12");
+  for (const auto& [text, message] : cases) EXPECT_EQ(errorOf(text), message) << text;
 }
 
 TEST(Config, NonRigidTransformAndBadProjectionAreRejected) {
@@ -243,8 +184,7 @@ TEST(Config, ErrorsFromFilesNameThePath) {
 
 TEST(Config, DefaultYamlEqualsDefaults) {
   const std::string path = std::string(FCVIO_SOURCE_DIR) + "/config/default.yaml";
-  const Config c = loadConfig(path);
-  EXPECT_TRUE(diffConfig(c, defaultConfig()).empty()) << joined(diffConfig(c, defaultConfig()));
+  EXPECT_EQ(dumpConfig(loadConfig(path)), dumpConfig(defaultConfig()));
 }
 
 TEST(Config, DefaultYamlIsUpToDate) {
@@ -306,13 +246,13 @@ TEST(Config, KittiTCamImuMatchesTheComposition) {
       -1.482298e-02, 2.024406e-03, 1.482454e-02, 9.998881e-01;
   Tiv.topRightCorner<3, 1>() << -8.086759e-01, 3.195559e-01, -7.997231e-01;
   const Eigen::Matrix4d composed = Rr * Tvc * Tiv;
-  const Eigen::Matrix4d T = fcvio::io::kittiTCamImu();
+  const Eigen::Matrix4d T = fcvio::config::kittiTCamImu();
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) EXPECT_NEAR(T(r, c), composed(r, c), 1e-9 * (1 + std::abs(composed(r, c))));
 }
 
 TEST(Config, ToRigInvertsAndAppliesTheProjectionOffset) {
-  fcvio::io::CameraConfig cam;
+  fcvio::config::CameraConfig cam;
   fcvio::filter::Rig rig = cam.toRig();
   EXPECT_EQ(rig.camera.width, 1242);
   EXPECT_EQ(rig.camera.K(0, 2), 6.095593e+02);
@@ -325,8 +265,29 @@ TEST(Config, ToRigInvertsAndAppliesTheProjectionOffset) {
   EXPECT_LT((rig.T_i_c * (x_c + Eigen::Vector3d(-0.54, 0, 0)) - x_i).norm(), 1e-6);
 }
 
+/// Counts the leaf keys of a describe() walk.
+struct LeafCounter {
+  std::size_t leaves = 0;
+  template <class T, class... Range>
+  void field(const std::string&, T&, const Range&...) {
+    ++leaves;
+  }
+  void choice(const std::string&, std::string&, const std::vector<std::string>&, const std::string&) { ++leaves; }
+  template <class T>
+  void section(const std::string&, T& value, const std::string&) {
+    describe(*this, value);
+  }
+};
+
+template <class T>
+std::size_t leafCount(T value) {
+  LeafCounter counter;
+  describe(counter, value);
+  return counter.leaves;
+}
+
 // A field added to a filter struct must get a describe() line in
-// io/describe_filter.hpp; these mirrors catch most additions.
+// config/describe_filter.hpp; these mirrors catch most additions.
 TEST(Config, FilterStructsAreFullyDescribed) {
   struct Imu { double a, b, c, d, e; bool f; };
   struct Ukf { double a, b, c; };
@@ -335,7 +296,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   struct Stand { bool a; double b, c, c2; int d; double e, f, r, g; int u, u2; double s; };
   struct Prior { double a, b, c, d, e; };
   struct Conf { std::string a; double b, c, d, e; };
-  const char* msg = "a field was added: describe it in src/fcvio/io/describe_filter.hpp";
+  const char* msg = "a field was added: describe it in src/fcvio/config/describe_filter.hpp";
   EXPECT_EQ(sizeof(fcvio::imu::ImuNoiseParams), sizeof(Imu)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::UkfParams), sizeof(Ukf)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::MeasurementParams), sizeof(Meas)) << msg;
@@ -343,28 +304,26 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::StandstillParams), sizeof(Stand)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::PriorParams), sizeof(Prior)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::ConfidenceParams), sizeof(Conf)) << msg;
-  fcvio::filter::FilterParams p;
-  EXPECT_EQ(fcvio::io::flatten(p).size(), 6u + 3u + 9u + 6u + 12u + 5u + 5u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u);
 }
 
-// The same for the front-end structs and io/describe_frontend.hpp.
+// The same for the front-end structs and config/describe_frontend.hpp.
 TEST(Config, FrontendStructsAreFullyDescribed) {
   struct Bucketing { int a, b, c, d; };
   struct Sift { int a, b; double c, d, e; bool f; double g, h; int i; };
   struct Klt { int a; double b, c; int d, e; double f, g; };
   struct Frontend { std::string a; Bucketing b; Sift c; Klt d; double e; };
-  const char* msg = "a field was added: describe it in src/fcvio/io/describe_frontend.hpp";
+  const char* msg = "a field was added: describe it in src/fcvio/config/describe_frontend.hpp";
   EXPECT_EQ(sizeof(fcvio::frontend::BucketingParams), sizeof(Bucketing)) << msg;
   EXPECT_EQ(sizeof(fcvio::frontend::SiftParams), sizeof(Sift)) << msg;
   EXPECT_EQ(sizeof(fcvio::frontend::KltParams), sizeof(Klt)) << msg;
   EXPECT_EQ(sizeof(fcvio::frontend::FrontendParams), sizeof(Frontend)) << msg;
-  fcvio::frontend::FrontendParams p;
-  EXPECT_EQ(fcvio::io::flatten(p).size(), 1u + 4u + 9u + 7u + 1u);
+  EXPECT_EQ(leafCount(fcvio::frontend::FrontendParams{}), 1u + 4u + 9u + 7u + 1u);
   // Keys as documented, and strict reading.
-  const fcvio::io::Config c = fcvio::io::parseConfig("frontend: {type: klt, bucketing: {max_features: 50}}", "t");
+  const Config c = parseConfig("frontend: {type: klt, bucketing: {max_features: 50}}", "t");
   EXPECT_EQ(c.frontend.type, "klt");
   EXPECT_EQ(c.frontend.bucketing.max_features, 50);
-  EXPECT_THROW(fcvio::io::parseConfig("frontend: {type: orb}", "t"), fcvio::Error);
+  EXPECT_THROW(parseConfig("frontend: {type: orb}", "t"), fcvio::Error);
 }
 
 }  // namespace

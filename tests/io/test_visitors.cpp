@@ -1,4 +1,4 @@
-// Reader / Writer / Flattener on a small struct that uses every kind of field.
+// readYaml / writeYaml on a small struct that uses every kind of field.
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -59,13 +59,11 @@ void describe(V& v, Outer& p) {
 
 namespace {
 
-using fcvio::io::diffStructs;
-using fcvio::io::readYaml;
 using fcvio::io::writeYaml;
 
 demo::Outer parse(const std::string& text) {
   demo::Outer o;
-  readYaml(text, "test.yaml", o);
+  fcvio::io::readYaml(fcvio::io::YamlSection(fcvio::io::parseYamlText(text, "test.yaml"), "", "test.yaml"), o);
   return o;
 }
 
@@ -79,8 +77,8 @@ std::string errorOf(const std::string& text) {
 }
 
 TEST(Visitors, EmptyDocumentKeepsDefaults) {
-  EXPECT_TRUE(diffStructs(parse(""), demo::Outer{}).empty());
-  EXPECT_TRUE(diffStructs(parse("inner:\n"), demo::Outer{}).empty());
+  EXPECT_EQ(writeYaml(parse("")), writeYaml(demo::Outer{}));
+  EXPECT_EQ(writeYaml(parse("inner:\n")), writeYaml(demo::Outer{}));
 }
 
 TEST(Visitors, ReadsEveryKind) {
@@ -106,7 +104,7 @@ TEST(Visitors, ReadsEveryKind) {
   EXPECT_EQ(o.items[1].kind, "a");
   EXPECT_EQ(o.items[1].weight, 3.0);
   EXPECT_EQ(o.items[1].offset, Eigen::Vector2d(-1, -2));
-  EXPECT_TRUE(diffStructs(o.items[2], demo::Item{}).empty());
+  EXPECT_EQ(writeYaml(o.items[2]), writeYaml(demo::Item{}));
 }
 
 TEST(Visitors, EmptyListReplacesDefault) { EXPECT_TRUE(parse("items: []").items.empty()); }
@@ -124,7 +122,6 @@ TEST(Visitors, WriterRoundTripsExactly) {
   o.items.push_back(demo::Item{"b", 9.5, Eigen::Vector2d(5, 6)});
   const std::string text = writeYaml(o);
   const demo::Outer back = parse(text);
-  EXPECT_TRUE(diffStructs(back, o).empty()) << text;
   EXPECT_EQ(back.x, o.x);
   EXPECT_EQ(back.unbounded, o.unbounded);
   EXPECT_EQ(back.inner.M(1, 2), o.inner.M(1, 2));
@@ -209,17 +206,18 @@ TEST(Visitors, DuplicateKeysAndSyntaxErrorsAreRejected) {
   EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
 }
 
-TEST(Visitors, FlattenerListsEveryLeaf) {
-  const auto entries = fcvio::io::flatten(demo::Outer{});
-  // 5 scalars + inner (2 + 6 matrix entries) + items.size + 2 items * (2 + 2)
-  EXPECT_EQ(entries.size(), 5u + 8u + 1u + 8u);
-  demo::Outer changed;
-  changed.items[1].offset.y() = 4.5;
-  const auto diff = diffStructs(demo::Outer{}, changed);
-  ASSERT_EQ(diff.size(), 1u);
-  EXPECT_EQ(diff[0], "items[1].offset(1,0): 4 != 4.5");
-  changed.items.pop_back();
-  EXPECT_FALSE(diffStructs(demo::Outer{}, changed).empty());
+TEST(Visitors, StringsThatReadAsOtherTypesAreQuoted) {
+  for (const char* name : {"true", "No", "1e3", "-4", ".inf", "null", "", "a: b", "# x", "- x", "tab\tand\\"}) {
+    demo::Outer o;
+    o.name = name;
+    const std::string text = writeYaml(o);
+    EXPECT_EQ(parse(text).name, name) << text;
+  }
+  demo::Outer o;
+  o.name = "true";
+  EXPECT_NE(writeYaml(o).find("name: \"true\"\n"), std::string::npos);
+  o.name = "with space";
+  EXPECT_NE(writeYaml(o).find("name: with space\n"), std::string::npos);
 }
 
 }  // namespace

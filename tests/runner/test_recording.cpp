@@ -3,8 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -47,16 +45,18 @@ RunResult runMethod(const std::string& method, int run) {
 TEST(Methods, RegistryAndErrors) {
   io::Config c = io::defaultConfig();
   applyMethod(c, "fcvio");
-  EXPECT_TRUE(c == io::defaultConfig());
+  EXPECT_EQ(io::dumpConfig(c), io::dumpConfig(io::defaultConfig()));
   applyMethod(c, "baseline");
   EXPECT_EQ(c.filter.measurement.model, "transfer");
   EXPECT_EQ(c.filter.measurement.track_decimation, 1);
   EXPECT_DOUBLE_EQ(c.filter.measurement.pixel_sigma, 1.41);
   EXPECT_EQ(c.filter.ransac.points_per_hypothesis, 1);
-  for (const std::string& d : io::diffConfig(c, io::defaultConfig())) EXPECT_EQ(d.rfind("filter.", 0), 0u) << d;
+  io::Config defaults_with_its_filter = io::defaultConfig();  // it differs in filter.* only
+  defaults_with_its_filter.filter = c.filter;
+  EXPECT_EQ(io::dumpConfig(defaults_with_its_filter), io::dumpConfig(c));
   // The same as the shipped baseline config file.
   const io::Config file = io::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/baseline-hu-chen.yaml");
-  EXPECT_TRUE(io::diffConfig(c, file).empty());
+  EXPECT_EQ(io::dumpConfig(c), io::dumpConfig(file));
   try {
     applyMethod(c, "orb");
     FAIL() << "no error";
@@ -77,17 +77,16 @@ TEST(Methods, ProposedDiffersFromBaselineOnlyInRansacAndConfidence) {
     applyMethod(c, name);
     EXPECT_EQ(c.filter.ransac.points_per_hypothesis, 3) << name;
     EXPECT_EQ(c.filter.confidence.mapping, std::string(name) == "proposed" ? "intent" : "literal");
-    std::vector<std::string> d = io::diffConfig(c, base);
-    std::sort(d.begin(), d.end());
-    ASSERT_EQ(d.size(), 2u) << name;
-    EXPECT_EQ(d[0].rfind("filter.confidence.mapping", 0), 0u) << d[0];
-    EXPECT_EQ(d[1].rfind("filter.ransac.points_per_hypothesis", 0), 0u) << d[1];
+    io::Config base_with_the_two_keys = base;  // no other key differs
+    base_with_the_two_keys.filter.ransac.points_per_hypothesis = c.filter.ransac.points_per_hypothesis;
+    base_with_the_two_keys.filter.confidence.mapping = c.filter.confidence.mapping;
+    EXPECT_EQ(io::dumpConfig(base_with_the_two_keys), io::dumpConfig(c)) << name;
   }
   // = the shipped config file of the paper's method.
   io::Config proposed = io::defaultConfig();
   applyMethod(proposed, "proposed");
-  EXPECT_TRUE(io::diffConfig(proposed, io::loadConfig(std::string(FCVIO_SOURCE_DIR) +
-                                                      "/config/proposed-lee-yoon.yaml")).empty());
+  EXPECT_EQ(io::dumpConfig(proposed),
+            io::dumpConfig(io::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/proposed-lee-yoon.yaml")));
 }
 
 TEST(Methods, ModifiersBuildTheAblationGrid) {
@@ -101,7 +100,7 @@ TEST(Methods, ModifiersBuildTheAblationGrid) {
   applyMethod(p, "proposed+ransac1+conf-none");
   io::Config b = io::defaultConfig();
   applyMethod(b, "baseline");
-  EXPECT_TRUE(io::diffConfig(p, b).empty());  // modifiers undo the proposed switches
+  EXPECT_EQ(io::dumpConfig(p), io::dumpConfig(b));  // modifiers undo the proposed switches
   for (const char* bad : {"baseline+", "baseline+ransac4", "+ransac3", "proposed++epipolar"}) {
     io::Config x = io::defaultConfig();
     try {
@@ -187,10 +186,12 @@ TEST(RunRecording, BothMethodsOfARunSeeTheSameFeatures) {
   const RunResult other = runMethod("fcvio", 2);
   ASSERT_EQ(f.frames.size(), b.frames.size());
   // The methods differ in filter.* only; another run differs in the sim seeds.
-  for (const std::string& d : io::diffConfig(f.config, b.config)) EXPECT_EQ(d.rfind("filter.", 0), 0u) << d;
-  bool sim_differs = false;
-  for (const std::string& d : io::diffConfig(f.config, other.config)) sim_differs |= d.rfind("sim.", 0) == 0;
-  EXPECT_TRUE(sim_differs);
+  io::Config f_with_b_filter = f.config;
+  f_with_b_filter.filter = b.config.filter;
+  EXPECT_EQ(io::dumpConfig(f_with_b_filter), io::dumpConfig(b.config));
+  io::Config f_with_other_sim = f.config;
+  f_with_other_sim.sim = other.config.sim;
+  EXPECT_NE(io::dumpConfig(f_with_other_sim), io::dumpConfig(f.config));
   int differ = 0;
   for (std::size_t k = 0; k < f.frames.size(); ++k) {
     EXPECT_EQ(f.frames[k].report.features_in_frame, b.frames[k].report.features_in_frame) << k;

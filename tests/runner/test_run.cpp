@@ -49,7 +49,7 @@ TEST(RunnerApplySeed, DerivesDistinctDeterministicSeeds) {
   io::Config a = io::defaultConfig(), b = io::defaultConfig();
   applySeed(a, 42);
   applySeed(b, 42);
-  EXPECT_TRUE(a == b);
+  EXPECT_EQ(io::dumpConfig(a), io::dumpConfig(b));
   const std::set<std::uint64_t> seeds{a.sim.trajectory.seed, a.sim.scene.seed,
                                       a.sim.imu.seed,        a.sim.imu.bias_seed,
                                       a.sim.camera.seed,     a.sim.outliers.seed,
@@ -143,7 +143,7 @@ TEST(RunSimulated, WritesAllFilesWithValidMetrics) {
   EXPECT_NEAR(j["path_length_m"].get<double>(), shortRun().metrics.path_length_m, 1e-12);
   // The effective config is written and reads back equal.
   const io::Config back = io::loadConfig((std::filesystem::path(dir) / "config.yaml").string());
-  EXPECT_TRUE(back == shortRun().config);
+  EXPECT_EQ(io::dumpConfig(back), io::dumpConfig(shortRun().config));
 }
 
 TEST(RunSimulated, SameSeedGivesBitIdenticalTrajectories) {

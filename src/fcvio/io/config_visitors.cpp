@@ -1,8 +1,6 @@
 #include "fcvio/io/config_visitors.hpp"
 
 #include <algorithm>
-#include <cctype>
-#include <map>
 #include <sstream>
 
 namespace fcvio::io {
@@ -18,43 +16,20 @@ std::vector<std::string> splitLines(const std::string& text) {
   return lines;
 }
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-/// Plain YAML scalar when it cannot be mistaken for another type; quoted otherwise.
+/// YAML::Emitter's scalar: plain when that reads back as the same string,
+/// double-quoted and escaped otherwise. The emitter leaves "true" or "1e3"
+/// plain (our reader takes any scalar as a string); they are quoted here so
+/// that other YAML tools see a string too.
 std::string yamlString(const std::string& s) {
-  static const char* const kReserved[] = {"true", "false", "yes", "no", "on", "off", "y", "n",
-                                          "null", "~", ".nan", ".inf", "-.inf", "nan", "inf"};
-  bool plain = !s.empty() && (std::isalpha(static_cast<unsigned char>(s[0])) != 0 || s[0] == '_' ||
-                              s[0] == '/' || s[0] == '.');
-  for (char c : s) {
-    plain = plain && (std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-' ||
-                      c == '.' || c == '/');
+  const YAML::Node node(s);
+  bool as_bool = false;
+  double as_number = 0.0;
+  YAML::Emitter out;
+  if (YAML::convert<bool>::decode(node, as_bool) || YAML::convert<double>::decode(node, as_number)) {
+    out << YAML::DoubleQuoted;
   }
-  for (const char* r : kReserved) plain = plain && lower(s) != r;
-  if (plain) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          static const char* const kHex = "0123456789abcdef";
-          out += "\\x";
-          out += kHex[(static_cast<unsigned char>(c) >> 4) & 0xf];
-          out += kHex[static_cast<unsigned char>(c) & 0xf];
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
+  out << s;
+  return out.c_str();
 }
 
 std::string joinChoices(const std::vector<std::string>& allowed) {
@@ -65,33 +40,16 @@ std::string joinChoices(const std::vector<std::string>& allowed) {
 
 }  // namespace
 
-// ---- Reader --------------------------------------------------------------------
-
-void Reader::field(const std::string& key, double& value, double min, double max, const std::string&) {
-  s_.read(key, value, min, max);
-}
-void Reader::field(const std::string& key, int& value, int min, int max, const std::string&) {
-  s_.read(key, value, min, max);
-}
-void Reader::field(const std::string& key, std::int64_t& value, std::int64_t min, std::int64_t max,
-                   const std::string&) {
-  s_.read(key, value, min, max);
-}
-void Reader::field(const std::string& key, std::uint64_t& value, const std::string&) {
-  s_.read(key, value);
-}
-void Reader::field(const std::string& key, bool& value, const std::string&) { s_.read(key, value); }
-void Reader::field(const std::string& key, std::string& value, const std::string&) {
-  s_.read(key, value);
-}
-void Reader::choice(const std::string& key, std::string& value,
-                    const std::vector<std::string>& allowed, const std::string&) {
-  s_.read(key, value, allowed);
+YamlFieldReader YamlFieldReader::openElement(const std::string& key, std::size_t index) const {
+  return YamlFieldReader(
+      YamlSection(list_[index], section_.fullKey(key) + "[" + std::to_string(index) + "]", section_.source()));
 }
 
-// ---- Writer --------------------------------------------------------------------
+// The layout (a comment above every key, blank lines between sections, aligned
+// matrix rows, "- " folded into a list element's first line) is written by
+// hand: YAML::Emitter puts comments after the previous value and cannot align.
 
-void Writer::comment(const std::string& text) {
+void YamlFieldWriter::comment(const std::string& text) {
   // Word-wrapped so that comment lines stay within kWidth columns.
   constexpr std::size_t kWidth = 100;
   const std::size_t width = std::max<std::size_t>(40, kWidth - static_cast<std::size_t>(indent_) - 2);
@@ -109,44 +67,30 @@ void Writer::comment(const std::string& text) {
   }
 }
 
-void Writer::line(const std::string& key, const std::string& value, const std::string& doc,
-                  const std::string& extra) {
+void YamlFieldWriter::line(const std::string& key, const std::string& value, const std::string& doc,
+                           const std::string& extra) {
   std::string c = doc;
   if (!extra.empty()) c += (c.empty() ? "" : "; ") + extra;
   if (!c.empty()) comment(c);
   out_ += pad() + key + ": " + value + "\n";
 }
 
-void Writer::field(const std::string& key, double& value, double min, double max,
-                   const std::string& doc) {
-  const std::string range = rangeText(min, max);
-  line(key, formatDouble(value), doc, range.empty() ? "" : "range " + range);
-}
-void Writer::field(const std::string& key, int& value, int min, int max, const std::string& doc) {
-  const std::string range = rangeText(std::int64_t{min}, std::int64_t{max});
-  line(key, std::to_string(value), doc, range.empty() ? "integer" : "integer " + range);
-}
-void Writer::field(const std::string& key, std::int64_t& value, std::int64_t min, std::int64_t max,
-                   const std::string& doc) {
-  const std::string range = rangeText(min, max);
-  line(key, std::to_string(value), doc, range.empty() ? "integer" : "integer " + range);
-}
-void Writer::field(const std::string& key, std::uint64_t& value, const std::string& doc) {
-  line(key, std::to_string(value), doc, "integer >= 0");
-}
-void Writer::field(const std::string& key, bool& value, const std::string& doc) {
+void YamlFieldWriter::leaf(const std::string& key, bool value, const std::string& doc) {
   line(key, value ? "true" : "false", doc, "true or false");
 }
-void Writer::field(const std::string& key, std::string& value, const std::string& doc) {
+void YamlFieldWriter::leaf(const std::string& key, std::uint64_t value, const std::string& doc) {
+  line(key, std::to_string(value), doc, "integer >= 0");
+}
+void YamlFieldWriter::leaf(const std::string& key, const std::string& value, const std::string& doc) {
   line(key, yamlString(value), doc, "");
 }
-void Writer::choice(const std::string& key, std::string& value,
-                    const std::vector<std::string>& allowed, const std::string& doc) {
+void YamlFieldWriter::choice(const std::string& key, const std::string& value,
+                             const std::vector<std::string>& allowed, const std::string& doc) {
   line(key, yamlString(value), doc, joinChoices(allowed));
 }
 
-void Writer::matrix(const std::string& key, const std::vector<double>& flat, int rows, int cols,
-                    const std::string& doc) {
+void YamlFieldWriter::matrix(const std::string& key, const std::vector<double>& flat, int rows, int cols,
+                             const std::string& doc) {
   std::vector<std::string> text;
   for (double v : flat) text.push_back(formatDouble(v));
   const std::string shape = (rows == 1 || cols == 1)
@@ -179,23 +123,23 @@ void Writer::matrix(const std::string& key, const std::vector<double>& flat, int
   line(key, v, doc, shape);
 }
 
-void Writer::sectionText(const std::string& key, const std::string& body, const std::string& doc) {
-  if (!out_.empty()) blankLine();
+void YamlFieldWriter::closeSection(const std::string& key, const YamlFieldWriter& child,
+                                   const std::string& doc) {
+  if (!out_.empty()) out_ += "\n";
   if (!doc.empty()) comment(doc);
-  out_ += pad() + key + (body.empty() ? ": {}\n" : ":\n" + body);
+  out_ += pad() + key + (child.str().empty() ? ": {}\n" : ":\n" + child.str());
 }
 
-void Writer::listText(const std::string& key, const std::vector<std::string>& items,
-                      const std::string& doc) {
-  if (!out_.empty()) blankLine();
+void YamlFieldWriter::closeList(const std::string& key, const std::string& doc) {
+  if (!out_.empty()) out_ += "\n";
   if (!doc.empty()) comment(doc + "; a list, one '-' entry per element");
-  if (items.empty()) {
+  if (items_.empty()) {
     out_ += pad() + key + ": []\n";
     return;
   }
   out_ += pad() + key + ":\n";
   const std::size_t item_indent = static_cast<std::size_t>(indent_) + 4;
-  for (const std::string& item : items) {
+  for (const std::string& item : items_) {
     if (item.empty()) {
       out_ += pad() + "  - {}\n";
       continue;
@@ -204,48 +148,6 @@ void Writer::listText(const std::string& key, const std::vector<std::string>& it
     // indentation of its first line.
     out_ += pad() + "  - " + item.substr(item_indent);
   }
-}
-
-// ---- Flattener -----------------------------------------------------------------
-
-void Flattener::field(const std::string& key, double& value, double, double, const std::string&) {
-  add(key, formatDouble(value));
-}
-void Flattener::field(const std::string& key, int& value, int, int, const std::string&) {
-  add(key, std::to_string(value));
-}
-void Flattener::field(const std::string& key, std::int64_t& value, std::int64_t, std::int64_t,
-                      const std::string&) {
-  add(key, std::to_string(value));
-}
-void Flattener::field(const std::string& key, std::uint64_t& value, const std::string&) {
-  add(key, std::to_string(value));
-}
-void Flattener::field(const std::string& key, bool& value, const std::string&) {
-  add(key, value ? "true" : "false");
-}
-void Flattener::field(const std::string& key, std::string& value, const std::string&) {
-  add(key, yamlString(value));
-}
-void Flattener::choice(const std::string& key, std::string& value, const std::vector<std::string>&,
-                       const std::string&) {
-  add(key, yamlString(value));
-}
-
-std::vector<std::string> diffEntries(const Flattener::Entries& a, const Flattener::Entries& b) {
-  std::map<std::string, std::string> mb(b.begin(), b.end());
-  std::vector<std::string> out;
-  for (const auto& [key, va] : a) {
-    const auto it = mb.find(key);
-    if (it == mb.end()) {
-      out.push_back(key + ": " + va + " != <absent>");
-      continue;
-    }
-    if (it->second != va) out.push_back(key + ": " + va + " != " + it->second);
-    mb.erase(it);
-  }
-  for (const auto& [key, vb] : mb) out.push_back(key + ": <absent> != " + vb);
-  return out;
 }
 
 }  // namespace fcvio::io

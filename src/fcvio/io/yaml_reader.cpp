@@ -1,6 +1,7 @@
 #include "fcvio/io/yaml_reader.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "fcvio/io/format.hpp"
 
@@ -64,36 +65,35 @@ bool YamlSection::has(const std::string& key) const {
   return node_.IsDefined() && node_.IsMap() && node_[key].IsDefined();
 }
 
-void YamlSection::read(const std::string& key, double& value, double min, double max) {
-  if (!has(key)) return;
+template <class T>
+std::optional<T> YamlSection::scalar(const std::string& key, const std::string& expected) {
+  if (!has(key)) return std::nullopt;
   used_.insert(key);
   const YAML::Node n = node_[key];
-  if (!n.IsScalar()) fail(key, "expected a number, got " + describeNode(n));
-  double v = 0.0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    fail(key, "expected a number, got " + describeNode(n));
+  // yaml-cpp 0.7 rejects "-1" for unsigned types itself; older versions wrap it around.
+  const bool negative_unsigned =
+      std::is_same_v<T, std::uint64_t> && n.IsScalar() && n.Scalar().rfind('-', 0) == 0;
+  T v{};
+  if (!n.IsScalar() || negative_unsigned || !YAML::convert<T>::decode(n, v)) {
+    fail(key, "expected " + expected + ", got " + describeNode(n));
   }
-  if (!std::isfinite(v)) fail(key, "must be finite, got " + describeNode(n));
-  if (v < min || v > max) fail(key, "value " + formatDouble(v) + " outside " + rangeText(min, max));
-  value = v;
+  return v;
+}
+
+void YamlSection::read(const std::string& key, double& value, double min, double max) {
+  const std::optional<double> v = scalar<double>(key, "a number");
+  if (!v) return;
+  if (!std::isfinite(*v)) fail(key, "must be finite, got " + describeNode(node_[key]));
+  if (*v < min || *v > max) fail(key, "value " + formatDouble(*v) + " outside " + rangeText(min, max));
+  value = *v;
 }
 
 void YamlSection::read(const std::string& key, std::int64_t& value, std::int64_t min,
                        std::int64_t max) {
-  if (!has(key)) return;
-  used_.insert(key);
-  const YAML::Node n = node_[key];
-  if (!n.IsScalar()) fail(key, "expected an integer, got " + describeNode(n));
-  std::int64_t v = 0;
-  try {
-    v = n.as<std::int64_t>();
-  } catch (const YAML::Exception&) {
-    fail(key, "expected an integer, got " + describeNode(n));
-  }
-  if (v < min || v > max) fail(key, "value " + std::to_string(v) + " outside " + rangeText(min, max));
-  value = v;
+  const std::optional<std::int64_t> v = scalar<std::int64_t>(key, "an integer");
+  if (!v) return;
+  if (*v < min || *v > max) fail(key, "value " + std::to_string(*v) + " outside " + rangeText(min, max));
+  value = *v;
 }
 
 void YamlSection::read(const std::string& key, int& value, int min, int max) {
@@ -103,47 +103,27 @@ void YamlSection::read(const std::string& key, int& value, int min, int max) {
 }
 
 void YamlSection::read(const std::string& key, std::uint64_t& value) {
-  if (!has(key)) return;
-  used_.insert(key);
-  const YAML::Node n = node_[key];
-  const std::string what = "expected a non-negative integer, got " + describeNode(n);
-  if (!n.IsScalar() || n.Scalar().empty() || n.Scalar()[0] == '-') fail(key, what);
-  try {
-    value = n.as<std::uint64_t>();
-  } catch (const YAML::Exception&) {
-    fail(key, what);
-  }
+  if (const auto v = scalar<std::uint64_t>(key, "a non-negative integer")) value = *v;
 }
 
 void YamlSection::read(const std::string& key, bool& value) {
-  if (!has(key)) return;
-  used_.insert(key);
-  const YAML::Node n = node_[key];
-  if (!n.IsScalar()) fail(key, "expected true or false, got " + describeNode(n));
-  try {
-    value = n.as<bool>();
-  } catch (const YAML::Exception&) {
-    fail(key, "expected true or false, got " + describeNode(n));
-  }
+  if (const auto v = scalar<bool>(key, "true or false")) value = *v;
 }
 
 void YamlSection::read(const std::string& key, std::string& value,
                        const std::vector<std::string>& allowed) {
-  if (!has(key)) return;
-  used_.insert(key);
-  const YAML::Node n = node_[key];
-  if (!n.IsScalar()) fail(key, "expected a string, got " + describeNode(n));
-  const std::string s = n.Scalar();
+  const std::optional<std::string> s = scalar<std::string>(key, "a string");
+  if (!s) return;
   if (!allowed.empty()) {
     bool ok = false;
     std::string list;
     for (const auto& a : allowed) {
-      ok = ok || a == s;
+      ok = ok || a == *s;
       list += (list.empty() ? "" : ", ") + a;
     }
-    if (!ok) fail(key, "'" + s + "' is not one of: " + list);
+    if (!ok) fail(key, "'" + *s + "' is not one of: " + list);
   }
-  value = s;
+  value = *s;
 }
 
 bool YamlSection::readList(const std::string& key, std::vector<double>& values,
@@ -161,10 +141,7 @@ bool YamlSection::readList(const std::string& key, std::vector<double>& values,
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string where = "element " + std::to_string(i) + " ";
     double v = 0.0;
-    if (!n[i].IsScalar()) fail(key, where + "is not a number, got " + describeNode(n[i]));
-    try {
-      v = n[i].as<double>();
-    } catch (const YAML::Exception&) {
+    if (!n[i].IsScalar() || !YAML::convert<double>::decode(n[i], v)) {
       fail(key, where + "is not a number, got " + describeNode(n[i]));
     }
     if (!std::isfinite(v)) fail(key, where + "must be finite");
@@ -182,9 +159,10 @@ YamlSection YamlSection::section(const std::string& key) {
   return YamlSection(n, fullKey(key), source_);
 }
 
-YAML::Node YamlSection::raw(const std::string& key) {
+YAML::Node YamlSection::list(const std::string& key) {
   if (!has(key)) return YAML::Node(YAML::NodeType::Undefined);
   used_.insert(key);
+  if (!node_[key].IsSequence()) fail(key, "expected a list (- item per element)");
   return node_[key];
 }
 

@@ -1,13 +1,14 @@
 #pragma once
 // Strict YAML reading for parameter structs: every key must be known, of the
 // right type and inside its range; errors name the file, the line and the full
-// key path ("config.yaml:12: key 'filter.ukf.alpha': ..."). The visitor
-// io::Reader (config_visitors.hpp) is built on this section reader.
+// key path ("config.yaml:12: key 'filter.ukf.alpha': ..."). The describe()
+// reader (config_visitors.hpp) is built on this section reader.
 
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -48,8 +49,9 @@ class YamlSection {
   bool has(const std::string& key) const;
   /// A nested section (an empty one if the key is absent). Must be a map.
   YamlSection section(const std::string& key);
-  /// The raw node of a key (marks it used); undefined when absent.
-  YAML::Node raw(const std::string& key);
+  /// The sequence node of a key (marks it used); undefined when absent.
+  /// Anything else than a list is an error.
+  YAML::Node list(const std::string& key);
 
   /// Throws if the section holds keys that nothing read.
   void finish() const;
@@ -61,6 +63,11 @@ class YamlSection {
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
 
  private:
+  /// The value of `key` as T (marks it used); nullopt when absent. Not a
+  /// scalar of that type: throws "expected <expected>, got ...".
+  template <class T>
+  std::optional<T> scalar(const std::string& key, const std::string& expected);
+
   YAML::Node node_;
   std::string path_;
   std::string source_;
