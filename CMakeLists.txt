@@ -30,13 +30,16 @@ function(fcvio_warnings target)
     -Wconversion-null -Wnull-dereference -Wdouble-promotion -Wformat=2 -Werror)
 endfunction()
 
-# fcvio_module(NAME SOURCES... DEPS ...): one static library per folder, alias fcvio::NAME.
+# fcvio_module(NAME SOURCES... PUBLIC deps... PRIVATE deps...): one static
+# library per folder, alias fcvio::NAME. PUBLIC: the modules and packages its
+# headers include (its users compile against them too); PRIVATE: those only its
+# .cpp files include. Every module shares the include root src/.
 function(fcvio_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   add_library(fcvio_${name} STATIC ${M_SOURCES})
   add_library(fcvio::${name} ALIAS fcvio_${name})
   target_include_directories(fcvio_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(fcvio_${name} PUBLIC ${M_DEPS})
+  target_link_libraries(fcvio_${name} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE})
   fcvio_warnings(fcvio_${name})
 endfunction()
 

@@ -1,11 +1,12 @@
 # Benchmarks (Google Benchmark): speed, not correctness. `make bench` runs them.
 add_executable(bench_update bench_update.cpp)
 target_include_directories(bench_update PRIVATE ${PROJECT_SOURCE_DIR}/tests/filter)
-target_link_libraries(bench_update PRIVATE fcvio::filter fcvio::runner benchmark::benchmark)
+target_link_libraries(bench_update PRIVATE fcvio::filter fcvio::geometry fcvio::runner fcvio::config
+  benchmark::benchmark)
 fcvio_warnings(bench_update)
 
 # Image front-ends on real frames against plain OpenCV SIFT (README "Speed").
 add_executable(bench_frontend bench_frontend.cpp)
-target_link_libraries(bench_frontend PRIVATE fcvio::frontend opencv_imgcodecs benchmark::benchmark)
+target_link_libraries(bench_frontend PRIVATE fcvio::frontend opencv_features2d opencv_imgcodecs benchmark::benchmark)
 target_compile_definitions(bench_frontend PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 fcvio_warnings(bench_frontend)

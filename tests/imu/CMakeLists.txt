@@ -1,4 +1,1 @@
-add_executable(test_imu test_propagation.cpp)
-target_link_libraries(test_imu PRIVATE fcvio::imu GTest::gtest_main)
-fcvio_warnings(test_imu)
-gtest_discover_tests(test_imu)
+fcvio_test(test_imu SOURCES test_propagation.cpp LIBS fcvio::imu fcvio::geometry)

@@ -1,32 +1,14 @@
-add_executable(test_runner test_run.cpp test_metrics_records.cpp)
-target_link_libraries(test_runner PRIVATE fcvio::runner nlohmann_json::nlohmann_json GTest::gtest_main)
-fcvio_warnings(test_runner)
-gtest_discover_tests(test_runner)
+fcvio_test(test_runner SOURCES test_run.cpp test_metrics_records.cpp
+  LIBS fcvio::runner fcvio::config fcvio::sim nlohmann_json::nlohmann_json)
 
 # The command-line app, run as a child process.
-add_executable(test_cli test_cli.cpp)
-target_link_libraries(test_cli PRIVATE fcvio::config fcvio::io GTest::gtest_main)
-target_compile_definitions(test_cli PRIVATE FCVIO_APP_PATH="$<TARGET_FILE:fcvio>")
-add_dependencies(test_cli fcvio)
-fcvio_warnings(test_cli)
-gtest_discover_tests(test_cli)
+fcvio_test(test_cli SOURCES test_cli.cpp LIBS fcvio::config APP)
 
 # Runs on recorded drives (real data under ../shared/data, skipped when absent).
-add_executable(test_recording test_recording.cpp)
-target_link_libraries(test_recording PRIVATE fcvio::runner nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(test_recording PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
-  FCVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-fcvio_warnings(test_recording)
-gtest_discover_tests(test_recording PROPERTIES TIMEOUT ${FCVIO_TIMEOUT_300})
+fcvio_test(test_recording SOURCES test_recording.cpp
+  LIBS fcvio::runner fcvio::config fcvio::datasets nlohmann_json::nlohmann_json
+  SHARED_DATA SOURCE_DIR TIMEOUT ${FCVIO_TIMEOUT_300})
 
 # The bench harness of the app, compiled in.
-add_executable(test_bench test_bench.cpp test_soak_regressions.cpp ${PROJECT_SOURCE_DIR}/apps/bench.cpp
-  ${PROJECT_SOURCE_DIR}/apps/bench_tasks.cpp ${PROJECT_SOURCE_DIR}/apps/bench_resume.cpp
-  ${PROJECT_SOURCE_DIR}/apps/bench_sim.cpp
-  ${PROJECT_SOURCE_DIR}/apps/run_dataset.cpp ${PROJECT_SOURCE_DIR}/apps/progress.cpp)
-target_include_directories(test_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps)
-target_link_libraries(test_bench PRIVATE fcvio::runner nlohmann_json::nlohmann_json CLI11::CLI11
-  GTest::gtest_main)
-target_compile_definitions(test_bench PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
-fcvio_warnings(test_bench)
-gtest_discover_tests(test_bench PROPERTIES TIMEOUT ${FCVIO_TIMEOUT_300})
+fcvio_test(test_bench SOURCES test_bench.cpp test_soak_regressions.cpp ${FCVIO_APP_BENCH_SOURCES}
+  LIBS ${FCVIO_APP_BENCH_LIBS} INCLUDES ${PROJECT_SOURCE_DIR}/apps SHARED_DATA TIMEOUT ${FCVIO_TIMEOUT_300})
