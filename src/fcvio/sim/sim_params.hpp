@@ -2,7 +2,7 @@
 // Parameters of the street-driving simulator (fcvio::sim). Plain structs with
 // in-class defaults; the defaults ARE the built-in demo drive (demoSimParams()).
 // Every struct has a describe() listing its fields once, walked by the config
-// reader, writer and flattener (io/config_visitors.hpp); keys = field names.
+// reader and writer (io/config_visitors.hpp); keys = field names.
 //
 // Random streams: every noise source has its own seed (and its own
 // std::mt19937_64), so changing one source keeps every other output identical.
