@@ -183,7 +183,7 @@ TEST(KittiRawReal, Drive0005Camera0UsesImageTimestamps) {
   EXPECT_EQ(r.camera.width, 1242);
   EXPECT_EQ(r.camera.height, 375);
   EXPECT_TRUE(r.distortion.isZero());
-  // T_i_c is the inverse of the 2011_09_26 composition (io::kittiTCamImu's source).
+  // T_i_c is the inverse of the 2011_09_26 composition (config::kittiTCamImu's source).
   const Eigen::Matrix4d T_c_i = r.T_i_c.inverse().matrix();
   EXPECT_NEAR(T_c_i(0, 3), -3.140768698e-01, 1e-6);
   EXPECT_NEAR(T_c_i(1, 3), 7.194520356e-01, 1e-6);

@@ -97,8 +97,8 @@ TEST(Cli, PrintDefaultsRoundTrips) {
   const fcvio::test::TempDir tmp;
   const Outcome o = runApp(tmp, "config --print-defaults");
   ASSERT_EQ(o.exit_code, 0) << o.err;
-  EXPECT_EQ(fcvio::io::dumpConfig(fcvio::io::parseConfig(o.out, "stdout")),
-            fcvio::io::dumpConfig(fcvio::io::defaultConfig()));
+  EXPECT_EQ(fcvio::config::dumpConfig(fcvio::config::parseConfig(o.out, "stdout")),
+            fcvio::config::dumpConfig(fcvio::config::defaultConfig()));
 }
 
 TEST(Cli, RunsAShortConfigAndWritesTheFiles) {

@@ -87,16 +87,13 @@ std::string dumpConfig(const Config& config);
 
 }  // namespace fcvio::config
 
-// The config lived in fcvio::io until it became its own module; runner/ and
-// apps/ still spell it io::Config while they are edited in parallel. Remove
-// these once they say config::.
+// The config lived in fcvio::io until it became its own module. runner/,
+// report/, apps/, bench/ and their tests still spell io::Config while they
+// are edited in parallel; remove these once they say config::. (dumpConfig's
+// header names fcvio::io::dumpConfig: changing it changes every config.yaml.)
 namespace fcvio::io {
-using config::CameraConfig;
 using config::Config;
 using config::defaultConfig;
 using config::dumpConfig;
-using config::kittiProjection;
-using config::kittiTCamImu;
 using config::loadConfig;
-using config::parseConfig;
 }  // namespace fcvio::io
