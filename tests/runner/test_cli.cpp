@@ -7,8 +7,8 @@
 #include <fstream>
 #include <string>
 
-#include "fcvio/io/config.hpp"
 #include "test_support.hpp"
+#include "fcvio/config/config.hpp"
 
 namespace {
 
@@ -97,7 +97,8 @@ TEST(Cli, PrintDefaultsRoundTrips) {
   const fcvio::test::TempDir tmp;
   const Outcome o = runApp(tmp, "config --print-defaults");
   ASSERT_EQ(o.exit_code, 0) << o.err;
-  EXPECT_TRUE(fcvio::io::parseConfig(o.out, "stdout") == fcvio::io::defaultConfig());
+  EXPECT_EQ(fcvio::config::dumpConfig(fcvio::config::parseConfig(o.out, "stdout")),
+            fcvio::config::dumpConfig(fcvio::config::defaultConfig()));
 }
 
 TEST(Cli, RunsAShortConfigAndWritesTheFiles) {
