@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libopencv-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libcairo2-dev
+  clang-format
 )
 fuzz_packages=(clang libclang-rt-14-dev)
 if [ "${1:-}" = "fuzz" ]; then
