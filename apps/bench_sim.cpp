@@ -66,13 +66,7 @@ runner::RunMetrics runSimulatedTask(const io::Config& config, double dropout_sta
       if (data.frames[k].t_ns >= begin && data.frames[k].t_ns < end) data.frames[k].features.clear();
     }
   }
-  std::vector<runner::FrameTruth> truth(data.frames.size());
-  for (std::size_t k = 0; k < truth.size(); ++k) {
-    truth[k].T_w_i = data.gt_T_w_i[k].pose;
-    truth[k].v_w = data.gt_v_w[k];
-    if (k < data.gt_accel_bias.size()) truth[k].ba = data.gt_accel_bias[k];
-    if (k < data.gt_gyro_bias.size()) truth[k].bg = data.gt_gyro_bias[k];
-  }
+  const std::vector<ImuState> truth = runner::simulatedFrameTruth(data);
   runner::RunResult result;
   result.config = config;
   runner::runFilterOverFrames(rig, data.frames, data.imu, truth, {}, result);

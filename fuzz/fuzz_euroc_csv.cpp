@@ -14,11 +14,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   });
   fuzz::expectResultOrNamedError([&] {
     const auto gt = datasets::parseEurocGroundTruthCsv(text, fuzz::kSource);
-    for (const auto& s : gt) fuzz::expectFinite(s.T_w_i.p.norm() + s.T_w_i.q.norm(), "ground-truth pose");
+    for (const auto& s : gt) fuzz::expectFinite(s.state.T_w_i.p.norm() + s.state.T_w_i.q.norm(), "ground-truth pose");
     if (gt.size() >= 2) {  // interpolation between the parsed samples must stay finite
       const TimestampNs mid = gt.front().t_ns + (gt.back().t_ns - gt.front().t_ns) / 2;
       const auto s = datasets::interpolateGroundTruth(gt, mid);
-      fuzz::expectFinite(s.T_w_i.p.norm() + s.T_w_i.q.norm(), "interpolated pose");
+      fuzz::expectFinite(s.state.T_w_i.p.norm() + s.state.T_w_i.q.norm(), "interpolated pose");
     }
   });
   return 0;

@@ -290,11 +290,11 @@ TEST_F(EurocTest, GroundTruthCsvRulesAndErrors) {
   const fs::path p = dir_ / "gt.csv";
   const std::string row = ",1,2,3,0.5,0.5,0.5,0.5,0.1,0.2,0.3,0,0,0,0,0,0\n";
   writeFile(p, "#header\n10" + row + "20" + row);
-  const std::vector<GroundTruthSample> gt = readEurocGroundTruthCsv(p.string());
+  const std::vector<StampedImuState> gt = readEurocGroundTruthCsv(p.string());
   ASSERT_EQ(gt.size(), 2u);
-  EXPECT_EQ(gt[0].T_w_i.p, Eigen::Vector3d(1, 2, 3));
-  EXPECT_EQ(gt[0].T_w_i.q.w(), 0.5);  // w first in the file
-  EXPECT_EQ(gt[0].v_w, Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(gt[0].state.T_w_i.p, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(gt[0].state.T_w_i.q.w(), 0.5);  // w first in the file
+  EXPECT_EQ(gt[0].state.v_w, Eigen::Vector3d(0.1, 0.2, 0.3));
   const auto read = [](const std::string& s) { readEurocGroundTruthCsv(s); };
   expectCsvError(p, "10" + row + "20,1,2,3,0.5,0.5,0.5,0.5,0.1,0.2,0.3\n", 2, read, "expected 17");
   expectCsvError(p, "10" + row + "20,1,2,3,1,1,0.5,0.5,0.1,0.2,0.3,0,0,0,0,0,0\n", 2, read, "not unit");
@@ -334,14 +334,15 @@ TEST_F(EurocTest, SensorYamlErrors) {
 }
 
 TEST(EurocInterpolation, LinearPositionSlerpRotationAndRange) {
-  std::vector<GroundTruthSample> gt(2);
-  gt[0] = {100, Pose{}, Eigen::Vector3d(0, 0, 0)};
-  gt[1] = {200, Pose{axisAngle(90.0, Eigen::Vector3d::UnitZ()), Eigen::Vector3d(2, 0, 0)}, Eigen::Vector3d(1, 0, 0)};
-  const GroundTruthSample s = interpolateGroundTruth(gt, 125);
-  EXPECT_TRUE(s.T_w_i.p.isApprox(Eigen::Vector3d(0.5, 0, 0)));
-  EXPECT_TRUE(s.v_w.isApprox(Eigen::Vector3d(0.25, 0, 0)));
-  EXPECT_NEAR(s.T_w_i.q.angularDistance(Eigen::Quaterniond::Identity()), 22.5 * kDeg, 1e-12);
-  EXPECT_EQ(interpolateGroundTruth(gt, 200).T_w_i.p, gt[1].T_w_i.p);
+  std::vector<StampedImuState> gt(2);
+  gt[0] = {100, {Pose{}, Eigen::Vector3d(0, 0, 0)}};
+  gt[1] = {200, {Pose{axisAngle(90.0, Eigen::Vector3d::UnitZ()), Eigen::Vector3d(2, 0, 0)}, Eigen::Vector3d(1, 0, 0)}};
+  const StampedImuState s = interpolateGroundTruth(gt, 125);
+  EXPECT_EQ(s.t_ns, 125);
+  EXPECT_TRUE(s.state.T_w_i.p.isApprox(Eigen::Vector3d(0.5, 0, 0)));
+  EXPECT_TRUE(s.state.v_w.isApprox(Eigen::Vector3d(0.25, 0, 0)));
+  EXPECT_NEAR(s.state.T_w_i.q.angularDistance(Eigen::Quaterniond::Identity()), 22.5 * kDeg, 1e-12);
+  EXPECT_EQ(interpolateGroundTruth(gt, 200).state.T_w_i.p, gt[1].state.T_w_i.p);
   EXPECT_THROW(interpolateGroundTruth(gt, 99), Error);
   EXPECT_THROW(interpolateGroundTruth(gt, 201), Error);
   EXPECT_THROW(interpolateGroundTruth({}, 0), Error);
@@ -445,15 +446,16 @@ TEST_F(EurocTest, ExcerptTumOverrideMatchesCsvGroundTruth) {
   }
   fs::create_directory_symlink(kExcerpt / "mav0/cam0/data", seq / "mav0/cam0/data");
   const std::vector<StampedPose> tum = io::readTumPoses((kExcerpt / "groundtruth_tum.txt").string());
-  const std::vector<GroundTruthSample> gt = groundTruthFromPoses(tum);
+  const std::vector<StampedImuState> gt = groundTruthFromPoses(tum);
   std::ostringstream csv;
   csv << "#timestamp, p_RS_R_x [m], ...\n" << std::setprecision(17);
   for (std::size_t k = 0; k + 1 < gt.size(); ++k) {
     // Midway between the TUM samples: both readers must interpolate to agree.
-    const GroundTruthSample s = interpolateGroundTruth(gt, (gt[k].t_ns + gt[k + 1].t_ns) / 2);
-    const Pose& T = s.T_w_i;
+    const StampedImuState s = interpolateGroundTruth(gt, (gt[k].t_ns + gt[k + 1].t_ns) / 2);
+    const Pose& T = s.state.T_w_i;
+    const Eigen::Vector3d& v = s.state.v_w;
     csv << s.t_ns << "," << T.p.x() << "," << T.p.y() << "," << T.p.z() << "," << T.q.w() << "," << T.q.x() << ","
-        << T.q.y() << "," << T.q.z() << "," << s.v_w.x() << "," << s.v_w.y() << "," << s.v_w.z()
+        << T.q.y() << "," << T.q.z() << "," << v.x() << "," << v.y() << "," << v.z()
         << ",-0.002,0.021,0.076,-0.01,0.1,0.08\n";
   }
   writeFile(seq / "mav0/state_groundtruth_estimate0/data.csv", csv.str());

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/core/state_interpolation.hpp"
 #include "fcvio/io/config.hpp"
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run.hpp"
@@ -60,6 +61,27 @@ TEST(RunnerApplySeed, DerivesDistinctDeterministicSeeds) {
   applySeed(b, 43);
   EXPECT_NE(a.sim.imu.seed, b.sim.imu.seed);
   EXPECT_NE(a.filter.ransac.seed, b.filter.ransac.seed);
+}
+
+// The one interpolation of ground-truth states (core/state_interpolation.hpp).
+TEST(ImuStateAt, SamplesExactlyInterpolatedBetweenAndClampedOutside) {
+  ImuState a, b;
+  a.T_w_i.q = Eigen::Quaterniond(1.0, 0.0, 0.0, 1e-9);  // not unit: a sample comes back as it is
+  b.T_w_i = Pose{Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(4, 0, 0)};
+  b.v_w = Eigen::Vector3d(2, 0, 0);
+  b.ba = Eigen::Vector3d(0.4, 0, 0);
+  b.bg = Eigen::Vector3d(0, 0.04, 0);
+  const std::vector<StampedImuState> series{{100, a}, {200, b}};
+  EXPECT_EQ(imuStateAt(series, 100).T_w_i.q.coeffs(), a.T_w_i.q.coeffs());
+  EXPECT_EQ(imuStateAt(series, 50).T_w_i.q.coeffs(), a.T_w_i.q.coeffs());
+  EXPECT_EQ(imuStateAt(series, 300).T_w_i.p, b.T_w_i.p);
+  const ImuState mid = imuStateAt(series, 125);
+  EXPECT_TRUE(mid.T_w_i.p.isApprox(Eigen::Vector3d(1, 0, 0)));
+  EXPECT_TRUE(mid.v_w.isApprox(Eigen::Vector3d(0.5, 0, 0)));
+  EXPECT_TRUE(mid.ba.isApprox(Eigen::Vector3d(0.1, 0, 0)));
+  EXPECT_TRUE(mid.bg.isApprox(Eigen::Vector3d(0, 0.01, 0)));
+  EXPECT_NEAR(mid.T_w_i.q.angularDistance(Eigen::Quaterniond::Identity()), 0.1, 1e-8);
+  EXPECT_THROW(imuStateAt({}, 0), Error);
 }
 
 TEST(RunSimulated, RecordsEveryFrameAgainstTheGroundTruth) {

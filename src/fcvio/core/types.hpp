@@ -69,4 +69,19 @@ struct StampedPose {
   Pose pose;
 };
 
+/// The IMU's state at one time, world frame: a ground-truth sample, the
+/// filter's initial state, an interpolated truth. Biases are zero when unknown.
+struct ImuState {
+  Pose T_w_i;
+  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();  ///< velocity of the IMU origin, m/s
+  Eigen::Vector3d ba = Eigen::Vector3d::Zero();   ///< accelerometer bias, m/s^2
+  Eigen::Vector3d bg = Eigen::Vector3d::Zero();   ///< gyroscope bias, rad/s
+};
+
+/// An ImuState with its time (ground truth series).
+struct StampedImuState {
+  TimestampNs t_ns = 0;
+  ImuState state;
+};
+
 }  // namespace fcvio

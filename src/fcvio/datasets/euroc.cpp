@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/core/state_interpolation.hpp"
 #include "fcvio/io/format.hpp"
 #include "fcvio/io/text_file.hpp"
 #include "fcvio/io/trajectory_io.hpp"
@@ -174,15 +175,15 @@ std::vector<ImuSample> parseEurocImuCsv(const std::string& text, const std::stri
   return imu;
 }
 
-std::vector<GroundTruthSample> readEurocGroundTruthCsv(const std::string& path) {
+std::vector<StampedImuState> readEurocGroundTruthCsv(const std::string& path) {
   return parseEurocGroundTruthCsv(io::readTextFile(path), path);
 }
 
-std::vector<GroundTruthSample> parseEurocGroundTruthCsv(const std::string& text, const std::string& path) {
-  std::vector<GroundTruthSample> gt;
+std::vector<StampedImuState> parseEurocGroundTruthCsv(const std::string& text, const std::string& path) {
+  std::vector<StampedImuState> gt;
   forEachCsvRow(text, path, 17, "timestamp, p_RS_R xyz, q_RS_R wxyz, v_RS_R xyz, b_w xyz, b_a xyz",
                 [&](std::size_t line, const auto& cells) {
-                  GroundTruthSample s;
+                  StampedImuState s;
                   s.t_ns = parseTimestamp(cells[0], path, line);
                   double v[16];
                   for (std::size_t c = 1; c < 17; ++c) v[c - 1] = parseFinite(cells[c], path, line, c);
@@ -190,9 +191,9 @@ std::vector<GroundTruthSample> parseEurocGroundTruthCsv(const std::string& text,
                   if (std::abs(q.norm() - 1.0) > 1e-3) {
                     failAt(path, line, "quaternion q_RS_R is not unit (norm " + fmt(q.norm(), 6) + ")");
                   }
-                  s.T_w_i.p = Eigen::Vector3d(v[0], v[1], v[2]);
-                  s.T_w_i.q = q.normalized();
-                  s.v_w = Eigen::Vector3d(v[7], v[8], v[9]);
+                  s.state.T_w_i.p = Eigen::Vector3d(v[0], v[1], v[2]);
+                  s.state.T_w_i.q = q.normalized();
+                  s.state.v_w = Eigen::Vector3d(v[7], v[8], v[9]);
                   checkIncreasing(s.t_ns, gt.empty() ? nullptr : &gt.back().t_ns, path, line);
                   gt.push_back(s);
                 });
@@ -236,34 +237,23 @@ EurocCameraCalib parseEurocCameraYaml(const std::string& text, const std::string
   return calib;
 }
 
-std::vector<GroundTruthSample> groundTruthFromPoses(const std::vector<StampedPose>& poses) {
+std::vector<StampedImuState> groundTruthFromPoses(const std::vector<StampedPose>& poses) {
   if (poses.size() < 2) throw Error("ground truth needs at least two poses, got " + std::to_string(poses.size()));
-  std::vector<GroundTruthSample> gt(poses.size());
+  std::vector<StampedImuState> gt(poses.size());
   for (std::size_t k = 0; k < poses.size(); ++k) {
     const std::size_t a = k == 0 ? 0 : k - 1;
     const std::size_t b = k + 1 == poses.size() ? k : k + 1;
     const double dt = nsToSeconds(poses[b].t_ns - poses[a].t_ns);
-    gt[k] = {poses[k].t_ns, poses[k].pose, (poses[b].pose.p - poses[a].pose.p) / dt};
+    gt[k] = {poses[k].t_ns, {poses[k].pose, (poses[b].pose.p - poses[a].pose.p) / dt}};
   }
   return gt;
 }
 
-GroundTruthSample interpolateGroundTruth(const std::vector<GroundTruthSample>& gt, TimestampNs t_ns) {
+StampedImuState interpolateGroundTruth(const std::vector<StampedImuState>& gt, TimestampNs t_ns) {
   if (gt.empty() || t_ns < gt.front().t_ns || t_ns > gt.back().t_ns) {
     throw Error("ground truth: time " + std::to_string(t_ns) + " ns is outside the ground-truth range");
   }
-  const auto it = std::upper_bound(gt.begin(), gt.end(), t_ns,
-                                   [](TimestampNs t, const GroundTruthSample& s) { return t < s.t_ns; });
-  if (it == gt.end()) return gt.back();
-  const GroundTruthSample& s1 = *it;
-  const GroundTruthSample& s0 = *(it - 1);
-  const double a = static_cast<double>(t_ns - s0.t_ns) / static_cast<double>(s1.t_ns - s0.t_ns);
-  GroundTruthSample s;
-  s.t_ns = t_ns;
-  s.T_w_i.p = (1.0 - a) * s0.T_w_i.p + a * s1.T_w_i.p;
-  s.T_w_i.q = s0.T_w_i.q.slerp(a, s1.T_w_i.q).normalized();
-  s.v_w = (1.0 - a) * s0.v_w + a * s1.v_w;
-  return s;
+  return {t_ns, imuStateAt(gt, t_ns)};
 }
 
 GravityCheck checkGravityAlignment(const Recording& rec) {
@@ -323,7 +313,7 @@ Recording loadEuroc(const EurocOptions& options) {
   rec.T_i_c = T_B_imu.inverse() * calib.T_B_S;
 
   // 4. Ground truth as body poses T_w_B, then IMU poses T_w_i = T_w_B T_B_imu.
-  std::vector<GroundTruthSample> gt;
+  std::vector<StampedImuState> gt;
   std::string gt_source;
   const fs::path gt_csv = mav0 / "state_groundtruth_estimate0" / "data.csv";
   if (!options.groundtruth.empty()) {
@@ -337,7 +327,7 @@ Recording loadEuroc(const EurocOptions& options) {
     const fs::path gt_yaml = gt_csv.parent_path() / "sensor.yaml";
     const Pose T_B_gt = fs::exists(gt_yaml) ? readEurocSensorExtrinsics(gt_yaml.string()) : Pose{};
     const Pose T_gt_i = T_B_gt.inverse() * T_B_imu;
-    for (GroundTruthSample& s : gt) s.T_w_i = s.T_w_i * T_gt_i;
+    for (StampedImuState& s : gt) s.state.T_w_i = s.state.T_w_i * T_gt_i;
     if (!isIdentity(T_gt_i)) {
       rec.warnings.push_back(gt_source + ": ground-truth sensor is not the IMU; velocities are not "
                              "corrected for the lever arm");
@@ -360,7 +350,7 @@ Recording loadEuroc(const EurocOptions& options) {
     rec.frame_times.push_back(f.t_ns);
     rec.image_paths.push_back(image.string());
     if (!gt.empty()) {
-      const GroundTruthSample s = interpolateGroundTruth(gt, f.t_ns);
+      const ImuState s = imuStateAt(gt, f.t_ns);  // inside the range: trimmed above
       rec.gt_T_w_i.push_back({f.t_ns, s.T_w_i});
       rec.gt_v_w.push_back(s.v_w);
     }

@@ -57,18 +57,12 @@ struct EurocCameraCalib {
   double rate_hz = 0.0;            ///< 0 when the file does not give it
 };
 
-/// Ground truth at one time: body (IMU) pose and velocity in the world.
-struct GroundTruthSample {
-  TimestampNs t_ns = 0;
-  Pose T_w_i;
-  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
-};
-
 std::vector<EurocFrame> readEurocCameraCsv(const std::string& path);
 std::vector<ImuSample> readEurocImuCsv(const std::string& path);
-/// The 17-column state_groundtruth_estimate0/data.csv, taken as the body pose
-/// (T_BS of the ground-truth sensor is applied by loadEuroc, not here).
-std::vector<GroundTruthSample> readEurocGroundTruthCsv(const std::string& path);
+/// The 17-column state_groundtruth_estimate0/data.csv: body pose and velocity
+/// (T_BS of the ground-truth sensor is applied by loadEuroc, not here); the
+/// biases are left zero.
+std::vector<StampedImuState> readEurocGroundTruthCsv(const std::string& path);
 
 /// T_BS of any EuRoC sensor.yaml ("%YAML:1.0" header accepted). Rejects a
 /// matrix that is not 4x4, not a rotation (|R^T R - I| > 1e-4, det < 0) or
@@ -81,17 +75,17 @@ EurocCameraCalib readEurocCameraYaml(const std::string& path);
 // The same on a file's text; `source` (the path) names it in error messages.
 std::vector<EurocFrame> parseEurocCameraCsv(const std::string& text, const std::string& source);
 std::vector<ImuSample> parseEurocImuCsv(const std::string& text, const std::string& source);
-std::vector<GroundTruthSample> parseEurocGroundTruthCsv(const std::string& text, const std::string& source);
+std::vector<StampedImuState> parseEurocGroundTruthCsv(const std::string& text, const std::string& source);
 Pose parseEurocSensorExtrinsics(const std::string& text, const std::string& source);
 EurocCameraCalib parseEurocCameraYaml(const std::string& text, const std::string& source);
 
 /// Ground truth from poses (a TUM file): velocity by central differences
 /// (one-sided at the ends). Needs at least two poses.
-std::vector<GroundTruthSample> groundTruthFromPoses(const std::vector<StampedPose>& poses);
+std::vector<StampedImuState> groundTruthFromPoses(const std::vector<StampedPose>& poses);
 
-/// Ground truth at time t: position and velocity linear, rotation slerp.
+/// Ground truth at time t (imuStateAt, core/state_interpolation.hpp), stamped t.
 /// Throws when t is outside [front().t_ns, back().t_ns] or gt is empty.
-GroundTruthSample interpolateGroundTruth(const std::vector<GroundTruthSample>& gt, TimestampNs t_ns);
+StampedImuState interpolateGroundTruth(const std::vector<StampedImuState>& gt, TimestampNs t_ns);
 
 /// How well the world's z axis matches the gravity the IMU measures at rest.
 struct GravityCheck {

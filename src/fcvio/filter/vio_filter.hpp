@@ -29,12 +29,7 @@ struct Rig {
 };
 
 /// Initial state at the first frame (all three window poses are set to it).
-struct InitialState {
-  Pose T_w_i;
-  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
-  Eigen::Vector3d ba = Eigen::Vector3d::Zero();
-  Eigen::Vector3d bg = Eigen::Vector3d::Zero();
-};
+using InitialState = ImuState;
 
 enum class UpdateKind {
   kInitialized,   ///< first frame

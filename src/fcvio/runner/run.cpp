@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/core/state_interpolation.hpp"
 #include "fcvio/eval/kitti_odometry.hpp"
 #include "fcvio/eval/metrics.hpp"
 #include "fcvio/imu/propagation.hpp"
@@ -24,41 +25,19 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// Ground truth at one time: exact sample if present, else interpolated
-/// between the neighbours (slerp / lerp); clamped at the ends.
-struct GroundTruth {
-  Pose T_w_i;
-  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
-  Eigen::Vector3d ba = Eigen::Vector3d::Zero();
-  Eigen::Vector3d bg = Eigen::Vector3d::Zero();
-};
-
 Eigen::Vector3d entryOr(const std::vector<Eigen::Vector3d>& v, std::size_t k) {
   return k < v.size() ? v[k] : Eigen::Vector3d::Zero();
 }
 
-GroundTruth groundTruthAt(const sim::SimulatedDataset& d, TimestampNs t_ns) {
-  const auto& gt = d.gt_T_w_i;
-  if (gt.empty()) throw Error("simulated dataset has no ground truth");
-  const auto it = std::lower_bound(gt.begin(), gt.end(), t_ns,
-                                   [](const StampedPose& s, TimestampNs t) { return s.t_ns < t; });
-  const auto at = [&](std::size_t k) {
-    return GroundTruth{gt[k].pose, entryOr(d.gt_v_w, k), entryOr(d.gt_accel_bias, k),
-                       entryOr(d.gt_gyro_bias, k)};
-  };
-  if (it == gt.end()) return at(gt.size() - 1);
-  const std::size_t k = static_cast<std::size_t>(it - gt.begin());
-  if (it->t_ns == t_ns || k == 0) return at(k);
-  const GroundTruth a = at(k - 1), b = at(k);
-  const double s = static_cast<double>(t_ns - gt[k - 1].t_ns) /
-                   static_cast<double>(gt[k].t_ns - gt[k - 1].t_ns);
-  GroundTruth r;
-  r.T_w_i.q = a.T_w_i.q.slerp(s, b.T_w_i.q).normalized();
-  r.T_w_i.p = (1 - s) * a.T_w_i.p + s * b.T_w_i.p;
-  r.v_w = (1 - s) * a.v_w + s * b.v_w;
-  r.ba = (1 - s) * a.ba + s * b.ba;
-  r.bg = (1 - s) * a.bg + s * b.bg;
-  return r;
+/// The simulator's ground truth (parallel vectors) as one state series.
+std::vector<StampedImuState> groundTruthSeries(const sim::SimulatedDataset& d) {
+  std::vector<StampedImuState> series;
+  series.reserve(d.gt_T_w_i.size());
+  for (std::size_t k = 0; k < d.gt_T_w_i.size(); ++k) {
+    series.push_back({d.gt_T_w_i[k].t_ns, ImuState{d.gt_T_w_i[k].pose, entryOr(d.gt_v_w, k),
+                                                    entryOr(d.gt_accel_bias, k), entryOr(d.gt_gyro_bias, k)}});
+  }
+  return series;
 }
 
 /// Covariance of [dp1; dth1] from the 27x27 error covariance.
@@ -112,12 +91,7 @@ RunResult runSimulated(const io::Config& config_in, const RunOptions& options) {
     throw Error("simulated drive has " + std::to_string(data.frames.size()) +
                 " camera frames; at least 2 are needed (lengthen sim.trajectory.segments)");
   }
-  std::vector<FrameTruth> truth;
-  truth.reserve(data.frames.size());
-  for (const FrameObservations& f : data.frames) {
-    const GroundTruth gt = groundTruthAt(data, f.t_ns);
-    truth.push_back({gt.T_w_i, gt.v_w, gt.ba, gt.bg});
-  }
+  const std::vector<ImuState> truth = simulatedFrameTruth(data);
   if (options.dropout) {
     std::vector<FrameObservations> frames = data.frames;
     const TimestampNs t0 = frames.front().t_ns;
@@ -132,8 +106,17 @@ RunResult runSimulated(const io::Config& config_in, const RunOptions& options) {
   return result;
 }
 
+std::vector<ImuState> simulatedFrameTruth(const sim::SimulatedDataset& data) {
+  const std::vector<StampedImuState> gt = groundTruthSeries(data);
+  if (gt.empty()) throw Error("simulated dataset has no ground truth");
+  std::vector<ImuState> truth;
+  truth.reserve(data.frames.size());
+  for (const FrameObservations& f : data.frames) truth.push_back(imuStateAt(gt, f.t_ns));
+  return truth;
+}
+
 void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservations>& frames,
-                         const std::vector<ImuSample>& imu, const std::vector<FrameTruth>& truth,
+                         const std::vector<ImuSample>& imu, const std::vector<ImuState>& truth,
                          const std::function<void(const Progress&)>& progress, RunResult& result) {
   const io::Config& config = result.config;
   result.T_i_c = rig.T_i_c;
@@ -152,13 +135,8 @@ void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservat
   ImuSample held = *(next - 1);
 
   // 2. Initialise the filter and the IMU-only reference from the ground truth.
-  const FrameTruth& gt0 = truth.front();
-  filter::InitialState init;
-  init.T_w_i = gt0.T_w_i;
-  init.v_w = gt0.v_w;
-  init.ba = gt0.ba;
-  init.bg = gt0.bg;
-  imu::KinematicState dead_reckoning{gt0.T_w_i.p, gt0.v_w, gt0.T_w_i.q};
+  const ImuState& init = truth.front();
+  imu::KinematicState dead_reckoning{init.T_w_i.p, init.v_w, init.T_w_i.q};
   const Eigen::Vector3d g_w = imu::gravityWorld(config.filter.imu);
 
   const int total = static_cast<int>(frames.size());
@@ -196,7 +174,7 @@ void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservat
     t_prev = frame.t_ns;
 
     // 4. Record against the ground truth.
-    const FrameTruth& gt = truth[static_cast<std::size_t>(k)];
+    const ImuState& gt = truth[static_cast<std::size_t>(k)];
     const filter::WindowState& x = vio.state();
     rec.T_w_i_est = x.pose1();
     rec.T_w_i_gt = gt.T_w_i;

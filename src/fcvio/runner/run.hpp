@@ -14,6 +14,10 @@
 #include "fcvio/filter/vio_filter.hpp"
 #include "fcvio/io/config.hpp"
 
+namespace fcvio::sim {
+struct SimulatedDataset;
+}  // namespace fcvio::sim
+
 namespace fcvio::runner {
 
 /// Progress after each processed frame (frame 0 included).
@@ -139,20 +143,17 @@ struct RunResult {
 /// input errors, fewer than 2 frames).
 RunResult runSimulated(const io::Config& config, const RunOptions& options = {});
 
-/// Ground truth of one frame (world frame, IMU).
-struct FrameTruth {
-  Pose T_w_i;
-  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
-  Eigen::Vector3d ba = Eigen::Vector3d::Zero(), bg = Eigen::Vector3d::Zero();
-};
+/// The simulator's ground truth at each of its frames.
+std::vector<ImuState> simulatedFrameTruth(const sim::SimulatedDataset& data);
 
 /// The core shared by runSimulated and runRecording: initialises the filter
-/// from truth[0], feeds every frame with the IMU samples in (t_prev, t_k],
-/// records and evaluates into `result` (whose config is used; frames, metrics,
-/// T_i_c and timing are set). Throws fcvio::Error (fewer than 2 frames, no IMU
-/// sample at or before the first frame, filter input errors).
+/// from truth[0] (truth: the ground-truth state of each frame), feeds every
+/// frame with the IMU samples in (t_prev, t_k], records and evaluates into
+/// `result` (whose config is used; frames, metrics, T_i_c and timing are
+/// set). Throws fcvio::Error (fewer than 2 frames, no IMU sample at or before
+/// the first frame, filter input errors).
 void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservations>& frames,
-                         const std::vector<ImuSample>& imu, const std::vector<FrameTruth>& truth,
+                         const std::vector<ImuSample>& imu, const std::vector<ImuState>& truth,
                          const std::function<void(const Progress&)>& progress, RunResult& result);
 
 /// Computes the metrics of recorded frames (used by runSimulated).

@@ -132,14 +132,9 @@ RunResult runRecording(const io::Config& config_in, const datasets::Recording& r
   }
 
   // Real ground truth (zero biases: the recording has none).
-  std::vector<FrameTruth> truth;
+  std::vector<ImuState> truth;
   truth.reserve(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    FrameTruth gt;
-    gt.T_w_i = rec.gt_T_w_i[first + k].pose;
-    gt.v_w = rec.gt_v_w[first + k];
-    truth.push_back(gt);
-  }
+  for (std::size_t k = 0; k < n; ++k) truth.push_back({rec.gt_T_w_i[first + k].pose, rec.gt_v_w[first + k]});
 
   RecordingInfo info;
   info.dataset = options.dataset;
