@@ -94,6 +94,20 @@ void checkIncreasing(TimestampNs t, const TimestampNs* previous, const std::stri
   }
 }
 
+/// The rows of a CSV file whose first column is a strictly increasing
+/// timestamp: `parse(line, cells)` makes one row (with its t_ns) of each line.
+template <class Row, class ParseRow>
+std::vector<Row> parseTimedRows(const std::string& text, const std::string& path, std::size_t columns,
+                                const char* header, ParseRow parse) {
+  std::vector<Row> rows;
+  forEachCsvRow(text, path, columns, header, [&](std::size_t line, const std::vector<std::string_view>& cells) {
+    Row row = parse(line, cells);
+    checkIncreasing(row.t_ns, rows.empty() ? nullptr : &rows.back().t_ns, path, line);
+    rows.push_back(std::move(row));
+  });
+  return rows;
+}
+
 /// EuRoC's sensor.yaml files start with OpenCV's "%YAML:1.0", which is not a
 /// YAML directive; blank that line (keeping line numbers) and parse the rest.
 io::YamlSection loadSensorYaml(std::string text, const std::string& path, YAML::Node& storage) {
@@ -144,14 +158,11 @@ std::vector<EurocFrame> readEurocCameraCsv(const std::string& path) {
 }
 
 std::vector<EurocFrame> parseEurocCameraCsv(const std::string& text, const std::string& path) {
-  std::vector<EurocFrame> frames;
-  forEachCsvRow(text, path, 2, "timestamp [ns], filename", [&](std::size_t line, const auto& cells) {
+  return parseTimedRows<EurocFrame>(text, path, 2, "timestamp [ns], filename", [&](std::size_t line, const auto& cells) {
     EurocFrame f{parseTimestamp(cells[0], path, line), std::string(cells[1])};
     if (f.filename.empty()) failAt(path, line, "empty filename");
-    checkIncreasing(f.t_ns, frames.empty() ? nullptr : &frames.back().t_ns, path, line);
-    frames.push_back(std::move(f));
+    return f;
   });
-  return frames;
 }
 
 std::vector<ImuSample> readEurocImuCsv(const std::string& path) {
@@ -159,20 +170,17 @@ std::vector<ImuSample> readEurocImuCsv(const std::string& path) {
 }
 
 std::vector<ImuSample> parseEurocImuCsv(const std::string& text, const std::string& path) {
-  std::vector<ImuSample> imu;
-  forEachCsvRow(text, path, 7, "timestamp [ns], w_RS_S xyz [rad/s], a_RS_S xyz [m/s^2]",
-                [&](std::size_t line, const auto& cells) {
-                  ImuSample s;
-                  s.t_ns = parseTimestamp(cells[0], path, line);
-                  for (int j = 0; j < 3; ++j) {
-                    const auto c = static_cast<std::size_t>(j);
-                    s.gyro_i[j] = parseFinite(cells[1 + c], path, line, 1 + c);
-                    s.accel_i[j] = parseFinite(cells[4 + c], path, line, 4 + c);
-                  }
-                  checkIncreasing(s.t_ns, imu.empty() ? nullptr : &imu.back().t_ns, path, line);
-                  imu.push_back(s);
-                });
-  return imu;
+  return parseTimedRows<ImuSample>(text, path, 7, "timestamp [ns], w_RS_S xyz [rad/s], a_RS_S xyz [m/s^2]",
+                                   [&](std::size_t line, const auto& cells) {
+                                     ImuSample s;
+                                     s.t_ns = parseTimestamp(cells[0], path, line);
+                                     for (int j = 0; j < 3; ++j) {
+                                       const auto c = static_cast<std::size_t>(j);
+                                       s.gyro_i[j] = parseFinite(cells[1 + c], path, line, 1 + c);
+                                       s.accel_i[j] = parseFinite(cells[4 + c], path, line, 4 + c);
+                                     }
+                                     return s;
+                                   });
 }
 
 std::vector<StampedImuState> readEurocGroundTruthCsv(const std::string& path) {
@@ -180,24 +188,22 @@ std::vector<StampedImuState> readEurocGroundTruthCsv(const std::string& path) {
 }
 
 std::vector<StampedImuState> parseEurocGroundTruthCsv(const std::string& text, const std::string& path) {
-  std::vector<StampedImuState> gt;
-  forEachCsvRow(text, path, 17, "timestamp, p_RS_R xyz, q_RS_R wxyz, v_RS_R xyz, b_w xyz, b_a xyz",
-                [&](std::size_t line, const auto& cells) {
-                  StampedImuState s;
-                  s.t_ns = parseTimestamp(cells[0], path, line);
-                  double v[16];
-                  for (std::size_t c = 1; c < 17; ++c) v[c - 1] = parseFinite(cells[c], path, line, c);
-                  const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-                  if (std::abs(q.norm() - 1.0) > 1e-3) {
-                    failAt(path, line, "quaternion q_RS_R is not unit (norm " + fmt(q.norm(), 6) + ")");
-                  }
-                  s.state.T_w_i.p = Eigen::Vector3d(v[0], v[1], v[2]);
-                  s.state.T_w_i.q = q.normalized();
-                  s.state.v_w = Eigen::Vector3d(v[7], v[8], v[9]);
-                  checkIncreasing(s.t_ns, gt.empty() ? nullptr : &gt.back().t_ns, path, line);
-                  gt.push_back(s);
-                });
-  return gt;
+  return parseTimedRows<StampedImuState>(
+      text, path, 17, "timestamp, p_RS_R xyz, q_RS_R wxyz, v_RS_R xyz, b_w xyz, b_a xyz",
+      [&](std::size_t line, const auto& cells) {
+        StampedImuState s;
+        s.t_ns = parseTimestamp(cells[0], path, line);
+        double v[16];
+        for (std::size_t c = 1; c < 17; ++c) v[c - 1] = parseFinite(cells[c], path, line, c);
+        const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+        if (std::abs(q.norm() - 1.0) > 1e-3) {
+          failAt(path, line, "quaternion q_RS_R is not unit (norm " + fmt(q.norm(), 6) + ")");
+        }
+        s.state.T_w_i.p = Eigen::Vector3d(v[0], v[1], v[2]);
+        s.state.T_w_i.q = q.normalized();
+        s.state.v_w = Eigen::Vector3d(v[7], v[8], v[9]);
+        return s;
+      });
 }
 
 Pose readEurocSensorExtrinsics(const std::string& path) {
@@ -368,12 +374,7 @@ Recording loadEuroc(const EurocOptions& options) {
     rec.warnings.push_back(imu_csv + ": the IMU does not cover every camera frame");
   }
   if (calib.rate_hz > 0.0 && rec.frame_times.size() > 2) {
-    std::vector<TimestampNs> dt;
-    for (std::size_t k = 1; k < rec.frame_times.size(); ++k) {
-      dt.push_back(rec.frame_times[k] - rec.frame_times[k - 1]);
-    }
-    std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-    const double rate = 1.0 / nsToSeconds(dt[dt.size() / 2]);
+    const double rate = 1.0 / medianSpacingSeconds(rec.frame_times);
     if (std::abs(rate / calib.rate_hz - 1.0) > 0.1) {
       rec.warnings.push_back(cam_csv + ": frame rate " + fmt(rate, 2) + " Hz differs from rate_hz " +
                              fmt(calib.rate_hz, 2) + " in sensor.yaml");

@@ -42,4 +42,8 @@ struct Recording {
   double accel_bias_hint_mps2 = 0.0;
 };
 
+/// Median spacing of increasing times (camera frames, IMU samples), s; 0 with
+/// fewer than two.
+double medianSpacingSeconds(const std::vector<TimestampNs>& times);
+
 }  // namespace fcvio::datasets

@@ -65,13 +65,11 @@ std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec,
 }
 
 /// Median spacing of the IMU samples, s (0 with fewer than two samples).
-double medianPeriodSeconds(const std::vector<ImuSample>& imu) {
-  if (imu.size() < 2) return 0.0;
-  std::vector<TimestampNs> dt;
-  dt.reserve(imu.size() - 1);
-  for (std::size_t k = 1; k < imu.size(); ++k) dt.push_back(imu[k].t_ns - imu[k - 1].t_ns);
-  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-  return nsToSeconds(dt[dt.size() / 2]);
+double medianImuPeriodSeconds(const std::vector<ImuSample>& imu) {
+  std::vector<TimestampNs> times;
+  times.reserve(imu.size());
+  for (const ImuSample& s : imu) times.push_back(s.t_ns);
+  return datasets::medianSpacingSeconds(times);
 }
 
 }  // namespace
@@ -159,7 +157,7 @@ RunResult runRecording(const io::Config& config_in, const datasets::Recording& r
   // config.yaml keeps the configured values: re-running it does the same.
   const io::Config configured = config;
   if (noise.enabled) {
-    const double dt = medianPeriodSeconds(rec.imu);
+    const double dt = medianImuPeriodSeconds(rec.imu);
     auto& fi = config.filter.imu;
     fi.accel_noise_density = std::hypot(fi.accel_noise_density, noise.accel_sigma_mps2 * std::sqrt(dt));
     fi.gyro_noise_density =
