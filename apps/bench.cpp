@@ -46,6 +46,7 @@ std::string stripSuffix(std::string d) {
 }
 
 std::string num(double v) { return std::isfinite(v) ? io::formatDouble(v) : std::string(); }
+std::string num(int v) { return std::to_string(v); }
 
 std::string csvText(const std::string& s) {
   if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
@@ -135,38 +136,17 @@ std::vector<std::string> resolveDrives(const std::string& root, const std::strin
 }
 
 std::string benchCsv(const std::vector<BenchRow>& rows, bool with_seconds) {
-  std::string out =
-      "drive,method,run,status,error,frames,path_length_m,paper_100m_pairs,paper_100m_trans_pct,"
-      "paper_100m_rot_deg_per_m,kitti_devkit_pairs,kitti_devkit_trans_pct,"
-      "kitti_devkit_rot_deg_per_m,segment_100m_pairs,segment_100m_trans_pct,"
-      "segment_100m_rot_deg_per_m,ate_rmse_m,ate_sim3_rmse_m,sim3_scale,final_drift_pct,"
-      "end_error_m,rotation_error_end_deg,rpe_trans_rmse_m,rpe_rot_rmse_deg,speed_err_rms_mps,"
-      "speed_err_max_mps,nees_pose_mean,imu_only_final_drift_pct,imu_only_end_error_m,"
-      "frames_vision,frames_standstill,frames_coasted,frames_rejected";
+  std::string out = "drive,method,run,status,error";
+  const runner::RunMetrics header;
+  runner::forEachMetric(header, [&out](const char* key, const auto&) { out += std::string(",") + key; });
   out += with_seconds ? ",seconds\n" : "\n";
   for (const BenchRow& r : rows) {
     out += r.drive + ',' + r.method + ',' + std::to_string(r.run) + ',' + (r.ok ? "ok" : "failed") +
            ',' + csvText(r.error);
     if (r.ok) {
-      const runner::RunMetrics& m = r.metrics;
-      for (const double v : {static_cast<double>(m.frames), m.path_length_m,
-                             static_cast<double>(m.paper100_pairs), m.paper100_trans_pct,
-                             m.paper100_rot_deg_per_m, static_cast<double>(m.devkit_pairs),
-                             m.devkit_trans_pct, m.devkit_rot_deg_per_m,
-                             static_cast<double>(m.segment_pairs), m.segment_trans_pct,
-                             m.segment_rot_deg_per_m, m.ate_rmse_m, m.ate_sim3_rmse_m,
-                             m.sim3_scale, m.final_drift_pct, m.end_error_m,
-                             m.rotation_error_end_deg, m.rpe_trans_rmse_m, m.rpe_rot_rmse_deg,
-                             m.speed_err_rms_mps, m.speed_err_max_mps, m.nees_pose_mean,
-                             m.imu_only_final_drift_pct, m.imu_only_end_error_m,
-                             static_cast<double>(m.frames_vision),
-                             static_cast<double>(m.frames_standstill),
-                             static_cast<double>(m.frames_coasted),
-                             static_cast<double>(m.frames_rejected)}) {
-        out += ',' + num(v);
-      }
+      runner::forEachMetric(r.metrics, [&out](const char*, const auto& value) { out += ',' + num(value); });
     } else {
-      out += std::string(28, ',');
+      out += std::string(runner::kRunMetricCount, ',');
     }
     if (with_seconds) out += ',' + num(r.seconds);
     out += '\n';

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string_view>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "fcvio/core/error.hpp"
@@ -14,55 +16,28 @@ namespace fcvio::app {
 namespace {
 
 namespace fs = std::filesystem;
-using runner::RunMetrics;
 
-/// Every field of RunMetrics, by name (the JSON keys of a persisted row).
-/// tests/robustness checks sizeof(RunMetrics) to catch a field added later.
-struct DoubleField {
-  const char* name;
-  double RunMetrics::*member;
-};
-struct IntField {
-  const char* name;
-  int RunMetrics::*member;
-};
-constexpr IntField kIntFields[] = {
-    {"frames", &RunMetrics::frames},
-    {"segment_pairs", &RunMetrics::segment_pairs},
-    {"paper100_pairs", &RunMetrics::paper100_pairs},
-    {"devkit_pairs", &RunMetrics::devkit_pairs},
-    {"frames_vision", &RunMetrics::frames_vision},
-    {"frames_standstill", &RunMetrics::frames_standstill},
-    {"frames_coasted", &RunMetrics::frames_coasted},
-    {"frames_rejected", &RunMetrics::frames_rejected}};
-constexpr DoubleField kDoubleFields[] = {
-    {"duration_s", &RunMetrics::duration_s},
-    {"path_length_m", &RunMetrics::path_length_m},
-    {"ate_rmse_m", &RunMetrics::ate_rmse_m},
-    {"ate_rmse_unaligned_m", &RunMetrics::ate_rmse_unaligned_m},
-    {"ate_sim3_rmse_m", &RunMetrics::ate_sim3_rmse_m},
-    {"sim3_scale", &RunMetrics::sim3_scale},
-    {"final_drift_pct", &RunMetrics::final_drift_pct},
-    {"end_error_m", &RunMetrics::end_error_m},
-    {"rotation_error_end_deg", &RunMetrics::rotation_error_end_deg},
-    {"rpe_trans_rmse_m", &RunMetrics::rpe_trans_rmse_m},
-    {"rpe_rot_rmse_deg", &RunMetrics::rpe_rot_rmse_deg},
-    {"segment_trans_pct", &RunMetrics::segment_trans_pct},
-    {"segment_rot_deg_per_m", &RunMetrics::segment_rot_deg_per_m},
-    {"paper100_trans_pct", &RunMetrics::paper100_trans_pct},
-    {"paper100_rot_deg_per_m", &RunMetrics::paper100_rot_deg_per_m},
-    {"devkit_trans_pct", &RunMetrics::devkit_trans_pct},
-    {"devkit_rot_deg_per_m", &RunMetrics::devkit_rot_deg_per_m},
-    {"speed_err_rms_mps", &RunMetrics::speed_err_rms_mps},
-    {"speed_err_max_mps", &RunMetrics::speed_err_max_mps},
-    {"speed_err_final_mps", &RunMetrics::speed_err_final_mps},
-    {"pos_err_max_m", &RunMetrics::pos_err_max_m},
-    {"pos_err_final_m", &RunMetrics::pos_err_final_m},
-    {"nees_pose_mean", &RunMetrics::nees_pose_mean},
-    {"nees_pose_frac_chi2_95", &RunMetrics::nees_pose_frac_chi2_95},
-    {"imu_only_final_drift_pct", &RunMetrics::imu_only_final_drift_pct},
-    {"imu_only_end_error_m", &RunMetrics::imu_only_end_error_m},
-    {"imu_only_ate_rmse_unaligned_m", &RunMetrics::imu_only_ate_rmse_unaligned_m}};
+/// Rows persisted before the bench took forEachMetric's keys spelled these
+/// metrics by their member names; --resume still reads them.
+constexpr std::pair<const char*, const char*> kLegacyMetricKeys[] = {
+    {"segment_100m_pairs", "segment_pairs"},
+    {"segment_100m_trans_pct", "segment_trans_pct"},
+    {"segment_100m_rot_deg_per_m", "segment_rot_deg_per_m"},
+    {"paper_100m_pairs", "paper100_pairs"},
+    {"paper_100m_trans_pct", "paper100_trans_pct"},
+    {"paper_100m_rot_deg_per_m", "paper100_rot_deg_per_m"},
+    {"kitti_devkit_pairs", "devkit_pairs"},
+    {"kitti_devkit_trans_pct", "devkit_trans_pct"},
+    {"kitti_devkit_rot_deg_per_m", "devkit_rot_deg_per_m"}};
+
+/// The value of `key` in a persisted row's metrics, under its legacy key if need be.
+const nlohmann::json& metricEntry(const nlohmann::json& metrics, const char* key) {
+  if (metrics.contains(key)) return metrics.at(key);
+  for (const auto& [current, legacy] : kLegacyMetricKeys) {
+    if (std::string_view(current) == key && metrics.contains(legacy)) return metrics.at(legacy);
+  }
+  return metrics.at(key);  // throws: the row is unreadable
+}
 
 /// Finite numbers as JSON numbers (nlohmann writes them in round-trip form);
 /// NaN and infinities, which JSON lacks, as strings.
@@ -70,6 +45,7 @@ nlohmann::json exactNumber(double v) {
   if (std::isfinite(v)) return v;
   return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
 }
+nlohmann::json exactNumber(int v) { return v; }
 
 double numberFrom(const nlohmann::json& j) {
   if (j.is_number()) return j.get<double>();
@@ -79,6 +55,9 @@ double numberFrom(const nlohmann::json& j) {
   if (s == "-inf") return -HUGE_VAL;
   throw Error("not a number: '" + s + "'");
 }
+
+void readNumber(const nlohmann::json& j, double& v) { v = numberFrom(j); }
+void readNumber(const nlohmann::json& j, int& v) { v = j.get<int>(); }
 
 /// A file name from drive, method and run: characters other than [A-Za-z0-9_-] become '_'.
 std::string fileNameOf(const BenchRow& key) {
@@ -114,8 +93,7 @@ std::string benchRowJson(const BenchRow& row, const std::string& fingerprint) {
   j["error"] = row.error;
   j["seconds"] = exactNumber(row.seconds);
   nlohmann::json& m = j["metrics"];
-  for (const IntField& f : kIntFields) m[f.name] = row.metrics.*f.member;
-  for (const DoubleField& f : kDoubleFields) m[f.name] = exactNumber(row.metrics.*f.member);
+  runner::forEachMetric(row.metrics, [&m](const char* key, const auto& value) { m[key] = exactNumber(value); });
   return j.dump(2) + "\n";
 }
 
@@ -133,8 +111,7 @@ std::optional<BenchRow> parseBenchRowJson(const std::string& text, const std::st
     row.error = j.at("error").get<std::string>();
     row.seconds = numberFrom(j.at("seconds"));
     const nlohmann::json& m = j.at("metrics");
-    for (const IntField& f : kIntFields) row.metrics.*f.member = m.at(f.name).get<int>();
-    for (const DoubleField& f : kDoubleFields) row.metrics.*f.member = numberFrom(m.at(f.name));
+    runner::forEachMetric(row.metrics, [&m](const char* key, auto& value) { readNumber(metricEntry(m, key), value); });
     return row;
   } catch (const std::exception&) {
     return std::nullopt;  // unreadable or from another version: the task runs again

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "bench.hpp"
 #include "bench_resume.hpp"
@@ -65,9 +66,27 @@ TEST(BenchResume, RowJsonRoundTripsExactly) {
   EXPECT_EQ(benchCsv({*back}), benchCsv({row}));
   EXPECT_FALSE(parseBenchRowJson(benchRowJson(row, "fp"), "other", row).has_value());
   EXPECT_FALSE(parseBenchRowJson("{ truncated", "fp", row).has_value());
-  // Every RunMetrics field must be in bench_resume.cpp's field tables; this
-  // size changes when a field is added (then add it there and update it here).
-  EXPECT_EQ(sizeof(runner::RunMetrics), 264u);
+}
+
+// A row persisted before the keys were unified (member names such as
+// paper100_pairs) is still resumed, with the same numbers.
+TEST(BenchResume, RowsWithTheOldMetricKeysAreRead) {
+  BenchRow row{"sim", "fcvio", 1, true, "", {}, 0.5};
+  row.metrics.paper100_pairs = 7;
+  row.metrics.paper100_trans_pct = 1.25;
+  row.metrics.devkit_rot_deg_per_m = 0.1 + 0.2;
+  row.metrics.segment_pairs = 3;
+  std::string text = benchRowJson(row, "fp");
+  for (const auto& [now, before] : {std::pair{"paper_100m_", "paper100_"}, std::pair{"kitti_devkit_", "devkit_"},
+                                    std::pair{"segment_100m_", "segment_"}}) {
+    for (std::size_t at = text.find(now); at != std::string::npos; at = text.find(now, at)) {
+      text.replace(at, std::string(now).size(), before);
+    }
+  }
+  ASSERT_EQ(text.find("paper_100m_"), std::string::npos) << text;
+  const std::optional<BenchRow> back = parseBenchRowJson(text, "fp", row);
+  ASSERT_TRUE(back.has_value()) << text;
+  EXPECT_EQ(benchCsv({*back}), benchCsv({row}));
 }
 
 TEST(BenchResume, PreSeededPartialBenchResumesToTheSameTables) {

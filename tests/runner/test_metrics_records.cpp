@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "fcvio/core/error.hpp"
@@ -74,6 +75,25 @@ TEST(RunnerFormatting, CsvQuotesNotesAndJsonWritesNullForNan) {
   const auto j = nlohmann::json::parse(metricsJson(r));
   EXPECT_TRUE(j["final_drift_pct"].is_null());
   EXPECT_EQ(j["frames"].get<int>(), 101);
+}
+
+// forEachMetric is the one listing of the fields (run_metrics.hpp checks the
+// count at compile time): each member once, each key once, all in metrics.json.
+TEST(RunMetricsListing, EveryFieldOnceUnderAUniqueKey) {
+  RunMetrics m;
+  std::set<const void*> members;
+  std::set<std::string> keys;
+  forEachMetric(m, [&](const char* key, auto& value) {
+    EXPECT_TRUE(members.insert(&value).second) << key << ": a member listed twice";
+    EXPECT_TRUE(keys.insert(key).second) << key << ": a key listed twice";
+  });
+  EXPECT_EQ(members.size(), kRunMetricCount);
+  RunResult r;
+  r.frames = straightRecords(0.0);
+  r.metrics = computeMetrics(r.frames);
+  const auto j = nlohmann::json::parse(metricsJson(r));
+  for (const std::string& key : keys) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["segment_100m_pairs"].get<int>(), r.metrics.segment_pairs);
 }
 
 }  // namespace

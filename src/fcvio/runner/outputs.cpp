@@ -41,6 +41,8 @@ std::string csvHeader(const std::vector<std::string>& columns) {
 
 /// JSON number, or null when not finite (JSON has no NaN).
 nlohmann::json jsonNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json jsonValue(double v) { return jsonNumber(v); }
+nlohmann::json jsonValue(int v) { return v; }
 
 }  // namespace
 
@@ -118,41 +120,7 @@ std::string metricsJson(const RunResult& result) {
                 {"sim.traffic", c.sim.traffic.seed},       {"sim.bucketing", c.sim.bucketing.seed},
                 {"filter.ransac", c.filter.ransac.seed}};
   j["trajectory_frame"] = "cam0 poses in the first ground-truth camera frame";
-  j["frames"] = m.frames;
-  j["duration_s"] = jsonNumber(m.duration_s);
-  j["path_length_m"] = jsonNumber(m.path_length_m);
-  j["ate_rmse_m"] = jsonNumber(m.ate_rmse_m);
-  j["ate_rmse_unaligned_m"] = jsonNumber(m.ate_rmse_unaligned_m);
-  j["ate_sim3_rmse_m"] = jsonNumber(m.ate_sim3_rmse_m);
-  j["sim3_scale"] = jsonNumber(m.sim3_scale);
-  j["final_drift_pct"] = jsonNumber(m.final_drift_pct);
-  j["end_error_m"] = jsonNumber(m.end_error_m);
-  j["rotation_error_end_deg"] = jsonNumber(m.rotation_error_end_deg);
-  j["rpe_trans_rmse_m"] = jsonNumber(m.rpe_trans_rmse_m);
-  j["rpe_rot_rmse_deg"] = jsonNumber(m.rpe_rot_rmse_deg);
-  j["segment_100m_pairs"] = m.segment_pairs;
-  j["segment_100m_trans_pct"] = jsonNumber(m.segment_trans_pct);
-  j["segment_100m_rot_deg_per_m"] = jsonNumber(m.segment_rot_deg_per_m);
-  j["paper_100m_pairs"] = m.paper100_pairs;
-  j["paper_100m_trans_pct"] = jsonNumber(m.paper100_trans_pct);
-  j["paper_100m_rot_deg_per_m"] = jsonNumber(m.paper100_rot_deg_per_m);
-  j["kitti_devkit_pairs"] = m.devkit_pairs;
-  j["kitti_devkit_trans_pct"] = jsonNumber(m.devkit_trans_pct);
-  j["kitti_devkit_rot_deg_per_m"] = jsonNumber(m.devkit_rot_deg_per_m);
-  j["speed_err_rms_mps"] = jsonNumber(m.speed_err_rms_mps);
-  j["speed_err_max_mps"] = jsonNumber(m.speed_err_max_mps);
-  j["speed_err_final_mps"] = jsonNumber(m.speed_err_final_mps);
-  j["pos_err_max_m"] = jsonNumber(m.pos_err_max_m);
-  j["pos_err_final_m"] = jsonNumber(m.pos_err_final_m);
-  j["nees_pose_mean"] = jsonNumber(m.nees_pose_mean);
-  j["nees_pose_frac_chi2_95"] = jsonNumber(m.nees_pose_frac_chi2_95);
-  j["imu_only_final_drift_pct"] = jsonNumber(m.imu_only_final_drift_pct);
-  j["imu_only_end_error_m"] = jsonNumber(m.imu_only_end_error_m);
-  j["imu_only_ate_rmse_unaligned_m"] = jsonNumber(m.imu_only_ate_rmse_unaligned_m);
-  j["frames_vision"] = m.frames_vision;
-  j["frames_standstill"] = m.frames_standstill;
-  j["frames_coasted"] = m.frames_coasted;
-  j["frames_rejected"] = m.frames_rejected;
+  forEachMetric(m, [&j](const char* key, const auto& value) { j[key] = jsonValue(value); });
   j["wall_time_s"] = jsonNumber(result.wall_time_s);
   j["sim_wall_time_s"] = jsonNumber(result.sim_wall_time_s);
   j["ms_per_frame"] = jsonNumber(result.ms_per_frame);

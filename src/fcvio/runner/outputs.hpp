@@ -62,21 +62,12 @@ std::string featuresCsv(const RunResult& result);
 std::string framesCsv(const RunResult& result);
 
 /// metrics.json content (pretty-printed, keys sorted). Keys: fcvio_version,
-/// seed (the override or null), seeds (every stream), frames, duration_s,
-/// path_length_m, ate_rmse_m, ate_rmse_unaligned_m, ate_sim3_rmse_m,
-/// sim3_scale, final_drift_pct, end_error_m, rotation_error_end_deg,
-/// rpe_trans_rmse_m, rpe_rot_rmse_deg, segment_100m_pairs,
-/// segment_100m_trans_pct, segment_100m_rot_deg_per_m, paper_100m_pairs,
-/// paper_100m_trans_pct, paper_100m_rot_deg_per_m (eval::kittiOdometryError,
-/// SegmentProtocol::paper100m), kitti_devkit_pairs, kitti_devkit_trans_pct,
-/// kitti_devkit_rot_deg_per_m (SegmentProtocol::kittiDevkit), speed_err_rms_mps,
-/// speed_err_max_mps, speed_err_final_mps, pos_err_max_m, pos_err_final_m,
-/// nees_pose_mean, nees_pose_frac_chi2_95, imu_only_final_drift_pct,
-/// imu_only_end_error_m, imu_only_ate_rmse_unaligned_m, frames_vision,
-/// frames_standstill, frames_coasted, frames_rejected, wall_time_s,
-/// sim_wall_time_s, ms_per_frame, realtime_factor, trajectory_frame; for a
+/// seed (the override or null), seeds (every stream), trajectory_frame, every
+/// RunMetrics field under its forEachMetric key (runner/run_metrics.hpp),
+/// wall_time_s, sim_wall_time_s, ms_per_frame, realtime_factor; for a
 /// recorded dataset (result.recording) also dataset, recording, method,
-/// features, run, run_seed, first_frame, initialization, imu_noise, warnings.
+/// features, run, run_seed, first_frame, initialization, imu_noise,
+/// filter_imu_noise_density, filter_bias_prior_sigma, warnings.
 /// Non-finite numbers are written as null.
 std::string metricsJson(const RunResult& result);
 

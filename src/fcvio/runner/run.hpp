@@ -13,6 +13,7 @@
 #include "fcvio/core/types.hpp"
 #include "fcvio/filter/vio_filter.hpp"
 #include "fcvio/io/config.hpp"
+#include "fcvio/runner/run_metrics.hpp"
 
 namespace fcvio::sim {
 struct SimulatedDataset;
@@ -65,41 +66,6 @@ struct FrameRecord {
   /// NEES of the newest pose [dp; dth], dp = p_gt - p_est, dth = Log(q_est^-1 q_gt),
   /// with the covariance blocks p1 (0..2) and th1 (6..8). E = 6 when consistent.
   double nees_pose = 0;
-};
-
-/// Summary numbers. Trajectory metrics (the IMU-only ones too) are on the camera
-/// (cam0) poses, the trajectory the output files hold; NaN where undefined
-/// (zero path length, no valid NEES).
-struct RunMetrics {
-  int frames = 0;
-  double duration_s = 0;              ///< t_last - t_first of the frames
-  double path_length_m = 0;           ///< ground-truth camera path length
-  double ate_rmse_m = 0;              ///< ATE RMSE after SE(3) alignment
-  double ate_rmse_unaligned_m = 0;    ///< ATE RMSE with no alignment (both start at the same pose)
-  double ate_sim3_rmse_m = 0;         ///< ATE RMSE after Sim(3) alignment
-  double sim3_scale = 1;              ///< the Sim(3) scale
-  double final_drift_pct = 0;         ///< 100 |p_est_end - p_gt_end| / path length
-  double end_error_m = 0;             ///< |p_est_end - p_gt_end|
-  double rotation_error_end_deg = 0;  ///< |Log(q_est_end^-1 q_gt_end)|
-  double rpe_trans_rmse_m = 0;        ///< RPE over 1 frame, translation RMSE
-  double rpe_rot_rmse_deg = 0;        ///< RPE over 1 frame, rotation RMSE
-  int segment_pairs = 0;              ///< 100 m segments evaluated (0: path too short)
-  double segment_trans_pct = 0;       ///< mean translation error over 100 m segments, %
-  double segment_rot_deg_per_m = 0;   ///< mean rotation error over 100 m segments, deg/m
-  /// The paper's protocol on eval::kittiOdometryError: 100 m from every frame (double).
-  int paper100_pairs = 0;
-  double paper100_trans_pct = 0, paper100_rot_deg_per_m = 0;  ///< NaN when no pair
-  /// The KITTI devkit protocol: 100..800 m, every 10th frame, float as the devkit.
-  int devkit_pairs = 0;
-  double devkit_trans_pct = 0, devkit_rot_deg_per_m = 0;      ///< NaN when no pair
-  double speed_err_rms_mps = 0, speed_err_max_mps = 0, speed_err_final_mps = 0;
-  double pos_err_max_m = 0, pos_err_final_m = 0;  ///< IMU position error, unaligned
-  double nees_pose_mean = 0;          ///< mean NEES over frames 1.. (6 when consistent)
-  double nees_pose_frac_chi2_95 = 0;  ///< fraction of frames with NEES under 12.592 (chi2 6 dof, 95 %)
-  double imu_only_final_drift_pct = 0;
-  double imu_only_end_error_m = 0;
-  double imu_only_ate_rmse_unaligned_m = 0;
-  int frames_vision = 0, frames_standstill = 0, frames_coasted = 0, frames_rejected = 0;
 };
 
 /// What a run on a recorded dataset adds to metrics.json (runner/run_recording.hpp).
