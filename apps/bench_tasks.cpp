@@ -76,13 +76,15 @@ std::string taskFingerprint(const BenchArgs& args, const BenchRow& row, const st
 
 std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::string>& drives,
                                const std::vector<std::string>& methods) {
-  io::Config base = args.config_path.empty() ? io::defaultConfig() : io::loadConfig(args.config_path);
+  const RecordingConfig given = loadRecordingConfig(args.config_path);
+  const io::Config& base = given.config;
   std::vector<io::Config> configs;
   std::vector<std::string> config_hashes;
   for (const std::string& m : methods) {
     configs.push_back(base);
     runner::applyMethod(configs.back(), m);  // unknown names fail before any work
-    config_hashes.push_back(fnv1aHex(io::dumpConfig(configs.back())));
+    // An effective config runs without the recording adjustments: another result.
+    config_hashes.push_back(fnv1aHex(io::dumpConfig(configs.back())) + (given.is_effective ? "+effective" : ""));
   }
   if (args.features != "sim" && args.features != "images") {
     throw Error("unknown --features '" + args.features + "'; known: sim, images");
@@ -124,6 +126,7 @@ std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::str
     o.method = methods[m];
     o.features = args.features;
     o.run = row.run;
+    o.config_is_effective = given.is_effective;
     return runner::runRecording(configs[m], *drive.rec, o).metrics;
   };
   const auto runSim = [&](const BenchRow& row, std::size_t m) {

@@ -136,8 +136,11 @@ constexpr const char* kFooter = R"(Output files (written into --out DIR, created
   metrics.json  ate_rmse_m, final_drift_pct, end_error_m, path_length_m,
                 rotation_error_end_deg, speed_err_rms_mps, imu_only_final_drift_pct,
                 nees_pose_mean, frames, wall_time_s, ms_per_frame, seed, fcvio_version, ...
-  config.yaml   the effective config (seeds applied); `fcvio run --dataset sim
-                --config DIR/config.yaml` repeats the run bit for bit
+  config.yaml   the effective config (seeds applied; on recorded data also the
+                recording's rig and filter adjustments, listed in its header);
+                `fcvio run --dataset sim --config DIR/config.yaml` (or the same
+                recorded-data options with --config DIR/config.yaml) repeats the
+                run bit for bit
   figures/, report.html  figures (PNG and SVG) and the HTML report (`fcvio report DIR`;
                 skipped with --no-report)
 Runs are deterministic for a given config and seed.

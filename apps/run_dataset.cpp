@@ -21,6 +21,12 @@ bool isRecordedDataset(const std::string& dataset) {
   return dataset == "kitti" || dataset == "euroc";
 }
 
+RecordingConfig loadRecordingConfig(const std::string& path) {
+  if (path.empty()) return {io::defaultConfig(), false};
+  const std::string text = io::readTextFile(path);
+  return {io::parseConfig(text, path), runner::isEffectiveRecordingConfig(text)};
+}
+
 void addRunRecordingOptions(CLI::App* cmd, RunRecordingArgs& args) {
   cmd->add_option("--path", args.path,
                   "Recorded dataset: KITTI raw root (holds <date>/) or EuRoC sequence folder "
@@ -70,7 +76,8 @@ datasets::Recording loadRecording(const std::string& dataset, const std::string&
 }
 
 int runRecordingCommand(const RunRecordingArgs& args) {
-  io::Config base = args.config_path.empty() ? io::defaultConfig() : io::loadConfig(args.config_path);
+  const RecordingConfig loaded = loadRecordingConfig(args.config_path);
+  io::Config base = loaded.config;
   runner::applyMethod(base, args.method);
   if (args.features != "sim" && args.features != "images") {
     throw Error("unknown --features '" + args.features + "'; known: sim, images");
@@ -92,6 +99,7 @@ int runRecordingCommand(const RunRecordingArgs& args) {
     options.method = args.method;
     options.features = args.features;
     options.run = k;
+    options.config_is_effective = loaded.is_effective;
     runner::FrontendSummary frontend;
     if (args.features == "images") options.frontend_summary = &frontend;
     ProgressPrinter progress = ProgressPrinter::forStderr();

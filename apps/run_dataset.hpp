@@ -8,6 +8,7 @@
 #include <string>
 
 #include "fcvio/datasets/recording.hpp"
+#include "fcvio/io/config.hpp"
 
 namespace fcvio::app {
 
@@ -28,6 +29,15 @@ struct RunRecordingArgs {
 
 /// True for the datasets runRecordingCommand handles (kitti, euroc).
 bool isRecordedDataset(const std::string& dataset);
+
+/// The config of runs on recorded data: the file at `path` (defaults when
+/// empty), and whether it is a recorded run's effective config.yaml
+/// (runner::isEffectiveRecordingConfig), whose adjustments are not applied again.
+struct RecordingConfig {
+  io::Config config;
+  bool is_effective = false;
+};
+RecordingConfig loadRecordingConfig(const std::string& path);
 
 /// Adds --path, --drive, --camera, --groundtruth, --features, --frontend, --method and
 /// --runs to `run_cmd` (dataset, config, out and quiet are the caller's).

@@ -5,11 +5,12 @@ gtest_discover_tests(test_runner)
 
 # The command-line app, run as a child process.
 add_executable(test_cli test_cli.cpp)
-target_link_libraries(test_cli PRIVATE fcvio::io GTest::gtest_main)
-target_compile_definitions(test_cli PRIVATE FCVIO_APP_PATH="$<TARGET_FILE:fcvio>")
+target_link_libraries(test_cli PRIVATE fcvio::io nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_cli PRIVATE FCVIO_APP_PATH="$<TARGET_FILE:fcvio>"
+  FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 add_dependencies(test_cli fcvio)
 fcvio_warnings(test_cli)
-gtest_discover_tests(test_cli)
+gtest_discover_tests(test_cli PROPERTIES TIMEOUT ${FCVIO_TIMEOUT_300})
 
 # Runs on recorded drives (real data under ../shared/data, skipped when absent).
 add_executable(test_recording test_recording.cpp)

@@ -4,7 +4,9 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "fcvio/io/config.hpp"
@@ -121,6 +123,45 @@ TEST(Cli, RunsAShortConfigAndWritesTheFiles) {
               fcvio::test::readFile(tmp.path() / "again" / f))
         << f;
   }
+}
+
+// A run on recorded images writes its effective config: the recording's
+// adjustments applied and marked as such. Run again with it, the run repeats
+// bit for bit, nothing applied twice (EuRoC: the injected IMU noise and the
+// bias prior of its MEMS IMU).
+TEST(Cli, RecordedImageRunRepeatsFromItsConfigBitForBit) {
+  const std::filesystem::path euroc = std::filesystem::path(FCVIO_SHARED_DATA) / "euroc" / "V1_01_easy_excerpt";
+  if (!std::filesystem::is_directory(euroc / "mav0")) {
+    GTEST_SKIP() << "no EuRoC excerpt under " << euroc.string() << " (shared data absent)";
+  }
+  const fcvio::test::TempDir tmp;
+  const std::string run = "run --dataset euroc --path '" + euroc.string() + "' --groundtruth '" +
+                          (euroc / "groundtruth_tum.txt").string() +
+                          "' --features images --frontend klt --quiet --no-report";
+  const Outcome first = runApp(tmp, run + " --out '" + tmp.str("first") + "'");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const Outcome again = runApp(tmp, run + " --config '" + tmp.str("first/config.yaml") + "' --out '" +
+                                        tmp.str("again") + "'");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  for (const char* f : {"trajectory_kitti.txt", "trajectory_tum.txt", "groundtruth_tum.txt", "imu_only_tum.txt",
+                        "frames.csv", "features.csv"}) {
+    const std::string a = fcvio::test::readFile(tmp.path() / "first" / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_EQ(a, fcvio::test::readFile(tmp.path() / "again" / f)) << f;
+  }
+  const fcvio::io::Config used = fcvio::io::loadConfig(tmp.str("first/config.yaml"));
+  EXPECT_TRUE(used == fcvio::io::loadConfig(tmp.str("again/config.yaml")));
+  // config.yaml holds what the filter ran with, not the defaults.
+  const fcvio::io::Config defaults = fcvio::io::defaultConfig();
+  EXPECT_GT(used.filter.imu.accel_noise_density, defaults.filter.imu.accel_noise_density);
+  EXPECT_GT(used.filter.imu.gyro_noise_density, defaults.filter.imu.gyro_noise_density);
+  EXPECT_EQ(used.filter.prior.gyro_bias_sigma_radps, 0.1);
+  EXPECT_EQ(used.filter.prior.accel_bias_sigma_mps2, 0.2);
+  const nlohmann::json metrics =
+      nlohmann::json::parse(fcvio::test::readFile(tmp.path() / "again" / "metrics.json"));
+  EXPECT_EQ(metrics["filter_imu_noise_density"]["accel_mps2_per_sqrt_hz"].get<double>(),
+            used.filter.imu.accel_noise_density);
+  EXPECT_EQ(metrics["filter_bias_prior_sigma"]["gyro_radps"].get<double>(), 0.1);
 }
 
 TEST(Cli, UnwritableOutputFailsBeforeRunning) {

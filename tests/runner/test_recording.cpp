@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -127,6 +128,45 @@ TEST(RunRecording, ImagesModeWithoutFramesIsAClearError) {
   EXPECT_THROW(runRecording(io::defaultConfig(), empty, o), Error);
   o.features = "sim";
   EXPECT_THROW(runRecording(io::defaultConfig(), empty, o), Error);  // no frames, no ground truth
+}
+
+// What a recording changes in the filter config, and the config.yaml that
+// records it: the values that ran and the line that stops a second application.
+TEST(RunRecording, AdjustmentsAreListedAndMarkedInConfigYaml) {
+  datasets::Recording rec;
+  rec.imu.resize(11);
+  for (std::size_t k = 0; k < rec.imu.size(); ++k) rec.imu[k].t_ns = static_cast<TimestampNs>(k) * 10'000'000;  // 100 Hz
+  rec.gyro_bias_hint_radps = 0.1;
+  io::Config config = io::defaultConfig();
+  const io::Config configured = config;
+  const std::vector<ConfigAdjustment> changed = adjustFilterToRecording(config, rec, datasets::ImuNoiseInjection{});
+  ASSERT_EQ(changed.size(), 3u);  // no accelerometer bias hint: that prior stays
+  EXPECT_EQ(changed[0].key, "filter.imu.accel_noise_density");
+  EXPECT_EQ(changed[0].configured, configured.filter.imu.accel_noise_density);
+  EXPECT_DOUBLE_EQ(changed[0].effective, std::hypot(configured.filter.imu.accel_noise_density, 0.25 * std::sqrt(0.01)));
+  EXPECT_EQ(changed[0].effective, config.filter.imu.accel_noise_density);
+  EXPECT_EQ(changed[1].key, "filter.imu.gyro_noise_density");
+  EXPECT_EQ(changed[2].key, "filter.prior.gyro_bias_sigma_radps");
+  EXPECT_EQ(config.filter.prior.gyro_bias_sigma_radps, 0.1);
+  EXPECT_EQ(config.filter.prior.accel_bias_sigma_mps2, configured.filter.prior.accel_bias_sigma_mps2);
+  // The noise rule is not idempotent: this is why an effective config is marked.
+  io::Config twice = config;
+  adjustFilterToRecording(twice, rec, datasets::ImuNoiseInjection{});
+  EXPECT_GT(twice.filter.imu.accel_noise_density, config.filter.imu.accel_noise_density);
+
+  RunResult r;
+  r.config = config;
+  EXPECT_FALSE(isEffectiveRecordingConfig(configYaml(r)));  // simulated runs: the plain dump
+  r.recording = RecordingInfo{};
+  r.recording->config_adjustments = changed;
+  const std::string yaml = configYaml(r);
+  EXPECT_TRUE(isEffectiveRecordingConfig(yaml));
+  EXPECT_NE(yaml.find("filter.prior.gyro_bias_sigma_radps: 0.002 -> 0.1, raised to"), std::string::npos) << yaml;
+  EXPECT_TRUE(io::parseConfig(yaml, "config.yaml") == config);
+  std::string crlf = yaml;
+  crlf.insert(crlf.find('\n'), "\r");
+  EXPECT_TRUE(isEffectiveRecordingConfig("# my note\n" + crlf));
+  EXPECT_FALSE(isEffectiveRecordingConfig("#" + yaml));
 }
 
 TEST(RunRecording, SeedsDependOnDriveAndRunOnly) {

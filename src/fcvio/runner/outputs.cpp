@@ -2,9 +2,11 @@
 
 #include "fcvio/runner/outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string_view>
 #include <system_error>
 
 #include "fcvio/core/error.hpp"
@@ -148,6 +150,41 @@ std::string metricsJson(const RunResult& result) {
   return j.dump(2) + "\n";
 }
 
+std::string configYaml(const RunResult& result) {
+  if (!result.recording) return io::dumpConfig(result.config);
+  const RecordingInfo& r = *result.recording;
+  std::string header = std::string(kEffectiveRecordingConfigLine) + "\n";
+  header += "# Run " + std::to_string(r.run) + " on the recording " + r.recording + ".\n"
+            "# The filter settings below are the ones that ran: a run with this file (fcvio run\n"
+            "# --dataset kitti|euroc --config) uses them as they are, as the line above tells it.\n"
+            "# Set on every run as well: the seeds (from recording and run), camera.* (the recording's\n"
+            "# rig) and, with semi-synthetic features, sim.camera.rate_hz and sim.imu.rate_hz.\n";
+  if (r.config_was_effective) {
+    header += "# Recording adjustments: none by this run (its config was already effective).\n";
+  } else if (r.config_adjustments.empty()) {
+    header += "# Recording adjustments: none were needed.\n";
+  } else {
+    header += "# Recording adjustments applied by this run (configured -> effective):\n";
+    for (const ConfigAdjustment& a : r.config_adjustments) {
+      header += "#   " + a.key + ": " + io::formatDouble(a.configured) + " -> " + io::formatDouble(a.effective) +
+                ", " + a.rule + "\n";
+    }
+  }
+  return header + "\n" + io::dumpConfig(result.config);
+}
+
+bool isEffectiveRecordingConfig(const std::string& yaml_text) {
+  const std::string_view marker(kEffectiveRecordingConfigLine);
+  for (std::size_t start = 0; start < yaml_text.size();) {
+    const std::size_t end = std::min(yaml_text.find('\n', start), yaml_text.size());
+    std::string_view line(yaml_text.data() + start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line == marker) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
 void prepareOutputDirectory(const std::string& dir) {
   if (dir.empty()) throw Error("output directory name is empty");
   std::error_code ec;
@@ -171,7 +208,7 @@ void writeRunOutputs(const std::string& dir, const RunResult& result) {
   io::writeTextAtomic((d / "frames.csv").string(), framesCsv(result));
   io::writeTextAtomic((d / "features.csv").string(), featuresCsv(result));
   io::writeTextAtomic((d / "metrics.json").string(), metricsJson(result));
-  io::writeTextAtomic((d / "config.yaml").string(), io::dumpConfig(result.config));
+  io::writeTextAtomic((d / "config.yaml").string(), configYaml(result));
 }
 
 }  // namespace fcvio::runner

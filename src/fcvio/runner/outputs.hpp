@@ -10,8 +10,10 @@
 //   frames.csv    one row per frame (framesCsv below)
 //   features.csv  one row per feature per frame (featuresCsv below)
 //   metrics.json  summary (metricsJson below)
-//   config.yaml   the effective config (seed override applied): `fcvio run
-//                 --dataset sim --config DIR/config.yaml` repeats the run
+//   config.yaml   the effective config (seed override applied; configYaml
+//                 below): `fcvio run --dataset sim --config DIR/config.yaml`
+//                 repeats the run, and so does --dataset kitti|euroc with the
+//                 recording's options for a run on a recorded dataset
 
 #include <string>
 #include <vector>
@@ -70,6 +72,21 @@ std::string framesCsv(const RunResult& result);
 /// filter_imu_noise_density, filter_bias_prior_sigma, warnings.
 /// Non-finite numbers are written as null.
 std::string metricsJson(const RunResult& result);
+
+/// config.yaml content: io::dumpConfig(result.config); for a recorded dataset
+/// (result.recording) after a header whose first line is
+/// kEffectiveRecordingConfigLine and whose comments list the adjustments of
+/// the run with their rules (runner/run_recording.hpp).
+std::string configYaml(const RunResult& result);
+
+/// The line that marks a recorded run's config.yaml: its filter settings
+/// already hold the recording's adjustments.
+inline constexpr const char* kEffectiveRecordingConfigLine =
+    "# fcvio: effective config of a run on a recorded dataset (recording adjustments applied)";
+
+/// True when one line of `yaml_text` is kEffectiveRecordingConfigLine: a run
+/// on it takes RecordingRunOptions::config_is_effective.
+bool isEffectiveRecordingConfig(const std::string& yaml_text);
 
 /// Creates `dir` (and parents) if missing; throws fcvio::Error naming the path
 /// when that fails or `dir` is not a directory. Lets the app fail before a run.

@@ -68,7 +68,16 @@ struct FrameRecord {
   double nees_pose = 0;
 };
 
-/// What a run on a recorded dataset adds to metrics.json (runner/run_recording.hpp).
+/// One change a run on a recorded dataset makes to the config's filter
+/// settings (runner/run_recording.hpp), with the rule that produced it.
+struct ConfigAdjustment {
+  std::string key;  ///< dotted config key, e.g. "filter.imu.accel_noise_density"
+  double configured = 0, effective = 0;
+  std::string rule;  ///< effective from configured, in words and numbers
+};
+
+/// What a run on a recorded dataset adds to metrics.json (runner/run_recording.hpp)
+/// and to the header of its config.yaml.
 struct RecordingInfo {
   std::string dataset;         ///< "kitti" | "euroc" | ...
   std::string recording;       ///< the recording's name
@@ -88,10 +97,15 @@ struct RecordingInfo {
   int first_frame = 0;         ///< index of the first recording frame used
   std::string initialization;
   std::vector<std::string> warnings;  ///< the reader's warnings
+  /// config.yaml only: what this run changed (RunResult::config holds the
+  /// result), and whether the config given already held them.
+  std::vector<ConfigAdjustment> config_adjustments;
+  bool config_was_effective = false;
 };
 
 struct RunResult {
-  io::Config config;                  ///< the effective config (seed applied)
+  io::Config config;                  ///< the effective config (seed applied; for a recorded dataset
+                                      ///< also its rig and adjustments): what config.yaml holds
   std::optional<std::uint64_t> seed;  ///< the --seed override, if any
   Pose T_i_c;                         ///< camera in IMU used for the camera poses
   std::vector<FrameRecord> frames;

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/io/format.hpp"
 #include "fcvio/runner/image_frames.hpp"
 #include "fcvio/sim/imu_synth.hpp"
 #include "fcvio/sim/pose_spline.hpp"
@@ -72,7 +73,41 @@ double medianImuPeriodSeconds(const std::vector<ImuSample>& imu) {
   return datasets::medianSpacingSeconds(times);
 }
 
+std::string number(double v) { return io::formatDouble(v); }
+
 }  // namespace
+
+std::vector<ConfigAdjustment> adjustFilterToRecording(io::Config& config, const datasets::Recording& rec,
+                                                      const datasets::ImuNoiseInjection& noise) {
+  std::vector<ConfigAdjustment> changed;
+  const auto set = [&changed](const char* key, double& value, double effective, const std::string& rule) {
+    if (effective != value) changed.push_back({key, value, effective, rule});
+    value = effective;
+  };
+  if (noise.enabled) {
+    const double dt = medianImuPeriodSeconds(rec.imu);
+    auto& fi = config.filter.imu;
+    const double gyro_sigma_radps = noise.gyro_sigma_dps * std::numbers::pi / 180.0;
+    const std::string period = " at the median IMU period dt = " + number(dt) + " s";
+    set("filter.imu.accel_noise_density", fi.accel_noise_density,
+        std::hypot(fi.accel_noise_density, noise.accel_sigma_mps2 * std::sqrt(dt)),
+        "sqrt(configured^2 + sigma^2 dt): the injected accelerometer noise sigma = " +
+            number(noise.accel_sigma_mps2) + " m/s^2" + period);
+    set("filter.imu.gyro_noise_density", fi.gyro_noise_density,
+        std::hypot(fi.gyro_noise_density, gyro_sigma_radps * std::sqrt(dt)),
+        "sqrt(configured^2 + sigma^2 dt): the injected gyroscope noise sigma = " + number(noise.gyro_sigma_dps) +
+            " deg/s" + period);
+  }
+  auto& prior = config.filter.prior;
+  set("filter.prior.gyro_bias_sigma_radps", prior.gyro_bias_sigma_radps,
+      std::max(prior.gyro_bias_sigma_radps, rec.gyro_bias_hint_radps),
+      "raised to the recording's gyroscope bias hint " + number(rec.gyro_bias_hint_radps) + " rad/s (its IMU class)");
+  set("filter.prior.accel_bias_sigma_mps2", prior.accel_bias_sigma_mps2,
+      std::max(prior.accel_bias_sigma_mps2, rec.accel_bias_hint_mps2),
+      "raised to the recording's accelerometer bias hint " + number(rec.accel_bias_hint_mps2) +
+          " m/s^2 (its IMU class)");
+  return changed;
+}
 
 RunResult runRecording(const io::Config& config_in, const datasets::Recording& rec,
                        const RecordingRunOptions& options) {
@@ -151,29 +186,16 @@ RunResult runRecording(const io::Config& config_in, const datasets::Recording& r
   result.recording = std::move(info);
   result.seed = seed;
 
-  // The filter is told about the noise the runner itself adds: its white
-  // densities become sqrt(configured^2 + sigma^2 dt) (dt the median IMU
-  // period), so that the default config fits a run with injected noise.
-  // config.yaml keeps the configured values: re-running it does the same.
-  const io::Config configured = config;
-  if (noise.enabled) {
-    const double dt = medianImuPeriodSeconds(rec.imu);
-    auto& fi = config.filter.imu;
-    fi.accel_noise_density = std::hypot(fi.accel_noise_density, noise.accel_sigma_mps2 * std::sqrt(dt));
-    fi.gyro_noise_density =
-        std::hypot(fi.gyro_noise_density, noise.gyro_sigma_dps * std::numbers::pi / 180.0 * std::sqrt(dt));
+  // The filter settings that ran are the ones config.yaml gets.
+  if (!options.config_is_effective) {
+    result.recording->config_adjustments = adjustFilterToRecording(config, rec, noise);
   }
-  // A bias prior tighter than the recording's IMU class allows would pin the
-  // biases near zero (datasets::Recording::gyro_bias_hint_radps).
-  auto& prior = config.filter.prior;
-  prior.gyro_bias_sigma_radps = std::max(prior.gyro_bias_sigma_radps, rec.gyro_bias_hint_radps);
-  prior.accel_bias_sigma_mps2 = std::max(prior.accel_bias_sigma_mps2, rec.accel_bias_hint_mps2);
-  result.recording->filter_gyro_bias_prior_radps = prior.gyro_bias_sigma_radps;
-  result.recording->filter_accel_bias_prior_mps2 = prior.accel_bias_sigma_mps2;
+  result.recording->config_was_effective = options.config_is_effective;
+  result.recording->filter_gyro_bias_prior_radps = config.filter.prior.gyro_bias_sigma_radps;
+  result.recording->filter_accel_bias_prior_mps2 = config.filter.prior.accel_bias_sigma_mps2;
   result.recording->filter_accel_noise_density = config.filter.imu.accel_noise_density;
   result.recording->filter_gyro_noise_density = config.filter.imu.gyro_noise_density;
   runFilterOverFrames(rig, frames, imu, truth, options.progress, result);
-  result.config = configured;
   return result;
 }
 

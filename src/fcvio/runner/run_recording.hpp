@@ -20,6 +20,13 @@
 // every method of one run sees identical features and IMU noise. The filter
 // starts from the ground truth pose and velocity at the first frame, biases
 // zero.
+//
+// Both modes adjust the config's filter settings to the recording
+// (adjustFilterToRecording) before the run, and RunResult::config (written as
+// config.yaml) holds the adjusted values, so it is the filter that ran. A
+// config.yaml says so in its first line (isEffectiveRecordingConfig,
+// runner/outputs.hpp): run with RecordingRunOptions::config_is_effective, it
+// is used as it is and reproduces the run bit for bit.
 
 #include <cstdint>
 #include <functional>
@@ -45,7 +52,21 @@ struct RecordingRunOptions {
   datasets::ImuNoiseInjection imu_noise;
   std::function<void(const Progress&)> progress;  ///< may be empty
   FrontendSummary* frontend_summary = nullptr;    ///< features = "images": filled when set
+  /// The config is a recorded run's effective config (its config.yaml): its
+  /// filter settings already hold the adjustments, which are not applied again.
+  bool config_is_effective = false;
 };
+
+/// The filter settings a recording needs on top of a config, applied to
+/// `config`; returns the changed ones with their rules:
+///  - with injected IMU noise, the white noise densities include it (the
+///    runner adds it, so the filter must expect it): sqrt(density^2 +
+///    sigma^2 dt), dt the median IMU period of the recording;
+///  - the bias prior sigmas are raised to the recording's hints
+///    (datasets::Recording::gyro_bias_hint_radps): a tighter prior than the
+///    IMU class allows would pin the biases near zero.
+std::vector<ConfigAdjustment> adjustFilterToRecording(io::Config& config, const datasets::Recording& recording,
+                                                      const datasets::ImuNoiseInjection& noise);
 
 /// The seed of run `run` of recording `name` (FNV-1a of "name#run", 40 bits):
 /// applySeed(config, it) sets the simulator and RANSAC streams, and the
@@ -56,6 +77,5 @@ std::uint64_t recordingRunSeed(const std::string& name, int run);
 /// features mode, no ground truth, no images (images mode), fewer than 2 frames, filter input errors.
 RunResult runRecording(const io::Config& config, const datasets::Recording& recording,
                        const RecordingRunOptions& options = {});
-
 
 }  // namespace fcvio::runner
