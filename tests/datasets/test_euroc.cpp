@@ -1,124 +1,22 @@
-// EuRoC reader: a synthetic sequence written to a temp dir (always runs), the
-// bad-CSV/YAML cases, and the real V1_01_easy excerpt (skips without it).
+// EuRoC reader: a synthetic sequence written to a temp dir (always runs) and
+// the real V1_01_easy excerpt (skips without it); bad files in test_euroc_files.cpp.
 
 #include <gtest/gtest.h>
-
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
-#include <numbers>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
+#include "euroc_fixture.hpp"
 #include "fcvio/core/error.hpp"
 #include "fcvio/datasets/euroc.hpp"
 #include "fcvio/io/trajectory_io.hpp"
 
-namespace fcvio::datasets {
+namespace fcvio::datasets::test {
 namespace {
-
-namespace fs = std::filesystem;
-constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr TimestampNs kT0 = 1403715273262142976;  // like EuRoC
-constexpr TimestampNs kMs = 1'000'000;
-
-void writeFile(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream f(p, std::ios::binary);
-  f << text;
-  ASSERT_TRUE(f.good()) << p;
-}
-
-std::string matrixYaml(const Pose& T) {
-  std::ostringstream os;
-  os << std::setprecision(17) << "T_BS:\n  cols: 4\n  rows: 4\n  data: [";
-  const Eigen::Matrix4d m = T.matrix();
-  for (int k = 0; k < 16; ++k) os << m(k / 4, k % 4) << (k < 15 ? ", " : "]\n");
-  return os.str();
-}
-
-Eigen::Quaterniond axisAngle(double deg, const Eigen::Vector3d& axis) {
-  return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, axis.normalized()));
-}
-
-/// A fresh temporary folder per test, removed afterwards.
-class EurocTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("fcvio_euroc_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  /// Synthetic sequence: 10 frames at 20 Hz from kT0, 200 Hz IMU, ground truth
-  /// 200 Hz from kT0 + 25 ms to kT0 + 400 ms (so frames 0 and 9 fall outside),
-  /// the body drifting at 1 cm/s with a fixed attitude. The accelerometer
-  /// feels gravity along a world z tilted by `tilt_deg` about x.
-  fs::path writeSequence(double tilt_deg = 0.0) {
-    const fs::path mav0 = dir_ / "seq" / "mav0";
-    std::ostringstream cam;
-    cam << "#timestamp [ns],filename\r\n";  // CRLF on purpose
-    for (int k = 0; k < 10; ++k) {
-      const TimestampNs t = kT0 + k * 50 * kMs;
-      cam << t << "," << t << ".png\r\n";
-      // A real PNG of the calibrated size: the reader checks that every listed image decodes.
-      fs::create_directories(mav0 / "cam0" / "data");
-      cv::imwrite((mav0 / "cam0" / "data" / (std::to_string(t) + ".png")).string(), cv::Mat(480, 752, CV_8UC1, cv::Scalar(0)));
-    }
-    writeFile(mav0 / "cam0" / "data.csv", cam.str());
-    writeFile(mav0 / "cam0" / "sensor.yaml",
-              "%YAML:1.0\nsensor_type: camera\n" + matrixYaml(T_B_cam_) +
-                  "rate_hz: 20\nresolution: [752, 480]\ncamera_model: pinhole\n"
-                  "intrinsics: [458.654, 457.296, 367.215, 248.375] #fu, fv, cu, cv\n"
-                  "distortion_model: radial-tangential\n"
-                  "distortion_coefficients: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]\n");
-    writeFile(mav0 / "imu0" / "sensor.yaml", "%YAML:1.0\nsensor_type: imu\n" + matrixYaml(T_B_imu_) + "rate_hz: 200\n");
-    const Eigen::Quaterniond R_true_w = axisAngle(tilt_deg, Eigen::Vector3d::UnitX());
-    const Eigen::Quaterniond q_w_i = q_w_B_ * T_B_imu_.q;
-    const Eigen::Vector3d a_m = (R_true_w * q_w_i).conjugate() * Eigen::Vector3d(0, 0, 9.81);
-    std::ostringstream imu;
-    imu << "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
-           "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n"
-        << std::setprecision(17);
-    for (TimestampNs t = kT0 - 10 * kMs; t <= kT0 + 460 * kMs; t += 5 * kMs) {
-      imu << t << ",0,0,0," << a_m.x() << "," << a_m.y() << "," << a_m.z() << "\n";
-    }
-    writeFile(mav0 / "imu0" / "data.csv", imu.str());
-    std::ostringstream gt;
-    gt << "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_R_w [], q_RS_R_x [], q_RS_R_y [], "
-          "q_RS_R_z [], v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], b_w_RS_S_x [rad s^-1], "
-          "b_w_RS_S_y [rad s^-1], b_w_RS_S_z [rad s^-1], b_a_RS_S_x [m s^-2], b_a_RS_S_y [m s^-2], "
-          "b_a_RS_S_z [m s^-2]\n"
-       << std::setprecision(17);
-    for (TimestampNs t = kT0 + 25 * kMs; t <= kT0 + 400 * kMs; t += 5 * kMs) {
-      const Eigen::Vector3d p = bodyPosition(t);
-      gt << t << "," << p.x() << "," << p.y() << "," << p.z() << "," << q_w_B_.w() << "," << q_w_B_.x() << ","
-         << q_w_B_.y() << "," << q_w_B_.z() << "," << v_w_.x() << "," << v_w_.y() << "," << v_w_.z()
-         << ",0,0,0,0,0,0\n";
-    }
-    writeFile(mav0 / "state_groundtruth_estimate0" / "data.csv", gt.str());
-    return dir_ / "seq";
-  }
-
-  Eigen::Vector3d bodyPosition(TimestampNs t) const {
-    return Eigen::Vector3d(1, 2, 3) + v_w_ * nsToSeconds(t - kT0);
-  }
-
-  fs::path dir_;
-  const Pose T_B_cam_{axisAngle(93.0, Eigen::Vector3d(0.1, 0.2, 1.0)), Eigen::Vector3d(-0.02, -0.06, 0.01)};
-  const Pose T_B_imu_{axisAngle(90.0, Eigen::Vector3d::UnitZ()), Eigen::Vector3d(0.1, 0.0, -0.05)};
-  const Eigen::Quaterniond q_w_B_ = axisAngle(30.0, Eigen::Vector3d(0.1, -0.1, 1.0));
-  const Eigen::Vector3d v_w_{0.01, -0.02, 0.005};
-};
 
 // ---------------------------------------------------------------- synthetic
 
@@ -136,15 +34,7 @@ TEST_F(EurocTest, SyntheticSequenceLoadsWithRigAndGroundTruth) {
     return w.find("dropped 1 frames before and 1 after") != std::string::npos;
   }));
   EXPECT_EQ(rec.image_paths[0], (dir_ / "seq/mav0/cam0/data" / (std::to_string(kT0 + 50 * kMs) + ".png")).string());
-  // Calibration.
-  EXPECT_EQ(rec.camera.width, 752);
-  EXPECT_EQ(rec.camera.height, 480);
-  EXPECT_EQ(rec.camera.K(0, 0), 458.654);
-  EXPECT_EQ(rec.camera.K(1, 1), 457.296);
-  EXPECT_EQ(rec.camera.K(0, 2), 367.215);
-  EXPECT_EQ(rec.camera.K(1, 2), 248.375);
-  EXPECT_EQ(rec.distortion.k1, -0.28340811);
-  EXPECT_EQ(rec.distortion.p2, 1.76187114e-05);
+  expectV101Cam0Calibration(rec);
   // T_i_c = T_B_imu^-1 T_B_cam, and ground truth of the IMU, not the body.
   const Pose T_i_c = T_B_imu_.inverse() * T_B_cam_;
   EXPECT_TRUE(rec.T_i_c.matrix().isApprox(T_i_c.matrix(), 1e-12)) << rec.T_i_c.matrix();
@@ -230,134 +120,7 @@ TEST_F(EurocTest, MissingFilesNameThePath) {
   EXPECT_THROW(loadEuroc({writeSequence().string(), (dir_ / "absent_tum.txt").string(), "cam0"}), Error);
 }
 
-// ---------------------------------------------------------------- bad files
-
-/// Writes `text` to a file and expects `read` to throw an Error starting with "path:line:".
-template <class F>
-void expectCsvError(const fs::path& path, const std::string& text, int line, F read, const std::string& what = "") {
-  writeFile(path, text);
-  try {
-    read(path.string());
-    ADD_FAILURE() << "accepted:\n" << text;
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    EXPECT_EQ(msg.rfind(path.string() + ":" + std::to_string(line) + ": ", 0), 0u) << msg;
-    EXPECT_NE(msg.find(what), std::string::npos) << msg;
-  }
-}
-
-TEST_F(EurocTest, ImuCsvRulesAndErrors) {
-  const fs::path p = dir_ / "imu.csv";
-  const std::string head = "#timestamp [ns],w x,w y,w z,a x,a y,a z\n";
-  writeFile(p, head + "100,0.1,0.2,0.3,1,2,9.8\r\n\r\n# comment\n105,1e-3,-2,3,4,5,6");  // no final newline
-  const std::vector<ImuSample> imu = readEurocImuCsv(p.string());
-  ASSERT_EQ(imu.size(), 2u);
-  EXPECT_EQ(imu[0].t_ns, 100);
-  EXPECT_EQ(imu[0].gyro_i, Eigen::Vector3d(0.1, 0.2, 0.3));
-  EXPECT_EQ(imu[0].accel_i, Eigen::Vector3d(1, 2, 9.8));
-  EXPECT_EQ(imu[1].gyro_i.x(), 1e-3);
-  const auto read = [](const std::string& s) { readEurocImuCsv(s); };
-  const std::string ok = head + "100,0,0,0,0,0,9.8\n";
-  expectCsvError(p, ok + "105,0,0,0,0,9.8\n", 3, read, "expected 7");      // missing column
-  expectCsvError(p, ok + "105,0,0,0,0,0,9.8,1\n", 3, read, "got 8");        // extra column
-  expectCsvError(p, ok + "105,0,0,x,0,0,9.8\n", 3, read, "column 4");       // text
-  expectCsvError(p, ok + "105,0,0,0,0,0,\n", 3, read, "not a finite");      // empty cell
-  expectCsvError(p, ok + "105,0,nan,0,0,0,9.8\n", 3, read, "not a finite"); // NaN
-  expectCsvError(p, ok + "105,0,0,0,inf,0,9.8\n", 3, read, "not a finite"); // inf
-  expectCsvError(p, ok + "105,0,0,0,0,0,1e999\n", 3, read, "not a finite"); // overflow
-  expectCsvError(p, ok + "1.5e2,0,0,0,0,0,9.8\n", 3, read, "timestamp");    // non-integer time
-  expectCsvError(p, ok + "99,0,0,0,0,0,9.8\n", 3, read, "backwards");
-  expectCsvError(p, ok + "100,0,0,0,0,0,9.8\n", 3, read, "repeats");
-  expectCsvError(p, ok + "105,0,0,0,0,0,9.8 m\n", 3, read, "column 7");     // trailing junk
-}
-
-TEST_F(EurocTest, CameraCsvRulesAndErrors) {
-  const fs::path p = dir_ / "cam.csv";
-  writeFile(p, "#timestamp [ns],filename\r\n10,10.png\r\n20, 20.png\r\n");
-  const std::vector<EurocFrame> frames = readEurocCameraCsv(p.string());
-  ASSERT_EQ(frames.size(), 2u);
-  EXPECT_EQ(frames[1].t_ns, 20);
-  EXPECT_EQ(frames[1].filename, "20.png");
-  const auto read = [](const std::string& s) { readEurocCameraCsv(s); };
-  expectCsvError(p, "10,10.png\n20\n", 2, read, "expected 2");
-  expectCsvError(p, "10,10.png\n20,\n", 2, read, "empty filename");
-  expectCsvError(p, "10,10.png\nabc,20.png\n", 2, read, "timestamp 'abc'");
-  expectCsvError(p, "10,10.png\n10,10b.png\n", 2, read, "repeats");
-  expectCsvError(p, "10,10.png\n5,5.png\n", 2, read, "backwards");
-}
-
-TEST_F(EurocTest, GroundTruthCsvRulesAndErrors) {
-  const fs::path p = dir_ / "gt.csv";
-  const std::string row = ",1,2,3,0.5,0.5,0.5,0.5,0.1,0.2,0.3,0,0,0,0,0,0\n";
-  writeFile(p, "#header\n10" + row + "20" + row);
-  const std::vector<StampedImuState> gt = readEurocGroundTruthCsv(p.string());
-  ASSERT_EQ(gt.size(), 2u);
-  EXPECT_EQ(gt[0].state.T_w_i.p, Eigen::Vector3d(1, 2, 3));
-  EXPECT_EQ(gt[0].state.T_w_i.q.w(), 0.5);  // w first in the file
-  EXPECT_EQ(gt[0].state.v_w, Eigen::Vector3d(0.1, 0.2, 0.3));
-  const auto read = [](const std::string& s) { readEurocGroundTruthCsv(s); };
-  expectCsvError(p, "10" + row + "20,1,2,3,0.5,0.5,0.5,0.5,0.1,0.2,0.3\n", 2, read, "expected 17");
-  expectCsvError(p, "10" + row + "20,1,2,3,1,1,0.5,0.5,0.1,0.2,0.3,0,0,0,0,0,0\n", 2, read, "not unit");
-  expectCsvError(p, "10" + row + "10" + row, 2, read, "repeats");
-  expectCsvError(p, "10" + row + "20,1,2,NaN,0.5,0.5,0.5,0.5,0.1,0.2,0.3,0,0,0,0,0,0\n", 2, read, "column 4");
-}
-
-TEST_F(EurocTest, SensorYamlErrors) {
-  const fs::path p = dir_ / "sensor.yaml";
-  auto expectYamlError = [&](const std::string& text, const std::string& what) {
-    writeFile(p, text);
-    try {
-      readEurocCameraYaml(p.string());
-      ADD_FAILURE() << "accepted:\n" << text;
-    } catch (const Error& e) {
-      EXPECT_EQ(std::string(e.what()).rfind(p.string() + ":", 0), 0u) << e.what();
-      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-    }
-  };
-  const std::string rest = "resolution: [752, 480]\nintrinsics: [400, 400, 300, 200]\n"
-                           "distortion_coefficients: [0, 0, 0, 0]\n";
-  const std::string tbs = matrixYaml(Pose{});
-  writeFile(p, "%YAML:1.0\n" + tbs + rest);
-  EXPECT_EQ(readEurocCameraYaml(p.string()).camera.K(0, 0), 400.0);
-  expectYamlError("%YAML:1.0\n" + rest, "T_BS");
-  expectYamlError("%YAML:1.0\nT_BS:\n  rows: 4\n  cols: 4\n  data: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0]\n" + rest, "data");
-  expectYamlError("%YAML:1.0\nT_BS:\n  data: [2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n" + rest, "rotation");
-  expectYamlError("%YAML:1.0\nT_BS:\n  data: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1]\n" + rest, "last row");
-  expectYamlError("%YAML:1.0\n" + tbs + rest + "camera_model: omni\n", "camera_model");
-  expectYamlError("%YAML:1.0\n" + tbs + rest + "distortion_model: equidistant\n", "distortion_model");
-  expectYamlError("%YAML:1.0\n" + tbs + "resolution: [752]\nintrinsics: [400, 400, 300, 200]\n"
-                  "distortion_coefficients: [0, 0, 0, 0]\n", "resolution");
-  expectYamlError("%YAML:1.0\n" + tbs + "resolution: [752, 480]\nintrinsics: [400, x, 300, 200]\n"
-                  "distortion_coefficients: [0, 0, 0, 0]\n", "intrinsics");
-  expectYamlError("%YAML:1.0\n" + tbs + "resolution: [752, 480]\nintrinsics: [400, 400, 300, 200]\n", "distortion");
-  expectYamlError("%YAML:1.0\nT_BS: [\n", "YAML");
-}
-
-TEST(EurocInterpolation, LinearPositionSlerpRotationAndRange) {
-  std::vector<StampedImuState> gt(2);
-  gt[0] = {100, {Pose{}, Eigen::Vector3d(0, 0, 0)}};
-  gt[1] = {200, {Pose{axisAngle(90.0, Eigen::Vector3d::UnitZ()), Eigen::Vector3d(2, 0, 0)}, Eigen::Vector3d(1, 0, 0)}};
-  const StampedImuState s = interpolateGroundTruth(gt, 125);
-  EXPECT_EQ(s.t_ns, 125);
-  EXPECT_TRUE(s.state.T_w_i.p.isApprox(Eigen::Vector3d(0.5, 0, 0)));
-  EXPECT_TRUE(s.state.v_w.isApprox(Eigen::Vector3d(0.25, 0, 0)));
-  EXPECT_NEAR(s.state.T_w_i.q.angularDistance(Eigen::Quaterniond::Identity()), 22.5 * kDeg, 1e-12);
-  EXPECT_EQ(interpolateGroundTruth(gt, 200).state.T_w_i.p, gt[1].state.T_w_i.p);
-  EXPECT_THROW(interpolateGroundTruth(gt, 99), Error);
-  EXPECT_THROW(interpolateGroundTruth(gt, 201), Error);
-  EXPECT_THROW(interpolateGroundTruth({}, 0), Error);
-  EXPECT_THROW(groundTruthFromPoses({StampedPose{}}), Error);
-}
-
 // ---------------------------------------------------------------- real excerpt
-
-const fs::path kExcerpt = fs::path(FCVIO_SHARED_DATA) / "euroc" / "V1_01_easy_excerpt";
-
-#define SKIP_WITHOUT_EXCERPT()                                                                  \
-  if (!fs::exists(kExcerpt / "mav0")) GTEST_SKIP() << "EuRoC excerpt not found at " << kExcerpt \
-                                                   << " (shared data absent)"
-
-EurocOptions excerptOptions() { return {kExcerpt.string(), (kExcerpt / "groundtruth_tum.txt").string(), "cam0"}; }
 
 TEST(EurocExcerpt, LoadsFramesCalibrationAndRig) {
   SKIP_WITHOUT_EXCERPT();
@@ -369,18 +132,7 @@ TEST(EurocExcerpt, LoadsFramesCalibrationAndRig) {
   for (const std::string& p : rec.image_paths) EXPECT_TRUE(fs::exists(p)) << p;
   EXPECT_EQ(rec.frame_times.front(), 1403715273262142976);
   EXPECT_EQ(rec.frame_times.back(), 1403715277962142976);
-  EXPECT_EQ(rec.camera.width, 752);
-  EXPECT_EQ(rec.camera.height, 480);
-  EXPECT_EQ(rec.camera.K(0, 0), 458.654);
-  EXPECT_EQ(rec.camera.K(1, 1), 457.296);
-  EXPECT_EQ(rec.camera.K(0, 2), 367.215);
-  EXPECT_EQ(rec.camera.K(1, 2), 248.375);
-  EXPECT_EQ(rec.camera.K(0, 1), 0.0);
-  EXPECT_EQ(rec.camera.K(2, 2), 1.0);
-  EXPECT_EQ(rec.distortion.k1, -0.28340811);
-  EXPECT_EQ(rec.distortion.k2, 0.07395907);
-  EXPECT_EQ(rec.distortion.p1, 0.00019359);
-  EXPECT_EQ(rec.distortion.p2, 1.76187114e-05);
+  expectV101Cam0Calibration(rec);
   Eigen::Matrix4d T_BS;
   T_BS << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008, 0.0149672133247,
       0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0.0,
@@ -484,4 +236,4 @@ TEST_F(EurocTest, ExcerptTumOverrideMatchesCsvGroundTruth) {
 }
 
 }  // namespace
-}  // namespace fcvio::datasets
+}  // namespace fcvio::datasets::test

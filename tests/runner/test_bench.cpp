@@ -46,37 +46,29 @@ TEST(Bench, DriveLists) {
   EXPECT_TRUE(std::is_sorted(all.begin(), all.end()));
 }
 
+/// benchCommand(a) throws an fcvio::Error whose message holds `message`.
+void expectBenchError(const BenchArgs& a, const std::string& message) {
+  try {
+    benchCommand(a);
+    FAIL() << "no error; expected one with: " << message;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+  }
+}
+
 TEST(Bench, UnknownMethodAndImagesAreClearErrors) {
   test::TempDir tmp;
   BenchArgs a = shortBench(1, tmp.str("out"));
   a.path = tmp.str();
   a.drives = "x_drive_0001";
   a.methods = "fcvio,orb";
-  try {
-    benchCommand(a);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown method 'orb'; known methods: fcvio, baseline"),
-              std::string::npos)
-        << e.what();
-  }
+  expectBenchError(a, "unknown method 'orb'; known methods: fcvio, baseline");
   a.methods = "fcvio";
   a.features = "video";
-  try {
-    benchCommand(a);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown --features 'video'; known: sim, images"), std::string::npos)
-        << e.what();
-  }
+  expectBenchError(a, "unknown --features 'video'; known: sim, images");
   a.features = "images";
   a.dataset = "sim";
-  try {
-    benchCommand(a);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("the simulator has no images"), std::string::npos) << e.what();
-  }
+  expectBenchError(a, "the simulator has no images");
 }
 
 // --features images: the drive's own images through the front-end; a drive
