@@ -37,7 +37,7 @@ HardConditions drawHardConditions(std::uint64_t seed, int run) {
   return c;
 }
 
-void applyHardConditions(const HardConditions& c, io::Config& config) {
+void applyHardConditions(const HardConditions& c, config::Config& config) {
   sim::SimParams& s = config.sim;
   s.noise_free = false;
   s.outliers.enabled = true;
@@ -52,7 +52,7 @@ void applyHardConditions(const HardConditions& c, io::Config& config) {
   s.imu.gyro_noise_sigma_dps *= c.imu_noise_scale;
 }
 
-runner::RunMetrics runSimulatedTask(const io::Config& config, double dropout_start, double dropout_s) {
+runner::RunMetrics runSimulatedTask(const config::Config& config, double dropout_start, double dropout_s) {
   const filter::Rig rig = config.camera.toRig();
   sim::SimulatedDataset data = sim::simulate(config.sim, rig.camera, rig.T_i_c);
   if (data.frames.size() < 2) {
@@ -66,13 +66,7 @@ runner::RunMetrics runSimulatedTask(const io::Config& config, double dropout_sta
       if (data.frames[k].t_ns >= begin && data.frames[k].t_ns < end) data.frames[k].features.clear();
     }
   }
-  std::vector<runner::FrameTruth> truth(data.frames.size());
-  for (std::size_t k = 0; k < truth.size(); ++k) {
-    truth[k].T_w_i = data.gt_T_w_i[k].pose;
-    truth[k].v_w = data.gt_v_w[k];
-    if (k < data.gt_accel_bias.size()) truth[k].ba = data.gt_accel_bias[k];
-    if (k < data.gt_gyro_bias.size()) truth[k].bg = data.gt_gyro_bias[k];
-  }
+  const std::vector<ImuState> truth = runner::simulatedFrameTruth(data);
   runner::RunResult result;
   result.config = config;
   runner::runFilterOverFrames(rig, data.frames, data.imu, truth, {}, result);
@@ -86,7 +80,7 @@ runner::RunMetrics runSimulatedTask(const io::Config& config, double dropout_sta
   return result.metrics;
 }
 
-runner::RunMetrics runSimulatedBenchRun(io::Config config, std::uint64_t seed, int run, bool hard_conditions) {
+runner::RunMetrics runSimulatedBenchRun(config::Config config, std::uint64_t seed, int run, bool hard_conditions) {
   runner::applySeed(config, simRunSeed(seed, run));
   if (!hard_conditions) return runSimulatedTask(config, 0.0, 0.0);
   const HardConditions c = drawHardConditions(seed, run);

@@ -36,18 +36,18 @@ HardConditions drawHardConditions(std::uint64_t seed, int run);
 
 /// Sets the simulator fields of `config` that the conditions decide (the
 /// dropout is applied to the simulated frames by runSimulatedTask).
-void applyHardConditions(const HardConditions& c, io::Config& config);
+void applyHardConditions(const HardConditions& c, config::Config& config);
 
 /// Simulates config.sim, removes every feature of the frames inside the
 /// dropout window (when `dropout_s` > 0), runs the filter from the ground
 /// truth at the first frame and returns the metrics. Throws fcvio::Error for a
 /// non-finite estimate (naming the frame) and for the runner's errors.
-runner::RunMetrics runSimulatedTask(const io::Config& config, double dropout_start, double dropout_s);
+runner::RunMetrics runSimulatedTask(const config::Config& config, double dropout_start, double dropout_s);
 
 /// Run `run` of a simulated bench seeded `seed`, exactly as `fcvio bench
 /// --dataset sim` runs it: the run's seed on `config`, then (with
 /// `hard_conditions`) its drawn conditions and dropout.
-runner::RunMetrics runSimulatedBenchRun(io::Config config, std::uint64_t seed, int run, bool hard_conditions);
+runner::RunMetrics runSimulatedBenchRun(config::Config config, std::uint64_t seed, int run, bool hard_conditions);
 
 /// conditions.csv of a hard-conditions bench: one row per run.
 std::string conditionsCsv(const std::vector<HardConditions>& conditions);

@@ -92,7 +92,7 @@ void printSummary(const std::string& title, const fcvio::runner::RunResult& r,
   std::fflush(stdout);
 }
 
-int runPipeline(const std::string& title, const fcvio::io::Config& config, const RunArgs& args,
+int runPipeline(const std::string& title, const fcvio::config::Config& config, const RunArgs& args,
                 fcvio::app::ProgressPrinter& progress) {
   fcvio::runner::prepareOutputDirectory(args.out_dir);  // fail before a long run
   fcvio::runner::RunOptions options;
@@ -109,7 +109,7 @@ int runPipeline(const std::string& title, const fcvio::io::Config& config, const
 }
 
 int runDemo(const RunArgs& args, fcvio::app::ProgressPrinter& progress) {
-  fcvio::io::Config config = fcvio::io::defaultConfig();
+  fcvio::config::Config config = fcvio::config::defaultConfig();
   config.sim = fcvio::sim::demoSimParams();
   return runPipeline("fcvio demo", config, args, progress);
 }
@@ -120,7 +120,7 @@ int runDataset(const RunArgs& args, const std::string& method, fcvio::app::Progr
                      "' is not supported; supported datasets: sim, kitti, euroc");
   }
   if (args.config_path.empty()) throw UsageError("--dataset sim needs --config");
-  fcvio::io::Config config = fcvio::io::loadConfig(args.config_path);
+  fcvio::config::Config config = fcvio::config::loadConfig(args.config_path);
   fcvio::runner::applyMethod(config, method);  // "fcvio" leaves the config as it is
   return runPipeline("fcvio run", config, args, progress);
 }
@@ -136,8 +136,11 @@ constexpr const char* kFooter = R"(Output files (written into --out DIR, created
   metrics.json  ate_rmse_m, final_drift_pct, end_error_m, path_length_m,
                 rotation_error_end_deg, speed_err_rms_mps, imu_only_final_drift_pct,
                 nees_pose_mean, frames, wall_time_s, ms_per_frame, seed, fcvio_version, ...
-  config.yaml   the effective config (seeds applied); `fcvio run --dataset sim
-                --config DIR/config.yaml` repeats the run bit for bit
+  config.yaml   the effective config (seeds applied; on recorded data also the
+                recording's rig and filter adjustments, listed in its header);
+                `fcvio run --dataset sim --config DIR/config.yaml` (or the same
+                recorded-data options with --config DIR/config.yaml) repeats the
+                run bit for bit
   figures/, report.html  figures (PNG and SVG) and the HTML report (`fcvio report DIR`;
                 skipped with --no-report)
 Runs are deterministic for a given config and seed.
@@ -251,7 +254,7 @@ int main(int argc, char** argv) {
     if (eval->parsed()) return fcvio::app::runEval(eval_args);
     if (config->parsed()) {
       if (!print_defaults) throw UsageError("config: nothing to do; use --print-defaults");
-      std::cout << fcvio::io::dumpConfig(fcvio::io::defaultConfig()) << std::flush;
+      std::cout << fcvio::config::dumpConfig(fcvio::config::defaultConfig()) << std::flush;
       return 0;
     }
     throw UsageError("no subcommand given");

@@ -112,7 +112,7 @@ BENCHMARK(BM_FullFrame)
 /// One frame of a named method (runner/methods.hpp: baseline, proposed, the
 /// ablation grid) with 100 features, 10 % of them gross outliers.
 void BM_Method(benchmark::State& state, const std::string& method) {
-  io::Config c = io::defaultConfig();
+  config::Config c = config::defaultConfig();
   runner::applyMethod(c, method);
   FrameFixture fx(100, c.filter, 0.1);
   timeNextFrame(state, fx);

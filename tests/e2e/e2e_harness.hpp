@@ -20,7 +20,7 @@ struct E2eResult {
   int vision_frames = 0, standstill_frames = 0, frames = 0;
 };
 
-inline E2eResult runOnSimulation(const io::Config& config) {
+inline E2eResult runOnSimulation(const config::Config& config) {
   const runner::RunResult run = runner::runSimulated(config);
   const runner::RunMetrics& m = run.metrics;
   E2eResult out;

@@ -18,8 +18,8 @@ void print(const char* what, const E2eResult& r) {
 }
 }  // namespace
 
-io::Config noiseFreeConfig(const std::string& model, int decimation) {
-  io::Config c = io::defaultConfig();
+config::Config noiseFreeConfig(const std::string& model, int decimation) {
+  config::Config c = config::defaultConfig();
   c.sim.noise_free = true;
   c.sim.imu.rate_hz = 100.0;
   c.filter.measurement.model = model;
@@ -52,7 +52,7 @@ TEST(EndToEnd, NoiseFreeDemoDriveWithTheAnchoredWindowDriftsLessThanAQuarterOfAP
   // the model is exact (this test), overconfident on real data (README).
   // Measured: 0.185 % against 0.051 % without the anchor.
   const E2eResult r = runOnSimulation([] {
-    io::Config c = noiseFreeConfig("nullspace", 3);
+    config::Config c = noiseFreeConfig("nullspace", 3);
     c.filter.measurement.anchor_window = true;
     return c;
   }());
@@ -68,7 +68,7 @@ TEST(EndToEnd, DefaultNoisyDemoDriveStaysWithinItsBound) {
   // error. The bound of 3 % leaves room for seed-to-seed spread (0.6-1.0 %
   // mean over 20 seeds without outliers) while failing on any return of the
   // speed runaway of the paper's model (10.9 % here with Hu & Chen's noise).
-  const E2eResult r = runOnSimulation(io::defaultConfig());
+  const E2eResult r = runOnSimulation(config::defaultConfig());
   print("default demo", r);
   EXPECT_LT(r.final_drift_pct, 3.0);
   EXPECT_LT(r.max_speed_error_mps, 2.0);
@@ -78,7 +78,7 @@ TEST(EndToEnd, DefaultNoisyDemoDriveStaysWithinItsBound) {
 TEST(EndToEnd, PaperTransferModelRunsAwayAsDocumented) {
   // docs/results/speed-bias.md: the point-line-point transfer of noisy x3, x2
   // biases the speed; this records it so that a change is noticed either way.
-  io::Config c = io::defaultConfig();
+  config::Config c = config::defaultConfig();
   c.filter.measurement.model = "transfer";
   c.filter.measurement.track_decimation = 1;
   c.filter.measurement.pixel_sigma = 1.41;
@@ -97,7 +97,7 @@ NeesSummary neesOverSeeds(const std::string& model, int decimation, int seeds, d
                           const std::string& confidence = "intent", bool anchor_window = false) {
   NeesSummary s;
   for (int seed = 1; seed <= seeds; ++seed) {
-    io::Config c = io::defaultConfig();
+    config::Config c = config::defaultConfig();
     c.sim.outliers.enabled = false;
     c.sim.traffic.enabled = false;
     c.sim.imu.seed = 1000 + static_cast<std::uint64_t>(seed);

@@ -25,7 +25,7 @@ void expectFinite(const runner::RunResult& r) {
 }
 
 TEST(EndToEndHard, ThirtyPercentOutliers) {
-  io::Config c = io::defaultConfig();
+  config::Config c = config::defaultConfig();
   c.sim.outliers.fraction = 0.3;
   const runner::RunResult r = runner::runSimulated(c);
   expectFinite(r);
@@ -44,10 +44,10 @@ TEST(EndToEndHard, ThirtyPercentOutliers) {
 // 1.75 % mean, 3.93 % worst; proposed 3.27 %, 5.09 %; baseline 6.61 %,
 // 18.4 %. Default seed, here: fcvio 1.99 %, proposed 3.33 %.
 TEST(EndToEndHard, MovingCarsFillingTheViewStayBounded) {
-  io::Config c = io::defaultConfig();
+  config::Config c = config::defaultConfig();
   c.sim.traffic.ahead_count = 4;
   c.sim.traffic.oncoming_count = 12;
-  io::Config proposed = c;
+  config::Config proposed = c;
   runner::applyMethod(proposed, "proposed");
   const runner::RunResult r = runner::runSimulated(proposed);
   expectFinite(r);
@@ -62,7 +62,7 @@ TEST(EndToEndHard, MovingCarsFillingTheViewStayBounded) {
 // Features vanish for 2 s (a tunnel, a lens covered) in the middle of the
 // drive: the filter coasts on the IMU, says so per frame, and recovers.
 TEST(EndToEndHard, TwoSecondFeatureDropoutCoastsAndRecovers) {
-  io::Config c = io::defaultConfig();
+  config::Config c = config::defaultConfig();
   runner::RunOptions options;
   runner::RunResult r = runner::runSimulated(c);  // reference without dropout
   const double reference_drift = r.metrics.final_drift_pct;
@@ -97,7 +97,7 @@ TEST(EndToEndHard, TwoSecondFeatureDropoutCoastsAndRecovers) {
 // oldest position). Measured: 0.003 m over the whole stop (0.54 m before
 // these changes); the target is 0.1 m.
 TEST(EndToEndHard, StandstillHoldsThePosition) {
-  const runner::RunResult r = runner::runSimulated(io::defaultConfig());
+  const runner::RunResult r = runner::runSimulated(config::defaultConfig());
   expectFinite(r);
   double max_hold_move = 0.0, max_stop_move = 0.0;
   Eigen::Vector3d at_stop = Eigen::Vector3d::Zero(), at_zupt = Eigen::Vector3d::Zero();

@@ -25,7 +25,7 @@ Pooled runMethod(const std::string& method) {
   double pairs = 0.0;
   constexpr int kSeeds = 3;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    io::Config c = io::defaultConfig();
+    config::Config c = config::defaultConfig();
     c.sim.traffic.ahead_count = 4;
     runner::applySeed(c, static_cast<std::uint64_t>(seed));
     runner::applyMethod(c, method);

@@ -20,9 +20,9 @@ namespace {
 
 runner::RunResult runImages(const datasets::Recording& rec, const std::string& method,
                             const std::string& config_file = "") {
-  io::Config config = config_file.empty()
-                          ? io::defaultConfig()
-                          : io::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/" + config_file);
+  config::Config config = config_file.empty()
+                          ? config::defaultConfig()
+                          : config::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/" + config_file);
   runner::applyMethod(config, method);
   runner::RecordingRunOptions options;
   options.method = method;

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    fcvio::io::writeTextAtomic(argv[1], fcvio::io::dumpConfig(fcvio::io::defaultConfig()));
+    fcvio::io::writeTextAtomic(argv[1], fcvio::config::dumpConfig(fcvio::config::defaultConfig()));
   } catch (const fcvio::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -57,7 +57,7 @@ inline void writeFabricatedRun(const std::filesystem::path& dir, const Fabricate
   }
   io::writeKittiPoses((dir / "groundtruth_kitti.txt").string(), gt);
   io::writeKittiPoses((dir / "trajectory_kitti.txt").string(), est);
-  std::ofstream(dir / "config.yaml") << io::dumpConfig(io::defaultConfig());
+  std::ofstream(dir / "config.yaml") << config::dumpConfig(config::defaultConfig());
   std::ofstream(dir / "metrics.json") << "{\"method\": \"" << o.method << "\", \"frames\": " << o.frames
                                       << ", \"ate_rmse_m\": 1.25, \"path_length_m\": 120}\n";
 }

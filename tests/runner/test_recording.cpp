@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -34,7 +36,7 @@ const datasets::Recording& drive0005() {
 }
 
 RunResult runMethod(const std::string& method, int run) {
-  io::Config c = io::defaultConfig();
+  config::Config c = config::defaultConfig();
   applyMethod(c, method);
   RecordingRunOptions o;
   o.method = method;
@@ -43,20 +45,20 @@ RunResult runMethod(const std::string& method, int run) {
 }
 
 TEST(Methods, RegistryAndErrors) {
-  io::Config c = io::defaultConfig();
+  config::Config c = config::defaultConfig();
   applyMethod(c, "fcvio");
-  EXPECT_EQ(io::dumpConfig(c), io::dumpConfig(io::defaultConfig()));
+  EXPECT_EQ(config::dumpConfig(c), config::dumpConfig(config::defaultConfig()));
   applyMethod(c, "baseline");
   EXPECT_EQ(c.filter.measurement.model, "transfer");
   EXPECT_EQ(c.filter.measurement.track_decimation, 1);
   EXPECT_DOUBLE_EQ(c.filter.measurement.pixel_sigma, 1.41);
   EXPECT_EQ(c.filter.ransac.points_per_hypothesis, 1);
-  io::Config defaults_with_its_filter = io::defaultConfig();  // it differs in filter.* only
+  config::Config defaults_with_its_filter = config::defaultConfig();  // it differs in filter.* only
   defaults_with_its_filter.filter = c.filter;
-  EXPECT_EQ(io::dumpConfig(defaults_with_its_filter), io::dumpConfig(c));
+  EXPECT_EQ(config::dumpConfig(defaults_with_its_filter), config::dumpConfig(c));
   // The same as the shipped baseline config file.
-  const io::Config file = io::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/baseline-hu-chen.yaml");
-  EXPECT_EQ(io::dumpConfig(c), io::dumpConfig(file));
+  const config::Config file = config::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/baseline-hu-chen.yaml");
+  EXPECT_EQ(config::dumpConfig(c), config::dumpConfig(file));
   try {
     applyMethod(c, "orb");
     FAIL() << "no error";
@@ -68,41 +70,41 @@ TEST(Methods, RegistryAndErrors) {
 }
 
 TEST(Methods, ProposedDiffersFromBaselineOnlyInRansacAndConfidence) {
-  io::Config base = io::defaultConfig();
+  config::Config base = config::defaultConfig();
   applyMethod(base, "baseline");
   EXPECT_EQ(base.filter.confidence.mapping, "none");
   EXPECT_FALSE(base.filter.measurement.epipolar_rows);
   for (const char* name : {"proposed", "proposed-literal"}) {
-    io::Config c = io::defaultConfig();
+    config::Config c = config::defaultConfig();
     applyMethod(c, name);
     EXPECT_EQ(c.filter.ransac.points_per_hypothesis, 3) << name;
     EXPECT_EQ(c.filter.confidence.mapping, std::string(name) == "proposed" ? "intent" : "literal");
-    io::Config base_with_the_two_keys = base;  // no other key differs
+    config::Config base_with_the_two_keys = base;  // no other key differs
     base_with_the_two_keys.filter.ransac.points_per_hypothesis = c.filter.ransac.points_per_hypothesis;
     base_with_the_two_keys.filter.confidence.mapping = c.filter.confidence.mapping;
-    EXPECT_EQ(io::dumpConfig(base_with_the_two_keys), io::dumpConfig(c)) << name;
+    EXPECT_EQ(config::dumpConfig(base_with_the_two_keys), config::dumpConfig(c)) << name;
   }
   // = the shipped config file of the paper's method.
-  io::Config proposed = io::defaultConfig();
+  config::Config proposed = config::defaultConfig();
   applyMethod(proposed, "proposed");
-  EXPECT_EQ(io::dumpConfig(proposed),
-            io::dumpConfig(io::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/proposed-lee-yoon.yaml")));
+  EXPECT_EQ(config::dumpConfig(proposed),
+            config::dumpConfig(config::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/proposed-lee-yoon.yaml")));
 }
 
 TEST(Methods, ModifiersBuildTheAblationGrid) {
-  io::Config c = io::defaultConfig();
+  config::Config c = config::defaultConfig();
   applyMethod(c, "baseline+ransac3+conf-literal+epipolar");
   EXPECT_EQ(c.filter.ransac.points_per_hypothesis, 3);
   EXPECT_EQ(c.filter.confidence.mapping, "literal");
   EXPECT_TRUE(c.filter.measurement.epipolar_rows);
   EXPECT_EQ(c.filter.measurement.model, "transfer");
-  io::Config p = io::defaultConfig();
+  config::Config p = config::defaultConfig();
   applyMethod(p, "proposed+ransac1+conf-none");
-  io::Config b = io::defaultConfig();
+  config::Config b = config::defaultConfig();
   applyMethod(b, "baseline");
-  EXPECT_EQ(io::dumpConfig(p), io::dumpConfig(b));  // modifiers undo the proposed switches
+  EXPECT_EQ(config::dumpConfig(p), config::dumpConfig(b));  // modifiers undo the proposed switches
   for (const char* bad : {"baseline+", "baseline+ransac4", "+ransac3", "proposed++epipolar"}) {
-    io::Config x = io::defaultConfig();
+    config::Config x = config::defaultConfig();
     try {
       applyMethod(x, bad);
       FAIL() << bad;
@@ -117,15 +119,54 @@ TEST(RunRecording, ImagesModeWithoutFramesIsAClearError) {
   RecordingRunOptions o;
   o.features = "images";  // implemented (issue 5): tests/frontend run it on real images
   try {
-    runRecording(io::defaultConfig(), empty, o);
+    runRecording(config::defaultConfig(), empty, o);
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("usable frames"), std::string::npos) << e.what();
   }
   o.features = "video";
-  EXPECT_THROW(runRecording(io::defaultConfig(), empty, o), Error);
+  EXPECT_THROW(runRecording(config::defaultConfig(), empty, o), Error);
   o.features = "sim";
-  EXPECT_THROW(runRecording(io::defaultConfig(), empty, o), Error);  // no frames, no ground truth
+  EXPECT_THROW(runRecording(config::defaultConfig(), empty, o), Error);  // no frames, no ground truth
+}
+
+// What a recording changes in the filter config, and the config.yaml that
+// records it: the values that ran and the line that stops a second application.
+TEST(RunRecording, AdjustmentsAreListedAndMarkedInConfigYaml) {
+  datasets::Recording rec;
+  rec.imu.resize(11);
+  for (std::size_t k = 0; k < rec.imu.size(); ++k) rec.imu[k].t_ns = static_cast<TimestampNs>(k) * 10'000'000;  // 100 Hz
+  rec.gyro_bias_hint_radps = 0.1;
+  config::Config config = config::defaultConfig();
+  const config::Config configured = config;
+  const std::vector<ConfigAdjustment> changed = adjustFilterToRecording(config, rec, datasets::ImuNoiseInjection{});
+  ASSERT_EQ(changed.size(), 3u);  // no accelerometer bias hint: that prior stays
+  EXPECT_EQ(changed[0].key, "filter.imu.accel_noise_density");
+  EXPECT_EQ(changed[0].configured, configured.filter.imu.accel_noise_density);
+  EXPECT_DOUBLE_EQ(changed[0].effective, std::hypot(configured.filter.imu.accel_noise_density, 0.25 * std::sqrt(0.01)));
+  EXPECT_EQ(changed[0].effective, config.filter.imu.accel_noise_density);
+  EXPECT_EQ(changed[1].key, "filter.imu.gyro_noise_density");
+  EXPECT_EQ(changed[2].key, "filter.prior.gyro_bias_sigma_radps");
+  EXPECT_EQ(config.filter.prior.gyro_bias_sigma_radps, 0.1);
+  EXPECT_EQ(config.filter.prior.accel_bias_sigma_mps2, configured.filter.prior.accel_bias_sigma_mps2);
+  // The noise rule is not idempotent: this is why an effective config is marked.
+  config::Config twice = config;
+  adjustFilterToRecording(twice, rec, datasets::ImuNoiseInjection{});
+  EXPECT_GT(twice.filter.imu.accel_noise_density, config.filter.imu.accel_noise_density);
+
+  RunResult r;
+  r.config = config;
+  EXPECT_FALSE(isEffectiveRecordingConfig(configYaml(r)));  // simulated runs: the plain dump
+  r.recording = RecordingInfo{};
+  r.recording->config_adjustments = changed;
+  const std::string yaml = configYaml(r);
+  EXPECT_TRUE(isEffectiveRecordingConfig(yaml));
+  EXPECT_NE(yaml.find("filter.prior.gyro_bias_sigma_radps: 0.002 -> 0.1, raised to"), std::string::npos) << yaml;
+  EXPECT_EQ(config::dumpConfig(config::parseConfig(yaml, "config.yaml")), config::dumpConfig(config));
+  std::string crlf = yaml;
+  crlf.insert(crlf.find('\n'), "\r");
+  EXPECT_TRUE(isEffectiveRecordingConfig("# my note\n" + crlf));
+  EXPECT_FALSE(isEffectiveRecordingConfig("#" + yaml));
 }
 
 TEST(RunRecording, SeedsDependOnDriveAndRunOnly) {
@@ -165,7 +206,7 @@ TEST(RunRecording, KittiSemiSyntheticWritesEverythingDeterministically) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   // The effective config reproduces the rig.
-  const filter::Rig rig = io::loadConfig(tmp.str("a/config.yaml")).camera.toRig();
+  const filter::Rig rig = config::loadConfig(tmp.str("a/config.yaml")).camera.toRig();
   EXPECT_LT((rig.camera.K - rec.camera.K).norm(), 1e-9);
   EXPECT_LT((rig.T_i_c.p - rec.T_i_c.p).norm(), 1e-9);
 
@@ -186,12 +227,12 @@ TEST(RunRecording, BothMethodsOfARunSeeTheSameFeatures) {
   const RunResult other = runMethod("fcvio", 2);
   ASSERT_EQ(f.frames.size(), b.frames.size());
   // The methods differ in filter.* only; another run differs in the sim seeds.
-  io::Config f_with_b_filter = f.config;
+  config::Config f_with_b_filter = f.config;
   f_with_b_filter.filter = b.config.filter;
-  EXPECT_EQ(io::dumpConfig(f_with_b_filter), io::dumpConfig(b.config));
-  io::Config f_with_other_sim = f.config;
+  EXPECT_EQ(config::dumpConfig(f_with_b_filter), config::dumpConfig(b.config));
+  config::Config f_with_other_sim = f.config;
   f_with_other_sim.sim = other.config.sim;
-  EXPECT_NE(io::dumpConfig(f_with_other_sim), io::dumpConfig(f.config));
+  EXPECT_NE(config::dumpConfig(f_with_other_sim), config::dumpConfig(f.config));
   int differ = 0;
   for (std::size_t k = 0; k < f.frames.size(); ++k) {
     EXPECT_EQ(f.frames[k].report.features_in_frame, b.frames[k].report.features_in_frame) << k;

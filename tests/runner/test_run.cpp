@@ -12,6 +12,7 @@
 
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
+#include "fcvio/core/state_interpolation.hpp"
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run.hpp"
 #include "fcvio/runner/version.hpp"
@@ -22,8 +23,8 @@ namespace fcvio::runner {
 namespace {
 
 /// A 10 s straight drive at 8 m/s (100 frames at 10 Hz).
-io::Config shortDrive() {
-  io::Config c = io::defaultConfig();
+config::Config shortDrive() {
+  config::Config c = config::defaultConfig();
   c.sim.trajectory.segments = {sim::makeSegment("straight", 10.0)};
   return c;
 }
@@ -46,10 +47,10 @@ std::vector<std::string> lines(const std::string& text) {
 
 
 TEST(RunnerApplySeed, DerivesDistinctDeterministicSeeds) {
-  io::Config a = io::defaultConfig(), b = io::defaultConfig();
+  config::Config a = config::defaultConfig(), b = config::defaultConfig();
   applySeed(a, 42);
   applySeed(b, 42);
-  EXPECT_EQ(io::dumpConfig(a), io::dumpConfig(b));
+  EXPECT_EQ(config::dumpConfig(a), config::dumpConfig(b));
   const std::set<std::uint64_t> seeds{a.sim.trajectory.seed, a.sim.scene.seed,
                                       a.sim.imu.seed,        a.sim.imu.bias_seed,
                                       a.sim.camera.seed,     a.sim.outliers.seed,
@@ -60,6 +61,27 @@ TEST(RunnerApplySeed, DerivesDistinctDeterministicSeeds) {
   applySeed(b, 43);
   EXPECT_NE(a.sim.imu.seed, b.sim.imu.seed);
   EXPECT_NE(a.filter.ransac.seed, b.filter.ransac.seed);
+}
+
+// The one interpolation of ground-truth states (core/state_interpolation.hpp).
+TEST(ImuStateAt, SamplesExactlyInterpolatedBetweenAndClampedOutside) {
+  ImuState a, b;
+  a.T_w_i.q = Eigen::Quaterniond(1.0, 0.0, 0.0, 1e-9);  // not unit: a sample comes back as it is
+  b.T_w_i = Pose{Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(4, 0, 0)};
+  b.v_w = Eigen::Vector3d(2, 0, 0);
+  b.ba = Eigen::Vector3d(0.4, 0, 0);
+  b.bg = Eigen::Vector3d(0, 0.04, 0);
+  const std::vector<StampedImuState> series{{100, a}, {200, b}};
+  EXPECT_EQ(imuStateAt(series, 100).T_w_i.q.coeffs(), a.T_w_i.q.coeffs());
+  EXPECT_EQ(imuStateAt(series, 50).T_w_i.q.coeffs(), a.T_w_i.q.coeffs());
+  EXPECT_EQ(imuStateAt(series, 300).T_w_i.p, b.T_w_i.p);
+  const ImuState mid = imuStateAt(series, 125);
+  EXPECT_TRUE(mid.T_w_i.p.isApprox(Eigen::Vector3d(1, 0, 0)));
+  EXPECT_TRUE(mid.v_w.isApprox(Eigen::Vector3d(0.5, 0, 0)));
+  EXPECT_TRUE(mid.ba.isApprox(Eigen::Vector3d(0.1, 0, 0)));
+  EXPECT_TRUE(mid.bg.isApprox(Eigen::Vector3d(0, 0.01, 0)));
+  EXPECT_NEAR(mid.T_w_i.q.angularDistance(Eigen::Quaterniond::Identity()), 0.1, 1e-8);
+  EXPECT_THROW(imuStateAt({}, 0), Error);
 }
 
 TEST(RunSimulated, RecordsEveryFrameAgainstTheGroundTruth) {
@@ -142,8 +164,8 @@ TEST(RunSimulated, WritesAllFilesWithValidMetrics) {
   EXPECT_TRUE(j["ate_rmse_m"].is_number());
   EXPECT_NEAR(j["path_length_m"].get<double>(), shortRun().metrics.path_length_m, 1e-12);
   // The effective config is written and reads back equal.
-  const io::Config back = io::loadConfig((std::filesystem::path(dir) / "config.yaml").string());
-  EXPECT_EQ(io::dumpConfig(back), io::dumpConfig(shortRun().config));
+  const config::Config back = config::loadConfig((std::filesystem::path(dir) / "config.yaml").string());
+  EXPECT_EQ(config::dumpConfig(back), config::dumpConfig(shortRun().config));
 }
 
 TEST(RunSimulated, SameSeedGivesBitIdenticalTrajectories) {
@@ -155,7 +177,7 @@ TEST(RunSimulated, SameSeedGivesBitIdenticalTrajectories) {
     ++calls;
     EXPECT_EQ(p.frames_done, calls);
   };
-  io::Config c = shortDrive();
+  config::Config c = shortDrive();
   c.sim.trajectory.segments = {sim::makeSegment("straight", 4.0)};
   const RunResult a = runSimulated(c, opt);
   EXPECT_EQ(calls, static_cast<int>(a.frames.size()));
@@ -178,7 +200,7 @@ TEST(RunSimulated, SameSeedGivesBitIdenticalTrajectories) {
 }
 
 TEST(RunSimulated, TooShortDriveIsAnError) {
-  io::Config c = shortDrive();
+  config::Config c = shortDrive();
   c.sim.trajectory.segments = {sim::makeSegment("straight", 0.05)};
   EXPECT_THROW(runSimulated(c), Error);
 }

@@ -22,7 +22,7 @@ constexpr std::uint64_t kSoakSeed = 2026;
 /// conditions do not touch).
 template <class Tweak>
 runner::RunMetrics soakRun(int run, Tweak tweak) {
-  io::Config config = io::defaultConfig();
+  config::Config config = config::defaultConfig();
   runner::applyMethod(config, "fcvio");
   tweak(config);
   return runSimulatedBenchRun(config, kSoakSeed, run, true);
@@ -36,9 +36,9 @@ runner::RunMetrics soakRun(int run, Tweak tweak) {
 // drift. The image-at-rest count now overrules the speed limit after
 // ungate_speed_after_frames frames.
 TEST(SoakRegression, AStopIsFoundWhenTheFilterSpeedRanAheadWhileBraking) {
-  const runner::RunMetrics fixed = soakRun(237, [](io::Config&) {});
+  const runner::RunMetrics fixed = soakRun(237, [](config::Config&) {});
   const runner::RunMetrics before =
-      soakRun(237, [](io::Config& c) { c.filter.standstill.ungate_speed_after_frames = 0; });
+      soakRun(237, [](config::Config& c) { c.filter.standstill.ungate_speed_after_frames = 0; });
   std::printf("run 237: final drift %.2f %% with %d standstill frames (speed limit never overruled: %.2f %%, %d)\n",
               fixed.final_drift_pct, fixed.frames_standstill, before.final_drift_pct, before.frames_standstill);
   // Measured 4.70 % and 135 frames; 32.2 % and 0 frames without the overrule.
@@ -53,7 +53,7 @@ TEST(SoakRegression, AStopIsFoundWhenTheFilterSpeedRanAheadWhileBraking) {
 // image-at-rest count: no standstill frame in a 4.7 s stop, 12 % final drift.
 // The hysteresis (stay_factor) now holds both flow tests, not the radial one alone.
 TEST(SoakRegression, OutliersDoNotBreakAStopIntoPieces) {
-  const runner::RunMetrics m = soakRun(215, [](io::Config&) {});
+  const runner::RunMetrics m = soakRun(215, [](config::Config&) {});
   std::printf("run 215: final drift %.2f %% with %d standstill frames\n", m.final_drift_pct, m.frames_standstill);
   // Measured 3.43 % and 36 frames (12.0 % and 0 frames before).
   EXPECT_GT(m.frames_standstill, 20);

@@ -86,14 +86,3 @@ Config parseConfig(const std::string& yaml_text, const std::string& source_name)
 std::string dumpConfig(const Config& config);
 
 }  // namespace fcvio::config
-
-// The config lived in fcvio::io until it became its own module. runner/,
-// report/, apps/, bench/ and their tests still spell io::Config while they
-// are edited in parallel; remove these once they say config::. (dumpConfig's
-// header names fcvio::io::dumpConfig: changing it changes every config.yaml.)
-namespace fcvio::io {
-using config::Config;
-using config::defaultConfig;
-using config::dumpConfig;
-using config::loadConfig;
-}  // namespace fcvio::io

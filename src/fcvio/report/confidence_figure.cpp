@@ -52,7 +52,7 @@ std::optional<Figure> confidenceFigure(const RunData& run, int frame, std::vecto
     notes.push_back("no confidence fields: config.yaml is missing in " + run.dir);
     return std::nullopt;
   }
-  const io::Config& config = *run.config;
+  const config::Config& config = *run.config;
   const filter::ConfidenceParams& params = config.filter.confidence;
   const Eigen::Matrix3d K_inv = config.camera.projection.leftCols<3>().inverse();
   const Eigen::Vector3d v_c(cell(run.frames, "v_cam_x_mps", frame), cell(run.frames, "v_cam_y_mps", frame),

@@ -168,7 +168,7 @@ RunData readRunDirectory(const std::string& dir) {
   run.gt = readPosesIfPresent(d / "groundtruth_kitti.txt", run.notes);
   run.metrics = readJsonIfPresent(d / "metrics.json", &run.notes);
   if (fs::exists(d / "config.yaml")) {
-    run.config = io::loadConfig((d / "config.yaml").string());
+    run.config = config::loadConfig((d / "config.yaml").string());
   } else {
     run.notes.push_back("config.yaml is missing (no camera model: no confidence fields)");
   }

@@ -48,7 +48,7 @@ struct RunData {
   CsvTable frames;                        ///< frames.csv (required)
   std::vector<Eigen::Matrix4d> est, gt;   ///< trajectory_kitti.txt, groundtruth_kitti.txt
   nlohmann::json metrics;                 ///< metrics.json (empty object when missing)
-  std::optional<io::Config> config;       ///< config.yaml when present
+  std::optional<config::Config> config;       ///< config.yaml when present
   std::optional<FeatureTable> features;   ///< features.csv when present
   /// images.txt when present: (t_s, image path) of every camera frame of the recording.
   std::vector<std::pair<double, std::string>> images;

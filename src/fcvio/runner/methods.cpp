@@ -18,7 +18,7 @@ std::string joined(const std::vector<std::string>& names) {
 /// Hu & Chen's measurement (the paper's baseline and the base of its proposed
 /// method): transfer model, every track in every window, sigma 1.41 px, no
 /// confidence, no epipolar rows, 1-point RANSAC, window not anchored.
-void setHuChen(io::Config& config) {
+void setHuChen(config::Config& config) {
   config.filter.measurement.model = "transfer";
   config.filter.measurement.track_decimation = 1;
   config.filter.measurement.pixel_sigma = 1.41;
@@ -28,7 +28,7 @@ void setHuChen(io::Config& config) {
   config.filter.measurement.anchor_window = false;
 }
 
-bool applyModifier(io::Config& config, const std::string& m) {
+bool applyModifier(config::Config& config, const std::string& m) {
   auto& f = config.filter;
   if (m == "ransac1") f.ransac.points_per_hypothesis = 1;
   else if (m == "ransac3") f.ransac.points_per_hypothesis = 3;
@@ -59,7 +59,7 @@ const std::vector<std::string>& knownMethodModifiers() {
   return names;
 }
 
-void applyMethod(io::Config& config, const std::string& name) {
+void applyMethod(config::Config& config, const std::string& name) {
   std::vector<std::string> parts;
   std::size_t start = 0;
   while (true) {

@@ -31,6 +31,6 @@ const std::vector<std::string>& knownMethodModifiers();
 /// no-epipolar (rows), nullspace | transfer (model), anchor | no-anchor
 /// (MeasurementParams::anchor_window). Throws fcvio::Error listing
 /// the known names for anything else.
-void applyMethod(io::Config& config, const std::string& name);
+void applyMethod(config::Config& config, const std::string& name);
 
 }  // namespace fcvio::runner

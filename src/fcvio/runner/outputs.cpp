@@ -2,9 +2,11 @@
 
 #include "fcvio/runner/outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string_view>
 #include <system_error>
 
 #include "fcvio/config/config.hpp"
@@ -41,6 +43,8 @@ std::string csvHeader(const std::vector<std::string>& columns) {
 
 /// JSON number, or null when not finite (JSON has no NaN).
 nlohmann::json jsonNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json jsonValue(double v) { return jsonNumber(v); }
+nlohmann::json jsonValue(int v) { return v; }
 
 }  // namespace
 
@@ -108,7 +112,7 @@ std::string framesCsv(const RunResult& result) {
 
 std::string metricsJson(const RunResult& result) {
   const RunMetrics& m = result.metrics;
-  const io::Config& c = result.config;
+  const config::Config& c = result.config;
   nlohmann::json j;
   j["fcvio_version"] = kVersion;
   j["seed"] = result.seed ? nlohmann::json(*result.seed) : nlohmann::json();
@@ -118,41 +122,7 @@ std::string metricsJson(const RunResult& result) {
                 {"sim.traffic", c.sim.traffic.seed},       {"sim.bucketing", c.sim.bucketing.seed},
                 {"filter.ransac", c.filter.ransac.seed}};
   j["trajectory_frame"] = "cam0 poses in the first ground-truth camera frame";
-  j["frames"] = m.frames;
-  j["duration_s"] = jsonNumber(m.duration_s);
-  j["path_length_m"] = jsonNumber(m.path_length_m);
-  j["ate_rmse_m"] = jsonNumber(m.ate_rmse_m);
-  j["ate_rmse_unaligned_m"] = jsonNumber(m.ate_rmse_unaligned_m);
-  j["ate_sim3_rmse_m"] = jsonNumber(m.ate_sim3_rmse_m);
-  j["sim3_scale"] = jsonNumber(m.sim3_scale);
-  j["final_drift_pct"] = jsonNumber(m.final_drift_pct);
-  j["end_error_m"] = jsonNumber(m.end_error_m);
-  j["rotation_error_end_deg"] = jsonNumber(m.rotation_error_end_deg);
-  j["rpe_trans_rmse_m"] = jsonNumber(m.rpe_trans_rmse_m);
-  j["rpe_rot_rmse_deg"] = jsonNumber(m.rpe_rot_rmse_deg);
-  j["segment_100m_pairs"] = m.segment_pairs;
-  j["segment_100m_trans_pct"] = jsonNumber(m.segment_trans_pct);
-  j["segment_100m_rot_deg_per_m"] = jsonNumber(m.segment_rot_deg_per_m);
-  j["paper_100m_pairs"] = m.paper100_pairs;
-  j["paper_100m_trans_pct"] = jsonNumber(m.paper100_trans_pct);
-  j["paper_100m_rot_deg_per_m"] = jsonNumber(m.paper100_rot_deg_per_m);
-  j["kitti_devkit_pairs"] = m.devkit_pairs;
-  j["kitti_devkit_trans_pct"] = jsonNumber(m.devkit_trans_pct);
-  j["kitti_devkit_rot_deg_per_m"] = jsonNumber(m.devkit_rot_deg_per_m);
-  j["speed_err_rms_mps"] = jsonNumber(m.speed_err_rms_mps);
-  j["speed_err_max_mps"] = jsonNumber(m.speed_err_max_mps);
-  j["speed_err_final_mps"] = jsonNumber(m.speed_err_final_mps);
-  j["pos_err_max_m"] = jsonNumber(m.pos_err_max_m);
-  j["pos_err_final_m"] = jsonNumber(m.pos_err_final_m);
-  j["nees_pose_mean"] = jsonNumber(m.nees_pose_mean);
-  j["nees_pose_frac_chi2_95"] = jsonNumber(m.nees_pose_frac_chi2_95);
-  j["imu_only_final_drift_pct"] = jsonNumber(m.imu_only_final_drift_pct);
-  j["imu_only_end_error_m"] = jsonNumber(m.imu_only_end_error_m);
-  j["imu_only_ate_rmse_unaligned_m"] = jsonNumber(m.imu_only_ate_rmse_unaligned_m);
-  j["frames_vision"] = m.frames_vision;
-  j["frames_standstill"] = m.frames_standstill;
-  j["frames_coasted"] = m.frames_coasted;
-  j["frames_rejected"] = m.frames_rejected;
+  forEachMetric(m, [&j](const char* key, const auto& value) { j[key] = jsonValue(value); });
   j["wall_time_s"] = jsonNumber(result.wall_time_s);
   j["sim_wall_time_s"] = jsonNumber(result.sim_wall_time_s);
   j["ms_per_frame"] = jsonNumber(result.ms_per_frame);
@@ -180,6 +150,41 @@ std::string metricsJson(const RunResult& result) {
   return j.dump(2) + "\n";
 }
 
+std::string configYaml(const RunResult& result) {
+  if (!result.recording) return config::dumpConfig(result.config);
+  const RecordingInfo& r = *result.recording;
+  std::string header = std::string(kEffectiveRecordingConfigLine) + "\n";
+  header += "# Run " + std::to_string(r.run) + " on the recording " + r.recording + ".\n"
+            "# The filter settings below are the ones that ran: a run with this file (fcvio run\n"
+            "# --dataset kitti|euroc --config) uses them as they are, as the line above tells it.\n"
+            "# Set on every run as well: the seeds (from recording and run), camera.* (the recording's\n"
+            "# rig) and, with semi-synthetic features, sim.camera.rate_hz and sim.imu.rate_hz.\n";
+  if (r.config_was_effective) {
+    header += "# Recording adjustments: none by this run (its config was already effective).\n";
+  } else if (r.config_adjustments.empty()) {
+    header += "# Recording adjustments: none were needed.\n";
+  } else {
+    header += "# Recording adjustments applied by this run (configured -> effective):\n";
+    for (const ConfigAdjustment& a : r.config_adjustments) {
+      header += "#   " + a.key + ": " + io::formatDouble(a.configured) + " -> " + io::formatDouble(a.effective) +
+                ", " + a.rule + "\n";
+    }
+  }
+  return header + "\n" + config::dumpConfig(result.config);
+}
+
+bool isEffectiveRecordingConfig(const std::string& yaml_text) {
+  const std::string_view marker(kEffectiveRecordingConfigLine);
+  for (std::size_t start = 0; start < yaml_text.size();) {
+    const std::size_t end = std::min(yaml_text.find('\n', start), yaml_text.size());
+    std::string_view line(yaml_text.data() + start, end - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line == marker) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
 void prepareOutputDirectory(const std::string& dir) {
   if (dir.empty()) throw Error("output directory name is empty");
   std::error_code ec;
@@ -203,7 +208,7 @@ void writeRunOutputs(const std::string& dir, const RunResult& result) {
   io::writeTextAtomic((d / "frames.csv").string(), framesCsv(result));
   io::writeTextAtomic((d / "features.csv").string(), featuresCsv(result));
   io::writeTextAtomic((d / "metrics.json").string(), metricsJson(result));
-  io::writeTextAtomic((d / "config.yaml").string(), io::dumpConfig(result.config));
+  io::writeTextAtomic((d / "config.yaml").string(), configYaml(result));
 }
 
 }  // namespace fcvio::runner

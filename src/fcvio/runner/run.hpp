@@ -13,6 +13,11 @@
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/types.hpp"
 #include "fcvio/filter/vio_filter.hpp"
+#include "fcvio/runner/run_metrics.hpp"
+
+namespace fcvio::sim {
+struct SimulatedDataset;
+}  // namespace fcvio::sim
 
 namespace fcvio::runner {
 
@@ -42,7 +47,7 @@ struct RunOptions {
 /// Derives every random stream's seed from one number N: stream s (1-based,
 /// fixed order: trajectory, scene, imu, imu_bias, camera, outliers, traffic,
 /// bucketing, ransac) gets N * 16 + s, so streams stay distinct for any N.
-void applySeed(io::Config& config, std::uint64_t seed);
+void applySeed(config::Config& config, std::uint64_t seed);
 
 /// One camera frame: filter output beside the ground truth (world frame).
 struct FrameRecord {
@@ -63,42 +68,16 @@ struct FrameRecord {
   double nees_pose = 0;
 };
 
-/// Summary numbers. Trajectory metrics (the IMU-only ones too) are on the camera
-/// (cam0) poses, the trajectory the output files hold; NaN where undefined
-/// (zero path length, no valid NEES).
-struct RunMetrics {
-  int frames = 0;
-  double duration_s = 0;              ///< t_last - t_first of the frames
-  double path_length_m = 0;           ///< ground-truth camera path length
-  double ate_rmse_m = 0;              ///< ATE RMSE after SE(3) alignment
-  double ate_rmse_unaligned_m = 0;    ///< ATE RMSE with no alignment (both start at the same pose)
-  double ate_sim3_rmse_m = 0;         ///< ATE RMSE after Sim(3) alignment
-  double sim3_scale = 1;              ///< the Sim(3) scale
-  double final_drift_pct = 0;         ///< 100 |p_est_end - p_gt_end| / path length
-  double end_error_m = 0;             ///< |p_est_end - p_gt_end|
-  double rotation_error_end_deg = 0;  ///< |Log(q_est_end^-1 q_gt_end)|
-  double rpe_trans_rmse_m = 0;        ///< RPE over 1 frame, translation RMSE
-  double rpe_rot_rmse_deg = 0;        ///< RPE over 1 frame, rotation RMSE
-  int segment_pairs = 0;              ///< 100 m segments evaluated (0: path too short)
-  double segment_trans_pct = 0;       ///< mean translation error over 100 m segments, %
-  double segment_rot_deg_per_m = 0;   ///< mean rotation error over 100 m segments, deg/m
-  /// The paper's protocol on eval::kittiOdometryError: 100 m from every frame (double).
-  int paper100_pairs = 0;
-  double paper100_trans_pct = 0, paper100_rot_deg_per_m = 0;  ///< NaN when no pair
-  /// The KITTI devkit protocol: 100..800 m, every 10th frame, float as the devkit.
-  int devkit_pairs = 0;
-  double devkit_trans_pct = 0, devkit_rot_deg_per_m = 0;      ///< NaN when no pair
-  double speed_err_rms_mps = 0, speed_err_max_mps = 0, speed_err_final_mps = 0;
-  double pos_err_max_m = 0, pos_err_final_m = 0;  ///< IMU position error, unaligned
-  double nees_pose_mean = 0;          ///< mean NEES over frames 1.. (6 when consistent)
-  double nees_pose_frac_chi2_95 = 0;  ///< fraction of frames with NEES under 12.592 (chi2 6 dof, 95 %)
-  double imu_only_final_drift_pct = 0;
-  double imu_only_end_error_m = 0;
-  double imu_only_ate_rmse_unaligned_m = 0;
-  int frames_vision = 0, frames_standstill = 0, frames_coasted = 0, frames_rejected = 0;
+/// One change a run on a recorded dataset makes to the config's filter
+/// settings (runner/run_recording.hpp), with the rule that produced it.
+struct ConfigAdjustment {
+  std::string key;  ///< dotted config key, e.g. "filter.imu.accel_noise_density"
+  double configured = 0, effective = 0;
+  std::string rule;  ///< effective from configured, in words and numbers
 };
 
-/// What a run on a recorded dataset adds to metrics.json (runner/run_recording.hpp).
+/// What a run on a recorded dataset adds to metrics.json (runner/run_recording.hpp)
+/// and to the header of its config.yaml.
 struct RecordingInfo {
   std::string dataset;         ///< "kitti" | "euroc" | ...
   std::string recording;       ///< the recording's name
@@ -118,10 +97,15 @@ struct RecordingInfo {
   int first_frame = 0;         ///< index of the first recording frame used
   std::string initialization;
   std::vector<std::string> warnings;  ///< the reader's warnings
+  /// config.yaml only: what this run changed (RunResult::config holds the
+  /// result), and whether the config given already held them.
+  std::vector<ConfigAdjustment> config_adjustments;
+  bool config_was_effective = false;
 };
 
 struct RunResult {
-  io::Config config;                  ///< the effective config (seed applied)
+  config::Config config;                  ///< the effective config (seed applied; for a recorded dataset
+                                      ///< also its rig and adjustments): what config.yaml holds
   std::optional<std::uint64_t> seed;  ///< the --seed override, if any
   Pose T_i_c;                         ///< camera in IMU used for the camera poses
   std::vector<FrameRecord> frames;
@@ -137,22 +121,19 @@ struct RunResult {
 /// first frame (pose, velocity, biases), feeds every frame with the IMU samples
 /// in (t_prev, t_k], and evaluates. Throws fcvio::Error (bad config, filter
 /// input errors, fewer than 2 frames).
-RunResult runSimulated(const io::Config& config, const RunOptions& options = {});
+RunResult runSimulated(const config::Config& config, const RunOptions& options = {});
 
-/// Ground truth of one frame (world frame, IMU).
-struct FrameTruth {
-  Pose T_w_i;
-  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
-  Eigen::Vector3d ba = Eigen::Vector3d::Zero(), bg = Eigen::Vector3d::Zero();
-};
+/// The simulator's ground truth at each of its frames.
+std::vector<ImuState> simulatedFrameTruth(const sim::SimulatedDataset& data);
 
 /// The core shared by runSimulated and runRecording: initialises the filter
-/// from truth[0], feeds every frame with the IMU samples in (t_prev, t_k],
-/// records and evaluates into `result` (whose config is used; frames, metrics,
-/// T_i_c and timing are set). Throws fcvio::Error (fewer than 2 frames, no IMU
-/// sample at or before the first frame, filter input errors).
+/// from truth[0] (truth: the ground-truth state of each frame), feeds every
+/// frame with the IMU samples in (t_prev, t_k], records and evaluates into
+/// `result` (whose config is used; frames, metrics, T_i_c and timing are
+/// set). Throws fcvio::Error (fewer than 2 frames, no IMU sample at or before
+/// the first frame, filter input errors).
 void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservations>& frames,
-                         const std::vector<ImuSample>& imu, const std::vector<FrameTruth>& truth,
+                         const std::vector<ImuSample>& imu, const std::vector<ImuState>& truth,
                          const std::function<void(const Progress&)>& progress, RunResult& result);
 
 /// Computes the metrics of recorded frames (used by runSimulated).

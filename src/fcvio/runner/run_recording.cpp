@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/io/format.hpp"
 #include "fcvio/runner/image_frames.hpp"
 #include "fcvio/sim/imu_synth.hpp"
 #include "fcvio/sim/pose_spline.hpp"
@@ -36,7 +37,7 @@ namespace {
 /// comment of run_recording.hpp). Sets the simulator's config and its time.
 std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec, std::size_t first,
                                                  const filter::Rig& rig, RunResult& result) {
-  io::Config& config = result.config;
+  config::Config& config = result.config;
   const std::size_t n = rec.frame_times.size() - first;
   // Virtual clock: frame k at t0 + k * dt, dt near the recording's mean period.
   const TimestampNs t0 = rec.frame_times[first];
@@ -65,18 +66,50 @@ std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec,
 }
 
 /// Median spacing of the IMU samples, s (0 with fewer than two samples).
-double medianPeriodSeconds(const std::vector<ImuSample>& imu) {
-  if (imu.size() < 2) return 0.0;
-  std::vector<TimestampNs> dt;
-  dt.reserve(imu.size() - 1);
-  for (std::size_t k = 1; k < imu.size(); ++k) dt.push_back(imu[k].t_ns - imu[k - 1].t_ns);
-  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-  return nsToSeconds(dt[dt.size() / 2]);
+double medianImuPeriodSeconds(const std::vector<ImuSample>& imu) {
+  std::vector<TimestampNs> times;
+  times.reserve(imu.size());
+  for (const ImuSample& s : imu) times.push_back(s.t_ns);
+  return datasets::medianSpacingSeconds(times);
 }
+
+std::string number(double v) { return io::formatDouble(v); }
 
 }  // namespace
 
-RunResult runRecording(const io::Config& config_in, const datasets::Recording& rec,
+std::vector<ConfigAdjustment> adjustFilterToRecording(config::Config& config, const datasets::Recording& rec,
+                                                      const datasets::ImuNoiseInjection& noise) {
+  std::vector<ConfigAdjustment> changed;
+  const auto set = [&changed](const char* key, double& value, double effective, const std::string& rule) {
+    if (effective != value) changed.push_back({key, value, effective, rule});
+    value = effective;
+  };
+  if (noise.enabled) {
+    const double dt = medianImuPeriodSeconds(rec.imu);
+    auto& fi = config.filter.imu;
+    const double gyro_sigma_radps = noise.gyro_sigma_dps * std::numbers::pi / 180.0;
+    const std::string period = " at the median IMU period dt = " + number(dt) + " s";
+    set("filter.imu.accel_noise_density", fi.accel_noise_density,
+        std::hypot(fi.accel_noise_density, noise.accel_sigma_mps2 * std::sqrt(dt)),
+        "sqrt(configured^2 + sigma^2 dt): the injected accelerometer noise sigma = " +
+            number(noise.accel_sigma_mps2) + " m/s^2" + period);
+    set("filter.imu.gyro_noise_density", fi.gyro_noise_density,
+        std::hypot(fi.gyro_noise_density, gyro_sigma_radps * std::sqrt(dt)),
+        "sqrt(configured^2 + sigma^2 dt): the injected gyroscope noise sigma = " + number(noise.gyro_sigma_dps) +
+            " deg/s" + period);
+  }
+  auto& prior = config.filter.prior;
+  set("filter.prior.gyro_bias_sigma_radps", prior.gyro_bias_sigma_radps,
+      std::max(prior.gyro_bias_sigma_radps, rec.gyro_bias_hint_radps),
+      "raised to the recording's gyroscope bias hint " + number(rec.gyro_bias_hint_radps) + " rad/s (its IMU class)");
+  set("filter.prior.accel_bias_sigma_mps2", prior.accel_bias_sigma_mps2,
+      std::max(prior.accel_bias_sigma_mps2, rec.accel_bias_hint_mps2),
+      "raised to the recording's accelerometer bias hint " + number(rec.accel_bias_hint_mps2) +
+          " m/s^2 (its IMU class)");
+  return changed;
+}
+
+RunResult runRecording(const config::Config& config_in, const datasets::Recording& rec,
                        const RecordingRunOptions& options) {
   if (options.features != "sim" && options.features != "images") {
     throw Error("unknown features mode '" + options.features + "'; known: sim, images");
@@ -102,7 +135,7 @@ RunResult runRecording(const io::Config& config_in, const datasets::Recording& r
   const std::uint64_t seed = recordingRunSeed(rec.name, options.run);
   result.config = config_in;
   applySeed(result.config, seed);
-  io::Config& config = result.config;
+  config::Config& config = result.config;
 
   // The rig is the recording's; config.camera is made to describe it too, so
   // config.yaml holds what was used.
@@ -132,14 +165,9 @@ RunResult runRecording(const io::Config& config_in, const datasets::Recording& r
   }
 
   // Real ground truth (zero biases: the recording has none).
-  std::vector<FrameTruth> truth;
+  std::vector<ImuState> truth;
   truth.reserve(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    FrameTruth gt;
-    gt.T_w_i = rec.gt_T_w_i[first + k].pose;
-    gt.v_w = rec.gt_v_w[first + k];
-    truth.push_back(gt);
-  }
+  for (std::size_t k = 0; k < n; ++k) truth.push_back({rec.gt_T_w_i[first + k].pose, rec.gt_v_w[first + k]});
 
   RecordingInfo info;
   info.dataset = options.dataset;
@@ -158,29 +186,16 @@ RunResult runRecording(const io::Config& config_in, const datasets::Recording& r
   result.recording = std::move(info);
   result.seed = seed;
 
-  // The filter is told about the noise the runner itself adds: its white
-  // densities become sqrt(configured^2 + sigma^2 dt) (dt the median IMU
-  // period), so that the default config fits a run with injected noise.
-  // config.yaml keeps the configured values: re-running it does the same.
-  const io::Config configured = config;
-  if (noise.enabled) {
-    const double dt = medianPeriodSeconds(rec.imu);
-    auto& fi = config.filter.imu;
-    fi.accel_noise_density = std::hypot(fi.accel_noise_density, noise.accel_sigma_mps2 * std::sqrt(dt));
-    fi.gyro_noise_density =
-        std::hypot(fi.gyro_noise_density, noise.gyro_sigma_dps * std::numbers::pi / 180.0 * std::sqrt(dt));
+  // The filter settings that ran are the ones config.yaml gets.
+  if (!options.config_is_effective) {
+    result.recording->config_adjustments = adjustFilterToRecording(config, rec, noise);
   }
-  // A bias prior tighter than the recording's IMU class allows would pin the
-  // biases near zero (datasets::Recording::gyro_bias_hint_radps).
-  auto& prior = config.filter.prior;
-  prior.gyro_bias_sigma_radps = std::max(prior.gyro_bias_sigma_radps, rec.gyro_bias_hint_radps);
-  prior.accel_bias_sigma_mps2 = std::max(prior.accel_bias_sigma_mps2, rec.accel_bias_hint_mps2);
-  result.recording->filter_gyro_bias_prior_radps = prior.gyro_bias_sigma_radps;
-  result.recording->filter_accel_bias_prior_mps2 = prior.accel_bias_sigma_mps2;
+  result.recording->config_was_effective = options.config_is_effective;
+  result.recording->filter_gyro_bias_prior_radps = config.filter.prior.gyro_bias_sigma_radps;
+  result.recording->filter_accel_bias_prior_mps2 = config.filter.prior.accel_bias_sigma_mps2;
   result.recording->filter_accel_noise_density = config.filter.imu.accel_noise_density;
   result.recording->filter_gyro_noise_density = config.filter.imu.gyro_noise_density;
   runFilterOverFrames(rig, frames, imu, truth, options.progress, result);
-  result.config = configured;
   return result;
 }
 
