@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "fcvio/filter/unscented.hpp"
@@ -151,4 +152,69 @@ TEST(UkfLinear, DiagonalInformationFormEqualsDenseForm) {
     EXPECT_LT((Pd - Pf).norm(), 1e-9 * (1.0 + Pd.norm())) << rows;
     EXPECT_NEAR(dense.nis, fast.nis, 1e-8 * (1.0 + dense.nis)) << rows;
   }
+}
+
+TEST(UkfLinear, DeterminantSignFromThePivots) {
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {  // moderate sizes: the sign of determinant()
+    Eigen::MatrixXd A(6, 6);
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) A(i, j) = n(rng);
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
+    EXPECT_EQ(determinantSign(lu), lu.determinant() > 0.0 ? 1 : -1) << trial;
+  }
+  Eigen::MatrixXd swap = Eigen::MatrixXd::Zero(3, 3);  // one transposition: det -1
+  swap(0, 1) = swap(1, 0) = swap(2, 2) = 1.0;
+  EXPECT_EQ(determinantSign(Eigen::PartialPivLU<Eigen::MatrixXd>(swap)), -1);
+  Eigen::MatrixXd singular = Eigen::MatrixXd::Ones(3, 3);
+  EXPECT_EQ(determinantSign(Eigen::PartialPivLU<Eigen::MatrixXd>(singular)), 0);
+  singular(1, 1) = std::nan("");
+  EXPECT_EQ(determinantSign(Eigen::PartialPivLU<Eigen::MatrixXd>(singular)), 0);
+  // 55 x 55 with |det| = 1e550 and 1e-550: the product of the pivots over- and
+  // underflows (determinant() is -inf and 0), the sign does not.
+  Eigen::MatrixXd big = Eigen::MatrixXd::Identity(55, 55) * 1e10;
+  big(7, 7) = -1e10;
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu_big(big);
+  EXPECT_FALSE(std::isfinite(lu_big.determinant()));
+  EXPECT_EQ(determinantSign(lu_big), -1);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu_small(Eigen::MatrixXd::Identity(55, 55) * 1e-10);
+  EXPECT_EQ(lu_small.determinant(), 0.0);
+  EXPECT_EQ(determinantSign(lu_small), 1);
+}
+
+TEST(UkfLinear, DiagonalFormSurvivesADeterminantThatOverflows) {
+  // Many precise rows: C = W^-1 + Zc^T R^-1 Zc has 27 eigenvalues near 1e11,
+  // so det(C) (about 1e316) overflows a double, which made the update fail
+  // when the inertia test multiplied the pivots; the update itself is fine.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const SigmaWeights w = sigmaWeights(27, UkfParams{});
+  Eigen::MatrixXd A(27, 27);
+  for (int i = 0; i < 27; ++i)
+    for (int j = 0; j < 27; ++j) A(i, j) = 0.1 * n(rng);
+  const Eigen::MatrixXd P = A * A.transpose() + 0.01 * Eigen::MatrixXd::Identity(27, 27);
+  const SigmaPoints<VectorManifold> sp = drawSigmaPoints<VectorManifold>(Eigen::VectorXd::Zero(27), P, w);
+  const int rows = 200;
+  Eigen::MatrixXd H(rows, 27);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < 27; ++j) H(i, j) = n(rng);
+  Eigen::MatrixXd Z(rows, static_cast<int>(sp.points.size()));
+  for (std::size_t i = 0; i < sp.points.size(); ++i) Z.col(static_cast<int>(i)) = H * sp.points[i];
+  Eigen::VectorXd x_true(27);
+  for (int i = 0; i < 27; ++i) x_true(i) = n(rng);
+  x_true = A * x_true;
+  Eigen::VectorXd z = H * x_true, r(rows);
+  for (int i = 0; i < rows; ++i) {
+    r(i) = 1e-10 * (0.5 + std::abs(n(rng)));
+    z(i) += std::sqrt(r(i)) * n(rng);
+  }
+  KalmanStep dense, fast;
+  Eigen::MatrixXd Pd, Pf;
+  ASSERT_TRUE(unscentedKalmanStep(sp.deltas, Z, z, Eigen::MatrixXd(r.asDiagonal()), w, P, &dense, &Pd));
+  ASSERT_TRUE(unscentedKalmanStepDiagonal(sp.deltas, Z, z, r, w, P, &fast, &Pf));
+  // Pyy has a condition number near 1e10: the two forms agree to about 1e-6.
+  EXPECT_LT((dense.dx - fast.dx).norm(), 1e-5 * dense.dx.norm());
+  EXPECT_LT((Pd - Pf).norm(), 1e-12 * P.norm());  // the posterior is tiny: rounding of P
+  EXPECT_LT((dense.dx - x_true).norm(), 1e-3 * x_true.norm());  // precise rows: the truth
 }

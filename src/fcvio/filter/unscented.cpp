@@ -71,9 +71,19 @@ bool unscentedKalmanStep(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z
     *P_post = std::move(Pn);
   }
   step->dx = dx;
-  step->innovation = innovation;
   step->nis = nis;
   return true;
+}
+
+int determinantSign(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu) {
+  int sign = static_cast<int>(lu.permutationP().determinant());  // the parity, +-1
+  const Eigen::MatrixXd& LU = lu.matrixLU();
+  for (Eigen::Index i = 0; i < LU.rows(); ++i) {
+    const double pivot = LU(i, i);
+    if (!std::isfinite(pivot) || pivot == 0.0) return 0;
+    if (pivot < 0.0) sign = -sign;
+  }
+  return sign;
 }
 
 bool unscentedKalmanStepDiagonal(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z,
@@ -113,11 +123,9 @@ bool unscentedKalmanStepDiagonal(const Eigen::MatrixXd& deltas, const Eigen::Mat
   C = 0.5 * (C + C.transpose());
   const Eigen::VectorXd g = RiZc.transpose() * nu;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu(C);
-  const double det = lu.determinant();
   // Inertia test (at most one negative weight): det(C) has the sign (-1)^negative.
-  if (negative > 1 || !std::isfinite(det) || det == 0.0 || ((det < 0.0) != (negative == 1))) {
-    return false;
-  }
+  const int det_sign = determinantSign(lu);
+  if (negative > 1 || det_sign == 0 || ((det_sign < 0) != (negative == 1))) return false;
   const Eigen::VectorXd Cg = lu.solve(g);
   const Eigen::VectorXd dx = Dk * Cg;
   if (!dx.allFinite()) return false;
@@ -133,7 +141,6 @@ bool unscentedKalmanStepDiagonal(const Eigen::MatrixXd& deltas, const Eigen::Mat
     *P_post = std::move(Pn);
   }
   step->dx = dx;
-  step->innovation = nu;
   step->nis = nu.dot(r_inv.cwiseProduct(nu)) - g.dot(Cg);
   return true;
 }

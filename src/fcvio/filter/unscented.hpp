@@ -11,6 +11,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <vector>
 
 #include "fcvio/filter/filter_params.hpp"
@@ -60,9 +61,9 @@ SigmaPoints<M> drawSigmaPoints(const typename M::State& x, const Eigen::MatrixXd
 
 /// Mean and covariance of transformed sigma points: x = mean on the manifold,
 /// P = sum_i Wc_i (chi_i (-) x)(chi_i (-) x)^T + Q.
-template <class M>
+template <class M, class QMatrix>
 void sigmaMeanCovariance(const std::vector<typename M::State>& points, const SigmaWeights& w,
-                         const Eigen::MatrixXd& Q, typename M::State* mean, Eigen::MatrixXd* P) {
+                         const Eigen::MatrixBase<QMatrix>& Q, typename M::State* mean, Eigen::MatrixXd* P) {
   *mean = M::mean(points, w.wm, points.front());
   const int L = w.L;
   Eigen::MatrixXd D(L, static_cast<int>(points.size()));
@@ -73,8 +74,8 @@ void sigmaMeanCovariance(const std::vector<typename M::State>& points, const Sig
 }
 
 /// Unscented prediction through x' = f(x) with additive process noise Q.
-template <class M, class F>
-void unscentedPredict(typename M::State* x, Eigen::MatrixXd* P, F&& f, const Eigen::MatrixXd& Q,
+template <class M, class F, class QMatrix>
+void unscentedPredict(typename M::State* x, Eigen::MatrixXd* P, F&& f, const Eigen::MatrixBase<QMatrix>& Q,
                       const SigmaWeights& w) {
   SigmaPoints<M> sp = drawSigmaPoints<M>(*x, *P, w);
   for (auto& chi : sp.points) chi = f(chi);
@@ -89,8 +90,7 @@ void unscentedPredict(typename M::State* x, Eigen::MatrixXd* P, F&& f, const Eig
 /// or the result is not finite. P_post may be null (mean-only, for RANSAC).
 struct KalmanStep {
   Eigen::VectorXd dx;
-  Eigen::VectorXd innovation;  ///< z - zbar
-  double nis = 0.0;            ///< innovation' Pyy^-1 innovation
+  double nis = 0.0;  ///< (z - zbar)' Pyy^-1 (z - zbar)
 };
 bool unscentedKalmanStep(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z,
                          const Eigen::VectorXd& z, const Eigen::MatrixXd& R, const SigmaWeights& w,
@@ -103,11 +103,18 @@ bool unscentedKalmanStep(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z
 /// (Woodbury on Pyy = Zc W Zc^T + R; sigma points with zero weight drop out).
 /// Its cost grows with the number of sigma points, not with m^3, so it is
 /// used when m exceeds the number of sigma points. Pyy is positive definite
-/// iff C has as many negative eigenvalues as W (at most one: the centre).
+/// iff C has as many negative eigenvalues as W (at most one: the centre),
+/// tested through the sign of det(C) (determinantSign, from the LU pivots).
 bool unscentedKalmanStepDiagonal(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z,
                                  const Eigen::VectorXd& z, const Eigen::VectorXd& r_diag,
                                  const SigmaWeights& w, const Eigen::MatrixXd& P, KalmanStep* step,
                                  Eigen::MatrixXd* P_post);
+
+/// Sign of det(A) (+1, -1; 0 if singular or not finite) from the pivots of
+/// its LU factors and the permutation's parity. Unlike lu.determinant() it
+/// does not multiply the pivots, which over- or underflows for a large A
+/// (55 x 55 in the update).
+int determinantSign(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu);
 
 /// Plain vector space, for tests and for linear sub-problems.
 struct VectorManifold {
