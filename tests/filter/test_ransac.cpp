@@ -94,9 +94,10 @@ Tally runRansac(const std::string& model, int points_per_hypothesis, std::uint64
   params.ransac.points_per_hypothesis = points_per_hypothesis;
   const filter::Rig rig = ft::kittiLikeRig();
   const std::vector<double> var(s.features.size(), 1.0);
-  filter::VisionUpdateInput in{&s.prior, &s.P, &rig.camera, &rig.T_i_c, &s.features, &var};
+  const filter::VisionUpdateInput in{s.prior, s.P, rig.camera, rig.T_i_c, s.features, var};
   std::mt19937_64 rng(seed);
-  const auto res = filter::visionUpdate(in, params, filter::sigmaWeights(filter::kErrorDim, params.ukf), rng);
+  const auto res = filter::visionUpdate(in, filter::parseMeasurementModel(model), params,
+                                        filter::sigmaWeights(filter::kErrorDim, params.ukf), rng);
   EXPECT_TRUE(res.applied) << res.note;
   Tally t;
   for (std::size_t i = 0; i < s.features.size(); ++i) {
@@ -148,9 +149,10 @@ TEST(Ransac, EpipolarRowsKeepTheInlierDecision) {
     params.measurement.max_prior_error_px = 1e6;
     params.ransac.points_per_hypothesis = 3;
     params.measurement.epipolar_rows = true;
-    filter::VisionUpdateInput in{&s.prior, &s.P, &rig.camera, &rig.T_i_c, &s.features, &var};
+    const filter::VisionUpdateInput in{s.prior, s.P, rig.camera, rig.T_i_c, s.features, var};
     std::mt19937_64 rng(7);
-    const auto res = filter::visionUpdate(in, params, filter::sigmaWeights(filter::kErrorDim, params.ukf), rng);
+    const auto res = filter::visionUpdate(in, filter::parseMeasurementModel(model), params,
+                                        filter::sigmaWeights(filter::kErrorDim, params.ukf), rng);
     ASSERT_TRUE(res.applied) << model << ": " << res.note;
     int wrong = 0;
     for (std::size_t i = 0; i < s.features.size(); ++i)
@@ -160,7 +162,8 @@ TEST(Ransac, EpipolarRowsKeepTheInlierDecision) {
     // The rows enter the update: the posterior differs from the one without them.
     params.measurement.epipolar_rows = false;
     std::mt19937_64 rng2(7);
-    const auto plain = filter::visionUpdate(in, params, filter::sigmaWeights(filter::kErrorDim, params.ukf), rng2);
+    const auto plain = filter::visionUpdate(in, filter::parseMeasurementModel(model), params,
+                                            filter::sigmaWeights(filter::kErrorDim, params.ukf), rng2);
     ASSERT_TRUE(plain.applied);
     EXPECT_GT((plain.posterior.p1_w - res.posterior.p1_w).norm(), 1e-6) << model;
     EXPECT_GT(res.nis, plain.nis) << model;  // more rows, larger NIS

@@ -27,7 +27,7 @@ template <class ErrorsAt>
 std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacParams& params,
                                        std::mt19937_64& rng, ErrorsAt&& errors_at) {
   const int D = pb.dim;
-  const int M = static_cast<int>(pb.z->size() / D);
+  const int M = static_cast<int>(pb.z.size() / D);
   const int k = std::min(params.points_per_hypothesis, M);
   const double thr2 = params.threshold_px * params.threshold_px;
   std::vector<double> errors(static_cast<std::size_t>(M));
@@ -57,7 +57,7 @@ std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacPara
   score(errors);
 
   std::vector<int> scratch, sample;
-  const int n_sigma = static_cast<int>(pb.Z->cols());
+  const int n_sigma = static_cast<int>(pb.Z.cols());
   for (int h = 0; h < params.hypotheses && k > 0; ++h) {
     detail::sampleDistinct(M, k, rng, scratch, sample);
     Eigen::MatrixXd Zs(D * k, n_sigma);
@@ -65,16 +65,12 @@ std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacPara
     Eigen::MatrixXd Rs = Eigen::MatrixXd::Zero(D * k, D * k);
     for (int s = 0; s < k; ++s) {
       const int m = sample[static_cast<std::size_t>(s)];
-      Zs.middleRows(D * s, D) = pb.Z->middleRows(D * m, D);
-      zs.segment(D * s, D) = pb.z->segment(D * m, D);
-      if (pb.noise_blocks != nullptr) {
-        Rs.block(D * s, D * s, D, D) = (*pb.noise_blocks)[static_cast<std::size_t>(m)];
-      } else {
-        Rs.block(D * s, D * s, D, D).diagonal().setConstant((*pb.noise_var)[static_cast<std::size_t>(m)]);
-      }
+      Zs.middleRows(D * s, D) = pb.Z.middleRows(D * m, D);
+      zs.segment(D * s, D) = pb.z.segment(D * m, D);
+      Rs.block(D * s, D * s, D, D) = pb.noise[static_cast<std::size_t>(m)];
     }
     KalmanStep step;
-    if (!unscentedKalmanStep(*pb.deltas, Zs, zs, Rs, *pb.weights, *pb.P, &step, nullptr)) continue;
+    if (!unscentedKalmanStep(pb.deltas, Zs, zs, Rs, pb.weights, pb.P, &step, nullptr)) continue;
     errors_at(&step.dx, errors);
     score(errors);
   }
@@ -93,25 +89,21 @@ std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacPara
     bool diagonal = true;
     for (int s = 0; s < n; ++s) {
       const int m = in[static_cast<std::size_t>(s)];
-      Zs.middleRows(D * s, D) = pb.Z->middleRows(D * m, D);
-      zs.segment(D * s, D) = pb.z->segment(D * m, D);
-      if (pb.noise_blocks != nullptr) {
-        const Eigen::MatrixXd& B = (*pb.noise_blocks)[static_cast<std::size_t>(m)];
-        rs.segment(D * s, D) = B.diagonal();
-        diagonal = diagonal && (B - Eigen::MatrixXd(B.diagonal().asDiagonal())).isZero(0.0);
-      } else {
-        rs.segment(D * s, D).setConstant((*pb.noise_var)[static_cast<std::size_t>(m)]);
-      }
+      Zs.middleRows(D * s, D) = pb.Z.middleRows(D * m, D);
+      zs.segment(D * s, D) = pb.z.segment(D * m, D);
+      const FeatureNoise& B = pb.noise[static_cast<std::size_t>(m)];
+      rs.segment(D * s, D) = B.diagonal();
+      diagonal = diagonal && isDiagonal(B);
     }
     KalmanStep step;
     bool ok = false;
     if (diagonal) {
-      ok = unscentedKalmanStepDiagonal(*pb.deltas, Zs, zs, rs, *pb.weights, *pb.P, &step, nullptr);
+      ok = unscentedKalmanStepDiagonal(pb.deltas, Zs, zs, rs, pb.weights, pb.P, &step, nullptr);
     } else {
       Eigen::MatrixXd Rs = Eigen::MatrixXd::Zero(D * n, D * n);
       for (int s = 0; s < n; ++s)
-        Rs.block(D * s, D * s, D, D) = (*pb.noise_blocks)[static_cast<std::size_t>(in[static_cast<std::size_t>(s)])];
-      ok = unscentedKalmanStep(*pb.deltas, Zs, zs, Rs, *pb.weights, *pb.P, &step, nullptr);
+        Rs.block(D * s, D * s, D, D) = pb.noise[static_cast<std::size_t>(in[static_cast<std::size_t>(s)])];
+      ok = unscentedKalmanStep(pb.deltas, Zs, zs, Rs, pb.weights, pb.P, &step, nullptr);
     }
     if (!ok) break;
     const int before = best_count;

@@ -17,15 +17,13 @@ WindowCameras windowCameras(const WindowState& x, const Pose& T_i_c) {
 }
 
 GeometryStatus prepareFeature(const geometry::PinholeCamera& camera, const WindowCameras& prior,
-                              const ThreeViewFeature& f, std::size_t index, PreparedFeature* out) {
+                              const ThreeViewFeature& f, PreparedFeature* out) {
   if (!f.x1_px.allFinite()) return GeometryStatus::kNotFinite;
   Eigen::Vector3d l2;
   const GeometryStatus st = geometry::perpendicularLine(camera, prior.cam2, f.x3_px, f.x2_px, &l2);
   if (st != GeometryStatus::kOk) return st;
-  out->feature_index = index;
   out->x3_n = camera.normalize(f.x3_px);
   out->l2_n = l2;
-  out->x1_px = f.x1_px;
   return GeometryStatus::kOk;
 }
 

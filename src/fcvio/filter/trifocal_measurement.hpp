@@ -29,15 +29,13 @@ WindowCameras windowCameras(const WindowState& x, const Pose& T_i_c);
 /// A feature ready for the update: its normalized x3 and the line l2 computed
 /// once from the prior mean and held fixed across sigma points.
 struct PreparedFeature {
-  std::size_t feature_index = 0;  ///< index into the frame's ThreeViewFeature list
   Eigen::Vector3d x3_n, l2_n;
-  Eigen::Vector2d x1_px;
 };
 
 /// Builds l2 from the prior cameras; returns the geometry status.
 geometry::GeometryStatus prepareFeature(const geometry::PinholeCamera& camera,
                                         const WindowCameras& prior, const ThreeViewFeature& f,
-                                        std::size_t index, PreparedFeature* out);
+                                        PreparedFeature* out);
 
 /// Predicted pixel x1 = K (x1 ~ (l2^T A x3) b4 - (l2^T a4) B x3).
 geometry::GeometryStatus predictPixel(const geometry::PinholeCamera& camera,

@@ -54,6 +54,7 @@ VioFilter::VioFilter(const FilterParams& params, const Rig& rig)
   } catch (const std::invalid_argument& e) {
     throw Error(std::string("filter.") + e.what());
   }
+  model_ = parseMeasurementModel(params.measurement.model);
 }
 
 Eigen::Vector3d VioFilter::cameraVelocity() const {
@@ -335,8 +336,8 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
     std::vector<double> variance(tracks.size(), var0);
     for (std::size_t t = 0; t < tracks.size(); ++t) variance[t] = var0 * report.features[track_feature[t]].noise_scale;
     if (noise_model_) noise_model_(x_, last_imu_, tracks, variance);
-    VisionUpdateInput in{&x_, &P_, &rig_.camera, &rig_.T_i_c, &tracks, &variance};
-    VisionUpdateResult res = visionUpdate(in, params_, weights_, rng_);
+    const VisionUpdateInput in{x_, P_, rig_.camera, rig_.T_i_c, tracks, variance};
+    const VisionUpdateResult res = visionUpdate(in, model_, params_, weights_, rng_);
     report.usable = res.usable;
     report.inliers = res.inliers;
     report.rejected = res.usable - res.inliers + res.gated;
@@ -347,12 +348,6 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
       report.features[track_feature[t]].use = res.use[t];
     }
     if (res.applied) {
-      if (params_.measurement.anchor_window) {
-        Eigen::MatrixXd Pa = res.P_post;
-        anchorOldestPosition(x_, P_, &res.posterior, &Pa);
-        enforceSymmetricPositive(Pa);
-        res.P_post = Pa;
-      }
       x_ = res.posterior;
       P_ = res.P_post;
       report.kind = UpdateKind::kVision;

@@ -82,6 +82,8 @@ struct FrameReport {
 
 class VioFilter {
  public:
+  /// Throws fcvio::Error on parameters it cannot run with (measurement.model,
+  /// ukf scaling, confidence).
   VioFilter(const FilterParams& params, const Rig& rig);
 
   /// Sets the state at the first frame. `last_imu` is the IMU sample at or just
@@ -102,6 +104,8 @@ class VioFilter {
   Pose cameraPose() const { return x_.pose1() * rig_.T_i_c; }
   const Rig& rig() const { return rig_; }
   const FilterParams& params() const { return params_; }
+  /// params().measurement.model, parsed when the filter was built.
+  MeasurementModel measurementModel() const { return model_; }
 
   /// Optional extra noise model: gets the x1 noise variance (px^2 per axis) of
   /// every three-view feature, already pixel_sigma^2 times the confidence
@@ -113,6 +117,7 @@ class VioFilter {
 
  private:
   FilterParams params_;
+  MeasurementModel model_ = MeasurementModel::kNullspace;
   Rig rig_;
   bool initialized_ = false;
   TimestampNs t_ns_ = 0;

@@ -4,131 +4,163 @@
 #include <limits>
 #include <stdexcept>
 
-#include <Eigen/QR>
-
 #include "fcvio/filter/window_manifold.hpp"
 
 namespace fcvio::filter {
 
-using geometry::GeometryStatus;
-
 namespace {
 
-enum class Model { kTransfer, kTransferEiv, kNullspace };
+using Sigma = SigmaPoints<WindowManifold>;
 
-Model parseModel(const std::string& name) {
-  if (name == "transfer") return Model::kTransfer;
-  if (name == "transfer_eiv") return Model::kTransferEiv;
-  if (name == "nullspace") return Model::kNullspace;
-  throw std::invalid_argument("measurement.model: unknown value '" + name +
-                              "' (transfer | transfer_eiv | nullspace)");
-}
+/// The measurements of the features usable at every sigma point, stacked.
+struct StackedMeasurements {
+  std::vector<FeatureMeasurement> features;
+  Eigen::MatrixXd Z;                ///< predicted rows x sigma points
+  Eigen::VectorXd z;                ///< observed rows
+  std::vector<FeatureNoise> noise;  ///< one block per feature
 
-/// One feature's measurement, whatever the model: D rows, observed z, noise R.
-struct FeatureMeas {
-  std::size_t feature_index = 0;
-  PreparedFeature pf;              ///< transfer models
-  Eigen::Vector3d X3;              ///< nullspace: the point in camera 3, from the prior mean
-  Eigen::Matrix<double, 6, 3> A;   ///< nullspace: orthonormal left null space of the point Jacobian
-  Eigen::Matrix<double, 6, 1> obs; ///< observed x3, x2, x1 (px)
-  Eigen::VectorXd z;               ///< observed (D)
-  Eigen::MatrixXd R;               ///< noise (D x D)
+  int count() const { return static_cast<int>(features.size()); }
 };
 
-constexpr double kMinDepth = 0.1;
-
-/// Pixel Jacobian of the projection of a point Y in the camera (2x3).
-Eigen::Matrix<double, 2, 3> projectionJacobian(const geometry::PinholeCamera& cam, const Eigen::Vector3d& Y) {
-  const double iz = 1.0 / Y.z();
-  Eigen::Matrix<double, 2, 3> J;
-  J << cam.K(0, 0) * iz, cam.K(0, 1) * iz, -(cam.K(0, 0) * Y.x() + cam.K(0, 1) * Y.y()) * iz * iz,
-      0.0, cam.K(1, 1) * iz, -cam.K(1, 1) * Y.y() * iz * iz;
-  return J;
-}
-
-/// Three-view projection of X (camera-3 frame); false if behind any camera.
-bool project3(const geometry::PinholeCamera& cam, const WindowCameras& c, const Eigen::Vector3d& X,
-              Eigen::Matrix<double, 6, 1>* px) {
-  const Eigen::Vector3d Y[3] = {X, c.cam2.R * X + c.cam2.t, c.cam1.R * X + c.cam1.t};
-  for (int k = 0; k < 3; ++k) {
-    if (!(Y[k].z() > kMinDepth)) return false;
-    const Eigen::Vector3d h = cam.K * (Y[k] / Y[k].z());
-    px->segment<2>(2 * k) = h.head<2>();
-  }
-  return px->allFinite();
-}
-
-/// Triangulates X (camera-3 frame) from the three pixels: linear (midpoint-like
-/// DLT on the bearings), then Gauss-Newton on the pixel reprojection error.
-/// Returns the point Jacobian H_f at the solution.
-bool triangulate(const geometry::PinholeCamera& cam, const WindowCameras& c,
-                 const Eigen::Matrix<double, 6, 1>& obs, Eigen::Vector3d* X,
-                 Eigen::Matrix<double, 6, 3>* Hf) {
-  const Eigen::Matrix3d Rk[3] = {Eigen::Matrix3d::Identity(), c.cam2.R, c.cam1.R};
-  const Eigen::Vector3d tk[3] = {Eigen::Vector3d::Zero(), c.cam2.t, c.cam1.t};
-  Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
-  for (int k = 0; k < 3; ++k) {
-    // (I - f f^T) (R X + t) = 0 with f the unit bearing.
-    const Eigen::Vector3d f = cam.normalize(obs.segment<2>(2 * k)).normalized();
-    const Eigen::Matrix3d Pk = Eigen::Matrix3d::Identity() - f * f.transpose();
-    const Eigen::Matrix3d M = Pk * Rk[k];
-    AtA += M.transpose() * M;
-    Atb -= M.transpose() * (Pk * tk[k]);
-  }
-  Eigen::Vector3d x = AtA.ldlt().solve(Atb);
-  if (!x.allFinite()) return false;
-  for (int it = 0; it < 6; ++it) {
-    Eigen::Matrix<double, 6, 3> H;
-    Eigen::Matrix<double, 6, 1> r;
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d Y = Rk[k] * x + tk[k];
-      if (!(Y.z() > kMinDepth)) return false;
-      const Eigen::Vector3d h = cam.K * (Y / Y.z());
-      r.segment<2>(2 * k) = obs.segment<2>(2 * k) - h.head<2>();
-      H.middleRows<2>(2 * k) = projectionJacobian(cam, Y) * Rk[k];
+/// 1. Every three-view track measured at the prior mean. Tracks degenerate
+/// there stay kUnused; those whose prior error exceeds the gate are kRejected.
+std::vector<FeatureMeasurement> measureAtPriorMean(const VisionUpdateInput& in, const MeasurementSetup& setup,
+                                                   double max_prior_error_px, VisionUpdateResult& out) {
+  const WindowGeometry prior = windowGeometry(setup, in.prior);
+  std::vector<FeatureMeasurement> measured;
+  measured.reserve(in.features.size());
+  FeatureVector y0;
+  for (std::size_t i = 0; i < in.features.size(); ++i) {
+    FeatureMeasurement fm;
+    if (!measureAtPrior(setup, prior, in.features[i], i, in.noise_var_px2[i], &fm)) continue;
+    if (!predictMeasurement(setup, prior, fm, &y0)) continue;
+    if (mainRowError(setup, y0, fm) > max_prior_error_px) {
+      ++out.gated;
+      out.use[i] = FeatureUse::kRejected;
+      continue;
     }
-    const Eigen::Vector3d step = (H.transpose() * H).ldlt().solve(H.transpose() * r);
-    if (!step.allFinite()) return false;
-    x += step;
-    if (step.norm() < 1e-10 * (1.0 + x.norm())) break;
+    measured.push_back(std::move(fm));
   }
-  for (int k = 0; k < 3; ++k) {
-    const Eigen::Vector3d Y = Rk[k] * x + tk[k];
-    if (!(Y.z() > kMinDepth)) return false;
-    Hf->middleRows<2>(2 * k) = projectionJacobian(cam, Y) * Rk[k];
+  return measured;
+}
+
+/// 2. Every measurement predicted at every sigma point. A feature degenerate
+/// at any sigma point is dropped (its Gaussian approximation would be meaningless).
+StackedMeasurements predictAtSigmaPoints(const MeasurementSetup& setup, const Sigma& sp,
+                                         std::vector<FeatureMeasurement> measured) {
+  const int n_sigma = static_cast<int>(sp.points.size());
+  const int D = setup.rows;
+  std::vector<WindowGeometry> sigma_geometry;
+  sigma_geometry.reserve(sp.points.size());
+  for (const auto& chi : sp.points) sigma_geometry.push_back(windowGeometry(setup, chi));
+  StackedMeasurements out;
+  out.features.reserve(measured.size());
+  std::vector<Eigen::MatrixXd> predictions;
+  predictions.reserve(measured.size());
+  FeatureVector y;
+  for (auto& fm : measured) {
+    Eigen::MatrixXd Zf(D, n_sigma);
+    bool ok = true;
+    for (int i = 0; i < n_sigma && ok; ++i) {
+      ok = predictMeasurement(setup, sigma_geometry[static_cast<std::size_t>(i)], fm, &y);
+      if (ok) Zf.col(i) = y;
+    }
+    if (!ok) continue;
+    out.features.push_back(std::move(fm));
+    predictions.push_back(std::move(Zf));
   }
-  *X = x;
-  return X->allFinite() && Hf->allFinite();
+  const int M = out.count();
+  out.Z.resize(D * M, n_sigma);
+  out.z.resize(D * M);
+  out.noise.reserve(static_cast<std::size_t>(M));
+  for (int m = 0; m < M; ++m) {
+    const auto& fm = out.features[static_cast<std::size_t>(m)];
+    out.Z.middleRows(D * m, D) = predictions[static_cast<std::size_t>(m)];
+    out.z.segment(D * m, D) = fm.z;
+    out.noise.push_back(fm.R);
+  }
+  return out;
 }
 
-/// Fundamental matrices of the window (pixels): F32 maps x3 to its epipolar
-/// line in image 2, F21 x2 to image 1; F = K^-T [t]x R K^-1 for X_b = R X_a + t.
-struct EpipolarPair {
-  Eigen::Matrix3d F32, F21;
-};
-
-Eigen::Matrix3d fundamental(const Eigen::Matrix3d& K_inv, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
-  Eigen::Matrix3d tx;
-  tx << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
-  return K_inv.transpose() * tx * R * K_inv;
+/// 3. RANSAC with the predicted state (all features when it is off).
+std::vector<bool> selectInliers(const VisionUpdateInput& in, const MeasurementSetup& setup,
+                                const StackedMeasurements& st, const Sigma& sp, const Eigen::MatrixXd& P,
+                                const SigmaWeights& weights, const RansacParams& params, std::mt19937_64& rng) {
+  if (!params.enabled) return std::vector<bool>(static_cast<std::size_t>(st.count()), true);
+  const RansacProblem pb{sp.deltas, st.Z, st.z, st.noise, weights, P, setup.rows};
+  auto errors_at = [&](const Eigen::VectorXd* dx, std::vector<double>& err) {
+    const WindowState x = dx ? boxplus(in.prior, ErrorVector(*dx)) : in.prior;
+    const WindowGeometry g = windowGeometry(setup, x);
+    FeatureVector y;
+    for (int m = 0; m < st.count(); ++m) {
+      const auto& fm = st.features[static_cast<std::size_t>(m)];
+      err[static_cast<std::size_t>(m)] = predictMeasurement(setup, g, fm, &y)
+                                             ? mainRowError(setup, y, fm)
+                                             : std::numeric_limits<double>::infinity();
+    }
+  };
+  return ransacWithPrediction(pb, params, rng, errors_at);
 }
 
-EpipolarPair epipolarPair(const Eigen::Matrix3d& K_inv, const WindowCameras& c) {
-  const Eigen::Matrix3d R12 = c.cam1.R * c.cam2.R.transpose();
-  const Eigen::Vector3d t12 = c.cam1.t - R12 * c.cam2.t;
-  return {fundamental(K_inv, c.cam2.R, c.cam2.t), fundamental(K_inv, R12, t12)};
+/// RMS of the inliers' main rows at the prior mean (sigma point 0), px.
+double rmsInnovation(const MeasurementSetup& setup, const StackedMeasurements& st, const std::vector<int>& inliers) {
+  const int D = setup.rows;
+  double sq = 0.0;
+  for (const int m : inliers) {
+    sq += (st.Z.middleRows(D * m, setup.main_rows).col(0) - st.z.segment(D * m, setup.main_rows)).squaredNorm();
+  }
+  return std::sqrt(sq / static_cast<int>(inliers.size()));
 }
 
-/// Signed Sampson distance (px) of the pixel pair (xa, xb) to x_b^T F x_a = 0.
-/// Invariant to the scale of F, so a small baseline does not shrink it.
-bool sampsonDistance(const Eigen::Matrix3d& F, const Eigen::Vector2d& xa, const Eigen::Vector2d& xb, double* r) {
-  const Eigen::Vector3d ha = xa.homogeneous(), hb = xb.homogeneous();
-  const Eigen::Vector3d Fa = F * ha, Fb = F.transpose() * hb;
-  const double den = std::sqrt(Fa.head<2>().squaredNorm() + Fb.head<2>().squaredNorm());
-  if (!(den > 0.0)) return false;
-  *r = hb.dot(Fa) / den;
-  return std::isfinite(*r);
+/// 4. The unscented Kalman step with all inliers. Noise blocks that are
+/// diagonal (transfer, null space) take the information form, full blocks
+/// (transfer_eiv) the dense one.
+bool gainFromInliers(const MeasurementSetup& setup, const StackedMeasurements& st, const std::vector<int>& inliers,
+                     const Sigma& sp, const Eigen::MatrixXd& P, const SigmaWeights& weights, KalmanStep* step,
+                     Eigen::MatrixXd* P_post) {
+  const int D = setup.rows;
+  const int n_in = static_cast<int>(inliers.size());
+  const int n_sigma = static_cast<int>(sp.points.size());
+  Eigen::MatrixXd Zi(D * n_in, n_sigma);
+  Eigen::VectorXd zi(D * n_in);
+  Eigen::VectorXd ri(D * n_in);
+  bool diagonal = true;
+  for (int s = 0; s < n_in; ++s) {
+    const int m = inliers[static_cast<std::size_t>(s)];
+    Zi.middleRows(D * s, D) = st.Z.middleRows(D * m, D);
+    zi.segment(D * s, D) = st.z.segment(D * m, D);
+    const FeatureNoise& B = st.noise[static_cast<std::size_t>(m)];
+    ri.segment(D * s, D) = B.diagonal();
+    diagonal = diagonal && isDiagonal(B);
+  }
+  if (diagonal) return unscentedKalmanStepDiagonal(sp.deltas, Zi, zi, ri, weights, P, step, P_post);
+  Eigen::MatrixXd Ri = Eigen::MatrixXd::Zero(D * n_in, D * n_in);
+  for (int s = 0; s < n_in; ++s) Ri.block(D * s, D * s, D, D) = st.noise[static_cast<std::size_t>(inliers[static_cast<std::size_t>(s)])];
+  return unscentedKalmanStep(sp.deltas, Zi, zi, Ri, weights, P, step, P_post);
+}
+
+/// 5. The posterior of the step, checked (finite, NIS per row), then anchored.
+void anchoredPosterior(const VisionUpdateInput& in, const Eigen::MatrixXd& P, const KalmanStep& step,
+                       Eigen::MatrixXd P_post, const MeasurementParams& params, VisionUpdateResult& out) {
+  enforceSymmetricPositive(P_post);
+  out.posterior = boxplus(in.prior, ErrorVector(step.dx));
+  out.P_post = P_post;
+  out.nis = step.nis;
+  if (!out.posterior.allFinite() || !out.P_post.allFinite() || !std::isfinite(step.nis)) {
+    out.note = "update not finite";
+    return;
+  }
+  if (step.nis > params.max_nis_per_row * out.rows) {
+    out.note = "update rejected: NIS " + std::to_string(step.nis) + " over " + std::to_string(out.rows) +
+               " rows exceeds measurement.max_nis_per_row";
+    return;
+  }
+  if (params.anchor_window) {
+    anchorOldestPosition(in.prior, P, &out.posterior, &P_post);
+    enforceSymmetricPositive(P_post);
+    out.P_post = P_post;
+  }
+  out.applied = true;
 }
 
 }  // namespace
@@ -142,243 +174,57 @@ const char* toString(FeatureUse use) {
   return "unknown";
 }
 
-VisionUpdateResult visionUpdate(const VisionUpdateInput& in, const FilterParams& params,
+VisionUpdateResult visionUpdate(const VisionUpdateInput& in, MeasurementModel model, const FilterParams& params,
                                 const SigmaWeights& weights, std::mt19937_64& rng) {
+  if (in.noise_var_px2.size() != in.features.size()) {
+    throw std::invalid_argument("visionUpdate: noise_var_px2 is not parallel to features");
+  }
+  const MeasurementParams& mp = params.measurement;
+  const MeasurementSetup setup = measurementSetup(model, mp.epipolar_rows, in.camera, in.T_i_c);
   VisionUpdateResult out;
-  const auto& features = *in.features;
-  const auto& camera = *in.camera;
-  const Model model = parseModel(params.measurement.model);
-  // Rows per feature: the model's main rows (whose norm is the RANSAC error),
-  // then the optional epipolar rows.
-  const int D_main = model == Model::kNullspace ? 3 : 2;
-  const bool epipolar = params.measurement.epipolar_rows;
-  const int D = D_main + (epipolar ? 2 : 0);
-  out.inlier_mask.assign(features.size(), false);
-  out.use.assign(features.size(), FeatureUse::kUnused);
-  const Eigen::Matrix3d K_inv = camera.K.inverse();
+  out.use.assign(in.features.size(), FeatureUse::kUnused);
 
-  // `epi` holds the fundamental matrices of `cams` (needed only with epipolar rows).
-  auto predict = [&](const WindowCameras& cams, const EpipolarPair* epi, const FeatureMeas& fm, Eigen::VectorXd* y) {
-    y->resize(D);
-    if (model == Model::kNullspace) {
-      Eigen::Matrix<double, 6, 1> px;
-      if (!project3(camera, cams, fm.X3, &px)) return false;
-      y->head<3>() = fm.A.transpose() * px;
-    } else {
-      Eigen::Vector2d px;
-      if (predictPixel(camera, cams, fm.pf, &px) != GeometryStatus::kOk) return false;
-      y->head<2>() = px;
-    }
-    if (epipolar) {
-      double r32 = 0.0, r21 = 0.0;
-      if (!sampsonDistance(epi->F32, fm.obs.segment<2>(0), fm.obs.segment<2>(2), &r32) ||
-          !sampsonDistance(epi->F21, fm.obs.segment<2>(2), fm.obs.segment<2>(4), &r21)) {
-        return false;
-      }
-      (*y)(D_main) = r32;
-      (*y)(D_main + 1) = r21;
-    }
-    return true;
-  };
-  // Appends the epipolar observations (0) and noise to a prepared feature.
-  auto finishMeas = [&](FeatureMeas& fm, double var) {
-    if (!epipolar) return;
-    Eigen::VectorXd z(D);
-    z.head(D_main) = fm.z;
-    z.tail<2>().setZero();
-    Eigen::MatrixXd R = Eigen::MatrixXd::Zero(D, D);
-    R.topLeftCorner(D_main, D_main) = fm.R;
-    R(D_main, D_main) = R(D_main + 1, D_main + 1) = var;
-    fm.z = std::move(z);
-    fm.R = std::move(R);
-  };
+  // 1. Measure at the prior mean, gate.
+  std::vector<FeatureMeasurement> measured = measureAtPriorMean(in, setup, mp.max_prior_error_px, out);
 
-  // 1. Prepare at the prior mean (l2, or the triangulated point and its null
-  // space), prior error gate.
-  const WindowCameras prior_cams = windowCameras(*in.prior, *in.T_i_c);
-  const EpipolarPair prior_epi = epipolarPair(K_inv, prior_cams);
-  std::vector<FeatureMeas> prepared;
-  prepared.reserve(features.size());
-  for (std::size_t i = 0; i < features.size(); ++i) {
-    FeatureMeas fm;
-    fm.feature_index = i;
-    const double var = (*in.noise_var_px2)[i];
-    const auto& f = features[i];
-    if (!f.x1_px.allFinite() || !f.x2_px.allFinite() || !f.x3_px.allFinite()) continue;
-    fm.obs << f.x3_px, f.x2_px, f.x1_px;
-    if (model == Model::kNullspace) {
-      const Eigen::Matrix<double, 6, 1>& obs = fm.obs;
-      Eigen::Matrix<double, 6, 3> Hf;
-      if (!triangulate(camera, prior_cams, obs, &fm.X3, &Hf)) continue;
-      const Eigen::HouseholderQR<Eigen::Matrix<double, 6, 3>> qr(Hf);
-      const Eigen::Matrix<double, 6, 6> Q = qr.householderQ();
-      fm.A = Q.rightCols<3>();
-      fm.z = fm.A.transpose() * obs;
-      fm.R = Eigen::Matrix3d::Identity() * var;
-    } else {
-      if (prepareFeature(camera, prior_cams, f, i, &fm.pf) != GeometryStatus::kOk) continue;
-      fm.z = f.x1_px;
-      fm.R = Eigen::Matrix2d::Identity() * var;
-      if (model == Model::kTransferEiv) {
-        // R = var (I + J3 J3^T + J2 J2^T), J = d x1_hat / d x_obs by central differences
-        // (l2 rebuilt, as it depends on both x3 and x2).
-        bool ok = true;
-        for (int which = 0; which < 2 && ok; ++which) {
-          Eigen::Matrix2d J;
-          for (int a = 0; a < 2 && ok; ++a) {
-            Eigen::Vector2d pm[2];
-            for (int sgn = 0; sgn < 2 && ok; ++sgn) {
-              ThreeViewFeature g = f;
-              Eigen::Vector2d& x = which == 0 ? g.x3_px : g.x2_px;
-              x(a) += sgn == 0 ? 0.5 : -0.5;
-              PreparedFeature pg;
-              ok = prepareFeature(camera, prior_cams, g, i, &pg) == GeometryStatus::kOk &&
-                   predictPixel(camera, prior_cams, pg, &pm[sgn]) == GeometryStatus::kOk;
-            }
-            if (ok) J.col(a) = pm[0] - pm[1];
-          }
-          if (ok) fm.R += var * J * J.transpose();
-        }
-        if (!ok) continue;
-      }
-    }
-    finishMeas(fm, var);
-    Eigen::VectorXd y0;
-    if (!predict(prior_cams, &prior_epi, fm, &y0)) continue;
-    if ((y0 - fm.z).head(D_main).norm() > params.measurement.max_prior_error_px) {
-      ++out.gated;
-      out.use[i] = FeatureUse::kRejected;
-      continue;
-    }
-    prepared.push_back(std::move(fm));
-  }
-
-  // 2. Predict through every sigma point; a feature degenerate at any sigma
-  // point is dropped (its Gaussian approximation would be meaningless).
-  const Eigen::MatrixXd P = *in.P;
-  const SigmaPoints<WindowManifold> sp = drawSigmaPoints<WindowManifold>(*in.prior, P, weights);
-  const int n_sigma = static_cast<int>(sp.points.size());
-  std::vector<WindowCameras> sigma_cams;
-  sigma_cams.reserve(sp.points.size());
-  std::vector<EpipolarPair> sigma_epi;
-  sigma_epi.reserve(sp.points.size());
-  for (const auto& chi : sp.points) {
-    sigma_cams.push_back(windowCameras(chi, *in.T_i_c));
-    sigma_epi.push_back(epipolarPair(K_inv, sigma_cams.back()));
-  }
-  std::vector<FeatureMeas> usable;
-  std::vector<Eigen::MatrixXd> rows;
-  usable.reserve(prepared.size());
-  Eigen::VectorXd y;
-  for (auto& fm : prepared) {
-    Eigen::MatrixXd zrow(D, n_sigma);
-    bool ok = true;
-    for (int i = 0; i < n_sigma && ok; ++i) {
-      ok = predict(sigma_cams[static_cast<std::size_t>(i)], &sigma_epi[static_cast<std::size_t>(i)], fm, &y);
-      if (ok) zrow.col(i) = y;
-    }
-    if (!ok) continue;
-    usable.push_back(std::move(fm));
-    rows.push_back(std::move(zrow));
-  }
-  const int M = static_cast<int>(usable.size());
+  // 2. Predict at the sigma points.
+  const Eigen::MatrixXd P = in.P;
+  const Sigma sp = drawSigmaPoints<WindowManifold>(in.prior, P, weights);
+  const StackedMeasurements st = predictAtSigmaPoints(setup, sp, std::move(measured));
+  const int M = st.count();
   out.usable = M;
-  if (M < params.measurement.min_features) {
+  if (M < mp.min_features) {
     out.note = "too few usable features (" + std::to_string(M) + ")";
     return out;
   }
-  Eigen::MatrixXd Z(D * M, n_sigma);
-  Eigen::VectorXd z(D * M);
-  std::vector<double> noise(static_cast<std::size_t>(M));
-  std::vector<Eigen::MatrixXd> blocks(static_cast<std::size_t>(M));
-  for (int m = 0; m < M; ++m) {
-    const auto& fm = usable[static_cast<std::size_t>(m)];
-    Z.middleRows(D * m, D) = rows[static_cast<std::size_t>(m)];
-    z.segment(D * m, D) = fm.z;
-    noise[static_cast<std::size_t>(m)] = (*in.noise_var_px2)[fm.feature_index];
-    blocks[static_cast<std::size_t>(m)] = fm.R;
-  }
 
   // 3. RANSAC with the predicted state.
-  std::vector<bool> inlier(static_cast<std::size_t>(M), true);
-  if (params.ransac.enabled) {
-    RansacProblem pb{&sp.deltas, &Z, &z, &noise, &weights, &P, D, &blocks};
-    auto errors_at = [&](const Eigen::VectorXd* dx, std::vector<double>& err) {
-      const WindowState x = dx ? boxplus(*in.prior, ErrorVector(*dx)) : *in.prior;
-      const WindowCameras cams = windowCameras(x, *in.T_i_c);
-      const EpipolarPair epi = epipolarPair(K_inv, cams);
-      Eigen::VectorXd yy;
-      for (int m = 0; m < M; ++m) {
-        const auto& fm = usable[static_cast<std::size_t>(m)];
-        err[static_cast<std::size_t>(m)] = predict(cams, &epi, fm, &yy)
-                                               ? (yy - fm.z).head(D_main).norm()
-                                               : std::numeric_limits<double>::infinity();
-      }
-    };
-    inlier = ransacWithPrediction(pb, params.ransac, rng, errors_at);
-  }
-  std::vector<int> idx;
+  const std::vector<bool> inlier = selectInliers(in, setup, st, sp, P, weights, params.ransac, rng);
+  std::vector<int> inliers;
   for (int m = 0; m < M; ++m) {
     const bool in_set = inlier[static_cast<std::size_t>(m)];
-    if (in_set) idx.push_back(m);
-    out.use[usable[static_cast<std::size_t>(m)].feature_index] = in_set ? FeatureUse::kInlier : FeatureUse::kRejected;
+    if (in_set) inliers.push_back(m);
+    out.use[st.features[static_cast<std::size_t>(m)].feature_index] = in_set ? FeatureUse::kInlier : FeatureUse::kRejected;
   }
-  const int n_in = static_cast<int>(idx.size());
+  const int n_in = static_cast<int>(inliers.size());
   out.inliers = n_in;
-  if (n_in < params.measurement.min_features) {
+  if (n_in < mp.min_features) {
     out.note = "too few RANSAC inliers (" + std::to_string(n_in) + " of " + std::to_string(M) + ")";
     return out;
   }
 
-  // 4. Unscented update with all inliers.
-  Eigen::MatrixXd Zi(D * n_in, n_sigma);
-  Eigen::VectorXd zi(D * n_in);
-  Eigen::MatrixXd Ri;
-  Eigen::VectorXd ri(D * n_in);
-  // Noise blocks that are diagonal (transfer, nullspace) take the fast
-  // information-form update; full blocks (transfer_eiv) the dense one.
-  bool diagonal = true;
-  double sq = 0.0;
-  for (int s = 0; s < n_in; ++s) {
-    const int m = idx[static_cast<std::size_t>(s)];
-    Zi.middleRows(D * s, D) = Z.middleRows(D * m, D);
-    zi.segment(D * s, D) = z.segment(D * m, D);
-    const Eigen::MatrixXd& B = blocks[static_cast<std::size_t>(m)];
-    ri.segment(D * s, D) = B.diagonal();
-    diagonal = diagonal && (B - Eigen::MatrixXd(B.diagonal().asDiagonal())).isZero(0.0);
-    sq += (Z.middleRows(D * m, D_main).col(0) - z.segment(D * m, D_main)).squaredNorm();
-    out.inlier_mask[usable[static_cast<std::size_t>(m)].feature_index] = true;
-  }
-  out.rms_innovation_px = std::sqrt(sq / n_in);
+  // 4. The gain from all inliers.
+  out.rms_innovation_px = rmsInnovation(setup, st, inliers);
   KalmanStep step;
   Eigen::MatrixXd P_post;
-  bool stepped = false;
-  if (diagonal) {
-    stepped = unscentedKalmanStepDiagonal(sp.deltas, Zi, zi, ri, weights, P, &step, &P_post);
-  } else {
-    Ri = Eigen::MatrixXd::Zero(D * n_in, D * n_in);
-    for (int s = 0; s < n_in; ++s) Ri.block(D * s, D * s, D, D) = blocks[static_cast<std::size_t>(idx[static_cast<std::size_t>(s)])];
-    stepped = unscentedKalmanStep(sp.deltas, Zi, zi, Ri, weights, P, &step, &P_post);
-  }
-  if (!stepped) {
+  if (!gainFromInliers(setup, st, inliers, sp, P, weights, &step, &P_post)) {
     out.note = "innovation covariance not positive definite";
     return out;
   }
-  enforceSymmetricPositive(P_post);
-  out.posterior = boxplus(*in.prior, ErrorVector(step.dx));
-  out.P_post = P_post;
-  out.nis = step.nis;
-  out.rows = D * n_in;
-  if (!out.posterior.allFinite() || !out.P_post.allFinite() || !std::isfinite(step.nis)) {
-    out.note = "update not finite";
-    return out;
-  }
-  if (step.nis > params.measurement.max_nis_per_row * out.rows) {
-    out.note = "update rejected: NIS " + std::to_string(step.nis) + " over " + std::to_string(out.rows) +
-               " rows exceeds measurement.max_nis_per_row";
-    return out;
-  }
-  out.applied = true;
+  out.rows = setup.rows * n_in;
+
+  // 5. The anchored posterior.
+  anchoredPosterior(in, P, step, std::move(P_post), mp, out);
   return out;
 }
 
