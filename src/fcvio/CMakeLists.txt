@@ -11,7 +11,8 @@ fcvio_module(imu SOURCES imu/propagation.cpp DEPS fcvio::geometry)
 fcvio_module(eval SOURCES eval/alignment.cpp eval/metrics.cpp eval/kitti_odometry.cpp eval/association.cpp eval/evaluate.cpp DEPS fcvio::core)
 fcvio_module(filter SOURCES filter/window_state.cpp filter/window_manifold.cpp filter/unscented.cpp
   filter/trifocal_measurement.cpp filter/nullspace_measurement.cpp filter/feature_measurement.cpp
-  filter/confidence.cpp filter/vision_update.cpp filter/vio_filter.cpp
+  filter/confidence.cpp filter/vision_update.cpp filter/standstill_update.cpp filter/three_view_tracks.cpp
+  filter/vio_filter.cpp
   DEPS fcvio::imu fcvio::geometry)
 fcvio_module(frontend SOURCES frontend/bucketing.cpp frontend/undistort.cpp frontend/tracker_base.cpp
   frontend/lk_flow.cpp frontend/sift_tracker.cpp frontend/klt_tracker.cpp frontend/tracker.cpp

@@ -1,11 +1,11 @@
 #include "fcvio/filter/vio_filter.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/filter/standstill_update.hpp"
 #include "fcvio/filter/vision_update.hpp"
 #include "fcvio/filter/window_manifold.hpp"
 #include "fcvio/geometry/so3.hpp"
@@ -118,7 +118,8 @@ void VioFilter::predict(std::span<const ImuSample> imu, TimestampNs t_new_ns, Fr
     return y;
   };
   const imu::KinematicState k0{x_.p1_w, x_.v_w, x_.q1_w};
-  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(kErrorDim, kErrorDim);
+  // Process noise of the newest pose, velocity and biases; the older poses are copies.
+  ErrorCovariance Q = ErrorCovariance::Zero();
   Q.topLeftCorner<15, 15>() = imu::processNoise(k0, x_.ba, x_.bg, held, imu, t_a, t_new_ns, params_.imu);
   Eigen::MatrixXd P = P_;
   WindowState x = x_;
@@ -139,76 +140,14 @@ void VioFilter::predict(std::span<const ImuSample> imu, TimestampNs t_new_ns, Fr
       throw Error("filter diverged at " + describeTime(t_new_ns) + ": IMU propagation is not finite");
     }
     x_ = mean;
-    P_ = initialCovariance(10.0) + ErrorCovariance(Q);
+    P_ = initialCovariance(10.0) + Q;
     addNote(report, "covariance reset (prediction not finite)");
   }
   if (!imu.empty()) last_imu_ = imu.back();
   t_ns_ = t_new_ns;
 }
 
-bool VioFilter::standstillUpdate(FrameReport& report) {
-  // Pseudo-measurement y = [v; p1 - p2; Log(q2^-1 q1)] = 0: no velocity, no
-  // motion and no rotation since the last frame. Linear in v and p (exact);
-  // the rotation rows use the first-order Jacobian of the right perturbation
-  // (d/dth1 = I, d/dth2 = -R(q2^-1 q1)^T, exact at rest).
-  constexpr int kRows = 9;
-  const Eigen::Quaterniond q21 = x_.q2_w.conjugate() * x_.q1_w;
-  Eigen::Matrix<double, kRows, kErrorDim> H = Eigen::Matrix<double, kRows, kErrorDim>::Zero();
-  H.block<3, 3>(0, idx::kV).setIdentity();
-  H.block<3, 3>(3, idx::kP1).setIdentity();
-  H.block<3, 3>(3, idx::kP2) = -Eigen::Matrix3d::Identity();
-  H.block<3, 3>(6, idx::kTh1).setIdentity();
-  H.block<3, 3>(6, idx::kTh2) = -q21.toRotationMatrix().transpose();
-  Eigen::Matrix<double, kRows, 1> r;
-  r.head<3>() = -x_.v_w;
-  r.segment<3>(3) = -(x_.p1_w - x_.p2_w);
-  r.tail<3>() = -geometry::boxminus(x_.q1_w, x_.q2_w);
-  Eigen::Matrix<double, kRows, kRows> R = Eigen::Matrix<double, kRows, kRows>::Zero();
-  const auto& sp = params_.standstill;
-  R.block<3, 3>(0, 0).diagonal().setConstant(sp.velocity_sigma_mps * sp.velocity_sigma_mps);
-  R.block<3, 3>(3, 3).diagonal().setConstant(sp.position_sigma_m * sp.position_sigma_m);
-  R.block<3, 3>(6, 6).diagonal().setConstant(sp.rotation_sigma_rad * sp.rotation_sigma_rad);
-  const Eigen::Matrix<double, kRows, kRows> S = H * P_ * H.transpose() + R;
-  Eigen::LLT<Eigen::Matrix<double, kRows, kRows>> llt(S);
-  if (llt.info() != Eigen::Success) {
-    addNote(report, "standstill update: innovation covariance not positive definite");
-    return false;
-  }
-  // Gate: the filter itself must agree that the car stands; a false "rest"
-  // (slow motion with little image flow) would otherwise pull the velocity to
-  // zero and, through its correlation with the whole past, the position too.
-  // Once the image has said "at rest" long enough, it outvotes the filter.
-  const double nis = r.dot(llt.solve(r));
-  const bool confirmed = sp.ungate_after_frames > 0 && rest_frames_ >= sp.ungate_after_frames;
-  if (!(nis < sp.max_gate_nis) && !confirmed) {
-    addNote(report, "standstill update gated (NIS " + std::to_string(nis) + ")");
-    return false;
-  }
-  if (!std::isfinite(nis)) {
-    addNote(report, "standstill update not finite");
-    return false;
-  }
-  const Eigen::Matrix<double, kErrorDim, kRows> K = llt.solve(H * P_).transpose();
-  const ErrorVector dx = K * r;
-  const ErrorCovariance IKH = ErrorCovariance::Identity() - K * H;
-  ErrorCovariance Pn = IKH * P_ * IKH.transpose() + K * R * K.transpose();  // Joseph form
-  const WindowState xn = boxplus(x_, dx);
-  if (!xn.allFinite() || !Pn.allFinite()) {
-    addNote(report, "standstill update not finite");
-    return false;
-  }
-  WindowState xa = xn;
-  Eigen::MatrixXd Pd = Pn;
-  if (params_.measurement.anchor_window) anchorOldestPosition(x_, P_, &xa, &Pd);
-  enforceSymmetricPositive(Pd);
-  x_ = xa;
-  P_ = Pd;
-  report.nis = nis;
-  report.nis_rows = kRows;
-  return true;
-}
-
-FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<const ImuSample> imu) {
+void VioFilter::checkInputs(const FrameObservations& frame, std::span<const ImuSample> imu) const {
   if (!initialized_) throw Error("VioFilter::processFrame called before initialize");
   if (frame.t_ns <= t_ns_) {
     throw Error("frame time " + describeTime(frame.t_ns) + " is not after the previous frame (" +
@@ -227,16 +166,9 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
     }
     prev = s.t_ns;
   }
+}
 
-  FrameReport report;
-  report.t_ns = frame.t_ns;
-  report.features_in_frame = static_cast<int>(frame.features.size());
-
-  // 1. Predict: window shift + IMU propagation.
-  predict(imu, frame.t_ns, report);
-  ++frames_seen_;
-
-  // 2. Confidence of every feature from the predicted motion.
+void VioFilter::reportConfidence(const FrameObservations& frame, FrameReport& report) const {
   report.v_c = cameraVelocity();
   report.accel_norm_mps2 = last_imu_.accel_i.norm();
   report.gyro_norm_radps = last_imu_.gyro_i.norm();
@@ -255,110 +187,122 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
     }
     report.features.push_back(fr);
   }
+}
 
-  // 3. Three-view tracks and the image motion between the two newest frames.
-  std::vector<ThreeViewFeature> tracks;
-  std::vector<std::size_t> track_feature;  // index into frame.features
-  std::vector<double> flow;
-  std::vector<ThreeViewFeature> all_three_view;  // before decimation: the rest test uses every track
-  for (std::size_t fi = 0; fi < frame.features.size(); ++fi) {
-    const auto& f = frame.features[fi];
-    if (!f.pixel.allFinite()) continue;
-    const auto it2 = obs2_.find(f.track_id);
-    if (it2 == obs2_.end()) continue;
-    flow.push_back((f.pixel - it2->second).norm());
-    const auto it3 = obs3_.find(f.track_id);
-    if (it3 == obs3_.end()) continue;
-    all_three_view.push_back({f.track_id, it3->second, it2->second, f.pixel});
-    const int dec = std::max(1, params_.measurement.track_decimation);
-    if (dec > 1 && (f.track_id + static_cast<std::uint64_t>(frames_seen_)) % static_cast<std::uint64_t>(dec) != 0) continue;
-    tracks.push_back({f.track_id, it3->second, it2->second, f.pixel});
-    track_feature.push_back(fi);
-  }
-  report.three_view_tracks = static_cast<int>(tracks.size());
-  auto median = [](std::vector<double>& v) {
-    auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-    std::nth_element(v.begin(), mid, v.end());
-    return *mid;
-  };
-  if (!flow.empty()) report.median_flow_px = median(flow);
-  // Radial motion over the window: forward motion expands the image away from
-  // the focus of expansion (near the centre for a car); the median over all
-  // tracks averages the pixel noise down, so it separates slow driving from
-  // rest far better than the per-track flow.
-  std::vector<double> radial;
-  radial.reserve(all_three_view.size());
-  const Eigen::Vector2d centre(rig_.camera.K(0, 2), rig_.camera.K(1, 2));
-  for (const auto& t : all_three_view) {
-    const Eigen::Vector2d out = t.x3_px - centre;
-    if (out.norm() < 1.0) continue;
-    radial.push_back((t.x1_px - t.x3_px).dot(out.normalized()));
-  }
-  if (!radial.empty()) report.radial_flow_px = median(radial);
-  auto shiftObservations = [&]() {
-    obs3_ = std::move(obs2_);
-    obs2_.clear();
-    for (const auto& f : frame.features)
-      if (f.pixel.allFinite()) obs2_[f.track_id] = f.pixel;
-  };
-
-  // 4. Standstill: the image does not move and the filter is slow.
+bool VioFilter::restTest(const ImageMotion& motion, FrameReport& report) {
+  // Hysteresis: a stop that has begun keeps going with looser flow thresholds.
   const auto& ss = params_.standstill;
   const double stay = rest_frames_ > 0 ? ss.stay_factor : 1.0;
-  const bool image_at_rest = static_cast<int>(radial.size()) >= ss.min_features &&
-                             report.median_flow_px < ss.max_median_flow_px * stay &&
-                             std::abs(report.radial_flow_px) < ss.max_radial_flow_px * stay;
+  const bool image_at_rest = motion.radial_tracks >= ss.min_features &&
+                             motion.median_flow_px < ss.max_median_flow_px * stay &&
+                             std::abs(motion.radial_flow_px) < ss.max_radial_flow_px * stay;
   rest_frames_ = image_at_rest ? rest_frames_ + 1 : 0;
   const double speed = x_.v_w.norm();
   const bool speed_agrees = speed < ss.max_speed_mps;
   const bool speed_overruled = ss.ungate_speed_after_frames > 0 && rest_frames_ >= ss.ungate_speed_after_frames;
-  if (ss.enabled && image_at_rest && (speed_agrees || speed_overruled)) {
-    if (!speed_agrees) {
-      addNote(report, "image at rest for " + std::to_string(rest_frames_) + " frames: the filter's speed " +
-                          std::to_string(speed) + " m/s is overruled");
-    }
-    if (standstillUpdate(report)) {
-      report.kind = UpdateKind::kStandstill;
-      shiftObservations();
-      return report;
-    }
+  if (!ss.enabled || !image_at_rest || !(speed_agrees || speed_overruled)) return false;
+  if (!speed_agrees) {
+    addNote(report, "image at rest for " + std::to_string(rest_frames_) + " frames: the filter's speed " +
+                        std::to_string(speed) + " m/s is overruled");
   }
+  return true;
+}
 
-  // 5. Vision update once the window holds three real frames with a baseline.
+bool VioFilter::applyStandstill(FrameReport& report) {
+  const auto& ss = params_.standstill;
+  const bool confirmed = ss.ungate_after_frames > 0 && rest_frames_ >= ss.ungate_after_frames;
+  const StandstillResult res = standstillUpdate(x_, P_, ss, confirmed, params_.measurement.anchor_window);
+  if (!res.applied) {
+    addNote(report, res.note);
+    return false;
+  }
+  x_ = res.posterior;
+  P_ = res.P_post;
+  report.nis = res.nis;
+  report.nis_rows = kStandstillRows;
+  return true;
+}
+
+void VioFilter::applyVision(const ThreeViewTracks& tracks, FrameReport& report) {
+  const auto& mp = params_.measurement;
   if (frames_seen_ < 3) {
     addNote(report, "window not full");
-  } else if ((x_.p2_w - x_.p3_w).norm() < params_.measurement.min_baseline_m) {
-    addNote(report, "baseline too small");
-  } else if (static_cast<int>(tracks.size()) < params_.measurement.min_features) {
-    addNote(report, "too few three-view tracks");
-  } else {
-    const double var0 = params_.measurement.pixel_sigma * params_.measurement.pixel_sigma;
-    std::vector<double> variance(tracks.size(), var0);
-    for (std::size_t t = 0; t < tracks.size(); ++t) variance[t] = var0 * report.features[track_feature[t]].noise_scale;
-    if (noise_model_) noise_model_(x_, last_imu_, tracks, variance);
-    const VisionUpdateInput in{x_, P_, rig_.camera, rig_.T_i_c, tracks, variance};
-    const VisionUpdateResult res = visionUpdate(in, model_, params_, weights_, rng_);
-    report.usable = res.usable;
-    report.inliers = res.inliers;
-    report.rejected = res.usable - res.inliers + res.gated;
-    report.rms_innovation_px = res.rms_innovation_px;
-    report.nis = res.nis;
-    report.nis_rows = res.rows;
-    for (std::size_t t = 0; t < tracks.size() && t < res.use.size(); ++t) {
-      report.features[track_feature[t]].use = res.use[t];
-    }
-    if (res.applied) {
-      x_ = res.posterior;
-      P_ = res.P_post;
-      report.kind = UpdateKind::kVision;
-    } else {
-      report.kind = res.usable >= params_.measurement.min_features && res.inliers >= params_.measurement.min_features
-                        ? UpdateKind::kRejected
-                        : UpdateKind::kCoasted;
-      addNote(report, res.note);
-    }
+    return;
   }
-  shiftObservations();
+  if ((x_.p2_w - x_.p3_w).norm() < mp.min_baseline_m) {
+    addNote(report, "baseline too small");
+    return;
+  }
+  if (static_cast<int>(tracks.measured.size()) < mp.min_features) {
+    addNote(report, "too few three-view tracks");
+    return;
+  }
+  const double var0 = mp.pixel_sigma * mp.pixel_sigma;
+  std::vector<double> variance(tracks.measured.size(), var0);
+  for (std::size_t t = 0; t < tracks.measured.size(); ++t) {
+    variance[t] = var0 * report.features[tracks.measured_feature[t]].noise_scale;
+  }
+  if (noise_model_) noise_model_(x_, last_imu_, tracks.measured, variance);
+  const VisionUpdateInput in{x_, P_, rig_.camera, rig_.T_i_c, tracks.measured, variance};
+  const VisionUpdateResult res = visionUpdate(in, model_, params_, weights_, rng_);
+  report.usable = res.usable;
+  report.inliers = res.inliers;
+  report.rejected = res.usable - res.inliers + res.gated;
+  report.rms_innovation_px = res.rms_innovation_px;
+  report.nis = res.nis;
+  report.nis_rows = res.rows;
+  for (std::size_t t = 0; t < tracks.measured.size() && t < res.use.size(); ++t) {
+    report.features[tracks.measured_feature[t]].use = res.use[t];
+  }
+  if (res.applied) {
+    x_ = res.posterior;
+    P_ = res.P_post;
+    report.kind = UpdateKind::kVision;
+    return;
+  }
+  report.kind = res.usable >= mp.min_features && res.inliers >= mp.min_features ? UpdateKind::kRejected
+                                                                                  : UpdateKind::kCoasted;
+  addNote(report, res.note);
+}
+
+void VioFilter::shiftObservations(const FrameObservations& frame) {
+  obs3_ = std::move(obs2_);
+  obs2_.clear();
+  for (const auto& f : frame.features)
+    if (f.pixel.allFinite()) obs2_[f.track_id] = f.pixel;
+}
+
+FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<const ImuSample> imu) {
+  checkInputs(frame, imu);
+  FrameReport report;
+  report.t_ns = frame.t_ns;
+  report.features_in_frame = static_cast<int>(frame.features.size());
+
+  // 1. Predict: window shift + IMU propagation.
+  predict(imu, frame.t_ns, report);
+  ++frames_seen_;
+
+  // 2. Confidence of every feature from the predicted motion.
+  reportConfidence(frame, report);
+
+  // 3. Three-view tracks and the image motion.
+  const ThreeViewTracks tracks =
+      gatherThreeViewTracks(frame, obs2_, obs3_, params_.measurement.track_decimation, frames_seen_);
+  report.three_view_tracks = static_cast<int>(tracks.measured.size());
+  const ImageMotion motion = imageMotion(tracks, Eigen::Vector2d(rig_.camera.K(0, 2), rig_.camera.K(1, 2)));
+  report.median_flow_px = motion.median_flow_px;
+  report.radial_flow_px = motion.radial_flow_px;
+
+  // 4. Rest test: the zero-velocity update when the image and the filter say the car stands.
+  if (restTest(motion, report) && applyStandstill(report)) {
+    report.kind = UpdateKind::kStandstill;
+  } else {
+    // 5. Otherwise the vision update, once the window holds three frames with a baseline.
+    applyVision(tracks, report);
+  }
+
+  // 6. Report: this frame's observations become the window's frame 2.
+  shiftObservations(frame);
   return report;
 }
 

@@ -9,11 +9,12 @@
 #include <random>
 #include <span>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "fcvio/core/types.hpp"
+#include "fcvio/filter/feature_measurement.hpp"
 #include "fcvio/filter/filter_params.hpp"
+#include "fcvio/filter/three_view_tracks.hpp"
 #include "fcvio/filter/trifocal_measurement.hpp"
 #include "fcvio/filter/unscented.hpp"
 #include "fcvio/filter/vision_update.hpp"
@@ -91,8 +92,10 @@ class VioFilter {
   void initialize(const InitialState& init, const FrameObservations& first_frame,
                   const ImuSample& last_imu);
 
-  /// Processes one camera frame. `imu` are the samples with timestamps in
-  /// (previous frame time, frame.t_ns], in increasing order (may be empty).
+  /// Processes one camera frame: predict with the IMU, the rest test (and the
+  /// zero-velocity update at rest), else the vision update; reports what
+  /// happened. `imu` are the samples with timestamps in (previous frame time,
+  /// frame.t_ns], in increasing order (may be empty).
   /// Throws fcvio::Error on time going backwards or non-finite IMU input.
   FrameReport processFrame(const FrameObservations& frame, std::span<const ImuSample> imu);
 
@@ -124,21 +127,32 @@ class VioFilter {
   WindowState x_;
   ErrorCovariance P_ = ErrorCovariance::Identity();
   ImuSample last_imu_;
-  // Observations of the two previous frames, by track id (index 0: frame 2, 1: frame 3).
-  std::unordered_map<std::uint64_t, Eigen::Vector2d> obs2_, obs3_;
+  TrackPixels obs2_, obs3_;  ///< observations of the two previous frames (frame 2, frame 3)
   int frames_seen_ = 0;
   int rest_frames_ = 0;  ///< consecutive frames in which the image says 'at rest'
   std::mt19937_64 rng_;
   SigmaWeights weights_;
   NoiseModel noise_model_;
 
+  /// Throws fcvio::Error unless the frame and its IMU samples move forward in time and are finite.
+  void checkInputs(const FrameObservations& frame, std::span<const ImuSample> imu) const;
+  /// Window shift and IMU propagation to t_new_ns.
   void predict(std::span<const ImuSample> imu, TimestampNs t_new_ns, FrameReport& report);
   /// The prior's covariance with every sigma multiplied by `sigma_scale`.
   ErrorCovariance initialCovariance(double sigma_scale) const;
   /// Camera velocity in the newest camera frame from the predicted state and
   /// the newest gyro sample (lever arm included).
   Eigen::Vector3d cameraVelocity() const;
-  bool standstillUpdate(FrameReport& report);
+  /// The motion cues of the predicted state and every feature's confidence.
+  void reportConfidence(const FrameObservations& frame, FrameReport& report) const;
+  /// Counts the frames the image says "at rest"; true when the zero-velocity
+  /// update should be tried (the image is at rest and the filter agrees or is overruled).
+  bool restTest(const ImageMotion& motion, FrameReport& report);
+  bool applyStandstill(FrameReport& report);
+  /// The vision update of the measured three-view tracks, when the window allows one.
+  void applyVision(const ThreeViewTracks& tracks, FrameReport& report);
+  /// Frame 2 becomes frame 3, this frame frame 2.
+  void shiftObservations(const FrameObservations& frame);
 };
 
 }  // namespace fcvio::filter
