@@ -106,3 +106,97 @@ TEST(So3, WeightedMeanOnTheManifold) {
   }
   EXPECT_LT(weightedMean(sig, ws, sig.front()).angularDistance(center), 1e-10);
 }
+
+// Lie-group properties at the edge cases (as Sophus' LieGroupTests and
+// Basalt's so3 tests): near the identity, where the closed forms switch to
+// series, and near pi, where Log is least well conditioned.
+namespace {
+const double kEdgeAngles[] = {0.0,  1e-12, 1e-8, 0.99e-4, 1.01e-4, 1e-3,  0.3,
+                              1.5,  2.5,   3.0,  std::numbers::pi - 1e-3, std::numbers::pi - 1e-6};
+const Eigen::Vector3d kAxes[] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d(0.3, -0.4, 0.866).normalized(),
+                                 Eigen::Vector3d(-1.0, 2.0, 0.5).normalized()};
+
+/// Central differences of f: R^3 -> R^3 at w, step h.
+template <class F>
+Eigen::Matrix3d numericJacobian(F&& f, const Eigen::Vector3d& w, double h) {
+  Eigen::Matrix3d J;
+  for (int j = 0; j < 3; ++j) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(j) * h;
+    J.col(j) = (f(w + e) - f(w - e)) / (2.0 * h);
+  }
+  return J;
+}
+}  // namespace
+
+TEST(So3, ExpLogRoundTripNearIdentityAndPi) {
+  for (const Eigen::Vector3d& axis : kAxes) {
+    for (const double a : kEdgeAngles) {
+      const Eigen::Vector3d w = axis * a;
+      EXPECT_LT((logQuat(expQuat(w)) - w).norm(), 1e-9 * (1.0 + a)) << a;
+      EXPECT_NEAR(expQuat(w).norm(), 1.0, 1e-15) << a;
+      // Exp(Log(q)) is q as a rotation (q and -q are the same rotation).
+      const Eigen::Quaterniond q = fromRollPitchYaw(0.1, -0.2, 0.3) * expQuat(w);
+      EXPECT_LT(expQuat(logQuat(q)).angularDistance(q), 1e-12) << a;
+    }
+  }
+}
+
+TEST(So3, RightJacobianMatchesFiniteDifferences) {
+  // Exp(w + d) = Exp(w) Exp(Jr(w) d + O(d^2)): d/dd Log(Exp(w)^-1 Exp(w + d)) = Jr(w).
+  for (const Eigen::Vector3d& axis : kAxes) {
+    for (const double a : kEdgeAngles) {
+      const Eigen::Vector3d w = axis * a;
+      const Eigen::Quaterniond q = expQuat(w);
+      const auto local = [&](const Eigen::Vector3d& v) { return boxminus(expQuat(v), q); };
+      const Eigen::Matrix3d J_num = numericJacobian(local, w, 1e-6);
+      EXPECT_LT((rightJacobianSO3(w) - J_num).norm(), 1e-8) << "angle " << a << "\n" << J_num;
+    }
+  }
+}
+
+TEST(So3, RightJacobianInverseMatchesFiniteDifferencesOfLog) {
+  // Log(Exp(w) Exp(d)) = w + Jr^-1(w) d + O(d^2), up to (not across) pi.
+  for (const Eigen::Vector3d& axis : kAxes) {
+    for (const double a : kEdgeAngles) {
+      if (a > std::numbers::pi - 1e-2) continue;  // Log jumps at pi: no derivative across it
+      const Eigen::Vector3d w = axis * a;
+      const Eigen::Quaterniond q = expQuat(w);
+      const auto perturbed = [&](const Eigen::Vector3d& d) { return logQuat(q * expQuat(d)); };
+      const Eigen::Matrix3d J_num = numericJacobian(perturbed, Eigen::Vector3d::Zero(), 1e-6);
+      EXPECT_LT((rightJacobianInverseSO3(w) - J_num).norm(), 1e-7) << "angle " << a << "\n" << J_num;
+    }
+  }
+  // Just below pi the derivative still exists when the step stays below pi.
+  const Eigen::Vector3d w = kAxes[1] * (std::numbers::pi - 1e-2);
+  const Eigen::Quaterniond q = expQuat(w);
+  const auto perturbed = [&](const Eigen::Vector3d& d) { return logQuat(q * expQuat(d)); };
+  EXPECT_LT((rightJacobianInverseSO3(w) - numericJacobian(perturbed, Eigen::Vector3d::Zero(), 1e-7)).norm(), 1e-6);
+}
+
+TEST(So3, RightJacobianInverseIsTheInverse) {
+  for (const Eigen::Vector3d& axis : kAxes) {
+    for (const double a : kEdgeAngles) {
+      const Eigen::Vector3d w = axis * a;
+      EXPECT_LT((rightJacobianSO3(w) * rightJacobianInverseSO3(w) - Eigen::Matrix3d::Identity()).norm(), 1e-12)
+          << a;
+      // Jr(w) w = w: the rotation axis is not changed by the Jacobian.
+      EXPECT_LT((rightJacobianSO3(w) * w - w).norm(), 1e-14) << a;
+    }
+  }
+}
+
+TEST(So3, BoxplusBoxminusNearIdentityAndPi) {
+  for (const Eigen::Vector3d& axis : kAxes) {
+    for (const double a : kEdgeAngles) {
+      const Eigen::Quaterniond q = expQuat(axis * a);
+      for (const double d_angle : {0.0, 1e-9, 1e-4, 0.5, std::numbers::pi - 1e-3}) {
+        const Eigen::Vector3d d = kAxes[2].cross(axis).normalized() * d_angle;
+        // (q (+) d) (-) q = d for |d| < pi, and q_ref (+) (q (-) q_ref) = q.
+        EXPECT_LT((boxminus(boxplus(q, d), q) - d).norm(), 1e-9 * (1.0 + d_angle)) << a << " " << d_angle;
+        const Eigen::Quaterniond r = boxplus(q, d);
+        EXPECT_LT(boxplus(q, boxminus(r, q)).angularDistance(r), 1e-12) << a << " " << d_angle;
+      }
+      EXPECT_EQ(boxminus(q, q), Eigen::Vector3d::Zero()) << a;
+    }
+  }
+}

@@ -49,6 +49,36 @@ Eigen::Vector3d logSO3(const Eigen::Matrix3d& R) {
   return logQuat(Eigen::Quaterniond(R));
 }
 
+Eigen::Matrix3d rightJacobianSO3(const Eigen::Vector3d& rotvec) {
+  const double t2 = rotvec.squaredNorm();
+  const Eigen::Matrix3d W = skew(rotvec);
+  double a = 0.0;  // (1 - cos t) / t^2 = 2 sin^2(t / 2) / t^2, without the cancellation
+  double b = 0.0;  // (t - sin t) / t^3
+  if (t2 < 1e-8) {  // series: the next terms are below 1e-20
+    a = 0.5 - t2 / 24.0;
+    b = 1.0 / 6.0 - t2 / 120.0;
+  } else {
+    const double t = std::sqrt(t2);
+    const double s = std::sin(0.5 * t);
+    a = 2.0 * s * s / t2;
+    b = (t - std::sin(t)) / (t2 * t);
+  }
+  return Eigen::Matrix3d::Identity() - a * W + b * W * W;
+}
+
+Eigen::Matrix3d rightJacobianInverseSO3(const Eigen::Vector3d& rotvec) {
+  const double t2 = rotvec.squaredNorm();
+  const Eigen::Matrix3d W = skew(rotvec);
+  double c = 0.0;  // 1 / t^2 - (1 + cos t) / (2 t sin t) = 1 / t^2 - cot(t / 2) / (2 t)
+  if (t2 < 1e-8) {
+    c = 1.0 / 12.0 + t2 / 720.0;
+  } else {
+    const double t = std::sqrt(t2);
+    c = 1.0 / t2 - std::cos(0.5 * t) / (2.0 * t * std::sin(0.5 * t));
+  }
+  return Eigen::Matrix3d::Identity() + 0.5 * W + c * W * W;
+}
+
 Eigen::Quaterniond boxplus(const Eigen::Quaterniond& q, const Eigen::Vector3d& delta) {
   return (q * expQuat(delta)).normalized();
 }

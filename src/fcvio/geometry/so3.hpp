@@ -25,6 +25,17 @@ Eigen::Matrix3d expSO3(const Eigen::Vector3d& rotvec);
 /// Log of a rotation matrix (projected to the nearest rotation first).
 Eigen::Vector3d logSO3(const Eigen::Matrix3d& R);
 
+/// Right Jacobian of Exp: Exp(w + d) ~ Exp(w) Exp(Jr(w) d) for small d,
+///   Jr(w) = I - (1 - cos t) / t^2 [w]x + (t - sin t) / t^3 [w]x^2,  t = |w|
+/// (series below 1e-4 rad). Jr(0) = I.
+Eigen::Matrix3d rightJacobianSO3(const Eigen::Vector3d& rotvec);
+
+/// Its inverse, the Jacobian of Log under a right perturbation:
+/// Log(Exp(w) Exp(d)) ~ w + Jr^-1(w) d,
+///   Jr^-1(w) = I + [w]x / 2 + (1 / t^2 - (1 + cos t) / (2 t sin t)) [w]x^2,
+/// written with cot(t/2) so that it stays finite up to t = pi (singular at 2 pi).
+Eigen::Matrix3d rightJacobianInverseSO3(const Eigen::Vector3d& rotvec);
+
 /// Right boxplus: q * Exp(delta), normalised.
 Eigen::Quaterniond boxplus(const Eigen::Quaterniond& q, const Eigen::Vector3d& delta);
 
