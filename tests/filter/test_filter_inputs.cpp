@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/filter/vio_filter.hpp"
@@ -39,6 +40,22 @@ VioFilter initializedFilter(double speed = 10.0) {
 TEST(FilterInputs, ProcessBeforeInitializeIsAnError) {
   VioFilter f(FilterParams{}, testRig());
   EXPECT_THROW(f.processFrame({100, {}}, {}), Error);
+}
+
+TEST(FilterInputs, UnknownMeasurementModelIsAnErrorWhenTheFilterIsBuilt) {
+  FilterParams p;
+  for (const char* name : {"transfer", "transfer_eiv", "nullspace"}) {
+    p.measurement.model = name;
+    EXPECT_STREQ(toString(VioFilter(p, testRig()).measurementModel()), name);
+  }
+  p.measurement.model = "null-space";
+  try {
+    VioFilter f(p, testRig());
+    FAIL() << "no error for an unknown model";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("filter.measurement.model"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'null-space'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FilterInputs, FrameTimeGoingBackwardsIsAnError) {
