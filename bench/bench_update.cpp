@@ -1,6 +1,6 @@
-// bench_update: one full filter frame (predict + RANSAC + update) with 100
-// features on one core, beside references measured in the same run so that
-// speed can be quoted as a ratio (README "Speed").
+// bench_update: one full filter frame (predict + RANSAC + update) with 25 to
+// 400 features on one core, beside references measured in the same run so
+// that speed can be quoted as a ratio (README "Speed").
 
 #include <benchmark/benchmark.h>
 
@@ -100,12 +100,11 @@ void BM_FullFrame(benchmark::State& state) {
 }
 // paper = 0: the default null-space model (a third of the tracks per window);
 // paper = 1: the paper's transfer model with every track in every window.
+// With RANSAC, 25 to 400 features a frame: how the frame time grows.
 BENCHMARK(BM_FullFrame)
     ->ArgNames({"features", "ransac", "paper"})
-    ->Args({100, 1, 0})
+    ->ArgsProduct({{25, 50, 100, 200, 400}, {1}, {0, 1}})
     ->Args({100, 0, 0})
-    ->Args({50, 1, 0})
-    ->Args({100, 1, 1})
     ->Args({100, 0, 1})
     ->Unit(benchmark::kMicrosecond);
 
