@@ -141,7 +141,7 @@ inline SyntheticRun runSyntheticDrive(const SyntheticDrive& d, double duration, 
       const Eigen::Vector3d ev = filter.state().v_w - d.v_w(t);
       std::printf("t %5.1f speed_err %+.3f vel_err %+.3f %+.3f %+.3f sigma_v %.3f %.3f pos_err %.3f inl %d/%d\n", t,
                   filter.state().v_w.norm() - d.v_w(t).norm(), ev.x(), ev.y(), ev.z(),
-                  std::sqrt(P(3, 3)), std::sqrt(P(4, 4)), (filter.state().p1_w - p).norm(), r.inliers, r.usable);
+                  std::sqrt(P(3, 3)), std::sqrt(P(4, 4)), (filter.state().p_w_i1 - p).norm(), r.inliers, r.usable);
     }
     {
       const double se = filter.state().v_w.norm() - d.v_w(t).norm();
@@ -150,8 +150,8 @@ inline SyntheticRun runSyntheticDrive(const SyntheticDrive& d, double duration, 
       if (k > 20) {
         const Pose Tt = d.T_w_i(t);
         Eigen::Matrix<double, 6, 1> e;
-        e.head<3>() = Tt.p - filter.state().p1_w;
-        e.tail<3>() = geometry::boxminus(Tt.q, filter.state().q1_w);
+        e.head<3>() = Tt.p - filter.state().p_w_i1;
+        e.tail<3>() = geometry::boxminus(Tt.q, filter.state().q_w_i1);
         const std::array<int, 6> ix{0, 1, 2, 6, 7, 8};
         Eigen::Matrix<double, 6, 6> P6;
         for (int a = 0; a < 6; ++a)
@@ -162,7 +162,7 @@ inline SyntheticRun runSyntheticDrive(const SyntheticDrive& d, double duration, 
     out.max_speed_error = std::max(out.max_speed_error, std::abs(filter.state().v_w.norm() - d.v_w(t).norm()));
   }
   out.ms_per_frame /= frames;
-  out.final_error_m = (filter.state().p1_w - d.T_w_i(duration).p).norm();
+  out.final_error_m = (filter.state().p_w_i1 - d.T_w_i(duration).p).norm();
   return out;
 }
 

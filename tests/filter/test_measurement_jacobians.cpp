@@ -37,12 +37,12 @@ WindowCameras drivingWindow() {
   d.yaw_rate = 0.3;
   WindowState x;
   const Pose T1 = d.T_w_i(2.0), T2 = d.T_w_i(1.9), T3 = d.T_w_i(1.8);
-  x.p1_w = T1.p;
-  x.q1_w = T1.q * geometry::expQuat({0.01, -0.02, 0.0});
-  x.p2_w = T2.p + Eigen::Vector3d(0.0, 0.05, 0.02);
-  x.q2_w = T2.q * geometry::expQuat({-0.01, 0.01, 0.005});
-  x.p3_w = T3.p;
-  x.q3_w = T3.q;
+  x.p_w_i1 = T1.p;
+  x.q_w_i1 = T1.q * geometry::expQuat({0.01, -0.02, 0.0});
+  x.p_w_i2 = T2.p + Eigen::Vector3d(0.0, 0.05, 0.02);
+  x.q_w_i2 = T2.q * geometry::expQuat({-0.01, 0.01, 0.005});
+  x.p_w_i3 = T3.p;
+  x.q_w_i3 = T3.q;
   return windowCameras(x, fcvio::testing::kittiLikeRig().T_i_c);
 }
 
@@ -132,15 +132,15 @@ namespace {
 /// A window state with the given relative rotation between poses 1 and 2.
 WindowState standstillState(const Eigen::Vector3d& relative_rotation) {
   WindowState x;
-  x.p1_w = {4.0, -2.0, 0.5};
-  x.p2_w = x.p1_w + Eigen::Vector3d(0.01, 0.02, -0.01);
-  x.p3_w = x.p2_w + Eigen::Vector3d(0.3, 0.0, 0.0);
+  x.p_w_i1 = {4.0, -2.0, 0.5};
+  x.p_w_i2 = x.p_w_i1 + Eigen::Vector3d(0.01, 0.02, -0.01);
+  x.p_w_i3 = x.p_w_i2 + Eigen::Vector3d(0.3, 0.0, 0.0);
   x.v_w = {0.05, -0.02, 0.01};
   x.ba = {0.1, 0.0, -0.1};
   x.bg = {0.001, 0.002, 0.0};
-  x.q2_w = geometry::expQuat({0.2, -0.1, 2.0});
-  x.q1_w = x.q2_w * geometry::expQuat(relative_rotation);
-  x.q3_w = geometry::expQuat({0.0, 0.1, 1.9});
+  x.q_w_i2 = geometry::expQuat({0.2, -0.1, 2.0});
+  x.q_w_i1 = x.q_w_i2 * geometry::expQuat(relative_rotation);
+  x.q_w_i3 = geometry::expQuat({0.0, 0.1, 1.9});
   return x;
 }
 

@@ -30,13 +30,13 @@ Scene makeScene(std::uint64_t seed, double outlier_fraction) {
   const filter::Rig rig = ft::kittiLikeRig();
   const double t1 = 2.0;
   const Pose T1 = drive.T_w_i(t1), T2 = drive.T_w_i(t1 - 0.1), T3 = drive.T_w_i(t1 - 0.2);
-  s.truth.p1_w = T1.p;
-  s.truth.q1_w = T1.q;
+  s.truth.p_w_i1 = T1.p;
+  s.truth.q_w_i1 = T1.q;
   s.truth.v_w = drive.v_w(t1);
-  s.truth.p2_w = T2.p;
-  s.truth.q2_w = T2.q;
-  s.truth.p3_w = T3.p;
-  s.truth.q3_w = T3.q;
+  s.truth.p_w_i2 = T2.p;
+  s.truth.q_w_i2 = T2.q;
+  s.truth.p_w_i3 = T3.p;
+  s.truth.q_w_i3 = T3.q;
   // Prior covariance: the newest pose and velocity uncertain by what 0.1 s of
   // a noisy IMU gives, the older poses better known.
   s.P.setZero();
@@ -165,7 +165,7 @@ TEST(Ransac, EpipolarRowsKeepTheInlierDecision) {
     const auto plain = filter::visionUpdate(in, filter::parseMeasurementModel(model), params,
                                             filter::sigmaWeights(filter::kErrorDim, params.ukf), rng2);
     ASSERT_TRUE(plain.applied);
-    EXPECT_GT((plain.posterior.p1_w - res.posterior.p1_w).norm(), 1e-6) << model;
+    EXPECT_GT((plain.posterior.p_w_i1 - res.posterior.p_w_i1).norm(), 1e-6) << model;
     EXPECT_GT(res.nis, plain.nis) << model;  // more rows, larger NIS
   }
 }

@@ -12,10 +12,10 @@ TEST(WindowState, BoxplusBoxminusRoundTrip) {
   std::mt19937_64 rng(2);
   std::normal_distribution<double> n(0.0, 0.5);
   WindowState x;
-  x.p1_w = {1, 2, 3};
-  x.q1_w = fcvio::geometry::expQuat({0.3, -0.2, 1.0});
-  x.q2_w = fcvio::geometry::expQuat({-0.3, 0.2, 2.0});
-  x.q3_w = fcvio::geometry::expQuat({0.0, 0.1, -2.5});
+  x.p_w_i1 = {1, 2, 3};
+  x.q_w_i1 = fcvio::geometry::expQuat({0.3, -0.2, 1.0});
+  x.q_w_i2 = fcvio::geometry::expQuat({-0.3, 0.2, 2.0});
+  x.q_w_i3 = fcvio::geometry::expQuat({0.0, 0.1, -2.5});
   for (int t = 0; t < 50; ++t) {
     ErrorVector d;
     for (int i = 0; i < kErrorDim; ++i) d(i) = n(rng);
@@ -26,7 +26,7 @@ TEST(WindowState, BoxplusBoxminusRoundTrip) {
 
 TEST(WindowState, ManifoldMeanOfSymmetricPoints) {
   WindowState x;
-  x.q1_w = fcvio::geometry::expQuat({0.3, -0.2, 1.0});
+  x.q_w_i1 = fcvio::geometry::expQuat({0.3, -0.2, 1.0});
   x.v_w = {10, 0, 0};
   std::vector<WindowState> pts{x};
   std::vector<double> w{0.0};
@@ -70,9 +70,9 @@ TEST(WindowState, AnchoredUpdateEqualsTheJosephFormOfTheAnchoredGain) {
   const Eigen::MatrixXd P_opt = (I - K * H) * P;
 
   WindowState prior;
-  prior.p1_w = {3, 0, 0};
-  prior.p2_w = {2, 0, 0};
-  prior.p3_w = {1, 0, 0};
+  prior.p_w_i1 = {3, 0, 0};
+  prior.p_w_i2 = {2, 0, 0};
+  prior.p_w_i3 = {1, 0, 0};
   prior.v_w = {10, 0, 0};
   WindowState post = boxplus(prior, ErrorVector(K * nu));
   Eigen::MatrixXd P_post = P_opt;
@@ -84,7 +84,7 @@ TEST(WindowState, AnchoredUpdateEqualsTheJosephFormOfTheAnchoredGain) {
   const Eigen::MatrixXd P_joseph = (I - Ka * H) * P * (I - Ka * H).transpose() + Ka * R * Ka.transpose();
   EXPECT_LT((P_post - P_joseph).norm(), 1e-9 * P_joseph.norm());
   EXPECT_LT((boxminus(post, prior) - Ka * nu).norm(), 1e-9);
-  EXPECT_LT((post.p3_w - prior.p3_w).norm(), 1e-12) << "the oldest position stays";
+  EXPECT_LT((post.p_w_i3 - prior.p_w_i3).norm(), 1e-12) << "the oldest position stays";
   // The relative corrections are the optimal ones: the measured quantities agree.
   EXPECT_LT((H * boxminus(post, prior) - H * K * nu).norm(), 1e-9);
   // Giving information up: the anchored covariance is never smaller.

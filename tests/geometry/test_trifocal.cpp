@@ -133,13 +133,13 @@ TEST(Trifocal, DegenerateGeometryGivesStatus) {
   Eigen::Vector3d l2 = Eigen::Vector3d::Zero();
   // Zero baseline between views 3 and 2.
   RelativeCamera same;
-  same.R = expSO3({0, 0.01, 0});
+  same.R_ck_c3 = expSO3({0, 0.01, 0});
   EXPECT_EQ(perpendicularLine(cam, same, x, x, &l2), GeometryStatus::kZeroBaseline);
   EXPECT_TRUE(l2.isZero());
   // x3 at the epipole: the image in view 3 of camera 2's centre.
   RelativeCamera c2;
-  c2.t = Eigen::Vector3d(0.2, 0.0, -1.0);  // camera 2 centre at -R^T t = (-0.2, 0, 1) in view 3
-  const Eigen::Vector2d epipole = *cam.project(-c2.R.transpose() * c2.t);
+  c2.t_ck_c3 = Eigen::Vector3d(0.2, 0.0, -1.0);  // camera 2 centre at -R^T t = (-0.2, 0, 1) in view 3
+  const Eigen::Vector2d epipole = *cam.project(-c2.R_ck_c3.transpose() * c2.t_ck_c3);
   EXPECT_EQ(perpendicularLine(cam, c2, epipole, x, &l2), GeometryStatus::kPointAtEpipole);
   // Non-finite input.
   EXPECT_EQ(perpendicularLine(cam, c2, Eigen::Vector2d(std::nan(""), 1.0), x, &l2),
@@ -149,7 +149,7 @@ TEST(Trifocal, DegenerateGeometryGivesStatus) {
   RelativeCamera c1;  // identity: same centre as view 3
   Eigen::Vector3d x1n(7, 7, 7);
   const Eigen::Vector3d x3n = cam.normalize(x);
-  const Eigen::Vector3d l_through_epipole = c2.t.cross(c2.R * x3n);  // contains a4 and A x3
+  const Eigen::Vector3d l_through_epipole = c2.t_ck_c3.cross(c2.R_ck_c3 * x3n);  // contains a4 and A x3
   EXPECT_EQ(transferClosedForm(c2, c1, x3n, l_through_epipole, &x1n),
             GeometryStatus::kDegenerateTransfer);
   EXPECT_TRUE(x1n.allFinite());

@@ -17,9 +17,9 @@ Eigen::Matrix3d fundamental(const Eigen::Matrix3d& K_inv, const Eigen::Matrix3d&
 }
 
 EpipolarPair epipolarPair(const Eigen::Matrix3d& K_inv, const WindowCameras& c) {
-  const Eigen::Matrix3d R12 = c.cam1.R * c.cam2.R.transpose();
-  const Eigen::Vector3d t12 = c.cam1.t - R12 * c.cam2.t;
-  return {fundamental(K_inv, c.cam2.R, c.cam2.t), fundamental(K_inv, R12, t12)};
+  const Eigen::Matrix3d R_c1_c2 = c.cam1.R_ck_c3 * c.cam2.R_ck_c3.transpose();
+  const Eigen::Vector3d t_c1_c2 = c.cam1.t_ck_c3 - R_c1_c2 * c.cam2.t_ck_c3;
+  return {fundamental(K_inv, c.cam2.R_ck_c3, c.cam2.t_ck_c3), fundamental(K_inv, R_c1_c2, t_c1_c2)};
 }
 
 /// Signed Sampson distance (px) of the pixel pair (xa, xb) to x_b^T F x_a = 0.

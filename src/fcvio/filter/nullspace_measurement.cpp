@@ -7,24 +7,24 @@ namespace fcvio::filter {
 
 namespace {
 
-/// Camera k of the window as X_k = R[k] X_c3 + t[k], k = 0 (camera 3), 1 (camera 2), 2 (camera 1).
+/// Camera k of the window as X_ck = R_ck_c3[k] X_c3 + t_ck_c3[k], k = 0 (camera 3), 1 (camera 2), 2 (camera 1).
 struct ThreeViewRig {
-  Eigen::Matrix3d R[3];
-  Eigen::Vector3d t[3];
+  Eigen::Matrix3d R_ck_c3[3];
+  Eigen::Vector3d t_ck_c3[3];
 };
 
 ThreeViewRig threeViewRig(const WindowCameras& cams) {
-  return {{Eigen::Matrix3d::Identity(), cams.cam2.R, cams.cam1.R},
-          {Eigen::Vector3d::Zero(), cams.cam2.t, cams.cam1.t}};
+  return {{Eigen::Matrix3d::Identity(), cams.cam2.R_ck_c3, cams.cam1.R_ck_c3},
+          {Eigen::Vector3d::Zero(), cams.cam2.t_ck_c3, cams.cam1.t_ck_c3}};
 }
 
 /// H_f of the rig at X_c3; false if X_c3 is not in front of every camera.
 bool pointJacobianOfRig(const geometry::PinholeCamera& camera, const ThreeViewRig& rig, const Eigen::Vector3d& X_c3,
                         PointJacobian* H_f) {
   for (int k = 0; k < 3; ++k) {
-    const Eigen::Vector3d Y = rig.R[k] * X_c3 + rig.t[k];
+    const Eigen::Vector3d Y = rig.R_ck_c3[k] * X_c3 + rig.t_ck_c3[k];
     if (!(Y.z() > kMinDepth)) return false;
-    H_f->middleRows<2>(2 * k) = projectionJacobian(camera, Y) * rig.R[k];
+    H_f->middleRows<2>(2 * k) = projectionJacobian(camera, Y) * rig.R_ck_c3[k];
   }
   return true;
 }
@@ -42,7 +42,7 @@ Eigen::Matrix<double, 2, 3> projectionJacobian(const geometry::PinholeCamera& ca
 
 bool projectThreeViews(const geometry::PinholeCamera& camera, const WindowCameras& cams, const Eigen::Vector3d& X_c3,
                        ThreeViewPixels* px) {
-  const Eigen::Vector3d Y[3] = {X_c3, cams.cam2.R * X_c3 + cams.cam2.t, cams.cam1.R * X_c3 + cams.cam1.t};
+  const Eigen::Vector3d Y[3] = {X_c3, cams.cam2.R_ck_c3 * X_c3 + cams.cam2.t_ck_c3, cams.cam1.R_ck_c3 * X_c3 + cams.cam1.t_ck_c3};
   for (int k = 0; k < 3; ++k) {
     if (!(Y[k].z() > kMinDepth)) return false;
     const Eigen::Vector3d h = camera.K * (Y[k] / Y[k].z());
@@ -65,9 +65,9 @@ bool triangulateThreeViews(const geometry::PinholeCamera& camera, const WindowCa
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d f = camera.normalize(observed.segment<2>(2 * k)).normalized();
     const Eigen::Matrix3d Pk = Eigen::Matrix3d::Identity() - f * f.transpose();
-    const Eigen::Matrix3d M = Pk * rig.R[k];
+    const Eigen::Matrix3d M = Pk * rig.R_ck_c3[k];
     AtA += M.transpose() * M;
-    Atb -= M.transpose() * (Pk * rig.t[k]);
+    Atb -= M.transpose() * (Pk * rig.t_ck_c3[k]);
   }
   Eigen::Vector3d x = AtA.ldlt().solve(Atb);
   if (!x.allFinite()) return false;
@@ -76,11 +76,11 @@ bool triangulateThreeViews(const geometry::PinholeCamera& camera, const WindowCa
     Eigen::Matrix<double, 6, 3> H;
     Eigen::Matrix<double, 6, 1> r;
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d Y = rig.R[k] * x + rig.t[k];
+      const Eigen::Vector3d Y = rig.R_ck_c3[k] * x + rig.t_ck_c3[k];
       if (!(Y.z() > kMinDepth)) return false;
       const Eigen::Vector3d h = camera.K * (Y / Y.z());
       r.segment<2>(2 * k) = observed.segment<2>(2 * k) - h.head<2>();
-      H.middleRows<2>(2 * k) = projectionJacobian(camera, Y) * rig.R[k];
+      H.middleRows<2>(2 * k) = projectionJacobian(camera, Y) * rig.R_ck_c3[k];
     }
     const Eigen::Vector3d step = (H.transpose() * H).ldlt().solve(H.transpose() * r);
     if (!step.allFinite()) return false;

@@ -11,13 +11,13 @@ namespace fcvio::filter {
 StandstillVector standstillResidual(const WindowState& x) {
   StandstillVector y;
   y.head<3>() = x.v_w;
-  y.segment<3>(3) = x.p1_w - x.p2_w;
-  y.tail<3>() = geometry::boxminus(x.q1_w, x.q2_w);
+  y.segment<3>(3) = x.p_w_i1 - x.p_w_i2;
+  y.tail<3>() = geometry::boxminus(x.q_w_i1, x.q_w_i2);
   return y;
 }
 
 StandstillJacobian standstillJacobian(const WindowState& x) {
-  const Eigen::Quaterniond q21 = x.q2_w.conjugate() * x.q1_w;
+  const Eigen::Quaterniond q21 = x.q_w_i2.conjugate() * x.q_w_i1;
   StandstillJacobian H = StandstillJacobian::Zero();
   H.block<3, 3>(0, idx::kV).setIdentity();
   H.block<3, 3>(3, idx::kP1).setIdentity();

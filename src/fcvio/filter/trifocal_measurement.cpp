@@ -9,10 +9,10 @@ WindowCameras windowCameras(const WindowState& x, const Pose& T_i_c) {
   const Pose T_c2_c3 = (x.pose2() * T_i_c).inverse() * T_w_c3;
   const Pose T_c1_c3 = (x.pose1() * T_i_c).inverse() * T_w_c3;
   WindowCameras c;
-  c.cam2.R = T_c2_c3.q.toRotationMatrix();
-  c.cam2.t = T_c2_c3.p;
-  c.cam1.R = T_c1_c3.q.toRotationMatrix();
-  c.cam1.t = T_c1_c3.p;
+  c.cam2.R_ck_c3 = T_c2_c3.q.toRotationMatrix();
+  c.cam2.t_ck_c3 = T_c2_c3.p;
+  c.cam1.R_ck_c3 = T_c1_c3.q.toRotationMatrix();
+  c.cam1.t_ck_c3 = T_c1_c3.p;
   return c;
 }
 

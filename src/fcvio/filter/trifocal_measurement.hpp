@@ -20,7 +20,7 @@ struct ThreeViewFeature {
   Eigen::Vector2d x3_px, x2_px, x1_px;  ///< oldest, middle, newest
 };
 
-/// Cameras 2 (middle) and 1 (newest) relative to camera 3 (oldest): X_k = R X_3 + t.
+/// Cameras 2 (middle) and 1 (newest) relative to camera 3 (oldest): X_ck = R_ck_c3 X_c3 + t_ck_c3.
 struct WindowCameras {
   geometry::RelativeCamera cam2, cam1;
 };

@@ -59,7 +59,7 @@ VioFilter::VioFilter(const FilterParams& params, const Rig& rig)
 
 Eigen::Vector3d VioFilter::cameraVelocity() const {
   const Eigen::Vector3d omega_i = last_imu_.gyro_i - x_.bg;
-  const Eigen::Vector3d v_i = x_.q1_w.conjugate() * x_.v_w + omega_i.cross(rig_.T_i_c.p);
+  const Eigen::Vector3d v_i = x_.q_w_i1.conjugate() * x_.v_w + omega_i.cross(rig_.T_i_c.p);
   return rig_.T_i_c.q.conjugate() * v_i;
 }
 
@@ -83,8 +83,8 @@ void VioFilter::initialize(const InitialState& init, const FrameObservations& fi
                            const ImuSample& last_imu) {
   checkImu(last_imu);
   x_ = WindowState{};
-  x_.p1_w = x_.p2_w = x_.p3_w = init.T_w_i.p;
-  x_.q1_w = x_.q2_w = x_.q3_w = init.T_w_i.q.normalized();
+  x_.p_w_i1 = x_.p_w_i2 = x_.p_w_i3 = init.T_w_i.p;
+  x_.q_w_i1 = x_.q_w_i2 = x_.q_w_i3 = init.T_w_i.q.normalized();
   x_.v_w = init.v_w;
   x_.ba = init.ba;
   x_.bg = init.bg;
@@ -106,18 +106,18 @@ void VioFilter::predict(std::span<const ImuSample> imu, TimestampNs t_new_ns, Fr
   const TimestampNs t_a = t_ns_;
   auto f = [&](const WindowState& x) {
     WindowState y = x;
-    y.p3_w = x.p2_w;
-    y.q3_w = x.q2_w;
-    y.p2_w = x.p1_w;
-    y.q2_w = x.q1_w;
-    imu::KinematicState k{x.p1_w, x.v_w, x.q1_w};
+    y.p_w_i3 = x.p_w_i2;
+    y.q_w_i3 = x.q_w_i2;
+    y.p_w_i2 = x.p_w_i1;
+    y.q_w_i2 = x.q_w_i1;
+    imu::KinematicState k{x.p_w_i1, x.v_w, x.q_w_i1};
     k = imu::propagate(k, x.ba, x.bg, held, imu, t_a, t_new_ns, g_w, params_.imu.zero_order_hold);
-    y.p1_w = k.p_w;
+    y.p_w_i1 = k.p_w;
     y.v_w = k.v_w;
-    y.q1_w = k.q_w_i;
+    y.q_w_i1 = k.q_w_i;
     return y;
   };
-  const imu::KinematicState k0{x_.p1_w, x_.v_w, x_.q1_w};
+  const imu::KinematicState k0{x_.p_w_i1, x_.v_w, x_.q_w_i1};
   // Process noise of the newest pose, velocity and biases; the older poses are copies.
   ErrorCovariance Q = ErrorCovariance::Zero();
   Q.topLeftCorner<15, 15>() = imu::processNoise(k0, x_.ba, x_.bg, held, imu, t_a, t_new_ns, params_.imu);
@@ -229,7 +229,7 @@ void VioFilter::applyVision(const ThreeViewTracks& tracks, FrameReport& report) 
     addNote(report, "window not full");
     return;
   }
-  if ((x_.p2_w - x_.p3_w).norm() < mp.min_baseline_m) {
+  if ((x_.p_w_i2 - x_.p_w_i3).norm() < mp.min_baseline_m) {
     addNote(report, "baseline too small");
     return;
   }

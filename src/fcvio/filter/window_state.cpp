@@ -5,38 +5,38 @@
 namespace fcvio::filter {
 
 bool WindowState::allFinite() const {
-  return p1_w.allFinite() && v_w.allFinite() && q1_w.coeffs().allFinite() && ba.allFinite() &&
-         bg.allFinite() && p2_w.allFinite() && q2_w.coeffs().allFinite() && p3_w.allFinite() &&
-         q3_w.coeffs().allFinite();
+  return p_w_i1.allFinite() && v_w.allFinite() && q_w_i1.coeffs().allFinite() && ba.allFinite() &&
+         bg.allFinite() && p_w_i2.allFinite() && q_w_i2.coeffs().allFinite() && p_w_i3.allFinite() &&
+         q_w_i3.coeffs().allFinite();
 }
 
 WindowState boxplus(const WindowState& x, const ErrorVector& dx) {
   using geometry::boxplus;
   WindowState y;
-  y.p1_w = x.p1_w + dx.segment<3>(idx::kP1);
+  y.p_w_i1 = x.p_w_i1 + dx.segment<3>(idx::kP1);
   y.v_w = x.v_w + dx.segment<3>(idx::kV);
-  y.q1_w = boxplus(x.q1_w, dx.segment<3>(idx::kTh1));
+  y.q_w_i1 = boxplus(x.q_w_i1, dx.segment<3>(idx::kTh1));
   y.ba = x.ba + dx.segment<3>(idx::kBa);
   y.bg = x.bg + dx.segment<3>(idx::kBg);
-  y.p2_w = x.p2_w + dx.segment<3>(idx::kP2);
-  y.q2_w = boxplus(x.q2_w, dx.segment<3>(idx::kTh2));
-  y.p3_w = x.p3_w + dx.segment<3>(idx::kP3);
-  y.q3_w = boxplus(x.q3_w, dx.segment<3>(idx::kTh3));
+  y.p_w_i2 = x.p_w_i2 + dx.segment<3>(idx::kP2);
+  y.q_w_i2 = boxplus(x.q_w_i2, dx.segment<3>(idx::kTh2));
+  y.p_w_i3 = x.p_w_i3 + dx.segment<3>(idx::kP3);
+  y.q_w_i3 = boxplus(x.q_w_i3, dx.segment<3>(idx::kTh3));
   return y;
 }
 
 ErrorVector boxminus(const WindowState& x, const WindowState& x_ref) {
   using geometry::boxminus;
   ErrorVector d;
-  d.segment<3>(idx::kP1) = x.p1_w - x_ref.p1_w;
+  d.segment<3>(idx::kP1) = x.p_w_i1 - x_ref.p_w_i1;
   d.segment<3>(idx::kV) = x.v_w - x_ref.v_w;
-  d.segment<3>(idx::kTh1) = boxminus(x.q1_w, x_ref.q1_w);
+  d.segment<3>(idx::kTh1) = boxminus(x.q_w_i1, x_ref.q_w_i1);
   d.segment<3>(idx::kBa) = x.ba - x_ref.ba;
   d.segment<3>(idx::kBg) = x.bg - x_ref.bg;
-  d.segment<3>(idx::kP2) = x.p2_w - x_ref.p2_w;
-  d.segment<3>(idx::kTh2) = boxminus(x.q2_w, x_ref.q2_w);
-  d.segment<3>(idx::kP3) = x.p3_w - x_ref.p3_w;
-  d.segment<3>(idx::kTh3) = boxminus(x.q3_w, x_ref.q3_w);
+  d.segment<3>(idx::kP2) = x.p_w_i2 - x_ref.p_w_i2;
+  d.segment<3>(idx::kTh2) = boxminus(x.q_w_i2, x_ref.q_w_i2);
+  d.segment<3>(idx::kP3) = x.p_w_i3 - x_ref.p_w_i3;
+  d.segment<3>(idx::kTh3) = boxminus(x.q_w_i3, x_ref.q_w_i3);
   return d;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // The sliding-window state x = [p1, v, q1, ba, bg, p2, q2, p3, q3] (30 numbers,
 // 27 error dimensions). Index 1 is the NEWEST frame, 3 the oldest. Poses are of
-// the IMU in the world: T_w_i = (q_w_i, p_w_i).
+// the IMU in the world: T_w_ik = (q_w_ik, p_w_ik) is IMU pose k (ik: the IMU
+// frame at window index k); v_w is the newest IMU velocity in the world.
 //
 // Error-state layout (boxplus/boxminus, right perturbation on rotations):
 //   [0,3) dp1  [3,6) dv  [6,9) dth1  [9,12) dba  [12,15) dbg
@@ -24,19 +25,19 @@ constexpr int kP1 = 0, kV = 3, kTh1 = 6, kBa = 9, kBg = 12, kP2 = 15, kTh2 = 18,
 }
 
 struct WindowState {
-  Eigen::Vector3d p1_w = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_w_i1 = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_w = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond q1_w = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond q_w_i1 = Eigen::Quaterniond::Identity();
   Eigen::Vector3d ba = Eigen::Vector3d::Zero();
   Eigen::Vector3d bg = Eigen::Vector3d::Zero();
-  Eigen::Vector3d p2_w = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond q2_w = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d p3_w = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond q3_w = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d p_w_i2 = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_w_i2 = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d p_w_i3 = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_w_i3 = Eigen::Quaterniond::Identity();
 
-  Pose pose1() const { return {q1_w, p1_w}; }
-  Pose pose2() const { return {q2_w, p2_w}; }
-  Pose pose3() const { return {q3_w, p3_w}; }
+  Pose pose1() const { return {q_w_i1, p_w_i1}; }  ///< T_w_i1
+  Pose pose2() const { return {q_w_i2, p_w_i2}; }  ///< T_w_i2
+  Pose pose3() const { return {q_w_i3, p_w_i3}; }  ///< T_w_i3
   bool allFinite() const;
 };
 

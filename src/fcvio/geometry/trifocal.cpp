@@ -19,8 +19,8 @@ const char* toString(GeometryStatus status) {
 
 Matrix34d RelativeCamera::matrix() const {
   Matrix34d P;
-  P.leftCols<3>() = R;
-  P.col(3) = t;
+  P.leftCols<3>() = R_ck_c3;
+  P.col(3) = t_ck_c3;
   return P;
 }
 
@@ -35,9 +35,9 @@ TrifocalTensor trifocalFromCameras(const Matrix34d& P2, const Matrix34d& P1) {
 
 GeometryStatus fundamentalFromCamera(const RelativeCamera& cam2, Eigen::Matrix3d* F_2_3,
                                      double min_baseline) {
-  if (!cam2.R.allFinite() || !cam2.t.allFinite()) return GeometryStatus::kNotFinite;
-  if (cam2.t.norm() < min_baseline) return GeometryStatus::kZeroBaseline;
-  *F_2_3 = skew(cam2.t) * cam2.R;
+  if (!cam2.R_ck_c3.allFinite() || !cam2.t_ck_c3.allFinite()) return GeometryStatus::kNotFinite;
+  if (cam2.t_ck_c3.norm() < min_baseline) return GeometryStatus::kZeroBaseline;
+  *F_2_3 = skew(cam2.t_ck_c3) * cam2.R_ck_c3;
   return GeometryStatus::kOk;
 }
 
@@ -74,9 +74,9 @@ Eigen::Vector3d transfer(const TrifocalTensor& tensor, const Eigen::Vector3d& x3
 GeometryStatus transferClosedForm(const RelativeCamera& cam2, const RelativeCamera& cam1,
                                   const Eigen::Vector3d& x3_n, const Eigen::Vector3d& l2_n,
                                   Eigen::Vector3d* x1_n) {
-  const double l_A_x3 = l2_n.dot(cam2.R * x3_n);
-  const double l_a4 = l2_n.dot(cam2.t);
-  const Eigen::Vector3d x1 = l_A_x3 * cam1.t - l_a4 * (cam1.R * x3_n);
+  const double l_A_x3 = l2_n.dot(cam2.R_ck_c3 * x3_n);
+  const double l_a4 = l2_n.dot(cam2.t_ck_c3);
+  const Eigen::Vector3d x1 = l_A_x3 * cam1.t_ck_c3 - l_a4 * (cam1.R_ck_c3 * x3_n);
   if (!x1.allFinite()) return GeometryStatus::kNotFinite;
   if (!(std::abs(x1.z()) > 1e-12 * x1.norm()) || x1.norm() == 0.0) {
     return GeometryStatus::kDegenerateTransfer;

@@ -23,11 +23,12 @@ enum class GeometryStatus {
 
 const char* toString(GeometryStatus status);
 
-/// Relative pose of camera k w.r.t. the reference camera 3: X_k = R X_3 + t.
+/// Camera k relative to the reference camera 3: X_ck = R_ck_c3 X_c3 + t_ck_c3
+/// (t_ck_c3 is the centre of camera 3 in camera k coordinates).
 struct RelativeCamera {
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  Matrix34d matrix() const;
+  Eigen::Matrix3d R_ck_c3 = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t_ck_c3 = Eigen::Vector3d::Zero();
+  Matrix34d matrix() const;  ///< [R_ck_c3 | t_ck_c3]
 };
 
 /// T_i = a_i b4^T - a4 b_i^T for i = 1..3 (stored 0..2), a_i/b_i the columns of A/B.
