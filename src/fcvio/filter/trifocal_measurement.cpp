@@ -9,23 +9,21 @@ WindowCameras windowCameras(const WindowState& x, const Pose& T_i_c) {
   const Pose T_c2_c3 = (x.pose2() * T_i_c).inverse() * T_w_c3;
   const Pose T_c1_c3 = (x.pose1() * T_i_c).inverse() * T_w_c3;
   WindowCameras c;
-  c.cam2.R = T_c2_c3.q.toRotationMatrix();
-  c.cam2.t = T_c2_c3.p;
-  c.cam1.R = T_c1_c3.q.toRotationMatrix();
-  c.cam1.t = T_c1_c3.p;
+  c.cam2.R_ck_c3 = T_c2_c3.q.toRotationMatrix();
+  c.cam2.t_ck_c3 = T_c2_c3.p;
+  c.cam1.R_ck_c3 = T_c1_c3.q.toRotationMatrix();
+  c.cam1.t_ck_c3 = T_c1_c3.p;
   return c;
 }
 
 GeometryStatus prepareFeature(const geometry::PinholeCamera& camera, const WindowCameras& prior,
-                              const ThreeViewFeature& f, std::size_t index, PreparedFeature* out) {
+                              const ThreeViewFeature& f, PreparedFeature* out) {
   if (!f.x1_px.allFinite()) return GeometryStatus::kNotFinite;
   Eigen::Vector3d l2;
   const GeometryStatus st = geometry::perpendicularLine(camera, prior.cam2, f.x3_px, f.x2_px, &l2);
   if (st != GeometryStatus::kOk) return st;
-  out->feature_index = index;
   out->x3_n = camera.normalize(f.x3_px);
   out->l2_n = l2;
-  out->x1_px = f.x1_px;
   return GeometryStatus::kOk;
 }
 
