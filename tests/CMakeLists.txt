@@ -52,3 +52,13 @@ foreach(dir ${FCVIO_TEST_MODULES})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The layout of every tracked C++ file (.clang-format; scripts/check-format.sh --fix applies it).
+find_program(FCVIO_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(FCVIO_CLANG_FORMAT)
+  add_test(NAME Format.EveryCppFileFollowsClangFormat COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+  set_tests_properties(Format.EveryCppFileFollowsClangFormat PROPERTIES ENVIRONMENT CLANG_FORMAT=${FCVIO_CLANG_FORMAT}
+    TIMEOUT ${FCVIO_TIMEOUT_120})
+else()
+  message(STATUS "clang-format not found: the format test is not registered (scripts/install-deps.sh installs it)")
+endif()
