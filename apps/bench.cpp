@@ -3,21 +3,21 @@
 
 #include "bench.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <filesystem>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "bench_sim.hpp"
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
 #include "fcvio/io/format.hpp"
 #include "fcvio/io/text_file.hpp"
 #include "fcvio/runner/outputs.hpp"
-#include "bench_sim.hpp"
 
 namespace fcvio::app {
 namespace {
@@ -99,12 +99,10 @@ void removeFinalOutputs(const std::string& out_dir) {
 
 const std::vector<std::string>& paperDrives() {
   static const std::vector<std::string> d{
-      "2011_09_26_drive_0019", "2011_09_26_drive_0022", "2011_09_26_drive_0023",
-      "2011_09_26_drive_0036", "2011_09_26_drive_0039", "2011_09_26_drive_0061",
-      "2011_09_26_drive_0064", "2011_09_26_drive_0086", "2011_09_26_drive_0087",
-      "2011_09_30_drive_0018", "2011_09_30_drive_0020", "2011_09_30_drive_0027",
-      "2011_09_30_drive_0028", "2011_09_30_drive_0033", "2011_09_30_drive_0034",
-      "2011_10_03_drive_0034"};
+      "2011_09_26_drive_0019", "2011_09_26_drive_0022", "2011_09_26_drive_0023", "2011_09_26_drive_0036",
+      "2011_09_26_drive_0039", "2011_09_26_drive_0061", "2011_09_26_drive_0064", "2011_09_26_drive_0086",
+      "2011_09_26_drive_0087", "2011_09_30_drive_0018", "2011_09_30_drive_0020", "2011_09_30_drive_0027",
+      "2011_09_30_drive_0028", "2011_09_30_drive_0033", "2011_09_30_drive_0034", "2011_10_03_drive_0034"};
   return d;
 }
 
@@ -124,9 +122,7 @@ std::vector<std::string> resolveDrives(const std::string& root, const std::strin
     if (!date.is_directory()) continue;
     for (const fs::directory_entry& drive : fs::directory_iterator(date.path(), ec)) {
       const std::string name = drive.path().filename().string();
-      if (drive.is_directory() && name.find("_drive_") != std::string::npos) {
-        d.push_back(stripSuffix(name));
-      }
+      if (drive.is_directory() && name.find("_drive_") != std::string::npos) { d.push_back(stripSuffix(name)); }
     }
   }
   std::sort(d.begin(), d.end());
@@ -141,8 +137,8 @@ std::string benchCsv(const std::vector<BenchRow>& rows, bool with_seconds) {
   runner::forEachMetric(header, [&out](const char* key, const auto&) { out += std::string(",") + key; });
   out += with_seconds ? ",seconds\n" : "\n";
   for (const BenchRow& r : rows) {
-    out += r.drive + ',' + r.method + ',' + std::to_string(r.run) + ',' + (r.ok ? "ok" : "failed") +
-           ',' + csvText(r.error);
+    out += r.drive + ',' + r.method + ',' + std::to_string(r.run) + ',' + (r.ok ? "ok" : "failed") + ',' +
+           csvText(r.error);
     if (r.ok) {
       runner::forEachMetric(r.metrics, [&out](const char*, const auto& value) { out += ',' + num(value); });
     } else {
@@ -189,8 +185,7 @@ std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std:
           const double pairs = c ? (devkit ? c->dev_pairs : c->paper_pairs) : 0;
           double v = std::numeric_limits<double>::quiet_NaN();
           if (pairs > 0) {
-            v = pass == 0 ? 100.0 * (devkit ? c->dev_r : c->paper_r) / pairs
-                          : (devkit ? c->dev_t : c->paper_t) / pairs;
+            v = pass == 0 ? 100.0 * (devkit ? c->dev_r : c->paper_r) / pairs : (devkit ? c->dev_t : c->paper_t) / pairs;
           }
           if (per_drive && std::isfinite(v)) {
             col_sum[vals.size()] += v;
@@ -205,15 +200,21 @@ std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std:
     for (const std::string& d : drives) {
       const auto f = drive_frames.find(d);
       total_frames += f == drive_frames.end() ? 0 : f->second;
-      row(d, f == drive_frames.end() ? 0 : f->second, [&](const std::string& m) -> const Cell* {
-        const auto it = cells.find({d, m});
-        return it == cells.end() ? nullptr : &it->second;
-      }, true);
+      row(
+          d, f == drive_frames.end() ? 0 : f->second,
+          [&](const std::string& m) -> const Cell* {
+            const auto it = cells.find({d, m});
+            return it == cells.end() ? nullptr : &it->second;
+          },
+          true);
     }
-    row("All", total_frames, [&](const std::string& m) -> const Cell* {
-      const auto it = all.find(m);
-      return it == all.end() ? nullptr : &it->second;
-    }, false);
+    row(
+        "All", total_frames,
+        [&](const std::string& m) -> const Cell* {
+          const auto it = all.find(m);
+          return it == all.end() ? nullptr : &it->second;
+        },
+        false);
     std::vector<double> means(ncols, std::numeric_limits<double>::quiet_NaN());
     for (std::size_t i = 0; i < ncols; ++i) {
       if (col_n[i] > 0) means[i] = col_sum[i] / col_n[i];
@@ -221,20 +222,21 @@ std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std:
     printRow("Mean of drives", total_frames, means);
     out += "\n";
   };
-  out += "## Semi-synthetic KITTI raw benchmark\n\n"
-         "Rotation in 1e-2 deg/m, translation in %, averaged over the runs of each drive "
-         "(every segment pair weighted equally); \"All\" pools every pair of every drive, "
-         "\"Mean of drives\" is the plain mean of the drive rows. "
-         "Whole drives, ground truth from OXTS, initialised from the ground truth pose and "
-         "velocity at the first frame.\n\n";
+  out +=
+      "## Semi-synthetic KITTI raw benchmark\n\n"
+      "Rotation in 1e-2 deg/m, translation in %, averaged over the runs of each drive "
+      "(every segment pair weighted equally); \"All\" pools every pair of every drive, "
+      "\"Mean of drives\" is the plain mean of the drive rows. "
+      "Whole drives, ground truth from OXTS, initialised from the ground truth pose and "
+      "velocity at the first frame.\n\n";
   table("Paper protocol: 100 m from every frame", false);
   table("KITTI devkit protocol: 100..800 m, every 10th frame", true);
-  out += "Paper (Lee & Yoon, Table I, average over its 16 drives): translation 7.19 % "
-         "baseline (Hu & Chen), 5.63 % proposed; rotation 0.45e-2 deg/m for both "
-         "(VISO2-M 52.38 %, VISO2-S 2.33 %).\n";
+  out +=
+      "Paper (Lee & Yoon, Table I, average over its 16 drives): translation 7.19 % "
+      "baseline (Hu & Chen), 5.63 % proposed; rotation 0.45e-2 deg/m for both "
+      "(VISO2-M 52.38 %, VISO2-S 2.33 %).\n";
   return out;
 }
-
 
 int benchCommand(const BenchArgs& args) {
   const bool simulated = args.dataset == "sim";
@@ -297,24 +299,24 @@ int benchCommand(const BenchArgs& args) {
   s["paper"] = {{"trans_pct_baseline", 7.19}, {"trans_pct_proposed", 5.63}, {"rot_deg_per_m", 0.0045}};
   io::writeTextAtomic((dir / "summary.json").string(), s.dump(2) + "\n");
   if (!args.quiet) std::printf("%s", table.c_str());
-  std::printf("fcvio bench: %zu tasks (%zu failed) in %.1f s; output %s\n", rows.size(), failed.size(),
-              wall, args.out_dir.c_str());
+  std::printf("fcvio bench: %zu tasks (%zu failed) in %.1f s; output %s\n", rows.size(), failed.size(), wall,
+              args.out_dir.c_str());
   if (simulated) std::printf("fcvio bench: %s\n", soakLine(s["soak"]).c_str());
   for (const auto& f : failed) {
     std::fprintf(stderr, "fcvio: error: %s %s run %d: %s\n", f["drive"].get<std::string>().c_str(),
-                 f["method"].get<std::string>().c_str(), f["run"].get<int>(),
-                 f["error"].get<std::string>().c_str());
+                 f["method"].get<std::string>().c_str(), f["run"].get<int>(), f["error"].get<std::string>().c_str());
   }
   std::fflush(stdout);
   return failed.empty() ? 0 : 1;
 }
 
 CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
-  CLI::App* b = app.add_subcommand(
-      "bench", "Monte Carlo benchmark over KITTI raw drives: every (drive, method, run) in "
-               "parallel; writes results.csv, table.md (the paper's Table I) and summary.json");
-  b->add_option("--dataset", a.dataset, "kitti (recorded drives under --path) or sim (the simulator: the "
-                                        "config's sim section, default the demo drive)")
+  CLI::App* b = app.add_subcommand("bench",
+                                   "Monte Carlo benchmark over KITTI raw drives: every (drive, method, run) in "
+                                   "parallel; writes results.csv, table.md (the paper's Table I) and summary.json");
+  b->add_option("--dataset", a.dataset,
+                "kitti (recorded drives under --path) or sim (the simulator: the "
+                "config's sim section, default the demo drive)")
       ->check(CLI::IsMember({"kitti", "sim"}))
       ->capture_default_str();
   b->add_option("--path", a.path, "KITTI raw root (holds <date>/<date>_drive_NNNN_sync/); needed for kitti");
@@ -323,7 +325,10 @@ CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
   b->add_option("--runs", a.runs, "Monte Carlo runs per drive and method")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  b->add_option("--methods", a.methods, "Comma-separated methods: fcvio, baseline, proposed, proposed-literal, each optionally with +MODIFIER (see fcvio run --help)")->capture_default_str();
+  b->add_option("--methods", a.methods,
+                "Comma-separated methods: fcvio, baseline, proposed, proposed-literal, each optionally with +MODIFIER "
+                "(see fcvio run --help)")
+      ->capture_default_str();
   b->add_option("--features", a.features,
                 "Feature source: sim (semi-synthetic) or images (the drive's images through the config's "
                 "frontend.type; drives without images fail with a message in their rows)")

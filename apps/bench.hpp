@@ -23,20 +23,20 @@
 namespace fcvio::app {
 
 struct BenchArgs {
-  std::string path;                        ///< KITTI raw root (holds <date>/)
-  std::string drives = "paper";            ///< all | paper | comma-separated list
+  std::string path;              ///< KITTI raw root (holds <date>/)
+  std::string drives = "paper";  ///< all | paper | comma-separated list
   int runs = 1;
   std::string methods = "baseline,fcvio";  ///< comma-separated runner::knownMethods() names
   std::string features = "sim";
   int camera = 0;
-  int jobs = 0;                            ///< worker threads; 0 = hardware_concurrency
-  std::string config_path;                 ///< optional YAML config
+  int jobs = 0;             ///< worker threads; 0 = hardware_concurrency
+  std::string config_path;  ///< optional YAML config
   std::string out_dir;
   bool quiet = false;
-  std::string dataset = "kitti";           ///< kitti (drives under --path) | sim (the simulator)
-  std::uint64_t seed = 1;                  ///< sim: seed of every run (simRunSeed)
-  bool hard_conditions = false;            ///< sim: randomised hard conditions per run
-  bool resume = false;                     ///< load the persisted tasks of an interrupted bench
+  std::string dataset = "kitti";  ///< kitti (drives under --path) | sim (the simulator)
+  std::uint64_t seed = 1;         ///< sim: seed of every run (simRunSeed)
+  bool hard_conditions = false;   ///< sim: randomised hard conditions per run
+  bool resume = false;            ///< load the persisted tasks of an interrupted bench
 };
 
 /// The paper's 16 residential drives (Table I), without the _sync suffix.
@@ -52,9 +52,9 @@ struct BenchRow {
   std::string drive, method;
   int run = 0;
   bool ok = false;
-  std::string error;              ///< when !ok
-  runner::RunMetrics metrics;     ///< when ok
-  double seconds = 0;             ///< task wall time (load excluded)
+  std::string error;           ///< when !ok
+  runner::RunMetrics metrics;  ///< when ok
+  double seconds = 0;          ///< task wall time (load excluded)
 };
 
 /// results.csv: header, then one row per entry. `with_seconds` = false drops

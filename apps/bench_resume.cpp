@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string_view>
 #include <utility>
-#include <nlohmann/json.hpp>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/io/text_file.hpp"
@@ -63,8 +63,8 @@ void readNumber(const nlohmann::json& j, int& v) { v = j.get<int>(); }
 std::string fileNameOf(const BenchRow& key) {
   std::string name = key.drive + "." + key.method + "." + std::to_string(key.run);
   for (char& c : name) {
-    const bool plain = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                       c == '-' || c == '.';
+    const bool plain =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
     if (!plain) c = '_';
   }
   return name + ".json";

@@ -94,8 +94,8 @@ std::string conditionsCsv(const std::vector<HardConditions>& conditions) {
       "imu_noise_scale\n";
   for (std::size_t r = 0; r < conditions.size(); ++r) {
     const HardConditions& c = conditions[r];
-    out += std::to_string(r) + ',' + io::formatDouble(c.outlier_fraction) + ',' + std::to_string(c.cars_ahead) +
-           ',' + std::to_string(c.cars_oncoming) + ',' + io::formatDouble(c.standstill_s) + ',' +
+    out += std::to_string(r) + ',' + io::formatDouble(c.outlier_fraction) + ',' + std::to_string(c.cars_ahead) + ',' +
+           std::to_string(c.cars_oncoming) + ',' + io::formatDouble(c.standstill_s) + ',' +
            io::formatDouble(c.dropout_start) + ',' + io::formatDouble(c.dropout_s) + ',' +
            io::formatDouble(c.imu_noise_scale) + '\n';
   }
@@ -108,7 +108,8 @@ nlohmann::json soakSummary(const std::vector<BenchRow>& rows) {
   const auto keepWorst = [&worst](const char* key, double v, const BenchRow& r) {
     if (!worst.contains(key) || !(v <= worst[key]["value"].get<double>())) {
       worst[key] = {{"value", std::isfinite(v) ? nlohmann::json(v) : nlohmann::json("non-finite")},
-                    {"method", r.method}, {"run", r.run}};
+                    {"method", r.method},
+                    {"run", r.run}};
     }
   };
   for (const BenchRow& r : rows) {
@@ -124,8 +125,12 @@ nlohmann::json soakSummary(const std::vector<BenchRow>& rows) {
     keepWorst("end_error_m", m.end_error_m, r);
     keepWorst("rotation_error_end_deg", m.rotation_error_end_deg, r);
   }
-  return {{"tasks", rows.size()}, {"failed", failed}, {"non_finite", non_finite},
-          {"lost", lost}, {"lost_drift_pct", kLostDriftPct}, {"worst", worst}};
+  return {{"tasks", rows.size()},
+          {"failed", failed},
+          {"non_finite", non_finite},
+          {"lost", lost},
+          {"lost_drift_pct", kLostDriftPct},
+          {"worst", worst}};
 }
 
 std::string soakLine(const nlohmann::json& soak) {

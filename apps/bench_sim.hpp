@@ -19,13 +19,13 @@ namespace fcvio::app {
 
 /// The randomised hard conditions of one simulated run.
 struct HardConditions {
-  double outlier_fraction = 0;   ///< sim.outliers.fraction, uniform in [0, 0.3]
-  int cars_ahead = 0;            ///< moving cars ahead in the ego lane, 0..6
-  int cars_oncoming = 0;         ///< oncoming cars, 0..12
-  double standstill_s = 0;       ///< duration of every "stop" segment, uniform in [1, 15] s
-  double dropout_start = 0;      ///< start of the feature dropout, fraction of the drive, [0.1, 0.7]
-  double dropout_s = 0;          ///< its length, uniform in [0.5, 3] s with probability 0.5, else 0
-  double imu_noise_scale = 1;    ///< factor on the simulated IMU white noise, uniform in [0.5, 2]
+  double outlier_fraction = 0;  ///< sim.outliers.fraction, uniform in [0, 0.3]
+  int cars_ahead = 0;           ///< moving cars ahead in the ego lane, 0..6
+  int cars_oncoming = 0;        ///< oncoming cars, 0..12
+  double standstill_s = 0;      ///< duration of every "stop" segment, uniform in [1, 15] s
+  double dropout_start = 0;     ///< start of the feature dropout, fraction of the drive, [0.1, 0.7]
+  double dropout_s = 0;         ///< its length, uniform in [0.5, 3] s with probability 0.5, else 0
+  double imu_noise_scale = 1;   ///< factor on the simulated IMU white noise, uniform in [0.5, 2]
 };
 
 /// The seed of simulated run `run` of a bench seeded `seed`.

@@ -43,12 +43,11 @@ class TaskProgress {
     if (tty_) {
       std::string bar(static_cast<std::size_t>(frac * 30), '#');
       bar.resize(30, '.');
-      std::fprintf(stderr, "\r[%s] %d/%d tasks  elapsed %.0f s  ETA %-8s", bar.c_str(), done, total,
-                   elapsed, eta_s.c_str());
+      std::fprintf(stderr, "\r[%s] %d/%d tasks  elapsed %.0f s  ETA %-8s", bar.c_str(), done, total, elapsed,
+                   eta_s.c_str());
       if (final) std::fputc('\n', stderr);
     } else {
-      std::fprintf(stderr, "fcvio bench: %d/%d tasks, elapsed %.0f s, ETA %s\n", done, total,
-                   elapsed, eta_s.c_str());
+      std::fprintf(stderr, "fcvio bench: %d/%d tasks, elapsed %.0f s, ETA %s\n", done, total, elapsed, eta_s.c_str());
     }
     std::fflush(stderr);
   }
@@ -57,7 +56,6 @@ class TaskProgress {
   bool quiet_, tty_;
   double last_ = -1;
 };
-
 
 /// What determines a task's row, for bench_resume: a persisted row is reused
 /// only when this matches.
@@ -115,11 +113,9 @@ std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::str
     Drive& drive = loaded[d];
     std::call_once(drive.once, [&]() {
       try {
-        drive.rec = std::make_shared<const datasets::Recording>(
-            loadRecording("kitti", args.path, drives[d], args.camera, ""));
-      } catch (const std::exception& e) {
-        drive.error = std::string("load failed: ") + e.what();
-      }
+        drive.rec =
+            std::make_shared<const datasets::Recording>(loadRecording("kitti", args.path, drives[d], args.camera, ""));
+      } catch (const std::exception& e) { drive.error = std::string("load failed: ") + e.what(); }
     });
     if (!drive.rec) throw Error(drive.error);
     runner::RecordingRunOptions o;
@@ -150,9 +146,7 @@ std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::str
       try {
         row.metrics = simulated ? runSim(row, m) : runRecorded(row, d, m);
         row.ok = true;
-      } catch (const std::exception& e) {
-        row.error = e.what();
-      }
+      } catch (const std::exception& e) { row.error = e.what(); }
       row.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
       if (store) store->save(row, fingerprint);  // as soon as it finishes: an interruption keeps it
       ++done;

@@ -66,8 +66,8 @@ TrajectoryFormat inferTrajectoryFormat(const std::string& text, const std::strin
   if (line_no == 0) throw Error(source + ": no poses in the file");
   if (fields == 12) return TrajectoryFormat::kKitti;
   if (fields == 8) return TrajectoryFormat::kTum;
-  throw Error(source + ":" + std::to_string(line_no) + ": cannot infer the format from " +
-              std::to_string(fields) + " fields (12: kitti, 8: tum); use --format");
+  throw Error(source + ":" + std::to_string(line_no) + ": cannot infer the format from " + std::to_string(fields) +
+              " fields (12: kitti, 8: tum); use --format");
 }
 
 std::vector<Eigen::Matrix4d> parseKittiMatrices(const std::string& text, const std::string& source) {
@@ -120,16 +120,14 @@ EvalReport evaluateFiles(const EvalArgs& args) {
     if (!(args.max_dt_s >= 0.0)) throw Error("--max-dt must be >= 0");
     const auto gt = io::parseTumPoses(gt_text, args.gt_path);
     const auto est = io::parseTumPoses(est_text, args.est_path);
-    const eval::MatchedTrajectories m =
-        eval::associateByTime(est, gt, secondsToNs(args.max_dt_s));
+    const eval::MatchedTrajectories m = eval::associateByTime(est, gt, secondsToNs(args.max_dt_s));
     rep.gt_poses = gt.size();
     rep.est_poses = est.size();
     rep.max_abs_dt_s = nsToSeconds(m.max_abs_dt_ns);
     if (m.est.size() < 2) {
       throw Error("only " + std::to_string(m.est.size()) + " of " + std::to_string(est.size()) +
-                  " estimated poses in '" + args.est_path + "' are within " +
-                  strf("%g", args.max_dt_s) + " s of a ground-truth time in '" +
-                  args.gt_path + "' (see --max-dt)");
+                  " estimated poses in '" + args.est_path + "' are within " + strf("%g", args.max_dt_s) +
+                  " s of a ground-truth time in '" + args.gt_path + "' (see --max-dt)");
     }
     rep.metrics = eval::evaluateTrajectory(m, options);
   }
@@ -142,10 +140,10 @@ std::string formatEvalTable(const EvalArgs& args, const EvalReport& rep) {
   const auto row = [&](const std::string& line) { o << line << '\n'; };
   o << "fcvio eval: " << args.est_path << " against " << args.gt_path << '\n';
   row(strf("  format                      %s, %zu estimated / %zu ground-truth poses, %d evaluated",
-      formatName(rep.format), rep.est_poses, rep.gt_poses, m.poses));
+           formatName(rep.format), rep.est_poses, rep.gt_poses, m.poses));
   if (rep.format == TrajectoryFormat::kTum) {
-    row(strf("  association                 nearest time within %g s (largest |dt| %.4f s)",
-        args.max_dt_s, rep.max_abs_dt_s));
+    row(strf("  association                 nearest time within %g s (largest |dt| %.4f s)", args.max_dt_s,
+             rep.max_abs_dt_s));
   }
   row(strf("  ground-truth path           %.1f m", m.path_length_m));
   const auto segment = [&](const char* title, const eval::KittiOdometryResult& k) {
@@ -153,27 +151,25 @@ std::string formatEvalTable(const EvalArgs& args, const EvalReport& rep) {
       row(strf("  %-27s n/a (no segment long enough)", title));
       return;
     }
-    row(strf("  %-27s t %.4f %%   r %.6f deg/m   (%d pairs)", title, k.trans_pct, k.rot_deg_per_m,
-        k.pairs));
+    row(strf("  %-27s t %.4f %%   r %.6f deg/m   (%d pairs)", title, k.trans_pct, k.rot_deg_per_m, k.pairs));
   };
   segment("KITTI devkit (100..800 m)", m.devkit);
   for (const eval::SegmentMeans& s : m.devkit.per_length) {
     if (s.pairs == 0) continue;
-    row(strf("    %4.0f m                    t %.4f %%   r %.6f deg/m   (%d pairs)", s.length_m,
-        s.trans_pct, s.rot_deg_per_m, s.pairs));
+    row(strf("    %4.0f m                    t %.4f %%   r %.6f deg/m   (%d pairs)", s.length_m, s.trans_pct,
+             s.rot_deg_per_m, s.pairs));
   }
   segment("paper (100 m, every frame)", m.paper);
   const std::string ate_title = std::string("ATE (") + eval::alignmentName(m.alignment) + ")";
-  row(strf("  %-27s RMSE %.4f m   mean %.4f m   median %.4f m   max %.4f m", ate_title.c_str(),
-      m.ate.rmse_m, m.ate.mean_m, m.ate.median_m, m.ate.max_m));
+  row(strf("  %-27s RMSE %.4f m   mean %.4f m   median %.4f m   max %.4f m", ate_title.c_str(), m.ate.rmse_m,
+           m.ate.mean_m, m.ate.median_m, m.ate.max_m));
   if (m.alignment == eval::Alignment::kSim3) row(strf("  Sim3 scale                  %.6f", m.ate.alignment.scale));
   if (m.rpe.pairs > 0) {
-    const std::string rpe_title =
-        "RPE (" + std::to_string(m.rpe.delta) + (m.rpe.delta == 1 ? " frame)" : " frames)");
-    row(strf("  %-27s trans RMSE %.4f m   mean %.4f m   max %.4f m", rpe_title.c_str(),
-        m.rpe.trans_rmse_m, m.rpe.trans_mean_m, m.rpe.trans_max_m));
-    row(strf("                              rot RMSE %.4f deg   mean %.4f deg   max %.4f deg",
-        m.rpe.rot_rmse_deg, m.rpe.rot_mean_deg, m.rpe.rot_max_deg));
+    const std::string rpe_title = "RPE (" + std::to_string(m.rpe.delta) + (m.rpe.delta == 1 ? " frame)" : " frames)");
+    row(strf("  %-27s trans RMSE %.4f m   mean %.4f m   max %.4f m", rpe_title.c_str(), m.rpe.trans_rmse_m,
+             m.rpe.trans_mean_m, m.rpe.trans_max_m));
+    row(strf("                              rot RMSE %.4f deg   mean %.4f deg   max %.4f deg", m.rpe.rot_rmse_deg,
+             m.rpe.rot_mean_deg, m.rpe.rot_max_deg));
   }
   return o.str();
 }
@@ -182,11 +178,12 @@ std::string formatEvalJson(const EvalArgs& args, const EvalReport& rep) {
   const eval::TrajectoryEvaluation& m = rep.metrics;
   using nlohmann::ordered_json;
   const auto segment = [](const eval::KittiOdometryResult& k) {
-    ordered_json j{{"pairs", k.pairs}, {"trans_pct", k.trans_pct},
-                   {"rot_deg_per_m", k.rot_deg_per_m}};
+    ordered_json j{{"pairs", k.pairs}, {"trans_pct", k.trans_pct}, {"rot_deg_per_m", k.rot_deg_per_m}};
     ordered_json per = ordered_json::array();
     for (const eval::SegmentMeans& s : k.per_length) {
-      per.push_back({{"length_m", s.length_m}, {"pairs", s.pairs}, {"trans_pct", s.trans_pct},
+      per.push_back({{"length_m", s.length_m},
+                     {"pairs", s.pairs},
+                     {"trans_pct", s.trans_pct},
                      {"rot_deg_per_m", s.rot_deg_per_m}});
     }
     j["per_length"] = per;
@@ -207,10 +204,12 @@ std::string formatEvalJson(const EvalArgs& args, const EvalReport& rep) {
   j["path_length_m"] = m.path_length_m;
   j["kitti_devkit"] = segment(m.devkit);
   j["paper_100m"] = segment(m.paper);
-  j["ate"] = {{"rmse_m", m.ate.rmse_m},     {"mean_m", m.ate.mean_m},
-              {"median_m", m.ate.median_m}, {"max_m", m.ate.max_m},
+  j["ate"] = {{"rmse_m", m.ate.rmse_m},
+              {"mean_m", m.ate.mean_m},
+              {"median_m", m.ate.median_m},
+              {"max_m", m.ate.max_m},
               {"scale", m.ate.alignment.scale}};
-  j["rpe"] = {{"delta_frames", m.rpe.delta},     {"pairs", m.rpe.pairs},
+  j["rpe"] = {{"delta_frames", m.rpe.delta},        {"pairs", m.rpe.pairs},
               {"trans_rmse_m", m.rpe.trans_rmse_m}, {"trans_mean_m", m.rpe.trans_mean_m},
               {"trans_max_m", m.rpe.trans_max_m},   {"rot_rmse_deg", m.rpe.rot_rmse_deg},
               {"rot_mean_deg", m.rpe.rot_mean_deg}, {"rot_max_deg", m.rpe.rot_max_deg}};

@@ -14,11 +14,11 @@ namespace fcvio::app {
 struct EvalArgs {
   std::string gt_path;
   std::string est_path;
-  std::string format;       ///< "kitti", "tum" or "" (inferred)
+  std::string format;  ///< "kitti", "tum" or "" (inferred)
   std::string align = "se3";
-  std::string json_path;    ///< "" for none
-  double max_dt_s = 0.01;   ///< TUM association limit
-  int rpe_delta = 1;        ///< RPE frame delta
+  std::string json_path;   ///< "" for none
+  double max_dt_s = 0.01;  ///< TUM association limit
+  int rpe_delta = 1;       ///< RPE frame delta
 };
 
 enum class TrajectoryFormat { kKitti, kTum };

@@ -11,6 +11,8 @@
 #include <optional>
 #include <string>
 
+#include "bench.hpp"
+#include "eval_command.hpp"
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/allocator.hpp"
 #include "fcvio/core/error.hpp"
@@ -18,12 +20,10 @@
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run.hpp"
 #include "fcvio/runner/version.hpp"
-#include "bench.hpp"
-#include "eval_command.hpp"
-#include "run_dataset.hpp"
 #include "fcvio/sim/sim_params.hpp"
 #include "progress.hpp"
 #include "report_command.hpp"
+#include "run_dataset.hpp"
 
 namespace {
 
@@ -72,21 +72,17 @@ std::string oneLine(std::string s) {
   return s;
 }
 
-void printSummary(const std::string& title, const fcvio::runner::RunResult& r,
-                  const std::string& out_dir) {
+void printSummary(const std::string& title, const fcvio::runner::RunResult& r, const std::string& out_dir) {
   const fcvio::runner::RunMetrics& m = r.metrics;
-  std::printf("%s: %d frames, %.1f s, path %.1f m\n", title.c_str(), m.frames, m.duration_s,
-              m.path_length_m);
+  std::printf("%s: %d frames, %.1f s, path %.1f m\n", title.c_str(), m.frames, m.duration_s, m.path_length_m);
   std::printf("  ATE RMSE (SE3)      %.3f m\n", m.ate_rmse_m);
-  std::printf("  final drift         %.2f %% (end error %.2f m, rotation %.2f deg)\n",
-              m.final_drift_pct, m.end_error_m, m.rotation_error_end_deg);
-  std::printf("  IMU-only drift      %.2f %% (end error %.2f m)\n", m.imu_only_final_drift_pct,
-              m.imu_only_end_error_m);
+  std::printf("  final drift         %.2f %% (end error %.2f m, rotation %.2f deg)\n", m.final_drift_pct, m.end_error_m,
+              m.rotation_error_end_deg);
+  std::printf("  IMU-only drift      %.2f %% (end error %.2f m)\n", m.imu_only_final_drift_pct, m.imu_only_end_error_m);
   std::printf("  speed error RMS     %.3f m/s\n", m.speed_err_rms_mps);
-  std::printf("  frames              %d vision, %d standstill, %d coasted, %d rejected\n",
-              m.frames_vision, m.frames_standstill, m.frames_coasted, m.frames_rejected);
-  std::printf("  timing              %.2f ms/frame, %.1fx real time\n", r.ms_per_frame,
-              r.realtime_factor);
+  std::printf("  frames              %d vision, %d standstill, %d coasted, %d rejected\n", m.frames_vision,
+              m.frames_standstill, m.frames_coasted, m.frames_rejected);
+  std::printf("  timing              %.2f ms/frame, %.1fx real time\n", r.ms_per_frame, r.realtime_factor);
   if (r.seed) std::printf("  seed                %llu\n", static_cast<unsigned long long>(*r.seed));
   std::printf("  output              %s\n", out_dir.c_str());
   std::fflush(stdout);
@@ -116,8 +112,7 @@ int runDemo(const RunArgs& args, fcvio::app::ProgressPrinter& progress) {
 
 int runDataset(const RunArgs& args, const std::string& method, fcvio::app::ProgressPrinter& progress) {
   if (args.dataset != "sim") {
-    throw UsageError("--dataset '" + args.dataset +
-                     "' is not supported; supported datasets: sim, kitti, euroc");
+    throw UsageError("--dataset '" + args.dataset + "' is not supported; supported datasets: sim, kitti, euroc");
   }
   if (args.config_path.empty()) throw UsageError("--dataset sim needs --config");
   fcvio::config::Config config = fcvio::config::loadConfig(args.config_path);
@@ -160,16 +155,16 @@ int main(int argc, char** argv) {
 
   RunArgs demo_args;
   demo_args.out_dir = "fcvio-demo";
-  CLI::App* demo = app.add_subcommand(
-      "demo", "Run the built-in synthetic drive (default config, demo simulator parameters), "
-              "write the output files and print a summary");
+  CLI::App* demo = app.add_subcommand("demo",
+                                      "Run the built-in synthetic drive (default config, demo simulator parameters), "
+                                      "write the output files and print a summary");
   demo->add_option("--out", demo_args.out_dir, "Output directory")->capture_default_str();
   addCommonOptions(demo, demo_args);
 
   RunArgs run_args;
-  CLI::App* run = app.add_subcommand(
-      "run", "Run the filter on a dataset described by a config file, write the output files "
-             "and print a summary");
+  CLI::App* run = app.add_subcommand("run",
+                                     "Run the filter on a dataset described by a config file, write the output files "
+                                     "and print a summary");
   run->add_option("--dataset", run_args.dataset,
                   "Dataset kind: sim (simulator driven by the config's sim section), kitti "
                   "(KITTI raw drive: --path ROOT --drive NAME) or euroc (--path DIR)")
@@ -190,9 +185,9 @@ int main(int argc, char** argv) {
                    "and range)");
 
   fcvio::app::EvalArgs eval_args;
-  CLI::App* eval = app.add_subcommand(
-      "eval", "Evaluate an estimated trajectory against a ground truth (KITTI or TUM files): "
-              "KITTI devkit t/r errors (100..800 m), the paper's 100 m errors, ATE and RPE");
+  CLI::App* eval = app.add_subcommand("eval",
+                                      "Evaluate an estimated trajectory against a ground truth (KITTI or TUM files): "
+                                      "KITTI devkit t/r errors (100..800 m), the paper's 100 m errors, ATE and RPE");
   eval->add_option("--gt", eval_args.gt_path, "Ground-truth trajectory file")->required();
   eval->add_option("--est", eval_args.est_path, "Estimated trajectory file")->required();
   eval->add_option("--format", eval_args.format,
@@ -205,8 +200,7 @@ int main(int argc, char** argv) {
                    "scale for the relative metrics) or none")
       ->check(CLI::IsMember({"se3", "sim3", "none"}))
       ->capture_default_str();
-  eval->add_option("--max-dt", eval_args.max_dt_s,
-                   "TUM: largest time difference of an associated pair, s")
+  eval->add_option("--max-dt", eval_args.max_dt_s, "TUM: largest time difference of an associated pair, s")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   eval->add_option("--rpe-delta", eval_args.rpe_delta, "RPE frame delta")

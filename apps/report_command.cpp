@@ -10,10 +10,10 @@
 namespace fcvio::app {
 
 CLI::App* registerReportCommand(CLI::App& app, ReportArgs& args) {
-  CLI::App* r = app.add_subcommand(
-      "report", "Write figures (PNG and SVG, DIR/figures/) and a self-contained DIR/report.html for "
-                "a run directory, a directory of run directories (methods overlaid) or a bench "
-                "directory");
+  CLI::App* r = app.add_subcommand("report",
+                                   "Write figures (PNG and SVG, DIR/figures/) and a self-contained DIR/report.html for "
+                                   "a run directory, a directory of run directories (methods overlaid) or a bench "
+                                   "directory");
   r->add_option("dir", args.dir, "Run, multi-run or bench directory")->required();
   r->add_option("--confidence-frames", args.confidence_frames,
                 "Comma-separated frames (0-based rows of frames.csv) to draw confidence fields for; "
@@ -37,8 +37,7 @@ int reportCommand(const ReportArgs& args) {
 }
 
 void addNoReportFlag(CLI::App* cmd, bool& no_report) {
-  cmd->add_flag("--no-report", no_report,
-                "Do not write figures and report.html at the end (see `fcvio report`)");
+  cmd->add_flag("--no-report", no_report, "Do not write figures and report.html at the end (see `fcvio report`)");
 }
 
 }  // namespace fcvio::app

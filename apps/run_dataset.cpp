@@ -17,9 +17,7 @@
 
 namespace fcvio::app {
 
-bool isRecordedDataset(const std::string& dataset) {
-  return dataset == "kitti" || dataset == "euroc";
-}
+bool isRecordedDataset(const std::string& dataset) { return dataset == "kitti" || dataset == "euroc"; }
 
 RecordingConfig loadRecordingConfig(const std::string& path) {
   if (path.empty()) return {config::defaultConfig(), false};
@@ -47,16 +45,18 @@ void addRunRecordingOptions(CLI::App* cmd, RunRecordingArgs& args) {
                   "Image front-end for --features images: sift (SIFT matching, the paper) or klt "
                   "(corners + Lucas-Kanade); default: the config's frontend.type (sift)")
       ->check(CLI::IsMember({"sift", "klt"}));
-  cmd->add_option("--method", args.method, "Method: fcvio, baseline (Hu & Chen), proposed or proposed-literal (Lee & Yoon), each optionally with +MODIFIER for ablations (ransac1, ransac3, conf-none, conf-intent, conf-literal, epipolar, no-epipolar, nullspace, transfer, anchor, no-anchor)")
+  cmd->add_option("--method", args.method,
+                  "Method: fcvio, baseline (Hu & Chen), proposed or proposed-literal (Lee & Yoon), each optionally "
+                  "with +MODIFIER for ablations (ransac1, ransac3, conf-none, conf-intent, conf-literal, epipolar, "
+                  "no-epipolar, nullspace, transfer, anchor, no-anchor)")
       ->capture_default_str();
   cmd->add_option("--runs", args.runs, "Monte Carlo runs (seeds derived from drive and run)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 }
 
-datasets::Recording loadRecording(const std::string& dataset, const std::string& path,
-                                  const std::string& drive, int camera,
-                                  const std::string& groundtruth) {
+datasets::Recording loadRecording(const std::string& dataset, const std::string& path, const std::string& drive,
+                                  int camera, const std::string& groundtruth) {
   if (path.empty()) throw Error("--dataset " + dataset + " needs --path");
   if (dataset == "kitti") {
     if (drive.empty()) throw Error("--dataset kitti needs --drive (e.g. 2011_09_26_drive_0005)");
@@ -88,8 +88,7 @@ int runRecordingCommand(const RunRecordingArgs& args) {
   }
   if (args.runs < 1) throw Error("--runs must be >= 1");
   runner::prepareOutputDirectory(args.out_dir);  // fail before loading
-  const datasets::Recording rec =
-      loadRecording(args.dataset, args.path, args.drive, args.camera, args.groundtruth);
+  const datasets::Recording rec = loadRecording(args.dataset, args.path, args.drive, args.camera, args.groundtruth);
   for (const std::string& w : rec.warnings) std::fprintf(stderr, "fcvio: warning: %s\n", w.c_str());
 
   nlohmann::json runs = nlohmann::json::array();
@@ -107,9 +106,8 @@ int runRecordingCommand(const RunRecordingArgs& args) {
     if (!args.quiet) options.progress = [&progress](const runner::Progress& p) { progress(p); };
     const runner::RunResult r = runner::runRecording(base, rec, options);
     progress.finish();
-    const std::string dir = args.runs > 1
-                                ? (std::filesystem::path(args.out_dir) / ("run_" + std::to_string(k))).string()
-                                : args.out_dir;
+    const std::string dir =
+        args.runs > 1 ? (std::filesystem::path(args.out_dir) / ("run_" + std::to_string(k))).string() : args.out_dir;
     runner::writeRunOutputs(dir, r);
     if (!rec.image_paths.empty()) {  // images.txt "t_s path": the report draws confidence fields over them
       std::string list;
@@ -120,24 +118,23 @@ int runRecordingCommand(const RunRecordingArgs& args) {
       io::writeTextAtomic((std::filesystem::path(dir) / "images.txt").string(), list);
     }
     const runner::RunMetrics& m = r.metrics;
-    std::printf("fcvio run %s %s, method %s, run %d: %d frames, path %.1f m\n", args.dataset.c_str(),
-                rec.name.c_str(), args.method.c_str(), k, m.frames, m.path_length_m);
+    std::printf("fcvio run %s %s, method %s, run %d: %d frames, path %.1f m\n", args.dataset.c_str(), rec.name.c_str(),
+                args.method.c_str(), k, m.frames, m.path_length_m);
     std::printf("  paper 100 m         %.2f %%, %.3f 1e-2 deg/m (%d pairs)\n", m.paper100_trans_pct,
                 100 * m.paper100_rot_deg_per_m, m.paper100_pairs);
     std::printf("  KITTI devkit        %.2f %%, %.3f 1e-2 deg/m (%d pairs)\n", m.devkit_trans_pct,
                 100 * m.devkit_rot_deg_per_m, m.devkit_pairs);
-    std::printf("  ATE RMSE (SE3)      %.3f m, final drift %.2f %%, IMU-only drift %.2f %%\n",
-                m.ate_rmse_m, m.final_drift_pct, m.imu_only_final_drift_pct);
+    std::printf("  ATE RMSE (SE3)      %.3f m, final drift %.2f %%, IMU-only drift %.2f %%\n", m.ate_rmse_m,
+                m.final_drift_pct, m.imu_only_final_drift_pct);
     if (args.features == "images") {
-      std::printf("  front-end %-9s %.1f features, %.1f three-view tracks a frame; %.1f ms/frame "
-                  "tracking + %.1f decoding (%.0f fps end to end with the filter)\n",
-                  frontend.type.c_str(), frontend.mean_reported, frontend.mean_three_view,
-                  frontend.track_ms_per_frame, frontend.decode_ms_per_frame,
-                  m.frames / (r.sim_wall_time_s + r.wall_time_s));
+      std::printf(
+          "  front-end %-9s %.1f features, %.1f three-view tracks a frame; %.1f ms/frame "
+          "tracking + %.1f decoding (%.0f fps end to end with the filter)\n",
+          frontend.type.c_str(), frontend.mean_reported, frontend.mean_three_view, frontend.track_ms_per_frame,
+          frontend.decode_ms_per_frame, m.frames / (r.sim_wall_time_s + r.wall_time_s));
     }
     std::printf("  end point error     %.3f m (%.2f %% of %.1f m), IMU only %.3f m; rotation at the end %.3f deg\n",
-                m.end_error_m, m.final_drift_pct, m.path_length_m, m.imu_only_end_error_m,
-                m.rotation_error_end_deg);
+                m.end_error_m, m.final_drift_pct, m.path_length_m, m.imu_only_end_error_m, m.rotation_error_end_deg);
     std::printf("  output              %s\n", dir.c_str());
     std::fflush(stdout);
     runs.push_back(nlohmann::json::parse(runner::metricsJson(r)));

@@ -7,22 +7,22 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "fcvio/datasets/recording.hpp"
 #include "fcvio/config/config.hpp"
+#include "fcvio/datasets/recording.hpp"
 
 namespace fcvio::app {
 
 struct RunRecordingArgs {
-  std::string dataset;          ///< "kitti" | "euroc"
-  std::string path;             ///< KITTI raw root (holds <date>/) or EuRoC sequence folder
-  std::string drive;            ///< KITTI drive, e.g. 2011_09_26_drive_0005
-  int camera = 0;               ///< KITTI rectified camera 0 or 2
-  std::string groundtruth;      ///< EuRoC: optional TUM ground-truth file
+  std::string dataset;      ///< "kitti" | "euroc"
+  std::string path;         ///< KITTI raw root (holds <date>/) or EuRoC sequence folder
+  std::string drive;        ///< KITTI drive, e.g. 2011_09_26_drive_0005
+  int camera = 0;           ///< KITTI rectified camera 0 or 2
+  std::string groundtruth;  ///< EuRoC: optional TUM ground-truth file
   std::string features = "sim";
-  std::string frontend;         ///< --features images: sift | klt ("" = the config's frontend.type)
+  std::string frontend;  ///< --features images: sift | klt ("" = the config's frontend.type)
   std::string method = "fcvio";
   int runs = 1;
-  std::string config_path;      ///< optional YAML config ("" = defaults)
+  std::string config_path;  ///< optional YAML config ("" = defaults)
   std::string out_dir;
   bool quiet = false;
 };
@@ -45,9 +45,8 @@ void addRunRecordingOptions(CLI::App* run_cmd, RunRecordingArgs& args);
 
 /// Loads a KITTI raw drive (root, drive, camera) or an EuRoC sequence (path,
 /// groundtruth). Throws fcvio::Error for an unknown dataset or a bad folder.
-datasets::Recording loadRecording(const std::string& dataset, const std::string& path,
-                                  const std::string& drive, int camera,
-                                  const std::string& groundtruth);
+datasets::Recording loadRecording(const std::string& dataset, const std::string& path, const std::string& drive,
+                                  int camera, const std::string& groundtruth);
 
 /// The whole command; returns the exit status (0).
 int runRecordingCommand(const RunRecordingArgs& args);

@@ -31,8 +31,7 @@ struct FrameSet {
   fcvio::frontend::CameraModel camera;
 };
 
-FrameSet loadFrames(const std::string& name, const fs::path& folder, int count, double fx, double cx,
-                    double cy) {
+FrameSet loadFrames(const std::string& name, const fs::path& folder, int count, double fx, double cx, double cy) {
   FrameSet set;
   set.name = name;
   if (!fs::is_directory(folder)) return set;
@@ -67,8 +66,7 @@ void frontendBench(benchmark::State& state, const FrameSet& set, const std::stri
   const auto n = static_cast<double>(set.frames.size());
   state.counters["time_per_frame"] =
       benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["three_view_per_frame"] =
-      static_cast<double>(tracks) / (n * static_cast<double>(state.iterations()));
+  state.counters["three_view_per_frame"] = static_cast<double>(tracks) / (n * static_cast<double>(state.iterations()));
 }
 
 void siftReferenceBench(benchmark::State& state, const FrameSet& set) {
@@ -81,9 +79,9 @@ void siftReferenceBench(benchmark::State& state, const FrameSet& set) {
       benchmark::DoNotOptimize(descriptors.data);
     }
   }
-  state.counters["time_per_frame"] = benchmark::Counter(
-      static_cast<double>(set.frames.size()),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["time_per_frame"] =
+      benchmark::Counter(static_cast<double>(set.frames.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 /// Console output plus a closing table: each front-end against the SIFT reference of its frames.
@@ -118,10 +116,9 @@ int main(int argc, char** argv) {
   fcvio::keepLargeBuffersInTheHeap();
   const fs::path data = fs::path(FCVIO_SHARED_DATA);
   std::vector<FrameSet> sets = {
-      loadFrames("kitti_1242x375", data / "kitti_raw/2011_09_26/2011_09_26_drive_0005_sync/image_00/data", 30,
-                 721.5377, 609.5593, 172.854),
-      loadFrames("euroc_752x480", data / "euroc/V1_01_easy_excerpt/mav0/cam0/data", 30, 458.654, 367.215,
-                 248.375),
+      loadFrames("kitti_1242x375", data / "kitti_raw/2011_09_26/2011_09_26_drive_0005_sync/image_00/data", 30, 721.5377,
+                 609.5593, 172.854),
+      loadFrames("euroc_752x480", data / "euroc/V1_01_easy_excerpt/mav0/cam0/data", 30, 458.654, 367.215, 248.375),
   };
   // EuRoC cam0 radtan (sensor.yaml): the front-ends undistort their points.
   if (!sets[1].frames.empty()) sets[1].camera.distortion = {-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05};

@@ -55,7 +55,8 @@ struct FrameFixture {
       for (std::size_t i = 0; i < points.size() && static_cast<int>(f.features.size()) < max_features; ++i) {
         const auto px = rig.camera.project(T_c_w * points[i], 0.5);
         if (!px || !rig.camera.inside(*px) || (T_c_w * points[i]).z() > 80) continue;
-        const Eigen::Vector2d pixel = outlier(rng) ? Eigen::Vector2d(u(rng), v(rng)) : *px + Eigen::Vector2d(n(rng), n(rng));
+        const Eigen::Vector2d pixel =
+            outlier(rng) ? Eigen::Vector2d(u(rng), v(rng)) : *px + Eigen::Vector2d(n(rng), n(rng));
         f.features.push_back({i, pixel});
       }
       return f;

@@ -8,8 +8,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text = fuzz::asText(data, size);
   fuzz::expectResultOrNamedError([&] {
     const datasets::KittiCalibFile calib = datasets::KittiCalibFile::parse(text, fuzz::kSource);
-    const std::pair<const char*, std::size_t> wanted[] = {
-        {"R", 9}, {"T", 3}, {"R_rect_00", 9}, {"P_rect_00", 12}, {"S_rect_00", 2}, {"P_rect_02", 12}};
+    const std::pair<const char*, std::size_t> wanted[] = {{"R", 9},          {"T", 3},         {"R_rect_00", 9},
+                                                          {"P_rect_00", 12}, {"S_rect_00", 2}, {"P_rect_02", 12}};
     for (const auto& entry : wanted) {
       const char* key = entry.first;
       const std::size_t count = entry.second;

@@ -45,9 +45,7 @@ template <class Work>
 void expectNoError(const char* what, Work&& work) {
   try {
     work();
-  } catch (const std::exception& e) {
-    violation(std::string(what) + " threw: " + e.what());
-  }
+  } catch (const std::exception& e) { violation(std::string(what) + " threw: " + e.what()); }
 }
 
 /// A parsed number that is not finite breaks the "finite numbers only" rule.

@@ -7,13 +7,13 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <numbers>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "fcvio/datasets/euroc.hpp"
 
@@ -68,7 +68,8 @@ class EurocTest : public ::testing::Test {
       cam << t << "," << t << ".png\r\n";
       // A real PNG of the calibrated size: the reader checks that every listed image decodes.
       fs::create_directories(mav0 / "cam0" / "data");
-      cv::imwrite((mav0 / "cam0" / "data" / (std::to_string(t) + ".png")).string(), cv::Mat(480, 752, CV_8UC1, cv::Scalar(0)));
+      cv::imwrite((mav0 / "cam0" / "data" / (std::to_string(t) + ".png")).string(),
+                  cv::Mat(480, 752, CV_8UC1, cv::Scalar(0)));
     }
     writeFile(mav0 / "cam0" / "data.csv", cam.str());
     writeFile(mav0 / "cam0" / "sensor.yaml",
@@ -105,9 +106,7 @@ class EurocTest : public ::testing::Test {
     return dir_ / "seq";
   }
 
-  Eigen::Vector3d bodyPosition(TimestampNs t) const {
-    return Eigen::Vector3d(1, 2, 3) + v_w_ * nsToSeconds(t - kT0);
-  }
+  Eigen::Vector3d bodyPosition(TimestampNs t) const { return Eigen::Vector3d(1, 2, 3) + v_w_ * nsToSeconds(t - kT0); }
 
   fs::path dir_;
   const Pose T_B_cam_{axisAngle(93.0, Eigen::Vector3d(0.1, 0.2, 1.0)), Eigen::Vector3d(-0.02, -0.06, 0.01)};
@@ -136,10 +135,12 @@ inline void expectV101Cam0Calibration(const Recording& rec) {
 
 inline const fs::path kExcerpt = fs::path(FCVIO_SHARED_DATA) / "euroc" / "V1_01_easy_excerpt";
 
-#define SKIP_WITHOUT_EXCERPT()                                                                  \
-  if (!fs::exists(kExcerpt / "mav0")) GTEST_SKIP() << "EuRoC excerpt not found at " << kExcerpt \
-                                                   << " (shared data absent)"
+#define SKIP_WITHOUT_EXCERPT()        \
+  if (!fs::exists(kExcerpt / "mav0")) \
+  GTEST_SKIP() << "EuRoC excerpt not found at " << kExcerpt << " (shared data absent)"
 
-inline EurocOptions excerptOptions() { return {kExcerpt.string(), (kExcerpt / "groundtruth_tum.txt").string(), "cam0"}; }
+inline EurocOptions excerptOptions() {
+  return {kExcerpt.string(), (kExcerpt / "groundtruth_tum.txt").string(), "cam0"};
+}
 
 }  // namespace fcvio::datasets::test

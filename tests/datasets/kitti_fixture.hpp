@@ -1,11 +1,11 @@
 #pragma once
 // Small KITTI raw drives written into a temporary folder for the reader tests.
 
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 namespace fcvio::datasets::test {

@@ -71,7 +71,8 @@ TEST_F(EurocTest, TumGroundTruthOverridesTheCsv) {
   const fs::path seq = writeSequence();
   // TUM poses of the body shifted 1 m in x: the override must win.
   std::vector<StampedPose> tum;
-  for (TimestampNs t = kT0; t <= kT0 + 500 * kMs; t += 50 * kMs) tum.push_back({t, {q_w_B_, bodyPosition(t) + Eigen::Vector3d(1, 0, 0)}});
+  for (TimestampNs t = kT0; t <= kT0 + 500 * kMs; t += 50 * kMs)
+    tum.push_back({t, {q_w_B_, bodyPosition(t) + Eigen::Vector3d(1, 0, 0)}});
   const std::string tum_path = (dir_ / "gt_tum.txt").string();
   io::writeTumPoses(tum_path, tum);
   const Recording rec = loadEuroc({seq.string(), tum_path, "cam0"});
@@ -99,9 +100,7 @@ TEST_F(EurocTest, MissingFilesNameThePath) {
     try {
       loadEuroc({seq, "", "cam0"});
       ADD_FAILURE() << "no error, expected one naming " << needle;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
+    } catch (const Error& e) { EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what(); }
   };
   expectError((dir_ / "nothing").string(), "nothing/mav0");
   const fs::path seq = writeSequence();
@@ -135,8 +134,8 @@ TEST(EurocExcerpt, LoadsFramesCalibrationAndRig) {
   expectV101Cam0Calibration(rec);
   Eigen::Matrix4d T_BS;
   T_BS << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008, 0.0149672133247,
-      0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0.0,
-      0.0, 0.0, 1.0;
+      0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0.0, 0.0,
+      0.0, 1.0;
   EXPECT_LT((rec.T_i_c.matrix() - T_BS).cwiseAbs().maxCoeff(), 1e-6) << rec.T_i_c.matrix();
   // IMU: ~200 Hz, covering the frames, |a| ~ 9.8 at rest.
   ASSERT_GT(rec.imu.size(), 1000u);
@@ -180,8 +179,8 @@ TEST(EurocExcerpt, GroundTruthAtRestAndGravity) {
   EXPECT_NEAR(g.mean_f_w.norm(), 9.81, 0.2);
   EXPECT_LT(g.tilt_deg, 2.0);  // gravity-aligned up to accelerometer bias and calibration
   EXPECT_LT(path, 0.03);
-  std::cout << "at rest: moved " << max_move * 100 << " cm (path " << path * 100 << " cm), max speed " << max_speed << " m/s, rotated "
-            << max_rot / kDeg << " deg; gravity tilt " << g.tilt_deg << " deg, mean R_w_i a_m "
+  std::cout << "at rest: moved " << max_move * 100 << " cm (path " << path * 100 << " cm), max speed " << max_speed
+            << " m/s, rotated " << max_rot / kDeg << " deg; gravity tilt " << g.tilt_deg << " deg, mean R_w_i a_m "
             << g.mean_f_w.transpose() << " over " << g.samples << " samples\n";
 }
 

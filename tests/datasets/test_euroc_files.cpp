@@ -39,17 +39,17 @@ TEST_F(EurocTest, ImuCsvRulesAndErrors) {
   EXPECT_EQ(imu[1].gyro_i.x(), 1e-3);
   const auto read = [](const std::string& s) { readEurocImuCsv(s); };
   const std::string ok = head + "100,0,0,0,0,0,9.8\n";
-  expectCsvError(p, ok + "105,0,0,0,0,9.8\n", 3, read, "expected 7");      // missing column
-  expectCsvError(p, ok + "105,0,0,0,0,0,9.8,1\n", 3, read, "got 8");        // extra column
-  expectCsvError(p, ok + "105,0,0,x,0,0,9.8\n", 3, read, "column 4");       // text
-  expectCsvError(p, ok + "105,0,0,0,0,0,\n", 3, read, "not a finite");      // empty cell
-  expectCsvError(p, ok + "105,0,nan,0,0,0,9.8\n", 3, read, "not a finite"); // NaN
-  expectCsvError(p, ok + "105,0,0,0,inf,0,9.8\n", 3, read, "not a finite"); // inf
-  expectCsvError(p, ok + "105,0,0,0,0,0,1e999\n", 3, read, "not a finite"); // overflow
-  expectCsvError(p, ok + "1.5e2,0,0,0,0,0,9.8\n", 3, read, "timestamp");    // non-integer time
+  expectCsvError(p, ok + "105,0,0,0,0,9.8\n", 3, read, "expected 7");        // missing column
+  expectCsvError(p, ok + "105,0,0,0,0,0,9.8,1\n", 3, read, "got 8");         // extra column
+  expectCsvError(p, ok + "105,0,0,x,0,0,9.8\n", 3, read, "column 4");        // text
+  expectCsvError(p, ok + "105,0,0,0,0,0,\n", 3, read, "not a finite");       // empty cell
+  expectCsvError(p, ok + "105,0,nan,0,0,0,9.8\n", 3, read, "not a finite");  // NaN
+  expectCsvError(p, ok + "105,0,0,0,inf,0,9.8\n", 3, read, "not a finite");  // inf
+  expectCsvError(p, ok + "105,0,0,0,0,0,1e999\n", 3, read, "not a finite");  // overflow
+  expectCsvError(p, ok + "1.5e2,0,0,0,0,0,9.8\n", 3, read, "timestamp");     // non-integer time
   expectCsvError(p, ok + "99,0,0,0,0,0,9.8\n", 3, read, "backwards");
   expectCsvError(p, ok + "100,0,0,0,0,0,9.8\n", 3, read, "repeats");
-  expectCsvError(p, ok + "105,0,0,0,0,0,9.8 m\n", 3, read, "column 7");     // trailing junk
+  expectCsvError(p, ok + "105,0,0,0,0,0,9.8 m\n", 3, read, "column 7");  // trailing junk
 }
 
 TEST_F(EurocTest, CameraCsvRulesAndErrors) {
@@ -95,21 +95,27 @@ TEST_F(EurocTest, SensorYamlErrors) {
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
   };
-  const std::string rest = "resolution: [752, 480]\nintrinsics: [400, 400, 300, 200]\n"
-                           "distortion_coefficients: [0, 0, 0, 0]\n";
+  const std::string rest =
+      "resolution: [752, 480]\nintrinsics: [400, 400, 300, 200]\n"
+      "distortion_coefficients: [0, 0, 0, 0]\n";
   const std::string tbs = matrixYaml(Pose{});
   writeFile(p, "%YAML:1.0\n" + tbs + rest);
   EXPECT_EQ(readEurocCameraYaml(p.string()).camera.K(0, 0), 400.0);
   expectYamlError("%YAML:1.0\n" + rest, "T_BS");
-  expectYamlError("%YAML:1.0\nT_BS:\n  rows: 4\n  cols: 4\n  data: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0]\n" + rest, "data");
+  expectYamlError("%YAML:1.0\nT_BS:\n  rows: 4\n  cols: 4\n  data: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0]\n" + rest,
+                  "data");
   expectYamlError("%YAML:1.0\nT_BS:\n  data: [2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n" + rest, "rotation");
   expectYamlError("%YAML:1.0\nT_BS:\n  data: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1]\n" + rest, "last row");
   expectYamlError("%YAML:1.0\n" + tbs + rest + "camera_model: omni\n", "camera_model");
   expectYamlError("%YAML:1.0\n" + tbs + rest + "distortion_model: equidistant\n", "distortion_model");
-  expectYamlError("%YAML:1.0\n" + tbs + "resolution: [752]\nintrinsics: [400, 400, 300, 200]\n"
-                  "distortion_coefficients: [0, 0, 0, 0]\n", "resolution");
-  expectYamlError("%YAML:1.0\n" + tbs + "resolution: [752, 480]\nintrinsics: [400, x, 300, 200]\n"
-                  "distortion_coefficients: [0, 0, 0, 0]\n", "intrinsics");
+  expectYamlError("%YAML:1.0\n" + tbs +
+                      "resolution: [752]\nintrinsics: [400, 400, 300, 200]\n"
+                      "distortion_coefficients: [0, 0, 0, 0]\n",
+                  "resolution");
+  expectYamlError("%YAML:1.0\n" + tbs +
+                      "resolution: [752, 480]\nintrinsics: [400, x, 300, 200]\n"
+                      "distortion_coefficients: [0, 0, 0, 0]\n",
+                  "intrinsics");
   expectYamlError("%YAML:1.0\n" + tbs + "resolution: [752, 480]\nintrinsics: [400, 400, 300, 200]\n", "distortion");
   expectYamlError("%YAML:1.0\nT_BS: [\n", "YAML");
 }

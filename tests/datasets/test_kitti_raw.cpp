@@ -18,20 +18,20 @@
 namespace fcvio::datasets {
 namespace {
 
-using test::fs::path;
 using test::oxtsLine;
 using test::stamp;
 using test::TempDir;
 using test::writeDrive;
 using test::writeFile;
 using test::writeSimpleDrive;
+using test::fs::path;
 
 const path kRaw = path(FCVIO_SHARED_DATA) / "kitti_raw";
 const path kPoses = path(FCVIO_SHARED_DATA) / "kitti_odometry" / "poses";
 
-#define SKIP_WITHOUT_DATA()                                                                        \
-  if (!std::filesystem::is_directory(kRaw)) GTEST_SKIP() << "no KITTI data at " << kRaw.string() \
-                                                         << " (FCVIO_SHARED_DATA)"
+#define SKIP_WITHOUT_DATA()                 \
+  if (!std::filesystem::is_directory(kRaw)) \
+  GTEST_SKIP() << "no KITTI data at " << kRaw.string() << " (FCVIO_SHARED_DATA)"
 
 Recording load(const path& root, const std::string& drive, int camera = 0, bool require_images = false) {
   return loadKittiRaw({root.string(), drive, camera, require_images});
@@ -42,9 +42,7 @@ template <class F>
 std::string errorOf(F&& f) {
   try {
     f();
-  } catch (const Error& e) {
-    return e.what();
-  }
+  } catch (const Error& e) { return e.what(); }
   ADD_FAILURE() << "no fcvio::Error thrown";
   return "";
 }
@@ -111,8 +109,10 @@ TEST(KittiRawReal, Drive0018GroundTruthMatchesOdometry05) {
     max_rot_deg = std::max(max_rot_deg, est.back().q.angularDistance(gt[k].q) * 180.0 / std::numbers::pi);
   }
   const double t_err_pct = 100.0 * devkitTranslationError(gt, est);
-  std::printf("drive 0018 vs odometry 05: devkit translation error %.4f %%, max position difference %.3f m, "
-              "max rotation difference %.3f deg\n", t_err_pct, max_diff, max_rot_deg);
+  std::printf(
+      "drive 0018 vs odometry 05: devkit translation error %.4f %%, max position difference %.3f m, "
+      "max rotation difference %.3f deg\n",
+      t_err_pct, max_diff, max_rot_deg);
   // Measured 0.0203 % and 0.211 m; bounds tighter than the required 0.05 % and
   // 0.5 m so that a 0.1 % scale error along one axis (0.039 %, 0.40 m) fails.
   EXPECT_LT(t_err_pct, 0.03);
@@ -148,7 +148,8 @@ TEST(KittiRawReal, Drive0027LeadingInvalidPacketsSkipped) {
   ASSERT_EQ(r.gt_T_w_i.size(), 77u);
   ASSERT_EQ(r.image_paths.size(), 77u);
   EXPECT_NE(r.image_paths.front().find("0000000014.png"), std::string::npos);
-  const auto oxts_t = readKittiTimestamps((kRaw / "2011_10_03/2011_10_03_drive_0027_sync/oxts/timestamps.txt").string());
+  const auto oxts_t =
+      readKittiTimestamps((kRaw / "2011_10_03/2011_10_03_drive_0027_sync/oxts/timestamps.txt").string());
   EXPECT_EQ(r.frame_times.front(), oxts_t[14]);
   EXPECT_EQ(r.imu.front().t_ns, oxts_t[14]);
   EXPECT_EQ(r.gt_T_w_i.front().pose.p.norm(), 0.0);
@@ -171,8 +172,10 @@ TEST(KittiRawReal, Drive0005Camera0UsesImageTimestamps) {
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_NE(r.warnings[0].find("OXTS positions give a path of 33."), std::string::npos) << r.warnings[0];
   EXPECT_NE(r.warnings[0].find("(+4."), std::string::npos) << r.warnings[0];
-  const auto img_t = readKittiTimestamps((kRaw / "2011_09_26/2011_09_26_drive_0005_sync/image_00/timestamps.txt").string());
-  const auto oxts_t = readKittiTimestamps((kRaw / "2011_09_26/2011_09_26_drive_0005_sync/oxts/timestamps.txt").string());
+  const auto img_t =
+      readKittiTimestamps((kRaw / "2011_09_26/2011_09_26_drive_0005_sync/image_00/timestamps.txt").string());
+  const auto oxts_t =
+      readKittiTimestamps((kRaw / "2011_09_26/2011_09_26_drive_0005_sync/oxts/timestamps.txt").string());
   for (std::size_t k = 0; k < 91; ++k) {
     ASSERT_EQ(r.frame_times[k], img_t[k]);
     ASSERT_EQ(r.gt_T_w_i[k].t_ns, img_t[k]);
@@ -276,7 +279,9 @@ TEST(KittiRawFixture, ExtractLayoutRepaired) {
   // Same time, different data: not repairable.
   lines[2] = oxtsLine(7);
   writeDrive(tmp.path, lines, stamps, "extract");
-  EXPECT_NE(errorOf([&] { load(tmp.path, "2011_09_30_drive_0001_extract"); }).find("timestamps.txt:3: timestamp repeats line 2"),
+  EXPECT_NE(errorOf([&] {
+              load(tmp.path, "2011_09_30_drive_0001_extract");
+            }).find("timestamps.txt:3: timestamp repeats line 2"),
             std::string::npos);
 }
 
@@ -297,15 +302,22 @@ TEST(KittiRawFixture, BadInputThrowsWithFileAndLine) {
     return std::string(name);
   };
   const std::vector<BadCase> cases = {
-      {"fields", [&](const path& d) { writeFile(d / oxts(2), "1 2 3\n"); }, "0000000002.txt:1: expected 30 OXTS fields, got 3"},
+      {"fields", [&](const path& d) { writeFile(d / oxts(2), "1 2 3\n"); },
+       "0000000002.txt:1: expected 30 OXTS fields, got 3"},
       {"text", [&](const path& d) { writeFile(d / oxts(1), oxtsLine(1).replace(0, 2, "ab")); },
        "0000000001.txt:1: OXTS field 1 is not a finite number: 'ab"},
       {"nan", [&](const path& d) { writeFile(d / oxts(3), "\n" + oxtsLine(3).replace(0, 2, "nan")); },
        "0000000003.txt:2: OXTS field 1 is not a finite number"},
       {"two lines", [&](const path& d) { writeFile(d / oxts(3), oxtsLine(3) + "\n" + oxtsLine(3)); },
        "0000000003.txt:2: expected one OXTS line, got 2"},
-      {"mode", [&](const path& d) { writeFile(d / oxts(3), oxtsLine(3) + ".5"); }, "0000000003.txt:1: OXTS field 30 must be an integer"},
-      {"missing data", [&](const path& d) { path p = d / oxts(4); std::filesystem::remove(p); }, "0000000004.txt"},
+      {"mode", [&](const path& d) { writeFile(d / oxts(3), oxtsLine(3) + ".5"); },
+       "0000000003.txt:1: OXTS field 30 must be an integer"},
+      {"missing data",
+       [&](const path& d) {
+         path p = d / oxts(4);
+         std::filesystem::remove(p);
+       },
+       "0000000004.txt"},
       {"empty data", [&](const path& d) { writeFile(d / oxts(4), " \n"); }, "0000000004.txt: empty file"},
       {"missing ts", [&](const path& d) { std::filesystem::remove(d / "oxts/timestamps.txt"); }, "oxts/timestamps.txt"},
       {"empty ts", [&](const path& d) { writeFile(d / "oxts/timestamps.txt", ""); }, "oxts/timestamps.txt: empty file"},
@@ -328,7 +340,9 @@ TEST(KittiRawFixture, BadInputThrowsWithFileAndLine) {
       {"missing key", [&](const path& d) { writeFile(d.parent_path() / "calib_cam_to_cam.txt", "S_rect_00: 1 2\n"); },
        "calib_cam_to_cam.txt: key 'P_rect_00' missing"},
       {"count",
-       [&](const path& d) { writeFile(d.parent_path() / "calib_velo_to_cam.txt", "R: 1 0 0 0 1 0 0 0 1\nT: 1 2 3 4\n"); },
+       [&](const path& d) {
+         writeFile(d.parent_path() / "calib_velo_to_cam.txt", "R: 1 0 0 0 1 0 0 0 1\nT: 1 2 3 4\n");
+       },
        "calib_velo_to_cam.txt:2: key 'T': expected 3 numbers, got 4"},
       {"missing calib", [&](const path& d) { std::filesystem::remove(d.parent_path() / "calib_imu_to_velo.txt"); },
        "calib_imu_to_velo.txt"},
@@ -351,19 +365,23 @@ TEST(KittiRawFixture, BadInputThrowsWithFileAndLine) {
   }
   TempDir tmp("bad2");
   const path drive = writeSimpleDrive(tmp.path, 6);
-  EXPECT_NE(errorOf([&] { load(tmp.path, "2011_09_30_drive_0001", 0, true); }).find("require_images"), std::string::npos);
+  EXPECT_NE(errorOf([&] { load(tmp.path, "2011_09_30_drive_0001", 0, true); }).find("require_images"),
+            std::string::npos);
   EXPECT_NE(errorOf([&] { load(tmp.path, "2011_09_30_drive_0001", 4); }).find("camera index 4"), std::string::npos);
   EXPECT_NE(errorOf([&] { load(tmp.path, "drive_0001"); }).find("drive name 'drive_0001'"), std::string::npos);
   // A key given twice is an error (which value would count is unclear) ...
   writeFile(drive.parent_path() / "calib_cam_to_cam.txt", std::string(test::kCalibCamToCam) + P02);
-  EXPECT_NE(errorOf([&] { load(tmp.path, "2011_09_30_drive_0001", 0); }).find("calib_cam_to_cam.txt:6: key 'P_rect_02' repeats line 5"),
+  EXPECT_NE(errorOf([&] {
+              load(tmp.path, "2011_09_30_drive_0001", 0);
+            }).find("calib_cam_to_cam.txt:6: key 'P_rect_02' repeats line 5"),
             std::string::npos);
   // ... and P_rect_02 with 11 numbers only matters for camera 2.
   std::string calib = test::kCalibCamToCam;
   calib.replace(calib.find("P_rect_02"), std::string::npos, P02);
   writeFile(drive.parent_path() / "calib_cam_to_cam.txt", calib);
-  EXPECT_NE(errorOf([&] { load(tmp.path, "2011_09_30_drive_0001", 2); }).find("key 'P_rect_02': expected 12 numbers, got 11"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { load(tmp.path, "2011_09_30_drive_0001", 2); }).find("key 'P_rect_02': expected 12 numbers, got 11"),
+      std::string::npos);
   EXPECT_NO_THROW(load(tmp.path, "2011_09_30_drive_0001", 0));
 }
 

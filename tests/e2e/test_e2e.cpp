@@ -12,9 +12,11 @@ using namespace fcvio::testing;
 
 namespace {
 void print(const char* what, const E2eResult& r) {
-  std::printf("%s: %d frames, %.1f m, final error %.3f m (%.3f %%), max speed error %.3f m/s, NEES end %.2f mean %.2f, vision %d standstill %d\n",
-              what, r.frames, r.path_length_m, r.final_error_m, r.final_drift_pct, r.max_speed_error_mps,
-              r.final_nees_pose, r.mean_nees_pose, r.vision_frames, r.standstill_frames);
+  std::printf(
+      "%s: %d frames, %.1f m, final error %.3f m (%.3f %%), max speed error %.3f m/s, NEES end %.2f mean %.2f, vision "
+      "%d standstill %d\n",
+      what, r.frames, r.path_length_m, r.final_error_m, r.final_drift_pct, r.max_speed_error_mps, r.final_nees_pose,
+      r.mean_nees_pose, r.vision_frames, r.standstill_frames);
 }
 }  // namespace
 

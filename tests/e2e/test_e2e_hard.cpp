@@ -81,9 +81,10 @@ TEST(EndToEndHard, TwoSecondFeatureDropoutCoastsAndRecovers) {
     }
     if (t > 22.5 && t <= 24.0) vision_after += f.report.kind == filter::UpdateKind::kVision ? 1 : 0;
   }
-  std::printf("2 s dropout: %d frames coasted, %d vision frames in the 1.5 s after; final drift %.2f %% "
-              "(%.2f %% without the dropout)\n",
-              coasted_in_gap, vision_after, r.metrics.final_drift_pct, reference_drift);
+  std::printf(
+      "2 s dropout: %d frames coasted, %d vision frames in the 1.5 s after; final drift %.2f %% "
+      "(%.2f %% without the dropout)\n",
+      coasted_in_gap, vision_after, r.metrics.final_drift_pct, reference_drift);
   EXPECT_GE(coasted_in_gap, 18);
   EXPECT_GE(vision_after, 12);
   EXPECT_LT(r.metrics.final_drift_pct, reference_drift + 2.0);
@@ -119,9 +120,10 @@ TEST(EndToEndHard, StandstillHoldsThePosition) {
     }
     if (engaged) max_hold_move = std::max(max_hold_move, (f.T_w_i_est.p - at_zupt).norm());
   }
-  std::printf("standstill: %d frames at rest, %d standstill updates; estimate moved %.4f m over the whole stop, "
-              "%.4f m once the zero-velocity update engaged\n",
-              still_frames, r.metrics.frames_standstill, max_stop_move, max_hold_move);
+  std::printf(
+      "standstill: %d frames at rest, %d standstill updates; estimate moved %.4f m over the whole stop, "
+      "%.4f m once the zero-velocity update engaged\n",
+      still_frames, r.metrics.frames_standstill, max_stop_move, max_hold_move);
   ASSERT_GT(still_frames, 30);
   EXPECT_LT(max_hold_move, 0.1);
   EXPECT_LT(max_stop_move, 0.1);

@@ -42,10 +42,11 @@ TEST(EndToEndMethods, ProposedBeatsBaselineWithCarsAhead) {
   const Pooled baseline = runMethod("baseline");
   const Pooled proposed = runMethod("proposed");
   const Pooled literal = runMethod("proposed-literal");
-  std::printf("paper 100 m translation: baseline %.2f %%, proposed %.2f %%, proposed-literal %.2f %% "
-              "(final drift %.2f / %.2f / %.2f %%)\n",
-              baseline.trans_pct, proposed.trans_pct, literal.trans_pct, baseline.final_drift_pct,
-              proposed.final_drift_pct, literal.final_drift_pct);
+  std::printf(
+      "paper 100 m translation: baseline %.2f %%, proposed %.2f %%, proposed-literal %.2f %% "
+      "(final drift %.2f / %.2f / %.2f %%)\n",
+      baseline.trans_pct, proposed.trans_pct, literal.trans_pct, baseline.final_drift_pct, proposed.final_drift_pct,
+      literal.final_drift_pct);
   EXPECT_LT(proposed.trans_pct, baseline.trans_pct);
   EXPECT_LT(proposed.final_drift_pct, baseline.final_drift_pct);
 }

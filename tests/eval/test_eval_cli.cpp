@@ -19,21 +19,17 @@ namespace {
 using fcvio::test::Outcome;
 using fcvio::test::runApp;
 
-std::string reference(const std::string& name) {
-  return std::string(FCVIO_SHARED_DATA) + "/trajectories/" + name;
-}
+std::string reference(const std::string& name) { return std::string(FCVIO_SHARED_DATA) + "/trajectories/" + name; }
 
-bool contains(const std::string& s, const std::string& what) {
-  return s.find(what) != std::string::npos;
-}
+bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
 /// `fcvio eval` of two reference files, the metrics also written to tmp/m.json.
 Outcome evalWithJson(const fcvio::test::TempDir& tmp, const std::string& gt, const std::string& est) {
-  return runApp(tmp, "eval --gt '" + reference(gt) + "' --est '" + reference(est) + "' --json '" +
-                         tmp.str("m.json") + "'");
+  return runApp(tmp,
+                "eval --gt '" + reference(gt) + "' --est '" + reference(est) + "' --json '" + tmp.str("m.json") + "'");
 }
 
-#define FCVIO_REQUIRE_FILE(path)                                                   \
+#define FCVIO_REQUIRE_FILE(path) \
   if (!std::filesystem::is_regular_file(path)) GTEST_SKIP() << "reference data absent: " << (path)
 
 TEST(CliEval, KittiReferenceReproducesTheDevkit) {
@@ -56,8 +52,8 @@ TEST(CliEval, KittiReferenceReproducesTheDevkit) {
   EXPECT_GT(j["ate"]["rmse_m"].get<double>(), 0.0);
   EXPECT_EQ(j["format"], "kitti");
 
-  const Outcome s = runApp(tmp, "eval --format kitti --gt '" + reference("KITTI_00_gt.txt") +
-                                    "' --est '" + reference("KITTI_00_SPTAM.txt") + "'");
+  const Outcome s = runApp(tmp, "eval --format kitti --gt '" + reference("KITTI_00_gt.txt") + "' --est '" +
+                                    reference("KITTI_00_SPTAM.txt") + "'");
   ASSERT_EQ(s.exit_code, 0) << s.err;
   EXPECT_TRUE(contains(s.out, "t 1.4870 %   r 0.005577 deg/m   (3283 pairs)")) << s.out;
 }
@@ -179,8 +175,8 @@ TEST(CliEval, MalformedFilesNameTheFileAndLine) {
   EXPECT_EQ(o.exit_code, 1);  // kitti against tum
   EXPECT_TRUE(contains(o.err, "looks like kitti")) << o.err;
 
-  for (const char* args : {"eval --gt a.txt", "eval --gt a --est b --align affine",
-                           "eval --gt a --est b --format csv", "eval --gt a --est b --rpe-delta 0"}) {
+  for (const char* args : {"eval --gt a.txt", "eval --gt a --est b --align affine", "eval --gt a --est b --format csv",
+                           "eval --gt a --est b --rpe-delta 0"}) {
     o = runApp(tmp, args);
     EXPECT_EQ(o.exit_code, 2) << args;  // usage errors
     EXPECT_EQ(o.err.rfind("fcvio: error: ", 0), 0u) << args << ": " << o.err;

@@ -100,8 +100,7 @@ TEST(EvalKittiDevkit, PoolingWeighsEveryPairOnce) {
   const KittiOdometryResult ra = kittiOdometryError(a.est, a.gt, p);
   const KittiOdometryResult rb = kittiOdometryError(b.est, b.gt, p);
   const KittiOdometryResult pooled = kittiOdometryError(
-      std::vector<SequencePair>{{poseMatrices(a.est), poseMatrices(a.gt)},
-                                {poseMatrices(b.est), poseMatrices(b.gt)}},
+      std::vector<SequencePair>{{poseMatrices(a.est), poseMatrices(a.gt)}, {poseMatrices(b.est), poseMatrices(b.gt)}},
       p);
   EXPECT_EQ(rb.pairs, 21 + 11 + 1);
   EXPECT_EQ(pooled.pairs, ra.pairs + rb.pairs);
@@ -128,9 +127,7 @@ TEST(EvalKittiDevkit, ShortPathsAndBadInputs) {
     kittiOdometryError(std::vector<SequencePair>{{poseMatrices(s.gt), poseMatrices(s.gt)},
                                                  {poseMatrices(shorter), poseMatrices(s.gt)}});
     ADD_FAILURE() << "no throw";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("sequence 1"), std::string::npos) << e.what();
-  }
+  } catch (const Error& e) { EXPECT_NE(std::string(e.what()).find("sequence 1"), std::string::npos) << e.what(); }
 }
 
 TEST(EvalPaperProtocol, HundredMetresFromEveryFrame) {
@@ -138,8 +135,7 @@ TEST(EvalPaperProtocol, HundredMetresFromEveryFrame) {
   const KittiOdometryResult r = kittiOdometryError(s.est, s.gt, SegmentProtocol::paper100m());
   EXPECT_EQ(r.pairs, 901);  // starts 0..900
   const Straight scaled = straight(1001, 1.01);
-  EXPECT_NEAR(kittiOdometryError(scaled.est, scaled.gt, SegmentProtocol::paper100m()).trans_pct,
-              1.0, 1e-9);
+  EXPECT_NEAR(kittiOdometryError(scaled.est, scaled.gt, SegmentProtocol::paper100m()).trans_pct, 1.0, 1e-9);
   EXPECT_NEAR(r.rot_deg_per_m, 2e-4 * kRadToDeg, 1e-9);
   // segmentError is the same protocol.
   const SegmentErrorResult seg = segmentError(s.est, s.gt, 100.0);
@@ -150,9 +146,7 @@ TEST(EvalPaperProtocol, HundredMetresFromEveryFrame) {
 
 std::vector<StampedPose> stamped(const std::vector<Pose>& poses, TimestampNs t0, TimestampNs dt) {
   std::vector<StampedPose> out;
-  for (std::size_t k = 0; k < poses.size(); ++k) {
-    out.push_back({t0 + static_cast<TimestampNs>(k) * dt, poses[k]});
-  }
+  for (std::size_t k = 0; k < poses.size(); ++k) { out.push_back({t0 + static_cast<TimestampNs>(k) * dt, poses[k]}); }
   return out;
 }
 

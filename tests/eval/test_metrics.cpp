@@ -198,8 +198,7 @@ TEST(EvalRotation, LogAndAngle) {
   Eigen::Quaterniond qn = q;
   qn.coeffs() = -qn.coeffs();
   EXPECT_NEAR((logQuaternion(qn) - w).norm(), 0.0, 1e-12);
-  EXPECT_NEAR(rotationErrorDeg(Eigen::Quaterniond::Identity(), rot(kPi, Eigen::Vector3d::UnitY())),
-              180.0, 1e-9);
+  EXPECT_NEAR(rotationErrorDeg(Eigen::Quaterniond::Identity(), rot(kPi, Eigen::Vector3d::UnitY())), 180.0, 1e-9);
   EXPECT_NEAR(rotationErrorDeg(rot(0.1, Eigen::Vector3d::UnitZ()), rot(0.3, Eigen::Vector3d::UnitZ())),
               0.2 * 180.0 / kPi, 1e-9);
 }

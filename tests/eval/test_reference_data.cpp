@@ -19,11 +19,9 @@
 namespace fcvio::eval {
 namespace {
 
-std::string trajectory(const std::string& name) {
-  return std::string(FCVIO_SHARED_DATA) + "/trajectories/" + name;
-}
+std::string trajectory(const std::string& name) { return std::string(FCVIO_SHARED_DATA) + "/trajectories/" + name; }
 
-#define FCVIO_REQUIRE_FILE(path)                                                   \
+#define FCVIO_REQUIRE_FILE(path) \
   if (!std::filesystem::is_regular_file(path)) GTEST_SKIP() << "reference data absent: " << (path)
 
 /// The 4x4 matrices of a KITTI pose file, read as the devkit's loadPoses does
@@ -58,8 +56,8 @@ TEST(EvalReference, KittiDevkitOnSequence00) {
   FCVIO_REQUIRE_FILE(gt_path);
   const auto gt = loadMatrices(gt_path);
   ASSERT_EQ(gt.size(), 4541u);
-  for (const DevkitCase& c : {DevkitCase{"KITTI_00_ORB.txt", 0.6997, 0.002534},
-                              DevkitCase{"KITTI_00_SPTAM.txt", 1.4870, 0.005577}}) {
+  for (const DevkitCase& c :
+       {DevkitCase{"KITTI_00_ORB.txt", 0.6997, 0.002534}, DevkitCase{"KITTI_00_SPTAM.txt", 1.4870, 0.005577}}) {
     const std::string est_path = trajectory(c.file);
     FCVIO_REQUIRE_FILE(est_path);
     const KittiOdometryResult r = kittiOdometryError(loadMatrices(est_path), gt);
@@ -81,12 +79,13 @@ TEST(EvalReference, OpenVinsOnEurocV101) {
   EvaluationOptions o;
   o.alignment = Alignment::kSim3;
   const TrajectoryEvaluation sim3 = evaluateTrajectory(m, o);
-  std::printf("V101 OpenVINS: %zu of %zu estimated poses matched (max |dt| %.1f ms), path %.1f m\n"
-              "  ATE SE3 rmse %.4f mean %.4f max %.4f m; Sim3 rmse %.4f m (scale %.4f)\n"
-              "  RPE(1 frame) trans rmse %.4f m, rot rmse %.4f deg\n",
-              m.est.size(), m.est_total, 1e-6 * static_cast<double>(m.max_abs_dt_ns),
-              se3.path_length_m, se3.ate.rmse_m, se3.ate.mean_m, se3.ate.max_m, sim3.ate.rmse_m,
-              sim3.ate.alignment.scale, se3.rpe.trans_rmse_m, se3.rpe.rot_rmse_deg);
+  std::printf(
+      "V101 OpenVINS: %zu of %zu estimated poses matched (max |dt| %.1f ms), path %.1f m\n"
+      "  ATE SE3 rmse %.4f mean %.4f max %.4f m; Sim3 rmse %.4f m (scale %.4f)\n"
+      "  RPE(1 frame) trans rmse %.4f m, rot rmse %.4f deg\n",
+      m.est.size(), m.est_total, 1e-6 * static_cast<double>(m.max_abs_dt_ns), se3.path_length_m, se3.ate.rmse_m,
+      se3.ate.mean_m, se3.ate.max_m, sim3.ate.rmse_m, sim3.ate.alignment.scale, se3.rpe.trans_rmse_m,
+      se3.rpe.rot_rmse_deg);
   EXPECT_GT(m.est.size(), 0.9 * static_cast<double>(m.est_total));
   // evo reports about 0.05-0.1 m for OpenVINS on V1_01: a sanity bound.
   EXPECT_GT(se3.ate.rmse_m, 0.01);

@@ -3,11 +3,11 @@
 // on the simulator module: planar motion with constant yaw rate and forward
 // acceleration (closed form), static points along a corridor, exact IMU.
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <array>
 #include <random>
 #include <vector>
 
@@ -18,9 +18,9 @@
 namespace fcvio::testing {
 
 struct SyntheticDrive {
-  double s0 = 10.0;     ///< initial speed, m/s
-  double accel = 0.0;   ///< forward acceleration, m/s^2
-  double yaw_rate = 0.0;///< rad/s
+  double s0 = 10.0;       ///< initial speed, m/s
+  double accel = 0.0;     ///< forward acceleration, m/s^2
+  double yaw_rate = 0.0;  ///< rad/s
   double g = 9.81;
 
   double speed(double t) const { return s0 + accel * t; }
@@ -40,8 +40,7 @@ struct SyntheticDrive {
     return speed(t) * Eigen::Vector3d(std::cos(yaw_rate * t), std::sin(yaw_rate * t), 0.0);
   }
   ImuSample imu(double t) const {
-    return {secondsToNs(t), Eigen::Vector3d(accel, speed(t) * yaw_rate, g),
-            Eigen::Vector3d(0, 0, yaw_rate)};
+    return {secondsToNs(t), Eigen::Vector3d(accel, speed(t) * yaw_rate, g), Eigen::Vector3d(0, 0, yaw_rate)};
   }
 };
 
@@ -58,8 +57,7 @@ inline filter::Rig kittiLikeRig() {
 }
 
 /// Static points scattered around the path (world frame).
-inline std::vector<Eigen::Vector3d> corridorPoints(const SyntheticDrive& d, double duration,
-                                                   std::mt19937_64& rng) {
+inline std::vector<Eigen::Vector3d> corridorPoints(const SyntheticDrive& d, double duration, std::mt19937_64& rng) {
   std::vector<Eigen::Vector3d> pts;
   std::uniform_real_distribution<double> side(4.0, 20.0), height(-1.5, 10.0), ahead(0.0, 1.0);
   std::bernoulli_distribution left(0.5);
@@ -85,9 +83,8 @@ struct SyntheticRun {
 };
 
 /// Runs the filter over the drive with `imu_rate` Hz exact IMU and `pixel_sigma` px noise.
-inline SyntheticRun runSyntheticDrive(const SyntheticDrive& d, double duration, double imu_rate,
-                                      double pixel_sigma, filter::FilterParams params,
-                                      std::uint64_t seed = 1, double accel_sigma = 0.0,
+inline SyntheticRun runSyntheticDrive(const SyntheticDrive& d, double duration, double imu_rate, double pixel_sigma,
+                                      filter::FilterParams params, std::uint64_t seed = 1, double accel_sigma = 0.0,
                                       double gyro_sigma = 0.0) {
   std::mt19937_64 rng(seed);
   const filter::Rig rig = kittiLikeRig();
@@ -140,8 +137,8 @@ inline SyntheticRun runSyntheticDrive(const SyntheticDrive& d, double duration, 
       const auto& P = filter.covariance();
       const Eigen::Vector3d ev = filter.state().v_w - d.v_w(t);
       std::printf("t %5.1f speed_err %+.3f vel_err %+.3f %+.3f %+.3f sigma_v %.3f %.3f pos_err %.3f inl %d/%d\n", t,
-                  filter.state().v_w.norm() - d.v_w(t).norm(), ev.x(), ev.y(), ev.z(),
-                  std::sqrt(P(3, 3)), std::sqrt(P(4, 4)), (filter.state().p_w_i1 - p).norm(), r.inliers, r.usable);
+                  filter.state().v_w.norm() - d.v_w(t).norm(), ev.x(), ev.y(), ev.z(), std::sqrt(P(3, 3)),
+                  std::sqrt(P(4, 4)), (filter.state().p_w_i1 - p).norm(), r.inliers, r.usable);
     }
     {
       const double se = filter.state().v_w.norm() - d.v_w(t).norm();

@@ -99,8 +99,8 @@ TEST(Confidence, UndefinedDirectionOfMotionIsNeutralAndNeverNaN) {
   for (const char* mapping : {"none", "intent", "literal"}) {
     ConfidenceParams p;
     p.mapping = mapping;
-    for (const Eigen::Vector3d& v : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0.3),
-                                     Eigen::Vector3d(std::nan(""), 0, 5)}) {
+    for (const Eigen::Vector3d& v :
+         {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 0, 0.3), Eigen::Vector3d(std::nan(""), 0, 5)}) {
       const auto c = featureConfidence(v, bearingAt(5.0), 0.0, p);
       EXPECT_FALSE(c.defined) << mapping;
       EXPECT_EQ(c.noise_scale, 1.0) << mapping;
@@ -147,7 +147,8 @@ TEST(Confidence, FilterAppliesTheFactorToEachFeaturesNoise) {
     const Pose T_c_w = (drive.T_w_i(t) * rig.T_i_c).inverse();
     for (std::size_t i = 0; i < points.size() && f.features.size() < 100; ++i) {
       const auto px = rig.camera.project(T_c_w * points[i], 0.5);
-      if (px && rig.camera.inside(*px) && (T_c_w * points[i]).z() < 80.0) f.features.push_back({static_cast<std::uint64_t>(i), *px});
+      if (px && rig.camera.inside(*px) && (T_c_w * points[i]).z() < 80.0)
+        f.features.push_back({static_cast<std::uint64_t>(i), *px});
     }
     return f;
   };

@@ -81,8 +81,10 @@ TEST(FilterBias, UnknownModelThrows) {
 // (the paper's transfer loses about 3 m/s over 20 s here, 14 % final error).
 TEST(FilterBias, NullspaceSpeedUnbiasedUnderPixelNoise) {
   const Summary s = runSeeds(paramsFor("nullspace", 3), 5, false);
-  std::printf("nullspace dec 3, pixel noise, 5 seeds: final %.3f %%, mean speed err %+.3f, final speed err %+.3f m/s, NEES %.2f, %.3f ms/frame\n",
-              s.err_pct, s.mean_se, s.final_se, s.nees, s.ms);
+  std::printf(
+      "nullspace dec 3, pixel noise, 5 seeds: final %.3f %%, mean speed err %+.3f, final speed err %+.3f m/s, NEES "
+      "%.2f, %.3f ms/frame\n",
+      s.err_pct, s.mean_se, s.final_se, s.nees, s.ms);
   // Paper's transfer on the same seeds: final -3.5 m/s, mean -1.47 m/s, 12.5 %.
   EXPECT_LT(std::abs(s.final_se), 0.4);
   EXPECT_LT(std::abs(s.mean_se), 0.15);
@@ -93,8 +95,9 @@ TEST(FilterBias, NullspaceSpeedUnbiasedUnderPixelNoise) {
 TEST(FilterBias, DISABLED_ModelSweep) {
   const int seeds = std::getenv("FCVIO_SEEDS") ? std::atoi(std::getenv("FCVIO_SEEDS")) : 5;
   const bool imu_noise = std::getenv("FCVIO_IMUNOISE") != nullptr;
-  std::string variants = std::getenv("FCVIO_VARIANTS") ? std::getenv("FCVIO_VARIANTS")
-                         : "transfer:1 transfer:3 transfer_eiv:1 transfer_eiv:3 nullspace:1 nullspace:3";
+  std::string variants = std::getenv("FCVIO_VARIANTS")
+                             ? std::getenv("FCVIO_VARIANTS")
+                             : "transfer:1 transfer:3 transfer_eiv:1 transfer_eiv:3 nullspace:1 nullspace:3";
   std::istringstream is(variants);
   std::string v;
   while (is >> v) {
@@ -104,9 +107,11 @@ TEST(FilterBias, DISABLED_ModelSweep) {
     filter::FilterParams p = paramsFor(model, dec);
     if (const char* ps = std::getenv("FCVIO_PIXSIG")) p.measurement.pixel_sigma = std::atof(ps);
     const Summary s = runSeeds(p, seeds, imu_noise);
-    std::printf("SWEEP imu_noise %d seeds %d sigma %.2f %-13s dec %d: final %6.3f %%  mean_speed_err %+.3f  final_speed_err %+.3f (sd %.3f) m/s  NEES %7.2f  %.3f ms/frame\n",
-                imu_noise, seeds, p.measurement.pixel_sigma, model.c_str(), dec, s.err_pct, s.mean_se, s.final_se,
-                s.final_se_sd, s.nees, s.ms);
+    std::printf(
+        "SWEEP imu_noise %d seeds %d sigma %.2f %-13s dec %d: final %6.3f %%  mean_speed_err %+.3f  final_speed_err "
+        "%+.3f (sd %.3f) m/s  NEES %7.2f  %.3f ms/frame\n",
+        imu_noise, seeds, p.measurement.pixel_sigma, model.c_str(), dec, s.err_pct, s.mean_se, s.final_se,
+        s.final_se_sd, s.nees, s.ms);
     std::fflush(stdout);
   }
 }

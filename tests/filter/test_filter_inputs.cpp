@@ -98,7 +98,8 @@ TEST(FilterInputs, FramesWithoutFeaturesCoastOnTheImu) {
   // Constant 10 m/s for 2 s, exactly as the IMU says; covariance grew but is finite.
   EXPECT_NEAR(f.state().p_w_i1.x(), 20.0, 1e-9);
   EXPECT_TRUE(f.covariance().allFinite());
-  EXPECT_GT(f.covariance()(idx::kP1, idx::kP1), FilterParams{}.prior.position_sigma_m * FilterParams{}.prior.position_sigma_m);
+  EXPECT_GT(f.covariance()(idx::kP1, idx::kP1),
+            FilterParams{}.prior.position_sigma_m * FilterParams{}.prior.position_sigma_m);
 }
 
 TEST(FilterInputs, FeaturesWithNanPixelsAreIgnored) {

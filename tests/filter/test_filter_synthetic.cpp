@@ -15,8 +15,8 @@ TEST(FilterSynthetic, NoiseFreeTurnIsNearlyExact) {
   filter::FilterParams p;
   const SyntheticRun r = runSyntheticDrive(d, 20.0, 100.0, 0.0, p);
   std::printf("noise-free: final error %.4f m over %.1f m (%.4f %%), max speed error %.4f m/s, %d vision updates\n",
-              r.final_error_m, r.path_length_m, 100.0 * r.final_error_m / r.path_length_m,
-              r.max_speed_error, r.vision_updates);
+              r.final_error_m, r.path_length_m, 100.0 * r.final_error_m / r.path_length_m, r.max_speed_error,
+              r.vision_updates);
   EXPECT_GT(r.vision_updates, 190);
   EXPECT_LT(r.final_error_m / r.path_length_m, 0.001);
 }
@@ -36,9 +36,10 @@ TEST(FilterSynthetic, NoisyTurnStaysBounded) {
     mean_pct += 100.0 * r.final_error_m / r.path_length_m / 5.0;
     EXPECT_LT(r.final_error_m / r.path_length_m, 0.05) << "seed " << seed;
     EXPECT_EQ(r.vision_updates, 199) << "seed " << seed;
-    std::printf("noisy seed %d: final error %.3f m over %.1f m (%.3f %%), max speed error %.3f m/s, %d vision updates\n",
-                static_cast<int>(seed), r.final_error_m, r.path_length_m, 100.0 * r.final_error_m / r.path_length_m,
-                r.max_speed_error, r.vision_updates);
+    std::printf(
+        "noisy seed %d: final error %.3f m over %.1f m (%.3f %%), max speed error %.3f m/s, %d vision updates\n",
+        static_cast<int>(seed), r.final_error_m, r.path_length_m, 100.0 * r.final_error_m / r.path_length_m,
+        r.max_speed_error, r.vision_updates);
   }
   EXPECT_LT(mean_pct, 3.0);
 }
@@ -55,8 +56,8 @@ TEST(FilterSynthetic, DISABLED_Probe) {
       p.measurement.pixel_sigma = sig;
       p.ransac.enabled = ransac;
       const SyntheticRun r = runSyntheticDrive(d, 20.0, 100.0, 1.0, p, 1, 0.0, 0.0);
-      std::printf("pixel-only sigma %.1f ransac %d: final error %.3f m (%.3f %%), max speed error %.3f m/s\n", sig, ransac,
-                  r.final_error_m, 100.0 * r.final_error_m / r.path_length_m, r.max_speed_error);
+      std::printf("pixel-only sigma %.1f ransac %d: final error %.3f m (%.3f %%), max speed error %.3f m/s\n", sig,
+                  ransac, r.final_error_m, 100.0 * r.final_error_m / r.path_length_m, r.max_speed_error);
     }
   }
 }

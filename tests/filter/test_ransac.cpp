@@ -73,7 +73,8 @@ Scene makeScene(std::uint64_t seed, double outlier_fraction) {
     const bool bad = is_outlier(rng);
     if (bad) {  // a gross mismatch in the newest image, at least 30 px off
       Eigen::Vector2d w;
-      do w = {u(rng), v(rng)}; while ((w - px[2]).norm() < 30.0);
+      do w = {u(rng), v(rng)};
+      while ((w - px[2]).norm() < 30.0);
       px[2] = w;
     }
     s.features.push_back({i, px[0], px[1], px[2]});
@@ -152,7 +153,7 @@ TEST(Ransac, EpipolarRowsKeepTheInlierDecision) {
     const filter::VisionUpdateInput in{s.prior, s.P, rig.camera, rig.T_i_c, s.features, var};
     std::mt19937_64 rng(7);
     const auto res = filter::visionUpdate(in, filter::parseMeasurementModel(model), params,
-                                        filter::sigmaWeights(filter::kErrorDim, params.ukf), rng);
+                                          filter::sigmaWeights(filter::kErrorDim, params.ukf), rng);
     ASSERT_TRUE(res.applied) << model << ": " << res.note;
     int wrong = 0;
     for (std::size_t i = 0; i < s.features.size(); ++i)

@@ -46,7 +46,8 @@ void runComparison(const UkfParams& ukf) {
     // Predict.
     x_kf = m.F * x_kf;
     P_kf = m.F * P_kf * m.F.transpose() + m.Q;
-    unscentedPredict<VectorManifold>(&x_ukf, &P_ukf, [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return m.F * x; }, m.Q, w);
+    unscentedPredict<VectorManifold>(
+        &x_ukf, &P_ukf, [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return m.F * x; }, m.Q, w);
     ASSERT_LT((x_kf - x_ukf).norm(), 1e-9) << "predict " << k;
     ASSERT_LT((P_kf - P_ukf).norm(), 1e-9) << "predict " << k;
     // Update.
@@ -215,6 +216,6 @@ TEST(UkfLinear, DiagonalFormSurvivesADeterminantThatOverflows) {
   ASSERT_TRUE(unscentedKalmanStepDiagonal(sp.deltas, Z, z, r, w, P, &fast, &Pf));
   // Pyy has a condition number near 1e10: the two forms agree to about 1e-6.
   EXPECT_LT((dense.dx - fast.dx).norm(), 1e-5 * dense.dx.norm());
-  EXPECT_LT((Pd - Pf).norm(), 1e-12 * P.norm());  // the posterior is tiny: rounding of P
+  EXPECT_LT((Pd - Pf).norm(), 1e-12 * P.norm());                // the posterior is tiny: rounding of P
   EXPECT_LT((dense.dx - x_true).norm(), 1e-3 * x_true.norm());  // precise rows: the truth
 }

@@ -15,8 +15,8 @@ inline const std::filesystem::path kKittiRaw = kSharedData / "kitti_raw";
 inline const std::filesystem::path kEuroc = kSharedData / "euroc" / "V1_01_easy_excerpt";
 
 inline bool haveKitti(const std::string& date, const std::string& drive, int camera) {
-  return std::filesystem::is_directory(kKittiRaw / date / (drive + "_sync") /
-                                       ("image_0" + std::to_string(camera)) / "data");
+  return std::filesystem::is_directory(kKittiRaw / date / (drive + "_sync") / ("image_0" + std::to_string(camera)) /
+                                       "data");
 }
 
 inline datasets::Recording loadKitti(const std::string& drive, int camera) {
@@ -37,5 +37,5 @@ inline datasets::Recording loadEuroc() {
 
 }  // namespace fcvio::frontend_test
 
-#define FCVIO_SKIP_WITHOUT(condition, what)                                          \
+#define FCVIO_SKIP_WITHOUT(condition, what) \
   if (!(condition)) GTEST_SKIP() << "no " << (what) << " under " << fcvio::frontend_test::kSharedData.string()

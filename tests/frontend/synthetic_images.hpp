@@ -19,8 +19,8 @@ inline cv::Mat texturedImage(int width, int height, std::uint64_t seed, int shap
     const cv::Point c(rng.uniform(-20, width + 20), rng.uniform(-20, height + 20));
     const cv::Scalar grey(rng.uniform(0, 256));
     if (rng.uniform(0, 2) == 0) {
-      cv::ellipse(img, c, cv::Size(rng.uniform(3, 22), rng.uniform(3, 22)), rng.uniform(0.0, 180.0), 0, 360,
-                  grey, cv::FILLED, cv::LINE_AA);
+      cv::ellipse(img, c, cv::Size(rng.uniform(3, 22), rng.uniform(3, 22)), rng.uniform(0.0, 180.0), 0, 360, grey,
+                  cv::FILLED, cv::LINE_AA);
     } else {
       const cv::Point d(rng.uniform(4, 30), rng.uniform(4, 30));
       cv::rectangle(img, c, c + d, grey, cv::FILLED, cv::LINE_AA);
@@ -47,8 +47,7 @@ inline Eigen::Vector2d apply(const Eigen::Matrix3d& H, const Eigen::Vector2d& p)
 
 /// A small homography: rotation by `angle_rad` about the image centre, a
 /// slight zoom and a shift.
-inline Eigen::Matrix3d smallHomography(int width, int height, double angle_rad, double zoom, double dx,
-                                       double dy) {
+inline Eigen::Matrix3d smallHomography(int width, int height, double angle_rad, double zoom, double dx, double dy) {
   const double cx = width / 2.0, cy = height / 2.0;
   Eigen::Matrix3d T = Eigen::Matrix3d::Identity(), Ti = Eigen::Matrix3d::Identity();
   T(0, 2) = cx;

@@ -32,7 +32,8 @@ TEST(FrontendBucketing, CapAndPerCellLimitRespected) {
   const auto chosen = frontend::selectBucketed(c, p, 1242, 375);
   ASSERT_EQ(chosen.size(), 100u);
   std::vector<int> per_cell(32, 0);
-  for (const std::size_t i : chosen) ++per_cell[static_cast<std::size_t>(frontend::bucketCell(c[i].pixel, p, 1242, 375))];
+  for (const std::size_t i : chosen)
+    ++per_cell[static_cast<std::size_t>(frontend::bucketCell(c[i].pixel, p, 1242, 375))];
   for (const int n : per_cell) {
     EXPECT_LE(n, p.max_per_cell);
     EXPECT_GE(n, 2);  // uniform candidates: round-robin fills every cell

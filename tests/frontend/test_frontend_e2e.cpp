@@ -21,8 +21,8 @@ namespace {
 runner::RunResult runImages(const datasets::Recording& rec, const std::string& method,
                             const std::string& config_file = "") {
   config::Config config = config_file.empty()
-                          ? config::defaultConfig()
-                          : config::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/" + config_file);
+                              ? config::defaultConfig()
+                              : config::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/" + config_file);
   runner::applyMethod(config, method);
   runner::RecordingRunOptions options;
   options.method = method;

@@ -18,7 +18,7 @@ namespace {
 struct TrackQuality {
   double three_view_while_moving = 0;  ///< mean reported three-view tracks, frames 2.. with GT speed > 1 m/s
   int moving_frames = 0;
-  double median_epipolar_px = 0;       ///< median over frame pairs of the median GT epipolar distance
+  double median_epipolar_px = 0;  ///< median over frame pairs of the median GT epipolar distance
 };
 
 TrackQuality measure(const datasets::Recording& rec, const std::string& type) {
@@ -89,15 +89,14 @@ TEST_P(RealKitti, EnoughThreeViewTracksThatAgreeWithTheGroundTruth) {
               q.median_epipolar_px);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Frontend, RealKitti,
-    ::testing::Combine(::testing::Values(Case{"2011_09_26", "2011_09_26_drive_0052", 2},
-                                         Case{"2011_09_26", "2011_09_26_drive_0005", 0},
-                                         Case{"2011_10_03", "2011_10_03_drive_0027", 0}),
-                       ::testing::Values(std::string("sift"), std::string("klt"))),
-    [](const auto& p) {
-      return std::get<0>(p.param).drive.substr(11) + "_" + std::get<1>(p.param);
-    });
+INSTANTIATE_TEST_SUITE_P(Frontend, RealKitti,
+                         ::testing::Combine(::testing::Values(Case{"2011_09_26", "2011_09_26_drive_0052", 2},
+                                                              Case{"2011_09_26", "2011_09_26_drive_0005", 0},
+                                                              Case{"2011_10_03", "2011_10_03_drive_0027", 0}),
+                                            ::testing::Values(std::string("sift"), std::string("klt"))),
+                         [](const auto& p) {
+                           return std::get<0>(p.param).drive.substr(11) + "_" + std::get<1>(p.param);
+                         });
 
 // EuRoC: radtan-distorted 752x480 frames, the drone at rest. Every reported
 // track should persist.

@@ -33,8 +33,7 @@ std::map<std::uint64_t, Eigen::Vector2d> byId(const FrameObservations& f) {
 }
 
 /// Errors |p2 - H p1| of the features tracked from f1 to f2, sorted.
-std::vector<double> transferErrors(const FrameObservations& f1, const FrameObservations& f2,
-                                   const Eigen::Matrix3d& H) {
+std::vector<double> transferErrors(const FrameObservations& f1, const FrameObservations& f2, const Eigen::Matrix3d& H) {
   const auto m1 = byId(f1);
   std::vector<double> e;
   for (const auto& o : f2.features) {
@@ -96,9 +95,7 @@ TEST_P(TrackerTest, IdsStayStableAndAreNeverReused) {
       EXPECT_LT(e, 3.0) << "id " << o.track_id;
       errors.push_back(e);
     }
-    if (k >= 2) {
-      EXPECT_GE(tracker->lastStats().reported_three_view, 70) << "frame " << k;
-    }
+    if (k >= 2) { EXPECT_GE(tracker->lastStats().reported_three_view, 70) << "frame " << k; }
   }
   ASSERT_GE(errors.size(), 400u);
   std::sort(errors.begin(), errors.end());
@@ -166,9 +163,7 @@ TEST_P(TrackerTest, BadImagesAreClearErrors) {
   const auto message = [&](const cv::Mat& img) {
     try {
       tracker->track(0, img, std::nullopt, "frames/000042.png");
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
+    } catch (const Error& e) { return std::string(e.what()); }
     return std::string("no error");
   };
   const std::string wrong_size = message(cv::Mat(kHeight - 1, kWidth, CV_8U, cv::Scalar(0)));
@@ -194,9 +189,7 @@ TEST_P(TrackerTest, RotationHintFindsMotionBeyondTheSearchRadius) {
     return std::count_if(e.begin(), e.end(), [](double x) { return x < 1.0; });
   };
   EXPECT_GE(count_continued(R_cur_prev), 40);
-  if (GetParam() == "sift") {
-    EXPECT_LE(count_continued(std::nullopt), 5);
-  }
+  if (GetParam() == "sift") { EXPECT_LE(count_continued(std::nullopt), 5); }
 }
 
 INSTANTIATE_TEST_SUITE_P(Frontend, TrackerTest, ::testing::Values("sift", "klt"));

@@ -111,8 +111,8 @@ TEST(So3, WeightedMeanOnTheManifold) {
 // Basalt's so3 tests): near the identity, where the closed forms switch to
 // series, and near pi, where Log is least well conditioned.
 namespace {
-const double kEdgeAngles[] = {0.0,  1e-12, 1e-8, 0.99e-4, 1.01e-4, 1e-3,  0.3,
-                              1.5,  2.5,   3.0,  std::numbers::pi - 1e-3, std::numbers::pi - 1e-6};
+const double kEdgeAngles[] = {
+    0.0, 1e-12, 1e-8, 0.99e-4, 1.01e-4, 1e-3, 0.3, 1.5, 2.5, 3.0, std::numbers::pi - 1e-3, std::numbers::pi - 1e-6};
 const Eigen::Vector3d kAxes[] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d(0.3, -0.4, 0.866).normalized(),
                                  Eigen::Vector3d(-1.0, 2.0, 0.5).normalized()};
 
@@ -177,8 +177,7 @@ TEST(So3, RightJacobianInverseIsTheInverse) {
   for (const Eigen::Vector3d& axis : kAxes) {
     for (const double a : kEdgeAngles) {
       const Eigen::Vector3d w = axis * a;
-      EXPECT_LT((rightJacobianSO3(w) * rightJacobianInverseSO3(w) - Eigen::Matrix3d::Identity()).norm(), 1e-12)
-          << a;
+      EXPECT_LT((rightJacobianSO3(w) * rightJacobianInverseSO3(w) - Eigen::Matrix3d::Identity()).norm(), 1e-12) << a;
       // Jr(w) w = w: the rotation axis is not changed by the Jacobian.
       EXPECT_LT((rightJacobianSO3(w) * w - w).norm(), 1e-14) << a;
     }

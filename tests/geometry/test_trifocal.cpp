@@ -69,10 +69,10 @@ TEST(Trifocal, ExactOnRandomScenes) {
   for (int trial = 0; trial < 50; ++trial) {
     Scene s;
     s.T_w_c3 = poseAt({n(rng), n(rng), n(rng)}, {0.1 * n(rng), 0.1 * n(rng), 0.1 * n(rng)});
-    s.T_w_c2 = s.T_w_c3 * poseAt({0.3 * n(rng), 0.1 * n(rng), 1.0 + 0.2 * n(rng)},
-                                 {0.02 * n(rng), 0.05 * n(rng), 0.02 * n(rng)});
-    s.T_w_c1 = s.T_w_c2 * poseAt({0.3 * n(rng), 0.1 * n(rng), 1.0 + 0.2 * n(rng)},
-                                 {0.02 * n(rng), 0.05 * n(rng), 0.02 * n(rng)});
+    s.T_w_c2 = s.T_w_c3 *
+               poseAt({0.3 * n(rng), 0.1 * n(rng), 1.0 + 0.2 * n(rng)}, {0.02 * n(rng), 0.05 * n(rng), 0.02 * n(rng)});
+    s.T_w_c1 = s.T_w_c2 *
+               poseAt({0.3 * n(rng), 0.1 * n(rng), 1.0 + 0.2 * n(rng)}, {0.02 * n(rng), 0.05 * n(rng), 0.02 * n(rng)});
     int used = 0;
     const double err = maxTransferError(s, rng, 200, &used);
     EXPECT_GT(used, 50);
@@ -142,15 +142,13 @@ TEST(Trifocal, DegenerateGeometryGivesStatus) {
   const Eigen::Vector2d epipole = *cam.project(-c2.R_ck_c3.transpose() * c2.t_ck_c3);
   EXPECT_EQ(perpendicularLine(cam, c2, epipole, x, &l2), GeometryStatus::kPointAtEpipole);
   // Non-finite input.
-  EXPECT_EQ(perpendicularLine(cam, c2, Eigen::Vector2d(std::nan(""), 1.0), x, &l2),
-            GeometryStatus::kNotFinite);
+  EXPECT_EQ(perpendicularLine(cam, c2, Eigen::Vector2d(std::nan(""), 1.0), x, &l2), GeometryStatus::kNotFinite);
   // Transfer where camera 1 coincides with camera 3 and the line meets the ray
   // only at the centre: x1 = 0 -> degenerate, never NaN.
   RelativeCamera c1;  // identity: same centre as view 3
   Eigen::Vector3d x1n(7, 7, 7);
   const Eigen::Vector3d x3n = cam.normalize(x);
   const Eigen::Vector3d l_through_epipole = c2.t_ck_c3.cross(c2.R_ck_c3 * x3n);  // contains a4 and A x3
-  EXPECT_EQ(transferClosedForm(c2, c1, x3n, l_through_epipole, &x1n),
-            GeometryStatus::kDegenerateTransfer);
+  EXPECT_EQ(transferClosedForm(c2, c1, x3n, l_through_epipole, &x1n), GeometryStatus::kDegenerateTransfer);
   EXPECT_TRUE(x1n.allFinite());
 }

@@ -39,12 +39,10 @@ Errors propagateAnalytic(const AnalyticTurn& traj, double rate_hz, double durati
   std::vector<ImuSample> samples;
   for (int i = 1; i <= n; ++i) samples.push_back(traj.imu(i / rate_hz));
   const Eigen::Vector3d g_w(0, 0, -traj.g);
-  const KinematicState end = propagate(traj.state(0.0), Eigen::Vector3d::Zero(),
-                                       Eigen::Vector3d::Zero(), traj.imu(0.0), samples, 0,
-                                       secondsToNs(duration_s), g_w, hold);
+  const KinematicState end = propagate(traj.state(0.0), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), traj.imu(0.0),
+                                       samples, 0, secondsToNs(duration_s), g_w, hold);
   const KinematicState truth = traj.state(duration_s);
-  return {(end.p_w - truth.p_w).norm(), (end.v_w - truth.v_w).norm(),
-          end.q_w_i.angularDistance(truth.q_w_i)};
+  return {(end.p_w - truth.p_w).norm(), (end.v_w - truth.v_w).norm(), end.q_w_i.angularDistance(truth.q_w_i)};
 }
 
 }  // namespace
@@ -90,8 +88,8 @@ TEST(Propagation, ConstantInputsAtRestAndStraight) {
   KinematicState s;
   s.p_w = {1, 2, 3};
   const ImuSample rest{0, {0, 0, 9.81}, {0, 0, 0}};
-  const KinematicState r = propagate(s, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), rest, {}, 0,
-                                     secondsToNs(5.0), {0, 0, -9.81});
+  const KinematicState r =
+      propagate(s, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), rest, {}, 0, secondsToNs(5.0), {0, 0, -9.81});
   EXPECT_LT((r.p_w - s.p_w).norm(), 1e-12);
   EXPECT_LT(r.v_w.norm(), 1e-12);
   // Biases are subtracted: a reading of g + ba with bias ba also stays still.
@@ -172,9 +170,7 @@ TEST(Propagation, ProcessNoiseMatchesMonteCarlo) {
     d << k.p_w - mean.p_w, k.v_w - mean.v_w, geometry::boxminus(k.q_w_i, mean.q_w_i);
     C += d * d.transpose() / runs;
   }
-  for (int i = 0; i < 9; ++i) {
-    EXPECT_NEAR(C(i, i) / Q(i, i), 1.0, 0.12) << "diagonal " << i;
-  }
+  for (int i = 0; i < 9; ++i) { EXPECT_NEAR(C(i, i) / Q(i, i), 1.0, 0.12) << "diagonal " << i; }
   // The attitude-velocity coupling through gravity (a roll error tilts g into
   // lateral velocity, a pitch error into forward velocity) has the right sign
   // and size.

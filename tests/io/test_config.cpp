@@ -26,9 +26,7 @@ using fcvio::config::parseConfig;
 std::string errorOf(const std::string& text) {
   try {
     parseConfig(text, "cfg.yaml");
-  } catch (const fcvio::Error& e) {
-    return e.what();
-  }
+  } catch (const fcvio::Error& e) { return e.what(); }
   return "<no error>";
 }
 
@@ -140,17 +138,15 @@ TEST(Config, ErrorsNameTheFullKeyAndItsRange) {
 }
 
 TEST(Config, NonRigidTransformAndBadProjectionAreRejected) {
-  const std::string scaled =
-      "camera:\n  T_cam_imu: [2, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]\n";
+  const std::string scaled = "camera:\n  T_cam_imu: [2, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]\n";
   const std::string e = errorOf(scaled);
   EXPECT_EQ(e.rfind("cfg.yaml:2: key 'camera.T_cam_imu': rotation part must be orthonormal", 0), 0u) << e;
   EXPECT_EQ(errorOf("camera: {T_cam_imu: [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 1, 1]}"),
             "cfg.yaml:1: key 'camera.T_cam_imu': last row must be [0, 0, 0, 1]");
-  const std::string mirror =
-      errorOf("camera: {T_cam_imu: [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, -1, 0,  0, 0, 0, 1]}");
+  const std::string mirror = errorOf("camera: {T_cam_imu: [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, -1, 0,  0, 0, 0, 1]}");
   EXPECT_NE(mirror.find("det = -1"), std::string::npos) << mirror;
-  EXPECT_EQ(errorOf("camera: {projection: [0, 0, 600, 0,  0, 700, 170, 0,  0, 0, 1, 0]}").rfind(
-                "cfg.yaml:1: key 'camera.projection': expected a rectified projection", 0),
+  EXPECT_EQ(errorOf("camera: {projection: [0, 0, 600, 0,  0, 700, 170, 0,  0, 0, 1, 0]}")
+                .rfind("cfg.yaml:1: key 'camera.projection': expected a rectified projection", 0),
             0u);
 }
 
@@ -159,9 +155,7 @@ TEST(Config, MissingFileNamesPath) {
   try {
     loadConfig(path);
     FAIL() << "no error";
-  } catch (const fcvio::Error& e) {
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-  }
+  } catch (const fcvio::Error& e) { EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what(); }
   try {
     loadConfig(std::filesystem::temp_directory_path().string());
     FAIL() << "no error for a directory";
@@ -237,13 +231,13 @@ TEST(Config, KittiTCamImuIsRigidAndLooksForward) {
 TEST(Config, KittiTCamImuMatchesTheComposition) {
   Eigen::Matrix4d Rr = Eigen::Matrix4d::Identity(), Tvc = Eigen::Matrix4d::Identity(),
                   Tiv = Eigen::Matrix4d::Identity();
-  Rr.topLeftCorner<3, 3>() << 9.999239e-01, 9.837760e-03, -7.445048e-03, -9.869795e-03, 9.999421e-01,
-      -4.278459e-03, 7.402527e-03, 4.351614e-03, 9.999631e-01;
-  Tvc.topLeftCorner<3, 3>() << 7.533745e-03, -9.999714e-01, -6.166020e-04, 1.480249e-02, 7.280733e-04,
-      -9.998902e-01, 9.998621e-01, 7.523790e-03, 1.480755e-02;
+  Rr.topLeftCorner<3, 3>() << 9.999239e-01, 9.837760e-03, -7.445048e-03, -9.869795e-03, 9.999421e-01, -4.278459e-03,
+      7.402527e-03, 4.351614e-03, 9.999631e-01;
+  Tvc.topLeftCorner<3, 3>() << 7.533745e-03, -9.999714e-01, -6.166020e-04, 1.480249e-02, 7.280733e-04, -9.998902e-01,
+      9.998621e-01, 7.523790e-03, 1.480755e-02;
   Tvc.topRightCorner<3, 1>() << -4.069766e-03, -7.631618e-02, -2.717806e-01;
-  Tiv.topLeftCorner<3, 3>() << 9.999976e-01, 7.553071e-04, -2.035826e-03, -7.854027e-04, 9.998898e-01,
-      -1.482298e-02, 2.024406e-03, 1.482454e-02, 9.998881e-01;
+  Tiv.topLeftCorner<3, 3>() << 9.999976e-01, 7.553071e-04, -2.035826e-03, -7.854027e-04, 9.998898e-01, -1.482298e-02,
+      2.024406e-03, 1.482454e-02, 9.998881e-01;
   Tiv.topRightCorner<3, 1>() << -8.086759e-01, 3.195559e-01, -7.997231e-01;
   const Eigen::Matrix4d composed = Rr * Tvc * Tiv;
   const Eigen::Matrix4d T = fcvio::config::kittiTCamImu();
@@ -289,13 +283,45 @@ std::size_t leafCount(T value) {
 // A field added to a filter struct must get a describe() line in
 // config/describe_filter.hpp; these mirrors catch most additions.
 TEST(Config, FilterStructsAreFullyDescribed) {
-  struct Imu { double a, b, c, d, e; bool f; };
-  struct Ukf { double a, b, c; };
-  struct Meas { double a; int b; double c, d; std::string f; int g; bool h; double i; bool j; };
-  struct Ransac { bool a; int b, c; double d; std::uint64_t e; int f; };
-  struct Stand { bool a; double b, c, c2; int d; double e, f, r, g; int u, u2; double s; };
-  struct Prior { double a, b, c, d, e; };
-  struct Conf { std::string a; double b, c, d, e; };
+  struct Imu {
+    double a, b, c, d, e;
+    bool f;
+  };
+  struct Ukf {
+    double a, b, c;
+  };
+  struct Meas {
+    double a;
+    int b;
+    double c, d;
+    std::string f;
+    int g;
+    bool h;
+    double i;
+    bool j;
+  };
+  struct Ransac {
+    bool a;
+    int b, c;
+    double d;
+    std::uint64_t e;
+    int f;
+  };
+  struct Stand {
+    bool a;
+    double b, c, c2;
+    int d;
+    double e, f, r, g;
+    int u, u2;
+    double s;
+  };
+  struct Prior {
+    double a, b, c, d, e;
+  };
+  struct Conf {
+    std::string a;
+    double b, c, d, e;
+  };
   const char* msg = "a field was added: describe it in src/fcvio/config/describe_filter.hpp";
   EXPECT_EQ(sizeof(fcvio::imu::ImuNoiseParams), sizeof(Imu)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::UkfParams), sizeof(Ukf)) << msg;
@@ -309,10 +335,29 @@ TEST(Config, FilterStructsAreFullyDescribed) {
 
 // The same for the front-end structs and config/describe_frontend.hpp.
 TEST(Config, FrontendStructsAreFullyDescribed) {
-  struct Bucketing { int a, b, c, d; };
-  struct Sift { int a, b; double c, d, e; bool f; double g, h; int i; };
-  struct Klt { int a; double b, c; int d, e; double f, g; };
-  struct Frontend { std::string a; Bucketing b; Sift c; Klt d; double e; };
+  struct Bucketing {
+    int a, b, c, d;
+  };
+  struct Sift {
+    int a, b;
+    double c, d, e;
+    bool f;
+    double g, h;
+    int i;
+  };
+  struct Klt {
+    int a;
+    double b, c;
+    int d, e;
+    double f, g;
+  };
+  struct Frontend {
+    std::string a;
+    Bucketing b;
+    Sift c;
+    Klt d;
+    double e;
+  };
   const char* msg = "a field was added: describe it in src/fcvio/config/describe_frontend.hpp";
   EXPECT_EQ(sizeof(fcvio::frontend::BucketingParams), sizeof(Bucketing)) << msg;
   EXPECT_EQ(sizeof(fcvio::frontend::SiftParams), sizeof(Sift)) << msg;

@@ -2,12 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <random>
 #include <sstream>
-#include <functional>
-#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -51,16 +51,13 @@ std::vector<Pose> randomPoses(int n, unsigned seed) {
 
 /// |a - b| within half a unit of the 10th significant digit of a.
 void expectPrinted(double printed, double original) {
-  EXPECT_LE(std::abs(printed - original), 5.000001e-10 * std::abs(original) + 1e-300)
-      << printed << " vs " << original;
+  EXPECT_LE(std::abs(printed - original), 5.000001e-10 * std::abs(original) + 1e-300) << printed << " vs " << original;
 }
 
 std::string errorOf(const std::function<void()>& f) {
   try {
     f();
-  } catch (const fcvio::Error& e) {
-    return e.what();
-  }
+  } catch (const fcvio::Error& e) { return e.what(); }
   return "<no error>";
 }
 
@@ -233,10 +230,8 @@ TEST_F(TrajectoryIo, WritersRejectWhatReadersWouldReject) {
   Pose bad;
   bad.p.x() = std::numeric_limits<double>::quiet_NaN();
   const std::string file = path("w.txt");
-  EXPECT_NE(errorOf([&] { writeKittiPoses(file, {Pose{}, bad}); }).find("pose 1 is not finite"),
-            std::string::npos);
-  EXPECT_NE(errorOf([&] { writeTumPoses(file, {{5, Pose{}}, {5, Pose{}}}); }).find("is not after"),
-            std::string::npos);
+  EXPECT_NE(errorOf([&] { writeKittiPoses(file, {Pose{}, bad}); }).find("pose 1 is not finite"), std::string::npos);
+  EXPECT_NE(errorOf([&] { writeTumPoses(file, {{5, Pose{}}, {5, Pose{}}}); }).find("is not after"), std::string::npos);
   EXPECT_FALSE(fs::exists(file));
   EXPECT_FALSE(fs::exists(file + ".tmp"));
 }
@@ -250,8 +245,7 @@ TEST_F(TrajectoryIo, MissingDirectoryAndMissingFileNameThePath) {
   const std::string missing_file = path("absent.txt");
   EXPECT_NE(errorOf([&] { readTumPoses(missing_file); }).find(missing_file), std::string::npos);
   EXPECT_NE(errorOf([&] { readKittiPoses(missing_file); }).find(missing_file), std::string::npos);
-  EXPECT_NE(errorOf([&] { writeTextAtomic(dir_.string(), "x"); }).find("is a directory"),
-            std::string::npos);
+  EXPECT_NE(errorOf([&] { writeTextAtomic(dir_.string(), "x"); }).find("is a directory"), std::string::npos);
 }
 
 TEST_F(TrajectoryIo, AtomicWriteReplacesAndLeavesNoTemporary) {

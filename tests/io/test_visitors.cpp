@@ -46,8 +46,8 @@ struct Outer {
 template <class V>
 void describe(V& v, Outer& p) {
   v.field("x", p.x, 0.0, 1.0, "a fraction\nsecond doc line");
-  v.field("unbounded", p.unbounded, -std::numeric_limits<double>::infinity(),
-          std::numeric_limits<double>::infinity(), "no range");
+  v.field("unbounded", p.unbounded, -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+          "no range");
   v.field("t_ns", p.t_ns, std::int64_t{0}, std::int64_t{1000000000000}, "a time, ns");
   v.field("seed", p.seed, "a seed");
   v.field("name", p.name, "a free string");
@@ -70,9 +70,7 @@ demo::Outer parse(const std::string& text) {
 std::string errorOf(const std::string& text) {
   try {
     parse(text);
-  } catch (const fcvio::Error& e) {
-    return e.what();
-  }
+  } catch (const fcvio::Error& e) { return e.what(); }
   return "<no error>";
 }
 
@@ -137,35 +135,30 @@ TEST(Visitors, WriterDocumentsEveryKey) {
        {"# a fraction\n# second doc line; range [0, 1]\nx: 0.5\n", "# no range\nunbounded: 0\n",
         "# a time, ns; integer [0, 1000000000000]\nt_ns: 5\n", "# a seed; integer >= 0\nseed: 7\n",
         "name: plain_name\n", "# nested section\ninner:\n  # a count; integer [1, 10]\n  count: 3\n",
-        "  # a flag; true or false\n  flag: true\n", "  M: [1, 2, 3,\n      4, 5, 6]\n",
-        "items: []\n"}) {
+        "  # a flag; true or false\n  flag: true\n", "  M: [1, 2, 3,\n      4, 5, 6]\n", "items: []\n"}) {
     EXPECT_NE(text.find(expected), std::string::npos) << "missing:\n" << expected << "\nin:\n" << text;
   }
 }
 
 TEST(Visitors, WriterListElementsStartWithDash) {
   const std::string text = writeYaml(demo::Outer{});
-  EXPECT_NE(text.find("items:\n  - # item kind; one of: a, b\n    kind: a\n"), std::string::npos)
-      << text;
+  EXPECT_NE(text.find("items:\n  - # item kind; one of: a, b\n    kind: a\n"), std::string::npos) << text;
   EXPECT_NE(text.find("  - # item kind; one of: a, b\n    kind: b\n"), std::string::npos) << text;
 }
 
 TEST(Visitors, UnknownKeysNameTheFullPathAndLine) {
   EXPECT_EQ(errorOf("x: 0.5\ny: 1\n"), "test.yaml:2: unknown key 'y'");
   EXPECT_EQ(errorOf("inner:\n  count: 2\n  cuont: 3\n"), "test.yaml:3: unknown key 'inner.cuont'");
-  EXPECT_EQ(errorOf("items:\n  - kind: a\n  - kind: b\n    wieght: 2\n"),
-            "test.yaml:4: unknown key 'items[1].wieght'");
+  EXPECT_EQ(errorOf("items:\n  - kind: a\n  - kind: b\n    wieght: 2\n"), "test.yaml:4: unknown key 'items[1].wieght'");
 }
 
 TEST(Visitors, WrongTypesNameTheKey) {
   EXPECT_EQ(errorOf("x: abc"), "test.yaml:1: key 'x': expected a number, got 'abc'");
   EXPECT_EQ(errorOf("x: [1]"), "test.yaml:1: key 'x': expected a number, got a list");
   EXPECT_EQ(errorOf("x:"), "test.yaml:1: key 'x': expected a number, got nothing");
-  EXPECT_EQ(errorOf("inner: {count: 2.5}"),
-            "test.yaml:1: key 'inner.count': expected an integer, got '2.5'");
+  EXPECT_EQ(errorOf("inner: {count: 2.5}"), "test.yaml:1: key 'inner.count': expected an integer, got '2.5'");
   EXPECT_EQ(errorOf("seed: -1"), "test.yaml:1: key 'seed': expected a non-negative integer, got '-1'");
-  EXPECT_EQ(errorOf("inner: {flag: maybe}"),
-            "test.yaml:1: key 'inner.flag': expected true or false, got 'maybe'");
+  EXPECT_EQ(errorOf("inner: {flag: maybe}"), "test.yaml:1: key 'inner.flag': expected true or false, got 'maybe'");
   EXPECT_EQ(errorOf("name: [a]"), "test.yaml:1: key 'name': expected a string, got a list");
   EXPECT_EQ(errorOf("inner: 3"), "test.yaml:1: key 'inner': expected a map of keys, got '3'");
   EXPECT_EQ(errorOf("items: {kind: a}"), "test.yaml:1: key 'items': expected a list (- item per element)");
@@ -180,10 +173,8 @@ TEST(Visitors, RangesAndNonFiniteValuesAreRejected) {
   EXPECT_EQ(errorOf("x: .nan"), "test.yaml:1: key 'x': must be finite, got '.nan'");
   EXPECT_EQ(errorOf("unbounded: .inf"), "test.yaml:1: key 'unbounded': must be finite, got '.inf'");
   EXPECT_EQ(errorOf("inner: {count: 0}"), "test.yaml:1: key 'inner.count': value 0 outside [1, 10]");
-  EXPECT_EQ(errorOf("t_ns: 1000000000001"),
-            "test.yaml:1: key 't_ns': value 1000000000001 outside [0, 1000000000000]");
-  EXPECT_EQ(errorOf("items: [{weight: 11}]"),
-            "test.yaml:1: key 'items[0].weight': value 11 outside [0, 10]");
+  EXPECT_EQ(errorOf("t_ns: 1000000000001"), "test.yaml:1: key 't_ns': value 1000000000001 outside [0, 1000000000000]");
+  EXPECT_EQ(errorOf("items: [{weight: 11}]"), "test.yaml:1: key 'items[0].weight': value 11 outside [0, 10]");
 }
 
 TEST(Visitors, MatricesNeedTheExactCount) {
@@ -191,12 +182,10 @@ TEST(Visitors, MatricesNeedTheExactCount) {
             "test.yaml:2: key 'inner.M': expected 6 numbers (row-major), got 5");
   EXPECT_EQ(errorOf("inner: {M: [[1, 2, 3], [4, 5, 6]]}"),
             "test.yaml:1: key 'inner.M': expected 6 numbers (row-major), got 2");
-  EXPECT_EQ(errorOf("inner: {M: [1, 2, 3, 4, 5, .inf]}"),
-            "test.yaml:1: key 'inner.M': element 5 must be finite");
+  EXPECT_EQ(errorOf("inner: {M: [1, 2, 3, 4, 5, .inf]}"), "test.yaml:1: key 'inner.M': element 5 must be finite");
   EXPECT_EQ(errorOf("inner: {M: [1, 2, 3, 4, 5, x]}"),
             "test.yaml:1: key 'inner.M': element 5 is not a number, got 'x'");
-  EXPECT_EQ(errorOf("items: [{offset: 1}]"),
-            "test.yaml:1: key 'items[0].offset': expected a list of numbers, got '1'");
+  EXPECT_EQ(errorOf("items: [{offset: 1}]"), "test.yaml:1: key 'items[0].offset': expected a list of numbers, got '1'");
 }
 
 TEST(Visitors, DuplicateKeysAndSyntaxErrorsAreRejected) {

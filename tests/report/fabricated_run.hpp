@@ -44,15 +44,14 @@ inline void writeFabricatedRun(const std::filesystem::path& dir, const Fabricate
     const double gyro_dps = 2 + 8 * std::sin(0.2 * t) * std::sin(0.2 * t);
     const double tau = 10 / (10 + gyro_dps * M_PI / 180);
     const int n = k == 0 ? 0 : 30 + k % 7;
-    frames << 100 + t << ',' << (k == 0 ? "initialized" : "vision") << ',' << n << ',' << n - 3 << ','
-           << n - 4 << ',' << n - 6 - k % 3 << ',' << 2 + k % 3 << ",3.5,10.1,10," << 0.1 * std::sin(t)
-           << ',' << 0.05 * t << ",5.5,," << tau << ',' << 9.81 + 0.3 * std::sin(t) << ',' << gyro_dps
-           << ",0.3,0.1,10\n";
+    frames << 100 + t << ',' << (k == 0 ? "initialized" : "vision") << ',' << n << ',' << n - 3 << ',' << n - 4 << ','
+           << n - 6 - k % 3 << ',' << 2 + k % 3 << ",3.5,10.1,10," << 0.1 * std::sin(t) << ',' << 0.05 * t << ",5.5,,"
+           << tau << ',' << 9.81 + 0.3 * std::sin(t) << ',' << gyro_dps << ",0.3,0.1,10\n";
     for (int i = 0; i < n; ++i) {
       const double u = 20 + (i * 397 + k * 13) % 1200, v = 20 + (i * 211 + k * 7) % 330;
       const char* status = i % 9 == 0 ? "rejected" : i % 11 == 0 ? "unused" : "inlier";
-      features << k << ',' << 100 + t << ',' << i << ',' << u << ',' << v << ','
-               << 1.2 * std::abs(u - 610) / 620 << ",2," << status << '\n';
+      features << k << ',' << 100 + t << ',' << i << ',' << u << ',' << v << ',' << 1.2 * std::abs(u - 610) / 620
+               << ",2," << status << '\n';
     }
   }
   io::writeKittiPoses((dir / "groundtruth_kitti.txt").string(), gt);
@@ -79,8 +78,8 @@ inline void writeFabricatedBench(const std::filesystem::path& dir, int drives, i
     for (const std::string method : {"baseline", "fcvio"}) {
       for (int r = 0; r < runs; ++r) {
         const double t = (method == "fcvio" ? 5.0 : 7.0) + 0.5 * (d % 3) + 0.3 * r;
-        csv << drive << ',' << method << ',' << r << ",ok,,400,350,300," << t << ",0.0045,0,0,0,300,"
-            << t << ",0.0045,2,1.9,1.01,3,4,0.5,0.1,0.05,0.2,0.5,6,40,30,390,5,3,2,1.5\n";
+        csv << drive << ',' << method << ',' << r << ",ok,,400,350,300," << t << ",0.0045,0,0,0,300," << t
+            << ",0.0045,2,1.9,1.01,3,4,0.5,0.1,0.05,0.2,0.5,6,40,30,390,5,3,2,1.5\n";
       }
     }
   }

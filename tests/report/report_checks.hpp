@@ -18,8 +18,8 @@ inline ::testing::AssertionResult pngLooksDrawn(const std::filesystem::path& p, 
   const cv::Mat img = cv::imread(p.string(), cv::IMREAD_COLOR);
   if (img.empty()) return ::testing::AssertionFailure() << p << " does not decode";
   if (img.cols != width || img.rows != height) {
-    return ::testing::AssertionFailure() << p << " is " << img.cols << "x" << img.rows << ", expected "
-                                         << width << "x" << height;
+    return ::testing::AssertionFailure() << p << " is " << img.cols << "x" << img.rows << ", expected " << width << "x"
+                                         << height;
   }
   std::set<int> colours;
   for (int y = 0; y < img.rows; y += 3) {
@@ -28,7 +28,8 @@ inline ::testing::AssertionResult pngLooksDrawn(const std::filesystem::path& p, 
       colours.insert((c[0] << 16) | (c[1] << 8) | c[2]);
     }
   }
-  if (colours.size() < 8) return ::testing::AssertionFailure() << p << " is nearly blank (" << colours.size() << " colours)";
+  if (colours.size() < 8)
+    return ::testing::AssertionFailure() << p << " is nearly blank (" << colours.size() << " colours)";
   return ::testing::AssertionSuccess();
 }
 
@@ -62,8 +63,8 @@ inline ::testing::AssertionResult htmlWellFormed(const std::string& html, const 
     if (!closing) {
       open.push_back(name);
     } else if (open.empty() || open.back() != name) {
-      return ::testing::AssertionFailure() << "</" << name << "> at " << p << " closes "
-                                           << (open.empty() ? "nothing" : "<" + open.back() + ">");
+      return ::testing::AssertionFailure()
+             << "</" << name << "> at " << p << " closes " << (open.empty() ? "nothing" : "<" + open.back() + ">");
     } else {
       open.pop_back();
     }

@@ -41,9 +41,7 @@ template <class F>
 std::string errorOf(F&& f) {
   try {
     f();
-  } catch (const fcvio::Error& e) {
-    return e.what();
-  }
+  } catch (const fcvio::Error& e) { return e.what(); }
   return "";
 }
 

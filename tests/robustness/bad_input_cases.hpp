@@ -12,12 +12,12 @@ namespace fcvio::test {
 
 struct BadInputCase {
   std::string name;
-  std::string skeleton;                ///< "kitti", "euroc" or "none"
-  std::vector<std::string> edits;      ///< "DEST=SRC" or "-DEST"; empty for "none"
-  std::string args;                    ///< with the {placeholders} unexpanded
+  std::string skeleton;            ///< "kitti", "euroc" or "none"
+  std::vector<std::string> edits;  ///< "DEST=SRC" or "-DEST"; empty for "none"
+  std::string args;                ///< with the {placeholders} unexpanded
   int exit_code = 1;
-  std::vector<std::string> expected;   ///< substrings of the error line
-  int line = 0;                        ///< line of the case in cases.txt
+  std::vector<std::string> expected;  ///< substrings of the error line
+  int line = 0;                       ///< line of the case in cases.txt
 };
 
 /// gtest's printout of a case (instead of its bytes).
@@ -30,7 +30,7 @@ std::vector<BadInputCase> readBadInputCases(const std::filesystem::path& table);
 void prepareCase(const BadInputCase& c, const std::filesystem::path& corpus, const std::filesystem::path& root);
 
 /// The case's arguments with {kitti}, {euroc}, {root}, {bad} and {out} expanded.
-std::string expandArgs(const BadInputCase& c, const std::filesystem::path& corpus,
-                       const std::filesystem::path& root, const std::filesystem::path& out);
+std::string expandArgs(const BadInputCase& c, const std::filesystem::path& corpus, const std::filesystem::path& root,
+                       const std::filesystem::path& out);
 
 }  // namespace fcvio::test

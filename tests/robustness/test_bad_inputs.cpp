@@ -33,7 +33,7 @@ std::string readAll(const fs::path& p) {
 }
 
 struct Outcome {
-  int exit_code = -1;   ///< -1 when killed by a signal
+  int exit_code = -1;  ///< -1 when killed by a signal
   int signal = 0;
   std::string err;
 };
@@ -43,8 +43,8 @@ Outcome runFcvio(const std::string& args, const fs::path& dir) {
   const fs::path err = dir / "stderr.txt";
   // FCVIO_APP overrides the binary (e.g. to see which cases an older build gets wrong).
   const char* app = std::getenv("FCVIO_APP") != nullptr ? std::getenv("FCVIO_APP") : FCVIO_APP_PATH;
-  const std::string cmd = "timeout -k 5 " + std::to_string(kTimeoutS) + " '" + app + "' " + args +
-                          " >'" + (dir / "stdout.txt").string() + "' 2>'" + err.string() + "'";
+  const std::string cmd = "timeout -k 5 " + std::to_string(kTimeoutS) + " '" + app + "' " + args + " >'" +
+                          (dir / "stdout.txt").string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   Outcome o;
   if (WIFSIGNALED(status)) {
@@ -100,8 +100,7 @@ TEST_P(BadInput, FailsWithOneMessageNamingFileAndLineOrKey) {
 
 std::string caseName(const ::testing::TestParamInfo<BadInputCase>& info) { return info.param.name; }
 
-INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(readBadInputCases(kCorpus / "cases.txt")),
-                         caseName);
+INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(readBadInputCases(kCorpus / "cases.txt")), caseName);
 
 TEST(BadInputCorpus, HoldsAtLeastThirtyBadInputs) {
   int bad = 0;

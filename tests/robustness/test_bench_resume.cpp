@@ -47,7 +47,8 @@ BenchArgs simBench(const test::TempDir& tmp, const std::string& out, int runs) {
 }
 
 void expectSameTables(const fs::path& a, const fs::path& b) {
-  EXPECT_EQ(test::withoutSeconds(test::readFile(a / "results.csv")), test::withoutSeconds(test::readFile(b / "results.csv")));
+  EXPECT_EQ(test::withoutSeconds(test::readFile(a / "results.csv")),
+            test::withoutSeconds(test::readFile(b / "results.csv")));
   EXPECT_EQ(test::readFile(a / "table.md"), test::readFile(b / "table.md"));
 }
 
@@ -140,16 +141,17 @@ TEST(BenchResume, KilledBenchLeavesNoTablesAndResumes) {
   // The CLI, killed (SIGKILL) once its first row is persisted.
   const std::string out = tmp.str("killed");
   const std::string bench = std::string("'") + FCVIO_APP_PATH + "' bench --dataset sim --config '" +
-                            tmp.str("short.yaml") + "' --runs 4 --methods fcvio,baseline --jobs 1 -q --out '" +
-                            out + "'";
+                            tmp.str("short.yaml") + "' --runs 4 --methods fcvio,baseline --jobs 1 -q --out '" + out +
+                            "'";
   std::ofstream(tmp.str("kill.sh")) << bench << " >/dev/null 2>&1 &\npid=$!\n"
-                                    << "for i in $(seq 600); do ls '" << out << "'/runs/*.json >/dev/null 2>&1 && break; "
+                                    << "for i in $(seq 600); do ls '" << out
+                                    << "'/runs/*.json >/dev/null 2>&1 && break; "
                                     << "sleep 0.05; done\nkill -9 $pid\nwait $pid\nexit 0\n";
   ASSERT_EQ(std::system(("sh '" + tmp.str("kill.sh") + "'").c_str()), 0);
   EXPECT_FALSE(fs::exists(fs::path(out) / "results.csv"));  // nothing looks finished
   EXPECT_FALSE(fs::exists(fs::path(out) / "table.md"));
-  const int before = static_cast<int>(std::distance(fs::directory_iterator(fs::path(out) / "runs"),
-                                                    fs::directory_iterator()));
+  const int before =
+      static_cast<int>(std::distance(fs::directory_iterator(fs::path(out) / "runs"), fs::directory_iterator()));
   EXPECT_GE(before, 1);
   const std::string resumed_out = tmp.str("resume_stdout.txt");
   ASSERT_EQ(std::system((bench + " --resume >'" + resumed_out + "' 2>&1").c_str()), 0);

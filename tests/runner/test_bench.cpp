@@ -36,8 +36,7 @@ BenchArgs shortBench(int jobs, const std::string& out) {
 TEST(Bench, DriveLists) {
   EXPECT_EQ(paperDrives().size(), 16u);
   EXPECT_EQ(resolveDrives("", "paper"), paperDrives());
-  EXPECT_EQ(resolveDrives("", "a_drive_1_sync, b_drive_2"),
-            (std::vector<std::string>{"a_drive_1", "b_drive_2"}));
+  EXPECT_EQ(resolveDrives("", "a_drive_1_sync, b_drive_2"), (std::vector<std::string>{"a_drive_1", "b_drive_2"}));
   EXPECT_THROW(resolveDrives("", ","), Error);
   EXPECT_THROW(resolveDrives("/nonexistent/kitti", "all"), Error);
   if (!haveDrives()) GTEST_SKIP() << "no KITTI raw data under " << kRaw.string();
@@ -51,9 +50,7 @@ void expectBenchError(const BenchArgs& a, const std::string& message) {
   try {
     benchCommand(a);
     FAIL() << "no error; expected one with: " << message;
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
-  }
+  } catch (const Error& e) { EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what(); }
 }
 
 TEST(Bench, UnknownMethodAndImagesAreClearErrors) {

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "test_support.hpp"
 #include "fcvio/config/config.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -27,8 +27,7 @@ TEST(Cli, UnknownConfigKeyExitsOneNamingTheKey) {
   const fcvio::test::TempDir tmp;
   const std::string cfg = tmp.str("bad.yaml");
   std::ofstream(cfg) << "filter:\n  ransac:\n    bogus_threshold: 3\n";
-  const Outcome o = runApp(tmp, "run --dataset sim --config '" + cfg + "' --out '" +
-                                    tmp.str("out") + "' --quiet");
+  const Outcome o = runApp(tmp, "run --dataset sim --config '" + cfg + "' --out '" + tmp.str("out") + "' --quiet");
   EXPECT_EQ(o.exit_code, 1);
   EXPECT_EQ(o.err.rfind("fcvio: error: ", 0), 0u) << o.err;
   EXPECT_NE(o.err.find("bogus_threshold"), std::string::npos) << o.err;
@@ -39,8 +38,8 @@ TEST(Cli, SimulatedRunTakesAMethodAndRejectsUnknownOnes) {
   const fcvio::test::TempDir tmp;
   const std::string cfg = tmp.str("short.yaml");
   std::ofstream(cfg) << "sim:\n  trajectory:\n    segments:\n      - {kind: straight, duration_s: 4}\n";
-  Outcome o = runApp(tmp, "run --dataset sim --config '" + cfg + "' --method bogus --out '" + tmp.str("b") +
-                              "' --quiet --no-report");
+  Outcome o = runApp(
+      tmp, "run --dataset sim --config '" + cfg + "' --method bogus --out '" + tmp.str("b") + "' --quiet --no-report");
   EXPECT_EQ(o.exit_code, 1);
   EXPECT_NE(o.err.find("unknown method 'bogus'"), std::string::npos) << o.err;
   EXPECT_EQ(lineCount(o.err), 1) << o.err;
@@ -55,8 +54,8 @@ TEST(Cli, SimulatedRunTakesAMethodAndRejectsUnknownOnes) {
 
 TEST(Cli, MissingConfigFileExitsOne) {
   const fcvio::test::TempDir tmp;
-  const Outcome o = runApp(tmp, "run --dataset sim --config '" + tmp.str("nope.yaml") +
-                                    "' --out '" + tmp.str("out") + "'");
+  const Outcome o =
+      runApp(tmp, "run --dataset sim --config '" + tmp.str("nope.yaml") + "' --out '" + tmp.str("out") + "'");
   EXPECT_EQ(o.exit_code, 1);
   EXPECT_NE(o.err.find("nope.yaml"), std::string::npos) << o.err;
 }
@@ -71,8 +70,8 @@ TEST(Cli, UnsupportedDatasetIsAUsageError) {
 
 TEST(Cli, BadArgumentsAreUsageErrors) {
   const fcvio::test::TempDir tmp;
-  for (const char* args : {"", "frobnicate", "demo --bogus", "demo --seed abc", "demo --seed -3", "run --out x",
-                           "config"}) {
+  for (const char* args :
+       {"", "frobnicate", "demo --bogus", "demo --seed abc", "demo --seed -3", "run --out x", "config"}) {
     const Outcome o = runApp(tmp, args);
     EXPECT_EQ(o.exit_code, 2) << args;
     EXPECT_EQ(o.err.rfind("fcvio: error: ", 0), 0u) << args << ": " << o.err;
@@ -89,8 +88,7 @@ TEST(Cli, HelpDocumentsTheSubcommands) {
   }
   const Outcome all = runApp(tmp, "--help-all");
   EXPECT_EQ(all.exit_code, 0);
-  for (const char* word : {"--seed", "--out", "--dataset", "--config", "--print-defaults",
-                           "--quiet"}) {
+  for (const char* word : {"--seed", "--out", "--dataset", "--config", "--print-defaults", "--quiet"}) {
     EXPECT_NE(all.out.find(word), std::string::npos) << word;
   }
 }
@@ -108,21 +106,18 @@ TEST(Cli, RunsAShortConfigAndWritesTheFiles) {
   const std::string cfg = tmp.str("short.yaml");
   std::ofstream(cfg) << "sim:\n  trajectory:\n    segments:\n      - kind: straight\n"
                         "        duration_s: 3\n";
-  const Outcome o = runApp(tmp, "run --dataset sim --config '" + cfg + "' --seed 3 --out '" +
-                                    tmp.str("out") + "'");
+  const Outcome o = runApp(tmp, "run --dataset sim --config '" + cfg + "' --seed 3 --out '" + tmp.str("out") + "'");
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_NE(o.out.find("ATE RMSE"), std::string::npos) << o.out;
   EXPECT_NE(o.out.find("IMU-only drift"), std::string::npos) << o.out;
   EXPECT_TRUE(std::filesystem::is_regular_file(tmp.path() / "out" / "metrics.json"));
   // The written config.yaml repeats the run bit for bit (seed included).
-  const Outcome again = runApp(tmp, "run --dataset sim --config '" + tmp.str("out/config.yaml") +
-                                        "' --quiet --out '" + tmp.str("again") + "'");
+  const Outcome again = runApp(
+      tmp, "run --dataset sim --config '" + tmp.str("out/config.yaml") + "' --quiet --out '" + tmp.str("again") + "'");
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(again.err, "");
   for (const char* f : {"trajectory_kitti.txt", "trajectory_tum.txt", "frames.csv"}) {
-    EXPECT_EQ(fcvio::test::readFile(tmp.path() / "out" / f),
-              fcvio::test::readFile(tmp.path() / "again" / f))
-        << f;
+    EXPECT_EQ(fcvio::test::readFile(tmp.path() / "out" / f), fcvio::test::readFile(tmp.path() / "again" / f)) << f;
   }
 }
 
@@ -141,8 +136,8 @@ TEST(Cli, RecordedImageRunRepeatsFromItsConfigBitForBit) {
                           "' --features images --frontend klt --quiet --no-report";
   const Outcome first = runApp(tmp, run + " --out '" + tmp.str("first") + "'");
   ASSERT_EQ(first.exit_code, 0) << first.err;
-  const Outcome again = runApp(tmp, run + " --config '" + tmp.str("first/config.yaml") + "' --out '" +
-                                        tmp.str("again") + "'");
+  const Outcome again =
+      runApp(tmp, run + " --config '" + tmp.str("first/config.yaml") + "' --out '" + tmp.str("again") + "'");
   ASSERT_EQ(again.exit_code, 0) << again.err;
   for (const char* f : {"trajectory_kitti.txt", "trajectory_tum.txt", "groundtruth_tum.txt", "imu_only_tum.txt",
                         "frames.csv", "features.csv"}) {
@@ -159,8 +154,7 @@ TEST(Cli, RecordedImageRunRepeatsFromItsConfigBitForBit) {
   EXPECT_GT(used.filter.imu.gyro_noise_density, defaults.filter.imu.gyro_noise_density);
   EXPECT_EQ(used.filter.prior.gyro_bias_sigma_radps, 0.1);
   EXPECT_EQ(used.filter.prior.accel_bias_sigma_mps2, 0.2);
-  const nlohmann::json metrics =
-      nlohmann::json::parse(fcvio::test::readFile(tmp.path() / "again" / "metrics.json"));
+  const nlohmann::json metrics = nlohmann::json::parse(fcvio::test::readFile(tmp.path() / "again" / "metrics.json"));
   EXPECT_EQ(metrics["filter_imu_noise_density"]["accel_mps2_per_sqrt_hz"].get<double>(),
             used.filter.imu.accel_noise_density);
   EXPECT_EQ(metrics["filter_bias_prior_sigma"]["gyro_radps"].get<double>(), 0.1);

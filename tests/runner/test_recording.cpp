@@ -21,7 +21,7 @@ namespace {
 
 const std::filesystem::path kRaw = std::filesystem::path(FCVIO_SHARED_DATA) / "kitti_raw";
 
-#define REQUIRE_KITTI()                                                                    \
+#define REQUIRE_KITTI()                                                                   \
   if (!std::filesystem::is_directory(kRaw / "2011_09_26" / "2011_09_26_drive_0005_sync")) \
   GTEST_SKIP() << "no KITTI raw drive 2011_09_26_drive_0005 under " << kRaw.string()
 
@@ -108,9 +108,7 @@ TEST(Methods, ModifiersBuildTheAblationGrid) {
     try {
       applyMethod(x, bad);
       FAIL() << bad;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
-    }
+    } catch (const Error& e) { EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what(); }
   }
 }
 
@@ -121,9 +119,7 @@ TEST(RunRecording, ImagesModeWithoutFramesIsAClearError) {
   try {
     runRecording(config::defaultConfig(), empty, o);
     FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("usable frames"), std::string::npos) << e.what();
-  }
+  } catch (const Error& e) { EXPECT_NE(std::string(e.what()).find("usable frames"), std::string::npos) << e.what(); }
   o.features = "video";
   EXPECT_THROW(runRecording(config::defaultConfig(), empty, o), Error);
   o.features = "sim";
@@ -135,7 +131,8 @@ TEST(RunRecording, ImagesModeWithoutFramesIsAClearError) {
 TEST(RunRecording, AdjustmentsAreListedAndMarkedInConfigYaml) {
   datasets::Recording rec;
   rec.imu.resize(11);
-  for (std::size_t k = 0; k < rec.imu.size(); ++k) rec.imu[k].t_ns = static_cast<TimestampNs>(k) * 10'000'000;  // 100 Hz
+  for (std::size_t k = 0; k < rec.imu.size(); ++k)
+    rec.imu[k].t_ns = static_cast<TimestampNs>(k) * 10'000'000;  // 100 Hz
   rec.gyro_bias_hint_radps = 0.1;
   config::Config config = config::defaultConfig();
   const config::Config configured = config;
@@ -191,8 +188,8 @@ TEST(RunRecording, KittiSemiSyntheticWritesEverythingDeterministically) {
 
   test::TempDir tmp;
   writeRunOutputs(tmp.str("a"), a);
-  for (const char* f : {"trajectory_kitti.txt", "trajectory_tum.txt", "groundtruth_kitti.txt",
-                        "groundtruth_tum.txt", "frames.csv", "metrics.json", "config.yaml"}) {
+  for (const char* f : {"trajectory_kitti.txt", "trajectory_tum.txt", "groundtruth_kitti.txt", "groundtruth_tum.txt",
+                        "frames.csv", "metrics.json", "config.yaml"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(tmp.path() / "a" / f)) << f;
   }
   const nlohmann::json j = nlohmann::json::parse(test::readFile(tmp.path() / "a" / "metrics.json"));

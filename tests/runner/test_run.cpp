@@ -45,17 +45,14 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-
 TEST(RunnerApplySeed, DerivesDistinctDeterministicSeeds) {
   config::Config a = config::defaultConfig(), b = config::defaultConfig();
   applySeed(a, 42);
   applySeed(b, 42);
   EXPECT_EQ(config::dumpConfig(a), config::dumpConfig(b));
-  const std::set<std::uint64_t> seeds{a.sim.trajectory.seed, a.sim.scene.seed,
-                                      a.sim.imu.seed,        a.sim.imu.bias_seed,
-                                      a.sim.camera.seed,     a.sim.outliers.seed,
-                                      a.sim.traffic.seed,    a.sim.bucketing.seed,
-                                      a.filter.ransac.seed};
+  const std::set<std::uint64_t> seeds{a.sim.trajectory.seed, a.sim.scene.seed,     a.sim.imu.seed,
+                                      a.sim.imu.bias_seed,   a.sim.camera.seed,    a.sim.outliers.seed,
+                                      a.sim.traffic.seed,    a.sim.bucketing.seed, a.filter.ransac.seed};
   EXPECT_EQ(seeds.size(), 9u);
   EXPECT_EQ(a.sim.imu.seed, 42u * 16u + 3u);
   applySeed(b, 43);
@@ -92,11 +89,8 @@ TEST(RunSimulated, RecordsEveryFrameAgainstTheGroundTruth) {
   // Initialised from the ground truth: frame 0 has no error.
   EXPECT_NEAR(r.frames.front().pos_err_m, 0.0, 1e-9);
   EXPECT_NEAR(r.frames.front().speed_err_mps, 0.0, 1e-9);
-  EXPECT_NEAR((r.frames.front().T_w_i_imu_only.p - r.frames.front().T_w_i_gt.p).norm(), 0.0,
-              1e-9);
-  for (std::size_t k = 1; k < r.frames.size(); ++k) {
-    EXPECT_GT(r.frames[k].t_ns, r.frames[k - 1].t_ns);
-  }
+  EXPECT_NEAR((r.frames.front().T_w_i_imu_only.p - r.frames.front().T_w_i_gt.p).norm(), 0.0, 1e-9);
+  for (std::size_t k = 1; k < r.frames.size(); ++k) { EXPECT_GT(r.frames[k].t_ns, r.frames[k - 1].t_ns); }
   const RunMetrics& m = r.metrics;
   EXPECT_NEAR(m.path_length_m, 80.0, 2.0);  // 10 s at 8 m/s
   EXPECT_TRUE(std::isfinite(m.ate_rmse_m));
@@ -120,8 +114,8 @@ TEST(RunSimulated, WritesAllFilesWithValidMetrics) {
   const test::TempDir tmp;
   const std::string dir = tmp.str("nested/out");  // created if missing
   writeRunOutputs(dir, shortRun());
-  for (const char* f : {"trajectory_kitti.txt", "trajectory_tum.txt", "groundtruth_kitti.txt",
-                        "groundtruth_tum.txt", "frames.csv", "features.csv", "metrics.json", "config.yaml"}) {
+  for (const char* f : {"trajectory_kitti.txt", "trajectory_tum.txt", "groundtruth_kitti.txt", "groundtruth_tum.txt",
+                        "frames.csv", "features.csv", "metrics.json", "config.yaml"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(std::filesystem::path(dir) / f)) << f;
   }
   const std::size_t n = shortRun().frames.size();
@@ -152,10 +146,9 @@ TEST(RunSimulated, WritesAllFilesWithValidMetrics) {
   EXPECT_EQ(csv[1].rfind("0.000000000,initialized,", 0), 0u) << csv[1];
 
   const auto j = nlohmann::json::parse(test::readFile(std::filesystem::path(dir) / "metrics.json"));
-  for (const char* key :
-       {"ate_rmse_m", "ate_rmse_unaligned_m", "final_drift_pct", "end_error_m", "path_length_m",
-        "rotation_error_end_deg", "speed_err_rms_mps", "imu_only_final_drift_pct", "frames",
-        "wall_time_s", "ms_per_frame", "seed", "fcvio_version", "nees_pose_mean"}) {
+  for (const char* key : {"ate_rmse_m", "ate_rmse_unaligned_m", "final_drift_pct", "end_error_m", "path_length_m",
+                          "rotation_error_end_deg", "speed_err_rms_mps", "imu_only_final_drift_pct", "frames",
+                          "wall_time_s", "ms_per_frame", "seed", "fcvio_version", "nees_pose_mean"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["frames"].get<int>(), static_cast<int>(n));

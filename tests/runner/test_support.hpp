@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
-#include <cstdlib>
 #include <unistd.h>
+#include <cstdlib>
 
 #include <filesystem>
 #include <fstream>
@@ -56,8 +56,7 @@ struct Outcome {
 /// Runs `fcvio ARGS` (FCVIO_APP_PATH), capturing stdout and stderr into files of `tmp`.
 inline Outcome runApp(const TempDir& tmp, const std::string& args) {
   const std::string out = tmp.str("stdout.txt"), err = tmp.str("stderr.txt");
-  const std::string cmd = std::string("'") + FCVIO_APP_PATH + "' " + args + " >'" + out +
-                          "' 2>'" + err + "'";
+  const std::string cmd = std::string("'") + FCVIO_APP_PATH + "' " + args + " >'" + out + "' 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
   Outcome o;
   o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

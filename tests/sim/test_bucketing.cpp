@@ -75,9 +75,7 @@ TEST(Bucketing, ContinuingTracksWinOverNewOnesEverywhere) {
     if (b.age > 0) ++continuing_per_cell[static_cast<std::size_t>(bucketCell(b.pixel, p, kW, kH))];
   for (std::size_t i = 0; i < c.size(); ++i) {
     const auto cell = static_cast<std::size_t>(bucketCell(c[i].pixel, p, kW, kH));
-    if (c[i].age > 0 && continuing_per_cell[cell] <= p.max_per_cell) {
-      EXPECT_TRUE(chosen.count(i)) << i;
-    }
+    if (c[i].age > 0 && continuing_per_cell[cell] <= p.max_per_cell) { EXPECT_TRUE(chosen.count(i)) << i; }
   }
 }
 

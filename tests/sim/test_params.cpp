@@ -77,7 +77,8 @@ class CheckVisitor {
   void check(const std::string& key, const std::string& doc) {
     if (!keys_.insert(key).second) errors.push_back(path(key) + " duplicated");
     if (doc.empty()) errors.push_back(path(key) + " has no doc");
-    if (key.empty() || !std::islower(static_cast<unsigned char>(key.front()))) errors.push_back(path(key) + " not snake_case");
+    if (key.empty() || !std::islower(static_cast<unsigned char>(key.front())))
+      errors.push_back(path(key) + " not snake_case");
     for (const char c : key)
       if (!(std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_'))
         errors.push_back(path(key) + " not snake_case");

@@ -53,13 +53,9 @@ TEST(Scene, FacadesAndObjectsKeepTheirDistances) {
         EXPECT_NEAR(sp.p_w.z(), road_z, 1e-9);
         EXPECT_LE(d, 12.0 + 0.06);
         break;
-      case PointKind::kFarStructure:
-        EXPECT_GE(d, 20.0);
-        break;
+      case PointKind::kFarStructure: EXPECT_GE(d, 20.0); break;
       case PointKind::kTree:  // crowns may reach over the road, but high up
-        if (d < 1.5) {
-          EXPECT_GT(sp.p_w.z() - road_z, 2.5);
-        }
+        if (d < 1.5) { EXPECT_GT(sp.p_w.z() - road_z, 2.5); }
         break;
       default:  // poles (lamp arms included) and parked cars stay out of the driven lane
         EXPECT_GE(d, 1.5);
@@ -107,7 +103,8 @@ TEST(Scene, IsDeterministicAndKindsHaveTheirOwnStreams) {
   p.scene.trees = false;
   const std::vector<ScenePoint> c = generateScene(road, p.scene);
   std::size_t facades = 0;
-  for (std::size_t i = 0; i < c.size() && a[i].kind == PointKind::kFacade; ++i, ++facades) EXPECT_EQ(a[i].p_w, c[i].p_w);
+  for (std::size_t i = 0; i < c.size() && a[i].kind == PointKind::kFacade; ++i, ++facades)
+    EXPECT_EQ(a[i].p_w, c[i].p_w);
   EXPECT_GT(facades, 1000u);
   for (const ScenePoint& sp : c) EXPECT_NE(sp.kind, PointKind::kTree);
 }

@@ -111,9 +111,7 @@ TEST(Simulator, OutliersAndMovingCarsArePresent) {
       outliers += t.is_outlier;
       moving += t.is_moving;
       any_moving |= t.is_moving;
-      if (t.is_moving) {
-        EXPECT_EQ(t.point_kind, static_cast<int>(PointKind::kMovingCar));
-      }
+      if (t.is_moving) { EXPECT_EQ(t.point_kind, static_cast<int>(PointKind::kMovingCar)); }
       if (t.is_outlier && ++seen[t.track_id] >= 3) long_outlier_tracks.insert(t.track_id);
     }
     frames_with_moving += any_moving;
@@ -168,9 +166,7 @@ TEST(Simulator, BucketingCapsAndThreeViewTracks) {
     for (const FeatureObservation& f : feats) {
       EXPECT_TRUE(ids.insert(f.track_id).second);
       const auto it = last_frame.find(f.track_id);
-      if (it != last_frame.end()) {
-        EXPECT_EQ(it->second + 1, k) << "track " << f.track_id;
-      }
+      if (it != last_frame.end()) { EXPECT_EQ(it->second + 1, k) << "track " << f.track_id; }
       last_frame[f.track_id] = k;
     }
     if (k < 2 || d.gt_v_w[k].norm() < 1.0) continue;
@@ -184,7 +180,8 @@ TEST(Simulator, BucketingCapsAndThreeViewTracks) {
   // Per-cell cap on the true pixels (noise-free run: observed = true).
   for (const FrameObservations& f : noiseFreeDataset().frames) {
     std::vector<int> per_cell(static_cast<std::size_t>(bp.rows * bp.cols), 0);
-    for (const FeatureObservation& o : f.features) ++per_cell[static_cast<std::size_t>(bucketCell(o.pixel, bp, cam.width, cam.height))];
+    for (const FeatureObservation& o : f.features)
+      ++per_cell[static_cast<std::size_t>(bucketCell(o.pixel, bp, cam.width, cam.height))];
     for (const int n : per_cell) EXPECT_LE(n, bp.max_per_cell);
   }
 }
@@ -215,8 +212,9 @@ TEST(Simulator, SameSeedsAreBitIdenticalAndStreamsAreIndependent) {
   const SimulatedDataset& a = demoDataset();
   const auto start = std::chrono::steady_clock::now();
   const SimulatedDataset b = simulate(demoSimParams(), kittiLikeCamera(), kittiTic());
-  RecordProperty("simulate_demo_ms",
-                 std::to_string(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()));
+  RecordProperty(
+      "simulate_demo_ms",
+      std::to_string(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()));
   expectSameFeatures(a, b);
   expectSameImu(a, b, true);
   for (std::size_t k = 0; k < a.gt_T_w_i.size(); ++k) ASSERT_EQ(a.gt_T_w_i[k].pose.p, b.gt_T_w_i[k].pose.p);

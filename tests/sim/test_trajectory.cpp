@@ -158,7 +158,8 @@ TEST(PoseSplineTrajectory, AngularRateIsContinuousAtKnots) {
 TEST(PoseSplineTrajectory, RejectsBadInput) {
   EXPECT_THROW(PoseSplineTrajectory(std::vector<StampedPose>{{0, Pose{}}}), Error);
   EXPECT_THROW(PoseSplineTrajectory(std::vector<StampedPose>{{5, Pose{}}, {5, Pose{}}}), Error);
-  const PoseSplineTrajectory two({{0, Pose{}}, {1'000'000'000, Pose{Eigen::Quaterniond::Identity(), Eigen::Vector3d(2, 0, 0)}}});
+  const PoseSplineTrajectory two(
+      {{0, Pose{}}, {1'000'000'000, Pose{Eigen::Quaterniond::Identity(), Eigen::Vector3d(2, 0, 0)}}});
   EXPECT_NEAR(two.evaluateRelative(0.5).T_w_i.p.x(), 1.0, 1e-12);
   EXPECT_NEAR(two.evaluateRelative(2.0).T_w_i.p.x(), 4.0, 1e-12);  // extrapolates at the end velocity
 }

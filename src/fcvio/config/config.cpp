@@ -47,8 +47,7 @@ constexpr double kRigidTolerance = 1e-5;
 void validate(const CameraConfig& c, io::YamlSection camera) {
   // projection: P = K [I | t] with K upper triangular, positive focal lengths.
   const geometry::Matrix34d& P = c.projection;
-  if (!(P(0, 0) > 0.0 && P(1, 1) > 0.0) || P(1, 0) != 0.0 || P(2, 0) != 0.0 || P(2, 1) != 0.0 ||
-      P(2, 2) != 1.0) {
+  if (!(P(0, 0) > 0.0 && P(1, 1) > 0.0) || P(1, 0) != 0.0 || P(2, 0) != 0.0 || P(2, 1) != 0.0 || P(2, 2) != 1.0) {
     camera.fail("projection", "expected a rectified projection K [I | t]: fx, fy > 0, third row [0 0 1 t_z]");
   }
   // T_cam_imu: rigid transform.
@@ -59,8 +58,8 @@ void validate(const CameraConfig& c, io::YamlSection camera) {
   if (T.row(3) != last_row) camera.fail("T_cam_imu", "last row must be [0, 0, 0, 1]");
   if (orth > kRigidTolerance || R.determinant() <= 0.0) {
     std::ostringstream os;
-    os << "rotation part must be orthonormal with det +1 (max |R^T R - I| = " << orth
-       << ", det = " << R.determinant() << ")";
+    os << "rotation part must be orthonormal with det +1 (max |R^T R - I| = " << orth << ", det = " << R.determinant()
+       << ")";
     camera.fail("T_cam_imu", os.str());
   }
 }

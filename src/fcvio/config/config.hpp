@@ -30,8 +30,8 @@ Eigen::Matrix4d kittiTCamImu();
 
 struct CameraConfig {
   geometry::Matrix34d projection = kittiProjection();  ///< rectified 3x4 projection P (KITTI P_rect_00), px
-  int width = 1242;                                   ///< image width, px
-  int height = 375;                                   ///< image height, px
+  int width = 1242;                                    ///< image width, px
+  int height = 375;                                    ///< image height, px
   /// Maps IMU coordinates into (rectified camera 0 of) the camera: x_c = T_cam_imu x_i
   /// (KITTI: R_rect_00 * T_velo_to_cam * T_imu_to_velo).
   Eigen::Matrix4d T_cam_imu = kittiTCamImu();

@@ -18,10 +18,8 @@ void describe(V& v, ImuNoiseParams& p) {
           "white gyroscope noise the filter assumes, rad/s/sqrt(Hz)");
   v.field("accel_bias_random_walk", p.accel_bias_random_walk, 0.0, 1.0,
           "accelerometer bias random walk, m/s^3/sqrt(Hz)");
-  v.field("gyro_bias_random_walk", p.gyro_bias_random_walk, 0.0, 1.0,
-          "gyroscope bias random walk, rad/s^2/sqrt(Hz)");
-  v.field("gravity_mps2", p.gravity_mps2, 9.0, 10.5,
-          "magnitude of gravity, m/s^2; g_w = (0, 0, -gravity)");
+  v.field("gyro_bias_random_walk", p.gyro_bias_random_walk, 0.0, 1.0, "gyroscope bias random walk, rad/s^2/sqrt(Hz)");
+  v.field("gravity_mps2", p.gravity_mps2, 9.0, 10.5, "magnitude of gravity, m/s^2; g_w = (0, 0, -gravity)");
   v.field("zero_order_hold", p.zero_order_hold,
           "true: each IMU sample holds until the next (the paper); false: linear interpolation between samples");
 }
@@ -45,8 +43,7 @@ template <class V>
 void describe(V& v, MeasurementParams& p) {
   v.field("pixel_sigma", p.pixel_sigma, 1e-3, 100.0,
           "std of the transferred point x1 per axis, px, before confidence scaling");
-  v.field("min_features", p.min_features, 1, 100000,
-          "fewer usable three-view features than this: coast on the IMU");
+  v.field("min_features", p.min_features, 1, 100000, "fewer usable three-view features than this: coast on the IMU");
   v.field("max_prior_error_px", p.max_prior_error_px, 0.1, 1e6,
           "features whose prior transfer error exceeds this are dropped before RANSAC, px");
   v.field("min_baseline_m", p.min_baseline_m, 0.0, 100.0,
@@ -76,8 +73,7 @@ void describe(V& v, RansacParams& p) {
   v.field("points_per_hypothesis", p.points_per_hypothesis, 1, 10,
           "features per hypothesis: 1 = Hu & Chen's 1-point RANSAC, 3 = the paper's 3-point RANSAC");
   v.field("hypotheses", p.hypotheses, 1, 10000, "number of hypotheses per frame");
-  v.field("threshold_px", p.threshold_px, 1e-3, 1000.0,
-          "inlier threshold theta on the transfer error, px");
+  v.field("threshold_px", p.threshold_px, 1e-3, 1000.0, "inlier threshold theta on the transfer error, px");
   v.field("seed", p.seed, "seed of the hypothesis sampler (the same seed, the same run)");
   v.field("refine_rounds", p.refine_rounds, 0, 10,
           "local optimisation: re-estimate from all inliers of the best hypothesis and re-classify, up to this "
@@ -86,20 +82,16 @@ void describe(V& v, RansacParams& p) {
 
 template <class V>
 void describe(V& v, StandstillParams& p) {
-  v.field("enabled", p.enabled,
-          "zero-velocity update when the image and the filter agree that the car stands");
+  v.field("enabled", p.enabled, "zero-velocity update when the image and the filter agree that the car stands");
   v.field("max_median_flow_px", p.max_median_flow_px, 0.0, 100.0,
           "median feature motion between the two newest frames below which the image says 'at rest', px");
   v.field("max_radial_flow_px", p.max_radial_flow_px, 0.0, 100.0,
           "|median| of the feature motion away from the image centre between the oldest and the newest frame of the "
           "window below which the image says 'at rest', px (averages pixel noise over all tracks; forward motion "
           "makes it positive)");
-  v.field("max_speed_mps", p.max_speed_mps, 0.0, 50.0,
-          "the filter's own speed must be below this too, m/s");
-  v.field("min_features", p.min_features, 1, 100000,
-          "flow statistics need at least this many tracks");
-  v.field("velocity_sigma_mps", p.velocity_sigma_mps, 1e-6, 10.0,
-          "std of the zero-velocity pseudo-measurement, m/s");
+  v.field("max_speed_mps", p.max_speed_mps, 0.0, 50.0, "the filter's own speed must be below this too, m/s");
+  v.field("min_features", p.min_features, 1, 100000, "flow statistics need at least this many tracks");
+  v.field("velocity_sigma_mps", p.velocity_sigma_mps, 1e-6, 10.0, "std of the zero-velocity pseudo-measurement, m/s");
   v.field("position_sigma_m", p.position_sigma_m, 1e-6, 10.0,
           "std of the 'no motion since the last frame' pseudo-measurement, m");
   v.field("rotation_sigma_rad", p.rotation_sigma_rad, 1e-6, 1.0,
@@ -123,16 +115,11 @@ void describe(V& v, StandstillParams& p) {
 
 template <class V>
 void describe(V& v, PriorParams& p) {
-  v.field("position_sigma_m", p.position_sigma_m, 1e-9, 1000.0,
-          "initial position std (error state), m; > 0");
-  v.field("velocity_sigma_mps", p.velocity_sigma_mps, 1e-9, 100.0,
-          "initial velocity std, m/s; > 0");
-  v.field("attitude_sigma_rad", p.attitude_sigma_rad, 1e-9, 3.2,
-          "initial attitude std, rad; > 0");
-  v.field("accel_bias_sigma_mps2", p.accel_bias_sigma_mps2, 1e-9, 10.0,
-          "initial accelerometer bias std, m/s^2; > 0");
-  v.field("gyro_bias_sigma_radps", p.gyro_bias_sigma_radps, 1e-9, 1.0,
-          "initial gyroscope bias std, rad/s; > 0");
+  v.field("position_sigma_m", p.position_sigma_m, 1e-9, 1000.0, "initial position std (error state), m; > 0");
+  v.field("velocity_sigma_mps", p.velocity_sigma_mps, 1e-9, 100.0, "initial velocity std, m/s; > 0");
+  v.field("attitude_sigma_rad", p.attitude_sigma_rad, 1e-9, 3.2, "initial attitude std, rad; > 0");
+  v.field("accel_bias_sigma_mps2", p.accel_bias_sigma_mps2, 1e-9, 10.0, "initial accelerometer bias std, m/s^2; > 0");
+  v.field("gyro_bias_sigma_radps", p.gyro_bias_sigma_radps, 1e-9, 1.0, "initial gyroscope bias std, rad/s; > 0");
 }
 
 template <class V>

@@ -44,8 +44,7 @@ void describe(V& v, KltParams& p) {
   v.field("min_distance_px", p.min_distance_px, 0.0, 1000.0, "minimum distance between corners, px");
   v.field("window_px", p.window_px, 5, 101, "Lucas-Kanade window side, px (odd)");
   v.field("pyramid_levels", p.pyramid_levels, 0, 8, "pyramid levels above the image");
-  v.field("max_fb_error_px", p.max_fb_error_px, 1e-3, 100.0,
-          "forward-backward error above which a track ends, px");
+  v.field("max_fb_error_px", p.max_fb_error_px, 1e-3, 100.0, "forward-backward error above which a track ends, px");
   v.field("redetect_fraction", p.redetect_fraction, 0.0, 1.0,
           "detect new corners only when fewer than this fraction of max_corners are still tracked "
           "(corner detection costs ~4x the tracking); 1 = every frame");

@@ -19,7 +19,7 @@ namespace fcvio {
 
 inline void keepLargeBuffersInTheHeap() {
 #if defined(__GLIBC__)
-  mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);  // buffers up to 64 MiB come from the heap...
+  mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);   // buffers up to 64 MiB come from the heap...
   mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);  // ...and freed memory stays for the next frame
 #endif
 }

@@ -14,9 +14,7 @@ using TimestampNs = std::int64_t;  ///< nanoseconds since an arbitrary epoch
 
 /// Nanoseconds to seconds; use only inside integrators and output writers.
 inline double nsToSeconds(TimestampNs t_ns) { return static_cast<double>(t_ns) * 1e-9; }
-inline TimestampNs secondsToNs(double t_s) {
-  return static_cast<TimestampNs>(t_s * 1e9 + (t_s >= 0.0 ? 0.5 : -0.5));
-}
+inline TimestampNs secondsToNs(double t_s) { return static_cast<TimestampNs>(t_s * 1e9 + (t_s >= 0.0 ? 0.5 : -0.5)); }
 
 /// One IMU measurement in the IMU frame.
 struct ImuSample {

@@ -56,8 +56,9 @@ void forEachCsvRow(const std::string& text, const std::string& path, std::size_t
       start = comma + 1;
     }
     if (cells.size() != columns) {
-      failAt(path, line_no, "expected " + std::to_string(columns) + " comma-separated columns (" + header +
-                                "), got " + std::to_string(cells.size()));
+      failAt(path, line_no,
+             "expected " + std::to_string(columns) + " comma-separated columns (" + header + "), got " +
+                 std::to_string(cells.size()));
     }
     row(line_no, cells);
   }
@@ -76,12 +77,11 @@ double parseFinite(std::string_view cell, const std::string& path, std::size_t l
   double v = 0.0;
   const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
   if (cell.empty() || ec != std::errc() || end != cell.data() + cell.size() || !std::isfinite(v)) {
-    failAt(path, line, "column " + std::to_string(column + 1) + ": '" + std::string(cell) +
-                           "' is not a finite number");
+    failAt(path, line, "column " + std::to_string(column + 1) + ": '" + std::string(cell) + "' is not a finite number");
   }
   if (std::abs(v) > io::kMaxPlausibleMagnitude) {
-    failAt(path, line, "column " + std::to_string(column + 1) + ": '" + io::abbreviate(cell) +
-                           "' is beyond the limit of 1e9");
+    failAt(path, line,
+           "column " + std::to_string(column + 1) + ": '" + io::abbreviate(cell) + "' is beyond the limit of 1e9");
   }
   return v;
 }
@@ -158,11 +158,12 @@ std::vector<EurocFrame> readEurocCameraCsv(const std::string& path) {
 }
 
 std::vector<EurocFrame> parseEurocCameraCsv(const std::string& text, const std::string& path) {
-  return parseTimedRows<EurocFrame>(text, path, 2, "timestamp [ns], filename", [&](std::size_t line, const auto& cells) {
-    EurocFrame f{parseTimestamp(cells[0], path, line), std::string(cells[1])};
-    if (f.filename.empty()) failAt(path, line, "empty filename");
-    return f;
-  });
+  return parseTimedRows<EurocFrame>(text, path, 2, "timestamp [ns], filename",
+                                    [&](std::size_t line, const auto& cells) {
+                                      EurocFrame f{parseTimestamp(cells[0], path, line), std::string(cells[1])};
+                                      if (f.filename.empty()) failAt(path, line, "empty filename");
+                                      return f;
+                                    });
 }
 
 std::vector<ImuSample> readEurocImuCsv(const std::string& path) {
@@ -335,19 +336,27 @@ Recording loadEuroc(const EurocOptions& options) {
     const Pose T_gt_i = T_B_gt.inverse() * T_B_imu;
     for (StampedImuState& s : gt) s.state.T_w_i = s.state.T_w_i * T_gt_i;
     if (!isIdentity(T_gt_i)) {
-      rec.warnings.push_back(gt_source + ": ground-truth sensor is not the IMU; velocities are not "
+      rec.warnings.push_back(gt_source +
+                             ": ground-truth sensor is not the IMU; velocities are not "
                              "corrected for the lever arm");
     }
   } else {
-    rec.warnings.push_back(mav0.string() + ": no ground truth (no state_groundtruth_estimate0/data.csv "
+    rec.warnings.push_back(mav0.string() +
+                           ": no ground truth (no state_groundtruth_estimate0/data.csv "
                            "and no TUM file given)");
   }
 
   // 5. Frames, trimmed to the ground-truth time range.
   std::size_t before = 0, after = 0;
   for (const EurocFrame& f : frames) {
-    if (!gt.empty() && f.t_ns < gt.front().t_ns) { ++before; continue; }
-    if (!gt.empty() && f.t_ns > gt.back().t_ns) { ++after; continue; }
+    if (!gt.empty() && f.t_ns < gt.front().t_ns) {
+      ++before;
+      continue;
+    }
+    if (!gt.empty() && f.t_ns > gt.back().t_ns) {
+      ++after;
+      continue;
+    }
     const fs::path image = cam_dir / "data" / f.filename;
     if (!fs::exists(image)) throw Error(cam_csv + ": image '" + image.string() + "' does not exist");
     checkReadableImage(image.string(), cam_csv);
@@ -384,9 +393,9 @@ Recording loadEuroc(const EurocOptions& options) {
   const GravityCheck g = checkGravityAlignment(rec);
   if (g.rest_found && g.tilt_deg >= 0.05) {
     rec.warnings.push_back(gt_source + ": world z is " + fmt(g.tilt_deg) +
-                           " deg from the gravity the IMU measures at rest (mean R_w_i a_m = " +
-                           fmt(g.mean_f_w.x()) + " " + fmt(g.mean_f_w.y()) + " " + fmt(g.mean_f_w.z()) +
-                           " m/s^2 over " + std::to_string(g.samples) +
+                           " deg from the gravity the IMU measures at rest (mean R_w_i a_m = " + fmt(g.mean_f_w.x()) +
+                           " " + fmt(g.mean_f_w.y()) + " " + fmt(g.mean_f_w.z()) + " m/s^2 over " +
+                           std::to_string(g.samples) +
                            " samples, accelerometer bias included); the data is not rotated");
   } else if (!g.rest_found && !gt.empty()) {
     rec.warnings.push_back(gt_source + ": gravity alignment of the world not checked (no rest interval)");

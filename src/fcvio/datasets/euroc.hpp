@@ -30,9 +30,9 @@
 namespace fcvio::datasets {
 
 struct EurocOptions {
-  std::string path;          ///< sequence folder that holds mav0/
-  std::string groundtruth;   ///< optional TUM file (t x y z qx qy qz qw of the body in the
-                             ///< world); when set it replaces state_groundtruth_estimate0/data.csv
+  std::string path;             ///< sequence folder that holds mav0/
+  std::string groundtruth;      ///< optional TUM file (t x y z qx qy qz qw of the body in the
+                                ///< world); when set it replaces state_groundtruth_estimate0/data.csv
   std::string camera = "cam0";  ///< camera folder under mav0/
 };
 
@@ -53,8 +53,8 @@ struct EurocFrame {
 struct EurocCameraCalib {
   geometry::PinholeCamera camera;  ///< K from fu fv cu cv, width/height from resolution
   RadTanDistortion distortion;
-  Pose T_B_S;                      ///< camera in the body frame
-  double rate_hz = 0.0;            ///< 0 when the file does not give it
+  Pose T_B_S;            ///< camera in the body frame
+  double rate_hz = 0.0;  ///< 0 when the file does not give it
 };
 
 std::vector<EurocFrame> readEurocCameraCsv(const std::string& path);
@@ -89,11 +89,11 @@ StampedImuState interpolateGroundTruth(const std::vector<StampedImuState>& gt, T
 
 /// How well the world's z axis matches the gravity the IMU measures at rest.
 struct GravityCheck {
-  bool rest_found = false;     ///< false: not enough samples at rest to judge
-  std::size_t samples = 0;     ///< IMU samples used
+  bool rest_found = false;                             ///< false: not enough samples at rest to judge
+  std::size_t samples = 0;                             ///< IMU samples used
   Eigen::Vector3d mean_f_w = Eigen::Vector3d::Zero();  ///< mean R_w_i a_m at rest, m/s^2
-  double tilt_deg = 0.0;       ///< angle between mean_f_w and +z (includes accelerometer bias:
-                               ///< 0.1 m/s^2 horizontal bias reads as 0.58 deg)
+  double tilt_deg = 0.0;                               ///< angle between mean_f_w and +z (includes accelerometer bias:
+                                                       ///< 0.1 m/s^2 horizontal bias reads as 0.58 deg)
 };
 
 /// Uses the frame intervals where ground truth says the body is at rest

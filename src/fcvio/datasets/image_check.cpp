@@ -69,8 +69,8 @@ std::optional<std::pair<int, int>> pngSize(const std::string& path) {
 void checkImageSize(const std::string& path, int width, int height, const std::string& calibration) {
   const auto size = pngSize(path);
   if (!size || (size->first == width && size->second == height)) return;
-  throw Error(path + ": image is " + std::to_string(size->first) + "x" + std::to_string(size->second) +
-              ", but " + calibration + " says " + std::to_string(width) + "x" + std::to_string(height));
+  throw Error(path + ": image is " + std::to_string(size->first) + "x" + std::to_string(size->second) + ", but " +
+              calibration + " says " + std::to_string(width) + "x" + std::to_string(height));
 }
 
 }  // namespace fcvio::datasets

@@ -55,8 +55,7 @@ std::vector<ImuSample> injectImuNoise(const std::vector<ImuSample>& imu, const I
   if (!p.enabled) return imu;
   checkParam(std::isfinite(p.accel_sigma_mps2) && p.accel_sigma_mps2 >= 0.0,
              "accel_sigma_mps2 must be finite and >= 0");
-  checkParam(std::isfinite(p.gyro_sigma_dps) && p.gyro_sigma_dps >= 0.0,
-             "gyro_sigma_dps must be finite and >= 0");
+  checkParam(std::isfinite(p.gyro_sigma_dps) && p.gyro_sigma_dps >= 0.0, "gyro_sigma_dps must be finite and >= 0");
   checkParam(p.accel_bias_mps2.allFinite(), "accel_bias_mps2 must be finite");
   checkParam(p.gyro_bias_radps.allFinite(), "gyro_bias_radps must be finite");
 

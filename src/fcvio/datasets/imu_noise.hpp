@@ -21,12 +21,12 @@
 namespace fcvio::datasets {
 
 struct ImuNoiseInjection {
-  double accel_sigma_mps2 = 0.25;  ///< white accelerometer noise per sample, m/s^2 (std dev)
-  double gyro_sigma_dps = 0.26;    ///< white gyroscope noise per sample, deg/s (std dev)
+  double accel_sigma_mps2 = 0.25;                             ///< white accelerometer noise per sample, m/s^2 (std dev)
+  double gyro_sigma_dps = 0.26;                               ///< white gyroscope noise per sample, deg/s (std dev)
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();  ///< constant bias added, m/s^2, IMU frame
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();  ///< constant bias added, rad/s, IMU frame
-  std::uint64_t seed = 1;          ///< random seed; same seed, same noise
-  bool enabled = true;             ///< false: the recording is used as it is (no noise, no bias)
+  std::uint64_t seed = 1;                                     ///< random seed; same seed, same noise
+  bool enabled = true;  ///< false: the recording is used as it is (no noise, no bias)
 };
 
 /// Returns `imu` with, per sample k and axis j,

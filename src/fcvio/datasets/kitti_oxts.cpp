@@ -219,10 +219,10 @@ Pose kittiOxtsToPose(const OxtsPacket& p, double scale) {
   T.p.x() = scale * p.lon() * pi * er / 180.0;
   T.p.y() = scale * er * std::log(std::tan((90.0 + p.lat()) * pi / 360.0));
   T.p.z() = p.alt();
-  const Eigen::Matrix3d R = (Eigen::AngleAxisd(p.yaw(), Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(p.pitch(), Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(p.roll(), Eigen::Vector3d::UnitX()))
-                                .toRotationMatrix();
+  const Eigen::Matrix3d R =
+      (Eigen::AngleAxisd(p.yaw(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(p.pitch(), Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(p.roll(), Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   T.q = Eigen::Quaterniond(R).normalized();
   return T;
 }

@@ -79,7 +79,7 @@ struct Packet {
 fs::path findDriveDir(const KittiRawOptions& o, bool* synced) {
   std::string drive = o.drive;
   const bool has_sync = endsWith(drive, "_sync"), has_extract = endsWith(drive, "_extract");
-  const std::string base = has_sync ? drive.substr(0, drive.size() - 5)
+  const std::string base = has_sync      ? drive.substr(0, drive.size() - 5)
                            : has_extract ? drive.substr(0, drive.size() - 8)
                                          : drive;
   // 2011_09_26_drive_0005
@@ -124,9 +124,9 @@ void checkIncreasing(const std::vector<TimestampNs>& t, const std::string& path)
   for (std::size_t k = 1; k < t.size(); ++k) {
     if (t[k] > t[k - 1]) continue;
     throw Error(path + ":" + std::to_string(k + 1) + ": timestamp " +
-                (t[k] == t[k - 1] ? std::string("repeats line ") + std::to_string(k)
-                                  : "goes backwards by " + formatMs(t[k - 1] - t[k]) + " from line " +
-                                        std::to_string(k)) +
+                (t[k] == t[k - 1]
+                     ? std::string("repeats line ") + std::to_string(k)
+                     : "goes backwards by " + formatMs(t[k - 1] - t[k]) + " from line " + std::to_string(k)) +
                 " (a synced drive needs strictly increasing times)");
   }
 }
@@ -159,8 +159,8 @@ void repairUnsynced(std::vector<Packet>& p, const std::string& ts_path, std::vec
   }
   if (!dropped.empty()) {
     std::sort(dropped.begin(), dropped.end());
-    warnings.push_back(ts_path + ": dropped " + std::to_string(dropped.size()) +
-                       " exact duplicate packet(s) (lines " + formatRanges(dropped) + ")");
+    warnings.push_back(ts_path + ": dropped " + std::to_string(dropped.size()) + " exact duplicate packet(s) (lines " +
+                       formatRanges(dropped) + ")");
   }
   p = std::move(kept);
   if (p.size() < 3) return;
@@ -268,8 +268,8 @@ Recording loadKittiRaw(const KittiRawOptions& o) {
     throw Error(ts_path + ": all " + std::to_string(packets.size()) + " OXTS packets are invalid (modes -1)");
   if (first > 0) {
     rec.warnings.push_back(oxts_dir.string() + ": skipped " + std::to_string(first) +
-                           " leading invalid OXTS packets (modes -1), files " + dataFileName(packets[0].index) +
-                           ".." + dataFileName(packets[first - 1].index) + "; frame 0 is file index " +
+                           " leading invalid OXTS packets (modes -1), files " + dataFileName(packets[0].index) + ".." +
+                           dataFileName(packets[first - 1].index) + "; frame 0 is file index " +
                            std::to_string(packets[first].index));
   }
   std::vector<std::size_t> interior;

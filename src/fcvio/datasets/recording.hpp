@@ -20,21 +20,21 @@ struct RadTanDistortion {
 };
 
 struct Recording {
-  std::string name;                       ///< e.g. "2011_09_26_drive_0005_sync"
-  std::vector<ImuSample> imu;             ///< strictly increasing time, IMU frame
-  std::vector<TimestampNs> frame_times;   ///< camera frame times, strictly increasing
-  std::vector<std::string> image_paths;   ///< parallel to frame_times; empty when no images exist
-  geometry::PinholeCamera camera;         ///< intrinsics of the chosen camera (undistorted / rectified)
-  RadTanDistortion distortion;            ///< of the raw images (zero for KITTI)
-  Pose T_i_c;                             ///< camera in the IMU frame: x_i = T_i_c * x_c
+  std::string name;                      ///< e.g. "2011_09_26_drive_0005_sync"
+  std::vector<ImuSample> imu;            ///< strictly increasing time, IMU frame
+  std::vector<TimestampNs> frame_times;  ///< camera frame times, strictly increasing
+  std::vector<std::string> image_paths;  ///< parallel to frame_times; empty when no images exist
+  geometry::PinholeCamera camera;        ///< intrinsics of the chosen camera (undistorted / rectified)
+  RadTanDistortion distortion;           ///< of the raw images (zero for KITTI)
+  Pose T_i_c;                            ///< camera in the IMU frame: x_i = T_i_c * x_c
   /// Ground truth at the frame times (may be empty if the dataset has none):
   /// IMU poses in a gravity-aligned world frame with z up (g_w = (0, 0, -g)).
   std::vector<StampedPose> gt_T_w_i;
-  std::vector<Eigen::Vector3d> gt_v_w;    ///< IMU velocity in the world, m/s, at the frame times
+  std::vector<Eigen::Vector3d> gt_v_w;  ///< IMU velocity in the world, m/s, at the frame times
   /// Frame index of the first frame whose ground truth and IMU are real
   /// measurements (KITTI: leading OXTS packets with modes -1 are skipped).
   std::size_t first_valid_frame = 0;
-  std::vector<std::string> warnings;      ///< repairs and oddities, one line each, naming file and line
+  std::vector<std::string> warnings;  ///< repairs and oddities, one line each, naming file and line
   /// What the IMU's class says about its initial biases (1-sigma; 0 = no
   /// hint): a filter prior must not be tighter. KITTI's OXTS: none (the
   /// defaults fit it); EuRoC's MEMS ADIS16448: degrees per second.

@@ -13,12 +13,10 @@ namespace {
 
 void checkPositions(std::size_t n_est, std::size_t n_gt, const char* what) {
   if (n_est != n_gt) {
-    throw Error(std::string(what) + ": estimate has " + std::to_string(n_est) +
-                " poses, ground truth " + std::to_string(n_gt) + " (must be equal)");
+    throw Error(std::string(what) + ": estimate has " + std::to_string(n_est) + " poses, ground truth " +
+                std::to_string(n_gt) + " (must be equal)");
   }
-  if (n_est < 2) {
-    throw Error(std::string(what) + ": needs at least 2 poses, got " + std::to_string(n_est));
-  }
+  if (n_est < 2) { throw Error(std::string(what) + ": needs at least 2 poses, got " + std::to_string(n_est)); }
 }
 
 std::vector<Eigen::Vector3d> positions(const std::vector<Pose>& traj) {
@@ -37,8 +35,8 @@ std::vector<Pose> toPoses(const std::vector<StampedPose>& traj) {
   return out;
 }
 
-Similarity alignPositions(const std::vector<Eigen::Vector3d>& est,
-                          const std::vector<Eigen::Vector3d>& gt, Alignment alignment) {
+Similarity alignPositions(const std::vector<Eigen::Vector3d>& est, const std::vector<Eigen::Vector3d>& gt,
+                          Alignment alignment) {
   checkPositions(est.size(), gt.size(), "alignPositions");
   Similarity S;
   if (alignment == Alignment::kNone) return S;
@@ -60,8 +58,7 @@ Similarity alignPositions(const std::vector<Eigen::Vector3d>& est,
   return S;
 }
 
-AteResult absoluteTrajectoryError(const std::vector<Pose>& est, const std::vector<Pose>& gt,
-                                  Alignment alignment) {
+AteResult absoluteTrajectoryError(const std::vector<Pose>& est, const std::vector<Pose>& gt, Alignment alignment) {
   checkPositions(est.size(), gt.size(), "absoluteTrajectoryError");
   const std::vector<Eigen::Vector3d> pe = positions(est), pg = positions(gt);
   AteResult r;
@@ -85,21 +82,19 @@ AteResult absoluteTrajectoryError(const std::vector<Pose>& est, const std::vecto
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(mid), sorted.end());
   r.median_m = sorted[mid];
   if (sorted.size() % 2 == 0) {
-    const double lower =
-        *std::max_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(mid));
+    const double lower = *std::max_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(mid));
     r.median_m = 0.5 * (r.median_m + lower);
   }
   return r;
 }
 
-AteResult absoluteTrajectoryError(const std::vector<StampedPose>& est,
-                                  const std::vector<StampedPose>& gt, Alignment alignment) {
+AteResult absoluteTrajectoryError(const std::vector<StampedPose>& est, const std::vector<StampedPose>& gt,
+                                  Alignment alignment) {
   checkPositions(est.size(), gt.size(), "absoluteTrajectoryError");
   for (std::size_t k = 0; k < est.size(); ++k) {
     if (est[k].t_ns != gt[k].t_ns) {
-      throw Error("absoluteTrajectoryError: pose " + std::to_string(k) + " has time " +
-                  std::to_string(est[k].t_ns) + " ns in the estimate but " +
-                  std::to_string(gt[k].t_ns) + " ns in the ground truth");
+      throw Error("absoluteTrajectoryError: pose " + std::to_string(k) + " has time " + std::to_string(est[k].t_ns) +
+                  " ns in the estimate but " + std::to_string(gt[k].t_ns) + " ns in the ground truth");
     }
   }
   return absoluteTrajectoryError(toPoses(est), toPoses(gt), alignment);

@@ -23,9 +23,8 @@ TimestampNs absDiff(TimestampNs a, TimestampNs b) { return a > b ? a - b : b - a
 
 }  // namespace
 
-MatchedTrajectories associateByTime(const std::vector<StampedPose>& est,
-                                    const std::vector<StampedPose>& gt, TimestampNs max_diff_ns,
-                                    TimestampNs est_offset_ns) {
+MatchedTrajectories associateByTime(const std::vector<StampedPose>& est, const std::vector<StampedPose>& gt,
+                                    TimestampNs max_diff_ns, TimestampNs est_offset_ns) {
   if (max_diff_ns < 0) throw Error("associateByTime: the maximum time difference must be >= 0");
   std::vector<TimestampNs> te, tg;
   te.reserve(est.size());

@@ -18,12 +18,10 @@ std::vector<Pose> applySimilarity(const Similarity& S, const std::vector<Pose>& 
 TrajectoryEvaluation evaluateTrajectory(const std::vector<Pose>& est, const std::vector<Pose>& gt,
                                         const EvaluationOptions& options) {
   if (est.size() != gt.size()) {
-    throw Error("evaluateTrajectory: estimate has " + std::to_string(est.size()) +
-                " poses, ground truth " + std::to_string(gt.size()) + " (must be equal)");
+    throw Error("evaluateTrajectory: estimate has " + std::to_string(est.size()) + " poses, ground truth " +
+                std::to_string(gt.size()) + " (must be equal)");
   }
-  if (est.size() < 2) {
-    throw Error("evaluateTrajectory: needs at least 2 poses, got " + std::to_string(est.size()));
-  }
+  if (est.size() < 2) { throw Error("evaluateTrajectory: needs at least 2 poses, got " + std::to_string(est.size())); }
   if (options.rpe_delta < 1) throw Error("evaluateTrajectory: rpe_delta must be >= 1");
   TrajectoryEvaluation r;
   r.poses = static_cast<int>(est.size());
@@ -41,18 +39,16 @@ TrajectoryEvaluation evaluateTrajectory(const std::vector<Pose>& est, const std:
   return r;
 }
 
-TrajectoryEvaluation evaluateTrajectory(const MatchedTrajectories& matched,
-                                        const EvaluationOptions& options) {
+TrajectoryEvaluation evaluateTrajectory(const MatchedTrajectories& matched, const EvaluationOptions& options) {
   if (matched.est.size() < 2) {
-    throw Error("evaluateTrajectory: only " + std::to_string(matched.est.size()) +
-                " poses matched by time (of " + std::to_string(matched.est_total) +
-                " estimated, " + std::to_string(matched.gt_total) + " ground truth)");
+    throw Error("evaluateTrajectory: only " + std::to_string(matched.est.size()) + " poses matched by time (of " +
+                std::to_string(matched.est_total) + " estimated, " + std::to_string(matched.gt_total) +
+                " ground truth)");
   }
   return evaluateTrajectory(matched.est, matched.gt, options);
 }
 
-TrajectoryEvaluation evaluateTrajectory(const std::vector<Eigen::Matrix4d>& est,
-                                        const std::vector<Eigen::Matrix4d>& gt,
+TrajectoryEvaluation evaluateTrajectory(const std::vector<Eigen::Matrix4d>& est, const std::vector<Eigen::Matrix4d>& gt,
                                         const EvaluationOptions& options) {
   std::vector<Pose> est_poses, gt_poses;
   for (const Eigen::Matrix4d& m : est) est_poses.push_back(Pose::fromMatrix(m));

@@ -27,13 +27,13 @@ struct EvaluationOptions {
 };
 
 struct TrajectoryEvaluation {
-  int poses = 0;                ///< matched poses evaluated
-  double path_length_m = 0;     ///< ground-truth path length over them
+  int poses = 0;             ///< matched poses evaluated
+  double path_length_m = 0;  ///< ground-truth path length over them
   Alignment alignment = Alignment::kSE3;
   AteResult ate;
-  RpeResult rpe;                ///< zero pairs when there are fewer than rpe_delta + 1 poses
-  KittiOdometryResult devkit;   ///< KITTI devkit protocol (pairs == 0 when shorter than 100 m)
-  KittiOdometryResult paper;    ///< the paper's 100 m protocol
+  RpeResult rpe;               ///< zero pairs when there are fewer than rpe_delta + 1 poses
+  KittiOdometryResult devkit;  ///< KITTI devkit protocol (pairs == 0 when shorter than 100 m)
+  KittiOdometryResult paper;   ///< the paper's 100 m protocol
 };
 
 /// Equal-length pose sequences, index k matched to index k. Throws
@@ -43,14 +43,12 @@ TrajectoryEvaluation evaluateTrajectory(const std::vector<Pose>& est, const std:
 
 /// Time-associated trajectories (associateByTime): the pairs it found.
 /// Throws when fewer than 2 poses were matched.
-TrajectoryEvaluation evaluateTrajectory(const MatchedTrajectories& matched,
-                                        const EvaluationOptions& options = {});
+TrajectoryEvaluation evaluateTrajectory(const MatchedTrajectories& matched, const EvaluationOptions& options = {});
 
 /// KITTI pose matrices as read from the files (not orthonormalised): the devkit
 /// and 100 m protocols run on the matrices (as the devkit does; with kSim3 on
 /// the scaled matrices), the ATE and RPE on their poses.
-TrajectoryEvaluation evaluateTrajectory(const std::vector<Eigen::Matrix4d>& est,
-                                        const std::vector<Eigen::Matrix4d>& gt,
+TrajectoryEvaluation evaluateTrajectory(const std::vector<Eigen::Matrix4d>& est, const std::vector<Eigen::Matrix4d>& gt,
                                         const EvaluationOptions& options = {});
 
 /// S applied to whole poses: q' = S.q q, p' = S.scale (S.q p) + S.p.

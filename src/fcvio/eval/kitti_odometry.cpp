@@ -19,13 +19,11 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 void checkProtocol(const SegmentProtocol& protocol) {
   if (protocol.step_frames < 1) {
-    throw Error("segment protocol: step " + std::to_string(protocol.step_frames) +
-                " frames must be >= 1");
+    throw Error("segment protocol: step " + std::to_string(protocol.step_frames) + " frames must be >= 1");
   }
   if (protocol.lengths_m.empty()) throw Error("segment protocol: no segment lengths");
   for (double L : protocol.lengths_m) {
-    if (!(L > 0.0)) throw Error("segment protocol: segment length " + std::to_string(L) +
-                                " m must be > 0");
+    if (!(L > 0.0)) throw Error("segment protocol: segment length " + std::to_string(L) + " m must be > 0");
   }
 }
 
@@ -45,8 +43,7 @@ std::vector<double> cumulativeDistances(const std::vector<Eigen::Matrix4d>& traj
   for (std::size_t k = 1; k < traj.size(); ++k) {
     const Eigen::Vector3d d = traj[k - 1].topRightCorner<3, 1>() - traj[k].topRightCorner<3, 1>();
     if (precision == SegmentProtocol::Precision::kDevkitFloat) {
-      const float dx = static_cast<float>(d.x()), dy = static_cast<float>(d.y()),
-                  dz = static_cast<float>(d.z());
+      const float dx = static_cast<float>(d.x()), dy = static_cast<float>(d.y()), dz = static_cast<float>(d.z());
       dist_f += std::sqrt(dx * dx + dy * dy + dz * dz);
       dist[k] = static_cast<double>(dist_f);
     } else {
@@ -60,12 +57,10 @@ std::vector<SegmentPairError> segmentPairErrors(const std::vector<Eigen::Matrix4
                                                 const std::vector<Eigen::Matrix4d>& gt,
                                                 const SegmentProtocol& protocol) {
   if (est.size() != gt.size()) {
-    throw Error("segment errors: estimate has " + std::to_string(est.size()) +
-                " poses, ground truth " + std::to_string(gt.size()) + " (must be equal)");
+    throw Error("segment errors: estimate has " + std::to_string(est.size()) + " poses, ground truth " +
+                std::to_string(gt.size()) + " (must be equal)");
   }
-  if (gt.size() < 2) {
-    throw Error("segment errors: needs at least 2 poses, got " + std::to_string(gt.size()));
-  }
+  if (gt.size() < 2) { throw Error("segment errors: needs at least 2 poses, got " + std::to_string(gt.size())); }
   checkProtocol(protocol);
   const bool fl = protocol.precision == SegmentProtocol::Precision::kDevkitFloat;
   const std::vector<double> dist = cumulativeDistances(gt, protocol.precision);
@@ -82,12 +77,10 @@ std::vector<SegmentPairError> segmentPairErrors(const std::vector<Eigen::Matrix4
       const double d0 = dist[first];
       std::vector<double>::const_iterator it;
       if (fl) {
-        const double threshold =
-            static_cast<double>(static_cast<float>(d0) + static_cast<float>(L));
+        const double threshold = static_cast<double>(static_cast<float>(d0) + static_cast<float>(L));
         it = std::upper_bound(begin, dist.cend(), threshold);
       } else {
-        it = std::lower_bound(begin, dist.cend(), L,
-                              [d0](double d, double len) { return d - d0 < len; });
+        it = std::lower_bound(begin, dist.cend(), L, [d0](double d, double len) { return d - d0 < len; });
       }
       if (it == dist.cend()) continue;
       const std::size_t last = static_cast<std::size_t>(it - dist.cbegin());
@@ -99,8 +92,7 @@ std::vector<SegmentPairError> segmentPairErrors(const std::vector<Eigen::Matrix4
       e.last = static_cast<int>(last);
       e.length_m = L;
       if (fl) {
-        const float a = static_cast<float>(E(0, 0)), b = static_cast<float>(E(1, 1)),
-                    c = static_cast<float>(E(2, 2));
+        const float a = static_cast<float>(E(0, 0)), b = static_cast<float>(E(1, 1)), c = static_cast<float>(E(2, 2));
         const float d = static_cast<float>(0.5 * (static_cast<double>(a + b + c) - 1.0));
         const float r = std::acos(std::max(std::min(d, 1.0f), -1.0f));
         const float dx = static_cast<float>(E(0, 3)), dy = static_cast<float>(E(1, 3)),
@@ -120,14 +112,12 @@ std::vector<SegmentPairError> segmentPairErrors(const std::vector<Eigen::Matrix4
   return out;
 }
 
-std::vector<SegmentPairError> segmentPairErrors(const std::vector<Pose>& est,
-                                                const std::vector<Pose>& gt,
+std::vector<SegmentPairError> segmentPairErrors(const std::vector<Pose>& est, const std::vector<Pose>& gt,
                                                 const SegmentProtocol& protocol) {
   return segmentPairErrors(poseMatrices(est), poseMatrices(gt), protocol);
 }
 
-KittiOdometryResult summarizeSegmentPairs(const std::vector<SegmentPairError>& pairs,
-                                          const SegmentProtocol& protocol) {
+KittiOdometryResult summarizeSegmentPairs(const std::vector<SegmentPairError>& pairs, const SegmentProtocol& protocol) {
   checkProtocol(protocol);
   KittiOdometryResult r;
   for (double L : protocol.lengths_m) {
@@ -161,8 +151,7 @@ KittiOdometryResult summarizeSegmentPairs(const std::vector<SegmentPairError>& p
   return r;
 }
 
-KittiOdometryResult kittiOdometryError(const std::vector<Eigen::Matrix4d>& est,
-                                       const std::vector<Eigen::Matrix4d>& gt,
+KittiOdometryResult kittiOdometryError(const std::vector<Eigen::Matrix4d>& est, const std::vector<Eigen::Matrix4d>& gt,
                                        const SegmentProtocol& protocol) {
   return summarizeSegmentPairs(segmentPairErrors(est, gt, protocol), protocol);
 }
@@ -172,17 +161,14 @@ KittiOdometryResult kittiOdometryError(const std::vector<Pose>& est, const std::
   return summarizeSegmentPairs(segmentPairErrors(est, gt, protocol), protocol);
 }
 
-KittiOdometryResult kittiOdometryError(const std::vector<SequencePair>& sequences,
-                                       const SegmentProtocol& protocol) {
+KittiOdometryResult kittiOdometryError(const std::vector<SequencePair>& sequences, const SegmentProtocol& protocol) {
   if (sequences.empty()) throw Error("kittiOdometryError: no sequences");
   std::vector<SegmentPairError> all;
   for (std::size_t s = 0; s < sequences.size(); ++s) {
     try {
       const auto pairs = segmentPairErrors(sequences[s].est, sequences[s].gt, protocol);
       all.insert(all.end(), pairs.begin(), pairs.end());
-    } catch (const Error& e) {
-      throw Error("sequence " + std::to_string(s) + ": " + e.what());
-    }
+    } catch (const Error& e) { throw Error("sequence " + std::to_string(s) + ": " + e.what()); }
   }
   KittiOdometryResult r = summarizeSegmentPairs(all, protocol);
   r.sequences = static_cast<int>(sequences.size());

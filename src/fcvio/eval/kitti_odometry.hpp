@@ -50,19 +50,19 @@ struct SegmentProtocol {
 
 /// One evaluated pair.
 struct SegmentPairError {
-  int first = 0;           ///< start frame
-  int last = 0;            ///< end frame
-  double length_m = 0;     ///< nominal segment length L
-  double t_err = 0;        ///< |t(E)| / L, m/m
-  double r_err = 0;        ///< angle(E) / L, rad/m
+  int first = 0;        ///< start frame
+  int last = 0;         ///< end frame
+  double length_m = 0;  ///< nominal segment length L
+  double t_err = 0;     ///< |t(E)| / L, m/m
+  double r_err = 0;     ///< angle(E) / L, rad/m
 };
 
 /// Means over a set of pairs.
 struct SegmentMeans {
-  double length_m = 0;        ///< the length (0 for the mean over all lengths)
+  double length_m = 0;  ///< the length (0 for the mean over all lengths)
   int pairs = 0;
-  double trans_pct = 0;       ///< 100 * mean t_err, %
-  double rot_deg_per_m = 0;   ///< mean r_err in deg/m
+  double trans_pct = 0;      ///< 100 * mean t_err, %
+  double rot_deg_per_m = 0;  ///< mean r_err in deg/m
 };
 
 /// The protocol's result: overall means, and per length (one entry per
@@ -70,10 +70,10 @@ struct SegmentMeans {
 /// All means are 0 when pairs == 0.
 struct KittiOdometryResult {
   int pairs = 0;
-  double trans_pct = 0;       ///< mean translation error, % (devkit "t_err" * 100)
-  double rot_deg_per_m = 0;   ///< mean rotation error, deg/m
+  double trans_pct = 0;      ///< mean translation error, % (devkit "t_err" * 100)
+  double rot_deg_per_m = 0;  ///< mean rotation error, deg/m
   std::vector<SegmentMeans> per_length;
-  int sequences = 1;          ///< sequences pooled
+  int sequences = 1;  ///< sequences pooled
 };
 
 /// Every pair of one sequence, on 4x4 pose matrices T_w_x (bottom row 0 0 0 1;
@@ -83,8 +83,7 @@ std::vector<SegmentPairError> segmentPairErrors(const std::vector<Eigen::Matrix4
                                                 const std::vector<Eigen::Matrix4d>& gt,
                                                 const SegmentProtocol& protocol = {});
 /// The same on poses (converted with Pose::matrix()).
-std::vector<SegmentPairError> segmentPairErrors(const std::vector<Pose>& est,
-                                                const std::vector<Pose>& gt,
+std::vector<SegmentPairError> segmentPairErrors(const std::vector<Pose>& est, const std::vector<Pose>& gt,
                                                 const SegmentProtocol& protocol = {});
 /// Pose matrices of poses.
 std::vector<Eigen::Matrix4d> poseMatrices(const std::vector<Pose>& traj);
@@ -94,8 +93,7 @@ KittiOdometryResult summarizeSegmentPairs(const std::vector<SegmentPairError>& p
                                           const SegmentProtocol& protocol = {});
 
 /// The protocol on one sequence.
-KittiOdometryResult kittiOdometryError(const std::vector<Eigen::Matrix4d>& est,
-                                       const std::vector<Eigen::Matrix4d>& gt,
+KittiOdometryResult kittiOdometryError(const std::vector<Eigen::Matrix4d>& est, const std::vector<Eigen::Matrix4d>& gt,
                                        const SegmentProtocol& protocol = {});
 KittiOdometryResult kittiOdometryError(const std::vector<Pose>& est, const std::vector<Pose>& gt,
                                        const SegmentProtocol& protocol = {});
@@ -113,8 +111,7 @@ KittiOdometryResult kittiOdometryError(const std::vector<SequencePair>& sequence
 
 /// Cumulative path length of the positions, dist[0] = 0 (devkit
 /// trajectoryDistances; kDevkitFloat accumulates in float as it does).
-std::vector<double> cumulativeDistances(
-    const std::vector<Eigen::Matrix4d>& traj,
-    SegmentProtocol::Precision precision = SegmentProtocol::Precision::kDouble);
+std::vector<double> cumulativeDistances(const std::vector<Eigen::Matrix4d>& traj,
+                                        SegmentProtocol::Precision precision = SegmentProtocol::Precision::kDouble);
 
 }  // namespace fcvio::eval

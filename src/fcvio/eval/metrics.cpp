@@ -18,20 +18,17 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 void checkSizes(std::size_t n_est, std::size_t n_gt, const char* what) {
   if (n_est != n_gt) {
-    throw Error(std::string(what) + ": estimate has " + std::to_string(n_est) +
-                " entries, ground truth " + std::to_string(n_gt) + " (must be equal)");
+    throw Error(std::string(what) + ": estimate has " + std::to_string(n_est) + " entries, ground truth " +
+                std::to_string(n_gt) + " (must be equal)");
   }
-  if (n_est < 2) {
-    throw Error(std::string(what) + ": needs at least 2 entries, got " + std::to_string(n_est));
-  }
+  if (n_est < 2) { throw Error(std::string(what) + ": needs at least 2 entries, got " + std::to_string(n_est)); }
 }
 
 /// Angle of a rotation in [0, pi], rad.
 double angleOf(const Eigen::Quaterniond& q) { return logQuaternion(q).norm(); }
 
 /// Relative-motion error E = (T_gt_i^-1 T_gt_j)^-1 (T_est_i^-1 T_est_j).
-Pose relativeError(const std::vector<Pose>& est, const std::vector<Pose>& gt, std::size_t i,
-                   std::size_t j) {
+Pose relativeError(const std::vector<Pose>& est, const std::vector<Pose>& gt, std::size_t i, std::size_t j) {
   const Pose d_est = est[i].inverse() * est[j];
   const Pose d_gt = gt[i].inverse() * gt[j];
   return d_gt.inverse() * d_est;
@@ -43,7 +40,7 @@ Eigen::Vector3d logQuaternion(const Eigen::Quaterniond& q_in) {
   Eigen::Quaterniond q = q_in.normalized();
   if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // angle in [0, pi]
   const double s = q.vec().norm();
-  if (s < 1e-12) return 2.0 * q.vec();        // first order, exact at 0
+  if (s < 1e-12) return 2.0 * q.vec();  // first order, exact at 0
   const double angle = 2.0 * std::atan2(s, q.w());
   return (angle / s) * q.vec();
 }
@@ -63,14 +60,13 @@ DriftResult finalDrift(const std::vector<Pose>& est, const std::vector<Pose>& gt
   DriftResult r;
   r.path_length_m = pathLength(gt);
   r.end_error_m = (est.back().p - gt.back().p).norm();
-  r.final_drift_pct = r.path_length_m > 0.0 ? 100.0 * r.end_error_m / r.path_length_m
-                                            : std::numeric_limits<double>::quiet_NaN();
+  r.final_drift_pct =
+      r.path_length_m > 0.0 ? 100.0 * r.end_error_m / r.path_length_m : std::numeric_limits<double>::quiet_NaN();
   r.rotation_error_end_deg = rotationErrorDeg(est.back().q, gt.back().q);
   return r;
 }
 
-RpeResult relativePoseError(const std::vector<Pose>& est, const std::vector<Pose>& gt,
-                            int delta) {
+RpeResult relativePoseError(const std::vector<Pose>& est, const std::vector<Pose>& gt, int delta) {
   checkSizes(est.size(), gt.size(), "relativePoseError");
   if (delta < 1 || static_cast<std::size_t>(delta) >= est.size()) {
     throw Error("relativePoseError: delta " + std::to_string(delta) + " must be in [1, " +
@@ -100,8 +96,7 @@ RpeResult relativePoseError(const std::vector<Pose>& est, const std::vector<Pose
   return r;
 }
 
-SegmentErrorResult segmentError(const std::vector<Pose>& est, const std::vector<Pose>& gt,
-                                double segment_m) {
+SegmentErrorResult segmentError(const std::vector<Pose>& est, const std::vector<Pose>& gt, double segment_m) {
   checkSizes(est.size(), gt.size(), "segmentError");
   if (!(segment_m > 0.0)) throw Error("segmentError: segment length must be > 0 m");
   // The KITTI devkit protocol with one length and a start at every frame.
@@ -131,8 +126,7 @@ SeriesSummary summarize(const std::vector<double>& errors) {
   return s;
 }
 
-std::vector<double> speedErrors(const std::vector<Eigen::Vector3d>& v_est,
-                                const std::vector<Eigen::Vector3d>& v_gt) {
+std::vector<double> speedErrors(const std::vector<Eigen::Vector3d>& v_est, const std::vector<Eigen::Vector3d>& v_gt) {
   checkSizes(v_est.size(), v_gt.size(), "speedErrors");
   std::vector<double> e(v_est.size());
   for (std::size_t k = 0; k < e.size(); ++k) e[k] = v_est[k].norm() - v_gt[k].norm();
@@ -152,9 +146,7 @@ double poseNees(const Pose& est, const Pose& gt, const Eigen::Matrix<double, 6, 
   e.tail<3>() = logQuaternion(est.q.conjugate() * gt.q);
   const Eigen::Matrix<double, 6, 6> Ps = 0.5 * (P + P.transpose());
   const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(Ps);
-  if (llt.info() != Eigen::Success || !Ps.allFinite()) {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
+  if (llt.info() != Eigen::Success || !Ps.allFinite()) { return std::numeric_limits<double>::quiet_NaN(); }
   return e.dot(llt.solve(e));
 }
 

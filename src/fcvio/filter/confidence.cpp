@@ -47,8 +47,7 @@ FeatureConfidence featureConfidence(const Eigen::Vector3d& v_c, const Eigen::Vec
 
 void validate(const ConfidenceParams& params) {
   if (params.mapping != "none" && params.mapping != "intent" && params.mapping != "literal") {
-    throw std::invalid_argument("confidence.mapping: unknown value '" + params.mapping +
-                                "' (none | intent | literal)");
+    throw std::invalid_argument("confidence.mapping: unknown value '" + params.mapping + "' (none | intent | literal)");
   }
   if (!(params.reference_angle_rad > 0.0 && params.reference_angle_rad <= std::numbers::pi / 2)) {
     throw std::invalid_argument("confidence.reference_angle_rad must be in (0, pi/2]");

@@ -35,22 +35,22 @@
 namespace fcvio::filter {
 
 struct ConfidenceParams {
-  std::string mapping = "intent";           ///< none | intent | literal
-  double reference_angle_rad = 0.35;        ///< intent: c_ref, the confidence from which s = 1 (about 20 deg)
-  double max_noise_scale = 10.0;            ///< intent: s_max, the largest variance factor (> 1)
-  double literal_floor = 0.05;              ///< literal: smallest factor (> 0)
-  double min_speed_mps = 0.5;               ///< below this speed the direction of motion is undefined: s = 1
+  std::string mapping = "intent";     ///< none | intent | literal
+  double reference_angle_rad = 0.35;  ///< intent: c_ref, the confidence from which s = 1 (about 20 deg)
+  double max_noise_scale = 10.0;      ///< intent: s_max, the largest variance factor (> 1)
+  double literal_floor = 0.05;        ///< literal: smallest factor (> 0)
+  double min_speed_mps = 0.5;         ///< below this speed the direction of motion is undefined: s = 1
 };
 
 /// tau = |v| / (|gyro| + |v|) in [0, 1]; 0 when both are 0 (at rest).
 double forwardMotionRatio(double speed_mps, double gyro_norm_radps);
 
 struct FeatureConfidence {
-  double angle_rad = 0.0;   ///< c_t, angle between motion and bearing, [0, pi]
-  double tau = 0.0;         ///< forward motion ratio
-  double confidence = 0.0;  ///< tau * min(c_t, pi - c_t), [0, pi/2]
-  double noise_scale = 1.0; ///< factor on the measurement noise variance
-  bool defined = false;     ///< false when the speed is below min_speed_mps (s = 1)
+  double angle_rad = 0.0;    ///< c_t, angle between motion and bearing, [0, pi]
+  double tau = 0.0;          ///< forward motion ratio
+  double confidence = 0.0;   ///< tau * min(c_t, pi - c_t), [0, pi/2]
+  double noise_scale = 1.0;  ///< factor on the measurement noise variance
+  bool defined = false;      ///< false when the speed is below min_speed_mps (s = 1)
 };
 
 /// Confidence of one feature. `v_c`: camera velocity in the newest camera frame

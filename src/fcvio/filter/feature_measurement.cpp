@@ -36,8 +36,8 @@ bool sampsonDistance(const Eigen::Matrix3d& F, const Eigen::Vector2d& xa, const 
 /// The observed x1 and its noise: var I, and for transfer_eiv plus
 /// var (J3 J3^T + J2 J2^T), J = d x1_hat / d x_obs by central differences of
 /// half a pixel (l2 rebuilt, as it depends on both x3 and x2).
-bool measureTransfer(const MeasurementSetup& s, const WindowCameras& prior, const ThreeViewFeature& f,
-                     double var, FeatureMeasurement* fm) {
+bool measureTransfer(const MeasurementSetup& s, const WindowCameras& prior, const ThreeViewFeature& f, double var,
+                     FeatureMeasurement* fm) {
   if (prepareFeature(s.camera, prior, f, &fm->transfer) != GeometryStatus::kOk) return false;
   fm->z.head<2>() = f.x1_px;
   fm->R.topLeftCorner<2, 2>() = Eigen::Matrix2d::Identity() * var;

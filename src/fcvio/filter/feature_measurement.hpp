@@ -36,7 +36,8 @@ constexpr int kMaxFeatureRows = 5;
 /// A feature's measurement vector (its rows), fixed storage.
 using FeatureVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxFeatureRows, 1>;
 /// A feature's noise covariance (rows x rows), fixed storage.
-using FeatureNoise = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxFeatureRows, kMaxFeatureRows>;
+using FeatureNoise =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxFeatureRows, kMaxFeatureRows>;
 
 /// True when the off-diagonal entries are exactly zero (and the diagonal finite).
 bool isDiagonal(const FeatureNoise& R);

@@ -18,7 +18,8 @@ struct UkfParams {
 };
 
 struct MeasurementParams {
-  double pixel_sigma = 1.0;        ///< pixel noise std per axis, px (transfer: of x1; Hu & Chen's code uses 1.41), before confidence scaling
+  double pixel_sigma =
+      1.0;  ///< pixel noise std per axis, px (transfer: of x1; Hu & Chen's code uses 1.41), before confidence scaling
   int min_features = 3;            ///< fewer usable three-view features than this: coast on the IMU
   double max_prior_error_px = 80;  ///< features whose prior transfer error exceeds this are dropped before RANSAC
   double min_baseline_m = 0.05;    ///< no vision update while the two oldest camera centres are closer than this, m
@@ -54,10 +55,10 @@ struct MeasurementParams {
 /// Outlier rejection with the predicted state.
 struct RansacParams {
   bool enabled = true;
-  int points_per_hypothesis = 1;   ///< 1: Hu & Chen's 1-point RANSAC; 3: the paper's 3-point RANSAC
-  int hypotheses = 40;             ///< number of hypotheses per frame
-  double threshold_px = 5.0;       ///< inlier threshold theta on the transfer error, px
-  std::uint64_t seed = 1;          ///< seed of the hypothesis sampler (the same seed, the same run)
+  int points_per_hypothesis = 1;  ///< 1: Hu & Chen's 1-point RANSAC; 3: the paper's 3-point RANSAC
+  int hypotheses = 40;            ///< number of hypotheses per frame
+  double threshold_px = 5.0;      ///< inlier threshold theta on the transfer error, px
+  std::uint64_t seed = 1;         ///< seed of the hypothesis sampler (the same seed, the same run)
   /// Local optimisation rounds: re-estimate from all inliers of the best
   /// hypothesis and re-classify (0: plain RANSAC, as Hu & Chen and the paper).
   int refine_rounds = 2;
@@ -67,15 +68,16 @@ struct RansacParams {
 struct StandstillParams {
   bool enabled = true;
   double max_median_flow_px = 2.5;  ///< median feature motion between the two newest frames, px
-  double max_radial_flow_px = 0.3;  ///< |median radial motion| (away from the image centre) between the oldest and newest frame, px
-  double max_speed_mps = 1.5;       ///< the filter's own speed must be below this too
-  int min_features = 10;            ///< flow statistics need at least this many tracks
-  double velocity_sigma_mps = 0.01; ///< std of the zero-velocity pseudo-measurement
-  double position_sigma_m = 0.001;  ///< std of the "no motion since last frame" pseudo-measurement
+  double max_radial_flow_px =
+      0.3;  ///< |median radial motion| (away from the image centre) between the oldest and newest frame, px
+  double max_speed_mps = 1.5;        ///< the filter's own speed must be below this too
+  int min_features = 10;             ///< flow statistics need at least this many tracks
+  double velocity_sigma_mps = 0.01;  ///< std of the zero-velocity pseudo-measurement
+  double position_sigma_m = 0.001;   ///< std of the "no motion since last frame" pseudo-measurement
   /// std of the "no rotation since the last frame" pseudo-measurement, rad: at
   /// rest the gyroscope then measures its own bias, which motion hides.
   double rotation_sigma_rad = 0.002;
-  double max_gate_nis = 21.67;      ///< apply only if the update's NIS (9 dof) is below this (chi-square 99 %)...
+  double max_gate_nis = 21.67;  ///< apply only if the update's NIS (9 dof) is below this (chi-square 99 %)...
   /// ...until the image has said "at rest" for this many consecutive frames:
   /// from then on the update is applied whatever its NIS, because the image
   /// outvotes a filter that drifted while slowing down (0: always gated).

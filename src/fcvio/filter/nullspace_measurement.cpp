@@ -35,14 +35,15 @@ Eigen::Matrix<double, 2, 3> projectionJacobian(const geometry::PinholeCamera& ca
   const auto& K = camera.K;
   const double iz = 1.0 / Y_c.z();
   Eigen::Matrix<double, 2, 3> J;
-  J << K(0, 0) * iz, K(0, 1) * iz, -(K(0, 0) * Y_c.x() + K(0, 1) * Y_c.y()) * iz * iz,
-      0.0, K(1, 1) * iz, -K(1, 1) * Y_c.y() * iz * iz;
+  J << K(0, 0) * iz, K(0, 1) * iz, -(K(0, 0) * Y_c.x() + K(0, 1) * Y_c.y()) * iz * iz, 0.0, K(1, 1) * iz,
+      -K(1, 1) * Y_c.y() * iz * iz;
   return J;
 }
 
 bool projectThreeViews(const geometry::PinholeCamera& camera, const WindowCameras& cams, const Eigen::Vector3d& X_c3,
                        ThreeViewPixels* px) {
-  const Eigen::Vector3d Y[3] = {X_c3, cams.cam2.R_ck_c3 * X_c3 + cams.cam2.t_ck_c3, cams.cam1.R_ck_c3 * X_c3 + cams.cam1.t_ck_c3};
+  const Eigen::Vector3d Y[3] = {X_c3, cams.cam2.R_ck_c3 * X_c3 + cams.cam2.t_ck_c3,
+                                cams.cam1.R_ck_c3 * X_c3 + cams.cam1.t_ck_c3};
   for (int k = 0; k < 3; ++k) {
     if (!(Y[k].z() > kMinDepth)) return false;
     const Eigen::Vector3d h = camera.K * (Y[k] / Y[k].z());

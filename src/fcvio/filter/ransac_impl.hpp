@@ -9,8 +9,7 @@ namespace fcvio::filter {
 
 namespace detail {
 /// k distinct indices out of n, uniformly (partial Fisher-Yates on a scratch vector).
-inline void sampleDistinct(int n, int k, std::mt19937_64& rng, std::vector<int>& scratch,
-                           std::vector<int>& out) {
+inline void sampleDistinct(int n, int k, std::mt19937_64& rng, std::vector<int>& scratch, std::vector<int>& out) {
   scratch.resize(static_cast<std::size_t>(n));
   std::iota(scratch.begin(), scratch.end(), 0);
   out.clear();
@@ -24,8 +23,8 @@ inline void sampleDistinct(int n, int k, std::mt19937_64& rng, std::vector<int>&
 }  // namespace detail
 
 template <class ErrorsAt>
-std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacParams& params,
-                                       std::mt19937_64& rng, ErrorsAt&& errors_at) {
+std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacParams& params, std::mt19937_64& rng,
+                                       ErrorsAt&& errors_at) {
   const int D = pb.dim;
   const int M = static_cast<int>(pb.z.size() / D);
   const int k = std::min(params.points_per_hypothesis, M);
@@ -48,7 +47,8 @@ std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacPara
     if (count > best_count || (count == best_count && cost < best_cost)) {
       best_count = count;
       best_cost = cost;
-      for (int m = 0; m < M; ++m) best[static_cast<std::size_t>(m)] = e[static_cast<std::size_t>(m)] * e[static_cast<std::size_t>(m)] < thr2;
+      for (int m = 0; m < M; ++m)
+        best[static_cast<std::size_t>(m)] = e[static_cast<std::size_t>(m)] * e[static_cast<std::size_t>(m)] < thr2;
     }
   };
 

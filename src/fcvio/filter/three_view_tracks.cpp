@@ -25,7 +25,8 @@ ThreeViewTracks gatherThreeViewTracks(const FrameObservations& frame, const Trac
     const auto it3 = obs3.find(f.track_id);
     if (it3 == obs3.end()) continue;
     out.all.push_back({f.track_id, it3->second, it2->second, f.pixel});
-    if (dec > 1 && (f.track_id + static_cast<std::uint64_t>(frames_seen)) % static_cast<std::uint64_t>(dec) != 0) continue;
+    if (dec > 1 && (f.track_id + static_cast<std::uint64_t>(frames_seen)) % static_cast<std::uint64_t>(dec) != 0)
+      continue;
     out.measured.push_back({f.track_id, it3->second, it2->second, f.pixel});
     out.measured_feature.push_back(fi);
   }

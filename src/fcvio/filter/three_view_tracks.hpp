@@ -32,11 +32,11 @@ ThreeViewTracks gatherThreeViewTracks(const FrameObservations& frame, const Trac
                                       int decimation, int frames_seen);
 
 struct ImageMotion {
-  double median_flow_px = 0.0;    ///< median |x1 - x2| (0 without tracks)
+  double median_flow_px = 0.0;  ///< median |x1 - x2| (0 without tracks)
   /// Median motion away from `centre`, oldest to newest frame, over the tracks
   /// at least a pixel from it (0 without any).
   double radial_flow_px = 0.0;
-  int radial_tracks = 0;          ///< the tracks that median is over
+  int radial_tracks = 0;  ///< the tracks that median is over
 };
 
 /// Forward motion expands the image away from the focus of expansion (near

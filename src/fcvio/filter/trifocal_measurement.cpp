@@ -27,8 +27,8 @@ GeometryStatus prepareFeature(const geometry::PinholeCamera& camera, const Windo
   return GeometryStatus::kOk;
 }
 
-GeometryStatus predictPixel(const geometry::PinholeCamera& camera, const WindowCameras& cams,
-                            const PreparedFeature& f, Eigen::Vector2d* x1_px) {
+GeometryStatus predictPixel(const geometry::PinholeCamera& camera, const WindowCameras& cams, const PreparedFeature& f,
+                            Eigen::Vector2d* x1_px) {
   Eigen::Vector3d x1_n;
   const GeometryStatus st = geometry::transferClosedForm(cams.cam2, cams.cam1, f.x3_n, f.l2_n, &x1_n);
   if (st != GeometryStatus::kOk) return st;

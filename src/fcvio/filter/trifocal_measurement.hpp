@@ -33,13 +33,11 @@ struct PreparedFeature {
 };
 
 /// Builds l2 from the prior cameras; returns the geometry status.
-geometry::GeometryStatus prepareFeature(const geometry::PinholeCamera& camera,
-                                        const WindowCameras& prior, const ThreeViewFeature& f,
-                                        PreparedFeature* out);
+geometry::GeometryStatus prepareFeature(const geometry::PinholeCamera& camera, const WindowCameras& prior,
+                                        const ThreeViewFeature& f, PreparedFeature* out);
 
 /// Predicted pixel x1 = K (x1 ~ (l2^T A x3) b4 - (l2^T a4) B x3).
-geometry::GeometryStatus predictPixel(const geometry::PinholeCamera& camera,
-                                      const WindowCameras& cams, const PreparedFeature& f,
-                                      Eigen::Vector2d* x1_px);
+geometry::GeometryStatus predictPixel(const geometry::PinholeCamera& camera, const WindowCameras& cams,
+                                      const PreparedFeature& f, Eigen::Vector2d* x1_px);
 
 }  // namespace fcvio::filter

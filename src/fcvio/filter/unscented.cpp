@@ -44,9 +44,9 @@ bool enforceSymmetricPositive(Eigen::MatrixXd& P, double min_eigenvalue) {
   return true;
 }
 
-bool unscentedKalmanStep(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z,
-                         const Eigen::VectorXd& z, const Eigen::MatrixXd& R, const SigmaWeights& w,
-                         const Eigen::MatrixXd& P, KalmanStep* step, Eigen::MatrixXd* P_post) {
+bool unscentedKalmanStep(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z,
+                         const Eigen::MatrixXd& R, const SigmaWeights& w, const Eigen::MatrixXd& P, KalmanStep* step,
+                         Eigen::MatrixXd* P_post) {
   const Eigen::Map<const Eigen::VectorXd> wm(w.wm.data(), static_cast<int>(w.wm.size()));
   const Eigen::Map<const Eigen::VectorXd> wc(w.wc.data(), static_cast<int>(w.wc.size()));
   const Eigen::VectorXd zbar = Z * wm;
@@ -86,10 +86,9 @@ int determinantSign(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu) {
   return sign;
 }
 
-bool unscentedKalmanStepDiagonal(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z,
-                                 const Eigen::VectorXd& z, const Eigen::VectorXd& r_diag,
-                                 const SigmaWeights& w, const Eigen::MatrixXd& P, KalmanStep* step,
-                                 Eigen::MatrixXd* P_post) {
+bool unscentedKalmanStepDiagonal(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z,
+                                 const Eigen::VectorXd& r_diag, const SigmaWeights& w, const Eigen::MatrixXd& P,
+                                 KalmanStep* step, Eigen::MatrixXd* P_post) {
   const int n = static_cast<int>(w.wc.size());
   if (!(r_diag.array() > 0.0).all()) return false;
   if (2 * Z.rows() <= n) {

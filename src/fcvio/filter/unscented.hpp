@@ -44,8 +44,7 @@ struct SigmaPoints {
 };
 
 template <class M>
-SigmaPoints<M> drawSigmaPoints(const typename M::State& x, const Eigen::MatrixXd& P,
-                               const SigmaWeights& w) {
+SigmaPoints<M> drawSigmaPoints(const typename M::State& x, const Eigen::MatrixXd& P, const SigmaWeights& w) {
   const int L = w.L;
   Eigen::MatrixXd S;
   covarianceSqrt(P, &S);
@@ -92,9 +91,9 @@ struct KalmanStep {
   Eigen::VectorXd dx;
   double nis = 0.0;  ///< (z - zbar)' Pyy^-1 (z - zbar)
 };
-bool unscentedKalmanStep(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z,
-                         const Eigen::VectorXd& z, const Eigen::MatrixXd& R, const SigmaWeights& w,
-                         const Eigen::MatrixXd& P, KalmanStep* step, Eigen::MatrixXd* P_post);
+bool unscentedKalmanStep(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z,
+                         const Eigen::MatrixXd& R, const SigmaWeights& w, const Eigen::MatrixXd& P, KalmanStep* step,
+                         Eigen::MatrixXd* P_post);
 
 /// The same step for a DIAGONAL R (independent measurement rows, variance
 /// r_diag(j)), in sigma-point information form, exact up to rounding:
@@ -105,10 +104,9 @@ bool unscentedKalmanStep(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z
 /// used when m exceeds the number of sigma points. Pyy is positive definite
 /// iff C has as many negative eigenvalues as W (at most one: the centre),
 /// tested through the sign of det(C) (determinantSign, from the LU pivots).
-bool unscentedKalmanStepDiagonal(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z,
-                                 const Eigen::VectorXd& z, const Eigen::VectorXd& r_diag,
-                                 const SigmaWeights& w, const Eigen::MatrixXd& P, KalmanStep* step,
-                                 Eigen::MatrixXd* P_post);
+bool unscentedKalmanStepDiagonal(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z,
+                                 const Eigen::VectorXd& r_diag, const SigmaWeights& w, const Eigen::MatrixXd& P,
+                                 KalmanStep* step, Eigen::MatrixXd* P_post);
 
 /// Sign of det(A) (+1, -1; 0 if singular or not finite) from the pivots of
 /// its LU factors and the permutation's parity. Unlike lu.determinant() it

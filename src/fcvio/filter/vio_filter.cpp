@@ -33,9 +33,7 @@ std::string describeTime(TimestampNs t_ns) {
 }
 
 /// Appends to the frame's note ("; " between notes) so no reason is lost.
-void addNote(FrameReport& report, const std::string& text) {
-  report.note += (report.note.empty() ? "" : "; ") + text;
-}
+void addNote(FrameReport& report, const std::string& text) { report.note += (report.note.empty() ? "" : "; ") + text; }
 
 void checkImu(const ImuSample& s) {
   if (!s.accel_i.allFinite() || !s.gyro_i.allFinite()) {
@@ -46,14 +44,10 @@ void checkImu(const ImuSample& s) {
 
 VioFilter::VioFilter(const FilterParams& params, const Rig& rig)
     : params_(params), rig_(rig), rng_(params.ransac.seed), weights_(sigmaWeights(kErrorDim, params.ukf)) {
-  if (!(kErrorDim + weights_.lambda > 0.0)) {
-    throw Error("ukf: alpha^2 (L + kappa) must be positive (L = 27)");
-  }
+  if (!(kErrorDim + weights_.lambda > 0.0)) { throw Error("ukf: alpha^2 (L + kappa) must be positive (L = 27)"); }
   try {
     validate(params.confidence);
-  } catch (const std::invalid_argument& e) {
-    throw Error(std::string("filter.") + e.what());
-  }
+  } catch (const std::invalid_argument& e) { throw Error(std::string("filter.") + e.what()); }
   model_ = parseMeasurementModel(params.measurement.model);
 }
 
@@ -79,8 +73,7 @@ ErrorCovariance VioFilter::initialCovariance(double sigma_scale) const {
   return P;
 }
 
-void VioFilter::initialize(const InitialState& init, const FrameObservations& first_frame,
-                           const ImuSample& last_imu) {
+void VioFilter::initialize(const InitialState& init, const FrameObservations& first_frame, const ImuSample& last_imu) {
   checkImu(last_imu);
   x_ = WindowState{};
   x_.p_w_i1 = x_.p_w_i2 = x_.p_w_i3 = init.T_w_i.p;
@@ -150,19 +143,18 @@ void VioFilter::predict(std::span<const ImuSample> imu, TimestampNs t_new_ns, Fr
 void VioFilter::checkInputs(const FrameObservations& frame, std::span<const ImuSample> imu) const {
   if (!initialized_) throw Error("VioFilter::processFrame called before initialize");
   if (frame.t_ns <= t_ns_) {
-    throw Error("frame time " + describeTime(frame.t_ns) + " is not after the previous frame (" +
-                describeTime(t_ns_) + ")");
+    throw Error("frame time " + describeTime(frame.t_ns) + " is not after the previous frame (" + describeTime(t_ns_) +
+                ")");
   }
   TimestampNs prev = t_ns_;
   for (const auto& s : imu) {
     checkImu(s);
     if (s.t_ns <= prev && s.t_ns != t_ns_) {
-      throw Error("IMU time " + describeTime(s.t_ns) + " is not after the previous sample (" +
-                  describeTime(prev) + ")");
+      throw Error("IMU time " + describeTime(s.t_ns) + " is not after the previous sample (" + describeTime(prev) +
+                  ")");
     }
     if (s.t_ns > frame.t_ns) {
-      throw Error("IMU sample at " + describeTime(s.t_ns) + " is after the frame at " +
-                  describeTime(frame.t_ns));
+      throw Error("IMU sample at " + describeTime(s.t_ns) + " is after the frame at " + describeTime(frame.t_ns));
     }
     prev = s.t_ns;
   }
@@ -260,8 +252,8 @@ void VioFilter::applyVision(const ThreeViewTracks& tracks, FrameReport& report) 
     report.kind = UpdateKind::kVision;
     return;
   }
-  report.kind = res.usable >= mp.min_features && res.inliers >= mp.min_features ? UpdateKind::kRejected
-                                                                                  : UpdateKind::kCoasted;
+  report.kind =
+      res.usable >= mp.min_features && res.inliers >= mp.min_features ? UpdateKind::kRejected : UpdateKind::kCoasted;
   addNote(report, res.note);
 }
 

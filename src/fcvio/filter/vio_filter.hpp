@@ -33,11 +33,11 @@ struct Rig {
 using InitialState = ImuState;
 
 enum class UpdateKind {
-  kInitialized,   ///< first frame
-  kVision,        ///< trifocal update applied
-  kStandstill,    ///< zero-velocity update applied
-  kCoasted,       ///< no usable features (or the window is not full): IMU only
-  kRejected,      ///< an update was computed but rejected (numerics): IMU only
+  kInitialized,  ///< first frame
+  kVision,       ///< trifocal update applied
+  kStandstill,   ///< zero-velocity update applied
+  kCoasted,      ///< no usable features (or the window is not full): IMU only
+  kRejected,     ///< an update was computed but rejected (numerics): IMU only
 };
 const char* toString(UpdateKind kind);
 
@@ -65,15 +65,15 @@ struct FrameReport {
   double median_flow_px = 0;  ///< median motion between the two newest frames
   double radial_flow_px = 0;  ///< median motion away from the image centre, oldest to newest frame
   double rms_innovation_px = 0;
-  double nis = 0;             ///< normalised innovation squared of the vision update (0: none)
-  int nis_rows = 0;           ///< its measurement rows (NIS / rows is about 1 when consistent)
-  std::string note;           ///< why a frame coasted or was rejected
+  double nis = 0;    ///< normalised innovation squared of the vision update (0: none)
+  int nis_rows = 0;  ///< its measurement rows (NIS / rows is about 1 when consistent)
+  std::string note;  ///< why a frame coasted or was rejected
   // Motion cues of the confidence (predicted state, newest IMU sample):
-  double tau = 0.0;                                    ///< forward motion ratio
-  double accel_norm_mps2 = 0.0;                        ///< |accelerometer| of the newest sample
-  double gyro_norm_radps = 0.0;                        ///< |gyroscope| of the newest sample
-  Eigen::Vector3d v_c = Eigen::Vector3d::Zero();       ///< camera velocity in the newest camera frame, m/s
-  std::vector<FeatureReport> features;                 ///< every feature of the frame, in input order
+  double tau = 0.0;                               ///< forward motion ratio
+  double accel_norm_mps2 = 0.0;                   ///< |accelerometer| of the newest sample
+  double gyro_norm_radps = 0.0;                   ///< |gyroscope| of the newest sample
+  Eigen::Vector3d v_c = Eigen::Vector3d::Zero();  ///< camera velocity in the newest camera frame, m/s
+  std::vector<FeatureReport> features;            ///< every feature of the frame, in input order
 };
 
 class VioFilter {
@@ -84,8 +84,7 @@ class VioFilter {
 
   /// Sets the state at the first frame. `last_imu` is the IMU sample at or just
   /// before t_ns (it drives the integration until the next sample).
-  void initialize(const InitialState& init, const FrameObservations& first_frame,
-                  const ImuSample& last_imu);
+  void initialize(const InitialState& init, const FrameObservations& first_frame, const ImuSample& last_imu);
 
   /// Processes one camera frame: predict with the IMU, the rest test (and the
   /// zero-velocity update at rest), else the vision update; reports what
@@ -108,9 +107,9 @@ class VioFilter {
   /// Optional extra noise model: gets the x1 noise variance (px^2 per axis) of
   /// every three-view feature, already pixel_sigma^2 times the confidence
   /// factor of params.confidence, and may change it (tests, experiments).
-  using NoiseModel = std::function<void(const WindowState& prior, const ImuSample& last_imu,
-                                        const std::vector<ThreeViewFeature>& features,
-                                        std::vector<double>& variance_px2)>;
+  using NoiseModel =
+      std::function<void(const WindowState& prior, const ImuSample& last_imu,
+                         const std::vector<ThreeViewFeature>& features, std::vector<double>& variance_px2)>;
   void setNoiseModel(NoiseModel model) { noise_model_ = std::move(model); }
 
  private:

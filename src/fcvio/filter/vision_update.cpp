@@ -94,9 +94,8 @@ std::vector<bool> selectInliers(const VisionUpdateInput& in, const MeasurementSe
     FeatureVector y;
     for (int m = 0; m < st.count(); ++m) {
       const auto& fm = st.features[static_cast<std::size_t>(m)];
-      err[static_cast<std::size_t>(m)] = predictMeasurement(setup, g, fm, &y)
-                                             ? mainRowError(setup, y, fm)
-                                             : std::numeric_limits<double>::infinity();
+      err[static_cast<std::size_t>(m)] =
+          predictMeasurement(setup, g, fm, &y) ? mainRowError(setup, y, fm) : std::numeric_limits<double>::infinity();
     }
   };
   return ransacWithPrediction(pb, params, rng, errors_at);
@@ -135,7 +134,8 @@ bool gainFromInliers(const MeasurementSetup& setup, const StackedMeasurements& s
   }
   if (diagonal) return unscentedKalmanStepDiagonal(sp.deltas, Zi, zi, ri, weights, P, step, P_post);
   Eigen::MatrixXd Ri = Eigen::MatrixXd::Zero(D * n_in, D * n_in);
-  for (int s = 0; s < n_in; ++s) Ri.block(D * s, D * s, D, D) = st.noise[static_cast<std::size_t>(inliers[static_cast<std::size_t>(s)])];
+  for (int s = 0; s < n_in; ++s)
+    Ri.block(D * s, D * s, D, D) = st.noise[static_cast<std::size_t>(inliers[static_cast<std::size_t>(s)])];
   return unscentedKalmanStep(sp.deltas, Zi, zi, Ri, weights, P, step, P_post);
 }
 
@@ -204,7 +204,8 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, MeasurementModel mo
   for (int m = 0; m < M; ++m) {
     const bool in_set = inlier[static_cast<std::size_t>(m)];
     if (in_set) inliers.push_back(m);
-    out.use[st.features[static_cast<std::size_t>(m)].feature_index] = in_set ? FeatureUse::kInlier : FeatureUse::kRejected;
+    out.use[st.features[static_cast<std::size_t>(m)].feature_index] =
+        in_set ? FeatureUse::kInlier : FeatureUse::kRejected;
   }
   const int n_in = static_cast<int>(inliers.size());
   out.inliers = n_in;

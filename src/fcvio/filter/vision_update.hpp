@@ -43,15 +43,15 @@ const char* toString(FeatureUse use);
 
 struct VisionUpdateResult {
   bool applied = false;
-  WindowState posterior;            ///< anchored when measurement.anchor_window
+  WindowState posterior;  ///< anchored when measurement.anchor_window
   ErrorCovariance P_post;
-  int usable = 0;                   ///< features with non-degenerate geometry
-  int gated = 0;                    ///< dropped: prior transfer error above max_prior_error_px
+  int usable = 0;  ///< features with non-degenerate geometry
+  int gated = 0;   ///< dropped: prior transfer error above max_prior_error_px
   int inliers = 0;
-  std::vector<FeatureUse> use;      ///< parallel to the input features
-  double rms_innovation_px = 0.0;   ///< of the inliers against the prior
+  std::vector<FeatureUse> use;     ///< parallel to the input features
+  double rms_innovation_px = 0.0;  ///< of the inliers against the prior
   double nis = 0.0;
-  int rows = 0;                     ///< measurement rows of the final update
+  int rows = 0;  ///< measurement rows of the final update
   std::string note;
 };
 
@@ -70,17 +70,17 @@ VisionUpdateResult visionUpdate(const VisionUpdateInput& in, MeasurementModel mo
 /// degenerate ones) at prior (+) *dx, or at the prior itself when dx is null.
 /// Returns the inlier mask of the best hypothesis.
 struct RansacProblem {
-  const Eigen::MatrixXd& deltas;       ///< sigma offsets, L x (2L+1)
-  const Eigen::MatrixXd& Z;            ///< (dim M) x (2L+1) predicted measurements
-  const Eigen::VectorXd& z;            ///< dim M observed
-  std::span<const FeatureNoise> noise; ///< M blocks, dim x dim
+  const Eigen::MatrixXd& deltas;        ///< sigma offsets, L x (2L+1)
+  const Eigen::MatrixXd& Z;             ///< (dim M) x (2L+1) predicted measurements
+  const Eigen::VectorXd& z;             ///< dim M observed
+  std::span<const FeatureNoise> noise;  ///< M blocks, dim x dim
   const SigmaWeights& weights;
   const Eigen::MatrixXd& P;
-  int dim = 2;                         ///< rows per feature
+  int dim = 2;  ///< rows per feature
 };
 template <class ErrorsAt>
-std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacParams& params,
-                                       std::mt19937_64& rng, ErrorsAt&& errors_at);
+std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacParams& params, std::mt19937_64& rng,
+                                       ErrorsAt&& errors_at);
 
 }  // namespace fcvio::filter
 

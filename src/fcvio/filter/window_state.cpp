@@ -5,9 +5,8 @@
 namespace fcvio::filter {
 
 bool WindowState::allFinite() const {
-  return p_w_i1.allFinite() && v_w.allFinite() && q_w_i1.coeffs().allFinite() && ba.allFinite() &&
-         bg.allFinite() && p_w_i2.allFinite() && q_w_i2.coeffs().allFinite() && p_w_i3.allFinite() &&
-         q_w_i3.coeffs().allFinite();
+  return p_w_i1.allFinite() && v_w.allFinite() && q_w_i1.coeffs().allFinite() && ba.allFinite() && bg.allFinite() &&
+         p_w_i2.allFinite() && q_w_i2.coeffs().allFinite() && p_w_i3.allFinite() && q_w_i3.coeffs().allFinite();
 }
 
 WindowState boxplus(const WindowState& x, const ErrorVector& dx) {

@@ -20,8 +20,7 @@ using ErrorVector = Eigen::Matrix<double, kErrorDim, 1>;
 using ErrorCovariance = Eigen::Matrix<double, kErrorDim, kErrorDim>;
 
 namespace idx {
-constexpr int kP1 = 0, kV = 3, kTh1 = 6, kBa = 9, kBg = 12, kP2 = 15, kTh2 = 18, kP3 = 21,
-              kTh3 = 24;
+constexpr int kP1 = 0, kV = 3, kTh1 = 6, kBa = 9, kBg = 12, kP2 = 15, kTh2 = 18, kP3 = 21, kTh3 = 24;
 }
 
 struct WindowState {

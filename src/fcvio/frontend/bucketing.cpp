@@ -10,12 +10,10 @@ namespace fcvio::frontend {
 namespace {
 
 void checkParams(const BucketingParams& p, int width, int height) {
-  if (p.grid_rows < 1 || p.grid_cols < 1 || p.max_features < 0 || p.max_per_cell < 1 ||
-      width < 1 || height < 1) {
-    throw Error("frontend.bucketing: grid " + std::to_string(p.grid_rows) + "x" +
-                std::to_string(p.grid_cols) + ", max_features " + std::to_string(p.max_features) +
-                ", max_per_cell " + std::to_string(p.max_per_cell) + " on a " +
-                std::to_string(width) + "x" + std::to_string(height) +
+  if (p.grid_rows < 1 || p.grid_cols < 1 || p.max_features < 0 || p.max_per_cell < 1 || width < 1 || height < 1) {
+    throw Error("frontend.bucketing: grid " + std::to_string(p.grid_rows) + "x" + std::to_string(p.grid_cols) +
+                ", max_features " + std::to_string(p.max_features) + ", max_per_cell " +
+                std::to_string(p.max_per_cell) + " on a " + std::to_string(width) + "x" + std::to_string(height) +
                 " image: grid, cap and image size must be positive");
   }
 }
@@ -29,8 +27,8 @@ int bucketCell(const Eigen::Vector2d& pixel, const BucketingParams& p, int width
   return row * p.grid_cols + col;
 }
 
-std::vector<std::size_t> selectBucketed(const std::vector<BucketCandidate>& candidates,
-                                        const BucketingParams& p, int width, int height) {
+std::vector<std::size_t> selectBucketed(const std::vector<BucketCandidate>& candidates, const BucketingParams& p,
+                                        int width, int height) {
   checkParams(p, width, height);
   const int cells = p.grid_rows * p.grid_cols;
   // Per cell and pass (0: continuing, 1: the rest), candidates in preference order.

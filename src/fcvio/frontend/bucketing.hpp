@@ -29,7 +29,7 @@ int bucketCell(const Eigen::Vector2d& pixel, const BucketingParams& params, int 
 ///     so the selection spreads over the image; within a round the cells are
 ///     visited strongest candidate first, so a partial round has no spatial bias.
 /// Throws fcvio::Error for a non-positive grid, cap or image size.
-std::vector<std::size_t> selectBucketed(const std::vector<BucketCandidate>& candidates,
-                                        const BucketingParams& params, int width, int height);
+std::vector<std::size_t> selectBucketed(const std::vector<BucketCandidate>& candidates, const BucketingParams& params,
+                                        int width, int height);
 
 }  // namespace fcvio::frontend

@@ -17,16 +17,16 @@ struct BucketingParams {
 
 /// SIFT detection and descriptor matching between consecutive frames.
 struct SiftParams {
-  int max_keypoints = 800;          ///< strongest SIFT keypoints kept a frame (cv::SIFT nfeatures)
-  int octave_layers = 3;            ///< cv::SIFT nOctaveLayers
-  double contrast_threshold = 0.03; ///< cv::SIFT contrastThreshold (OpenCV default 0.04)
-  double edge_threshold = 10.0;     ///< cv::SIFT edgeThreshold
-  double sigma = 1.6;               ///< cv::SIFT sigma
+  int max_keypoints = 800;           ///< strongest SIFT keypoints kept a frame (cv::SIFT nfeatures)
+  int octave_layers = 3;             ///< cv::SIFT nOctaveLayers
+  double contrast_threshold = 0.03;  ///< cv::SIFT contrastThreshold (OpenCV default 0.04)
+  double edge_threshold = 10.0;      ///< cv::SIFT edgeThreshold
+  double sigma = 1.6;                ///< cv::SIFT sigma
   /// true: detect on the half-size image (cv::SIFT in OpenCV 4.6 always doubles
   /// its input first, so this makes the first octave full size instead of 2x
   /// upsampled: about 4x less work); keypoints are scaled back to full size.
   bool skip_upsampled_octave = true;
-  double ratio = 0.8;               ///< Lowe ratio test: best < ratio * second best, both directions
+  double ratio = 0.8;  ///< Lowe ratio test: best < ratio * second best, both directions
   /// A match must lie within this radius of the predicted pixel (the previous
   /// pixel, rotated by the IMU hint when one is given), px.
   double search_radius_px = 120.0;
@@ -40,12 +40,12 @@ struct SiftParams {
 
 /// Corners (good features to track) with pyramidal Lucas-Kanade.
 struct KltParams {
-  int max_corners = 300;         ///< tracked corners kept a frame (new ones top up to this)
-  double quality_level = 0.01;   ///< cv::goodFeaturesToTrack qualityLevel
-  double min_distance_px = 12.0; ///< minimum distance between corners, px
-  int window_px = 21;            ///< Lucas-Kanade window side, px (odd)
-  int pyramid_levels = 3;        ///< pyramid levels above the image
-  double max_fb_error_px = 0.5;  ///< forward-backward error above which a track ends, px
+  int max_corners = 300;          ///< tracked corners kept a frame (new ones top up to this)
+  double quality_level = 0.01;    ///< cv::goodFeaturesToTrack qualityLevel
+  double min_distance_px = 12.0;  ///< minimum distance between corners, px
+  int window_px = 21;             ///< Lucas-Kanade window side, px (odd)
+  int pyramid_levels = 3;         ///< pyramid levels above the image
+  double max_fb_error_px = 0.5;   ///< forward-backward error above which a track ends, px
   /// New corners are detected only when fewer than this fraction of
   /// max_corners survive tracking: corner detection costs ~4x the tracking.
   double redetect_fraction = 0.85;

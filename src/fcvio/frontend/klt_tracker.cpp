@@ -24,18 +24,16 @@ void checkParams(const KltParams& p) {
 
 }  // namespace
 
-KltTracker::KltTracker(const FrontendParams& params, const CameraModel& camera)
-    : TrackerBase(params, camera) {
+KltTracker::KltTracker(const FrontendParams& params, const CameraModel& camera) : TrackerBase(params, camera) {
   checkParams(params.klt);
 }
 
-void KltTracker::trackPrevious(const std::vector<cv::Mat>& pyramid,
-                               const std::optional<Eigen::Matrix3d>& R_cur_prev,
+void KltTracker::trackPrevious(const std::vector<cv::Mat>& pyramid, const std::optional<Eigen::Matrix3d>& R_cur_prev,
                                std::vector<cv::Point2f>& tracked, std::vector<int>& prev_index) const {
   if (raw_.empty()) return;
   std::vector<cv::Point2f> guess = guessAfterRotation(raw_, undistorted_, R_cur_prev);
-  const std::vector<bool> ok = lkTrack(pyramid_, pyramid, raw_, guess, params_.klt,
-                                       cv::Size(camera_.pinhole.width, camera_.pinhole.height));
+  const std::vector<bool> ok =
+      lkTrack(pyramid_, pyramid, raw_, guess, params_.klt, cv::Size(camera_.pinhole.width, camera_.pinhole.height));
   for (std::size_t i = 0; i < raw_.size(); ++i) {
     if (!ok[i]) continue;
     tracked.push_back(guess[i]);
@@ -44,8 +42,7 @@ void KltTracker::trackPrevious(const std::vector<cv::Mat>& pyramid,
 }
 
 FrameObservations KltTracker::track(TimestampNs t_ns, const cv::Mat& image,
-                                    const std::optional<Eigen::Matrix3d>& R_cur_prev,
-                                    const std::string& source) {
+                                    const std::optional<Eigen::Matrix3d>& R_cur_prev, const std::string& source) {
   const cv::Mat grey = greyImage(image, source);
   const KltParams& p = params_.klt;
   std::vector<cv::Mat> pyramid = lkPyramid(grey, p);

@@ -27,8 +27,7 @@ class KltTracker final : public TrackerBase {
   std::vector<cv::Point2f> raw_;  ///< previous frame's points, raw pixels (parallel to tracks_)
 
   /// Tracks raw_ into the current pyramid; fills `tracked` and `prev_index`.
-  void trackPrevious(const std::vector<cv::Mat>& pyramid,
-                     const std::optional<Eigen::Matrix3d>& R_cur_prev,
+  void trackPrevious(const std::vector<cv::Mat>& pyramid, const std::optional<Eigen::Matrix3d>& R_cur_prev,
                      std::vector<cv::Point2f>& tracked, std::vector<int>& prev_index) const;
 };
 

@@ -13,8 +13,8 @@ std::vector<cv::Mat> lkPyramid(const cv::Mat& grey, const KltParams& p) {
 }
 
 std::vector<bool> lkTrack(const std::vector<cv::Mat>& prev, const std::vector<cv::Mat>& cur,
-                          const std::vector<cv::Point2f>& points, std::vector<cv::Point2f>& guess,
-                          const KltParams& p, cv::Size image_size) {
+                          const std::vector<cv::Point2f>& points, std::vector<cv::Point2f>& guess, const KltParams& p,
+                          cv::Size image_size) {
   std::vector<bool> ok(points.size(), false);
   if (points.empty()) return ok;
   const cv::Size window(p.window_px, p.window_px);

@@ -17,7 +17,7 @@ std::vector<cv::Mat> lkPyramid(const cv::Mat& grey, const KltParams& p);
 /// directions converge, it lands inside the image and tracking back ends
 /// within p.max_fb_error_px of where it started.
 std::vector<bool> lkTrack(const std::vector<cv::Mat>& prev, const std::vector<cv::Mat>& cur,
-                          const std::vector<cv::Point2f>& points, std::vector<cv::Point2f>& guess,
-                          const KltParams& p, cv::Size image_size);
+                          const std::vector<cv::Point2f>& points, std::vector<cv::Point2f>& guess, const KltParams& p,
+                          cv::Size image_size);
 
 }  // namespace fcvio::frontend

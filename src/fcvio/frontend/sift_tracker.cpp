@@ -25,8 +25,7 @@ void checkParams(const SiftParams& p) {
 
 /// Best match per query row that passes the ratio test (-1: none). A query
 /// with a single candidate in the search radius has no second best: kept.
-std::vector<int> bestPassingRatio(const std::vector<std::vector<cv::DMatch>>& knn, std::size_t rows,
-                                  double ratio) {
+std::vector<int> bestPassingRatio(const std::vector<std::vector<cv::DMatch>>& knn, std::size_t rows, double ratio) {
   std::vector<int> best(rows, -1);
   for (const auto& m : knn) {
     if (m.empty()) continue;
@@ -38,16 +37,13 @@ std::vector<int> bestPassingRatio(const std::vector<std::vector<cv::DMatch>>& kn
 
 }  // namespace
 
-SiftTracker::SiftTracker(const FrontendParams& params, const CameraModel& camera)
-    : TrackerBase(params, camera) {
+SiftTracker::SiftTracker(const FrontendParams& params, const CameraModel& camera) : TrackerBase(params, camera) {
   checkParams(params.sift);
   const SiftParams& p = params.sift;
-  sift_ = cv::SIFT::create(p.max_keypoints, p.octave_layers, p.contrast_threshold, p.edge_threshold,
-                           p.sigma);
+  sift_ = cv::SIFT::create(p.max_keypoints, p.octave_layers, p.contrast_threshold, p.edge_threshold, p.sigma);
 }
 
-void SiftTracker::detect(const cv::Mat& grey, std::vector<cv::KeyPoint>& keypoints,
-                         cv::Mat& descriptors) const {
+void SiftTracker::detect(const cv::Mat& grey, std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) const {
   keypoints.clear();
   // cv::SIFT (4.6) doubles its input with INTER_LINEAR and reports pixel j of
   // the doubled image at j / 2, though it samples the input at j / 2 - 0.25:
@@ -70,8 +66,7 @@ void SiftTracker::detect(const cv::Mat& grey, std::vector<cv::KeyPoint>& keypoin
   }
 }
 
-std::vector<int> SiftTracker::match(const std::vector<Eigen::Vector2d>& current,
-                                    const cv::Mat& descriptors,
+std::vector<int> SiftTracker::match(const std::vector<Eigen::Vector2d>& current, const cv::Mat& descriptors,
                                     const std::optional<Eigen::Matrix3d>& R_cur_prev) const {
   const std::size_t n_prev = undistorted_.size();
   const std::size_t n_cur = current.size();
@@ -83,9 +78,7 @@ std::vector<int> SiftTracker::match(const std::vector<Eigen::Vector2d>& current,
   cv::Mat mask(static_cast<int>(n_prev), static_cast<int>(n_cur), CV_8U);
   for (std::size_t i = 0; i < n_prev; ++i) {
     uchar* row = mask.ptr<uchar>(static_cast<int>(i));
-    for (std::size_t j = 0; j < n_cur; ++j) {
-      row[j] = (current[j] - predicted[i]).squaredNorm() < r2 ? 255 : 0;
-    }
+    for (std::size_t j = 0; j < n_cur; ++j) { row[j] = (current[j] - predicted[i]).squaredNorm() < r2 ? 255 : 0; }
   }
   const cv::Mat mask_t = mask.t();
   cv::BFMatcher matcher(cv::NORM_L2);
@@ -101,8 +94,8 @@ std::vector<int> SiftTracker::match(const std::vector<Eigen::Vector2d>& current,
   return prev_index;
 }
 
-void SiftTracker::bridge(const std::vector<cv::Mat>& pyramid,
-                         const std::optional<Eigen::Matrix3d>& R_cur_prev, FramePoints& points) const {
+void SiftTracker::bridge(const std::vector<cv::Mat>& pyramid, const std::optional<Eigen::Matrix3d>& R_cur_prev,
+                         FramePoints& points) const {
   std::vector<bool> matched(tracks_.size(), false);
   for (const int i : points.prev_index) {
     if (i >= 0) matched[static_cast<std::size_t>(i)] = true;
@@ -118,8 +111,8 @@ void SiftTracker::bridge(const std::vector<cv::Mat>& pyramid,
   }
   if (which.empty()) return;
   std::vector<cv::Point2f> to = guessAfterRotation(from, from_undistorted, R_cur_prev);
-  const std::vector<bool> ok = lkTrack(pyramid_, pyramid, from, to, params_.klt,
-                                       cv::Size(camera_.pinhole.width, camera_.pinhole.height));
+  const std::vector<bool> ok =
+      lkTrack(pyramid_, pyramid, from, to, params_.klt, cv::Size(camera_.pinhole.width, camera_.pinhole.height));
   for (std::size_t k = 0; k < which.size(); ++k) {
     if (!ok[k]) continue;
     const std::size_t i = which[k];
@@ -132,8 +125,7 @@ void SiftTracker::bridge(const std::vector<cv::Mat>& pyramid,
 }
 
 FrameObservations SiftTracker::track(TimestampNs t_ns, const cv::Mat& image,
-                                     const std::optional<Eigen::Matrix3d>& R_cur_prev,
-                                     const std::string& source) {
+                                     const std::optional<Eigen::Matrix3d>& R_cur_prev, const std::string& source) {
   const cv::Mat grey = greyImage(image, source);
   std::vector<cv::KeyPoint> keypoints;
   FramePoints points;
@@ -144,8 +136,8 @@ FrameObservations SiftTracker::track(TimestampNs t_ns, const cv::Mat& image,
   }
   points.bridged.assign(points.raw.size(), 0);
   std::vector<Eigen::Vector2d> current = undistorter_.undistort(points.raw);
-  points.prev_index = has_previous_ ? match(current, points.descriptors, R_cur_prev)
-                                    : std::vector<int>(current.size(), -1);
+  points.prev_index =
+      has_previous_ ? match(current, points.descriptors, R_cur_prev) : std::vector<int>(current.size(), -1);
   const std::size_t detected = points.raw.size();
   std::vector<cv::Mat> pyramid;
   if (params_.sift.lk_bridge_frames > 0) {

@@ -28,11 +28,11 @@ class SiftTracker final : public TrackerBase {
  private:
   cv::Ptr<cv::SIFT> sift_;
   // Of the previous frame's points, parallel to tracks_:
-  cv::Mat descriptors_;            ///< last SIFT descriptor (rows)
-  std::vector<cv::Point2f> raw_;   ///< raw pixels
-  std::vector<float> strength_;    ///< SIFT response of the last detection
-  std::vector<int> bridged_;       ///< consecutive frames followed by Lucas-Kanade instead of a match
-  std::vector<cv::Mat> pyramid_;   ///< of the previous image (when bridging is on)
+  cv::Mat descriptors_;           ///< last SIFT descriptor (rows)
+  std::vector<cv::Point2f> raw_;  ///< raw pixels
+  std::vector<float> strength_;   ///< SIFT response of the last detection
+  std::vector<int> bridged_;      ///< consecutive frames followed by Lucas-Kanade instead of a match
+  std::vector<cv::Mat> pyramid_;  ///< of the previous image (when bridging is on)
 
   /// prev_index per current keypoint (-1: no match).
   std::vector<int> match(const std::vector<Eigen::Vector2d>& current, const cv::Mat& descriptors,

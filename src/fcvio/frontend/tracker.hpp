@@ -28,11 +28,11 @@ namespace fcvio::frontend {
 
 /// Counts of the last frame, for logs and tests.
 struct TrackerStats {
-  int points = 0;              ///< points followed internally after this frame
-  int continued = 0;           ///< of them, matched or tracked from the previous frame
-  int epipolar_rejected = 0;   ///< continuations dropped by the epipolar check
-  int reported = 0;            ///< features in the output
-  int reported_three_view = 0; ///< reported features also reported in the two previous frames
+  int points = 0;               ///< points followed internally after this frame
+  int continued = 0;            ///< of them, matched or tracked from the previous frame
+  int epipolar_rejected = 0;    ///< continuations dropped by the epipolar check
+  int reported = 0;             ///< features in the output
+  int reported_three_view = 0;  ///< reported features also reported in the two previous frames
 };
 
 class FeatureTracker {

@@ -17,9 +17,7 @@ TrackerBase::TrackerBase(const FrontendParams& params, const CameraModel& camera
   }
   // Throws for a bad grid before the first frame.
   bucketCell(Eigen::Vector2d::Zero(), params.bucketing, camera.pinhole.width, camera.pinhole.height);
-  if (!(params.epipolar_threshold_px >= 0.0)) {
-    throw Error("frontend.epipolar_threshold_px must be >= 0");
-  }
+  if (!(params.epipolar_threshold_px >= 0.0)) { throw Error("frontend.epipolar_threshold_px must be >= 0"); }
 }
 
 cv::Mat TrackerBase::greyImage(const cv::Mat& image, const std::string& source) const {
@@ -31,8 +29,7 @@ cv::Mat TrackerBase::greyImage(const cv::Mat& image, const std::string& source) 
                 ", the camera is " + std::to_string(w) + "x" + std::to_string(h));
   }
   if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
-    throw Error(source + ": image must be 8-bit grey or BGR, got OpenCV type " +
-                std::to_string(image.type()));
+    throw Error(source + ": image must be 8-bit grey or BGR, got OpenCV type " + std::to_string(image.type()));
   }
   if (image.channels() == 1) return image;
   cv::Mat grey;
@@ -83,8 +80,7 @@ int TrackerBase::rejectEpipolarOutliers(const std::vector<Eigen::Vector2d>& curr
   }
   if (a.size() < 8) return 0;
   std::vector<uchar> inlier;
-  const cv::Mat F = cv::findFundamentalMat(a, b, cv::FM_RANSAC, params_.epipolar_threshold_px, 0.999,
-                                           inlier);
+  const cv::Mat F = cv::findFundamentalMat(a, b, cv::FM_RANSAC, params_.epipolar_threshold_px, 0.999, inlier);
   if (F.empty() || inlier.size() != a.size()) return 0;  // degenerate: keep everything
   int rejected = 0;
   for (std::size_t k = 0; k < which.size(); ++k) {
@@ -97,8 +93,8 @@ int TrackerBase::rejectEpipolarOutliers(const std::vector<Eigen::Vector2d>& curr
 }
 
 FrameObservations TrackerBase::finishFrame(TimestampNs t_ns, std::vector<Eigen::Vector2d> current,
-                                           const std::vector<int>& prev_index,
-                                           const std::vector<float>& strength, int epipolar_rejected) {
+                                           const std::vector<int>& prev_index, const std::vector<float>& strength,
+                                           int epipolar_rejected) {
   std::vector<Track> tracks(current.size());
   std::vector<BucketCandidate> candidates(current.size());
   int continued = 0;

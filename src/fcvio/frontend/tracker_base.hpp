@@ -42,8 +42,7 @@ class TrackerBase : public FeatureTracker {
   /// Sets prev_index[i] = -1 for continuations (prev_index[i] >= 0) that fail
   /// the epipolar check between the previous and the current undistorted
   /// pixels; returns how many. Needs 8 continuations, else keeps all.
-  int rejectEpipolarOutliers(const std::vector<Eigen::Vector2d>& current,
-                             std::vector<int>& prev_index) const;
+  int rejectEpipolarOutliers(const std::vector<Eigen::Vector2d>& current, std::vector<int>& prev_index) const;
 
   /// Assigns ids (continued or new), selects the report, and makes the current
   /// points the previous ones. `strength` ranks new points (larger better).
@@ -54,8 +53,8 @@ class TrackerBase : public FeatureTracker {
   FrontendParams params_;
   CameraModel camera_;
   PixelUndistorter undistorter_;
-  std::vector<Track> tracks_;                  ///< of the previous frame's points
-  std::vector<Eigen::Vector2d> undistorted_;   ///< of the previous frame's points
+  std::vector<Track> tracks_;                 ///< of the previous frame's points
+  std::vector<Eigen::Vector2d> undistorted_;  ///< of the previous frame's points
   bool has_previous_ = false;
   TrackerStats stats_;
 

@@ -6,8 +6,7 @@ namespace fcvio::frontend {
 
 PixelUndistorter::PixelUndistorter(const CameraModel& camera)
     : identity_(camera.distortion.isZero()),
-      distortion_(camera.distortion.k1, camera.distortion.k2, camera.distortion.p1,
-                  camera.distortion.p2) {
+      distortion_(camera.distortion.k1, camera.distortion.k2, camera.distortion.p1, camera.distortion.p2) {
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) K_(r, c) = camera.pinhole.K(r, c);
   }

@@ -4,8 +4,7 @@
 
 namespace fcvio::geometry {
 
-PinholeCamera PinholeCamera::fromProjection(const Matrix34d& P, int width, int height,
-                                            Eigen::Vector3d* t_c_r) {
+PinholeCamera PinholeCamera::fromProjection(const Matrix34d& P, int width, int height, Eigen::Vector3d* t_c_r) {
   PinholeCamera cam;
   cam.K = P.leftCols<3>();
   cam.width = width;
@@ -14,8 +13,7 @@ PinholeCamera PinholeCamera::fromProjection(const Matrix34d& P, int width, int h
   return cam;
 }
 
-std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& X_c,
-                                                      double min_depth) const {
+std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& X_c, double min_depth) const {
   if (!(X_c.z() > min_depth)) return std::nullopt;
   const Eigen::Vector3d x = K * X_c;
   return Eigen::Vector2d(x.x() / x.z(), x.y() / x.z());

@@ -17,8 +17,7 @@ struct PinholeCamera {
   /// Decomposes a rectified projection P = K [I | t] (KITTI P_rect_0x). The
   /// returned translation `t_c_r` is the offset of this camera from the
   /// reference rectified camera (zero for camera 0): X_c = X_r + t_c_r.
-  static PinholeCamera fromProjection(const Matrix34d& P, int width, int height,
-                                      Eigen::Vector3d* t_c_r = nullptr);
+  static PinholeCamera fromProjection(const Matrix34d& P, int width, int height, Eigen::Vector3d* t_c_r = nullptr);
 
   /// Pixel of a point in camera coordinates; nullopt when z <= min_depth.
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& X_c, double min_depth = 1e-6) const;

@@ -52,8 +52,8 @@ Eigen::Vector3d logSO3(const Eigen::Matrix3d& R) {
 Eigen::Matrix3d rightJacobianSO3(const Eigen::Vector3d& rotvec) {
   const double t2 = rotvec.squaredNorm();
   const Eigen::Matrix3d W = skew(rotvec);
-  double a = 0.0;  // (1 - cos t) / t^2 = 2 sin^2(t / 2) / t^2, without the cancellation
-  double b = 0.0;  // (t - sin t) / t^3
+  double a = 0.0;   // (1 - cos t) / t^2 = 2 sin^2(t / 2) / t^2, without the cancellation
+  double b = 0.0;   // (t - sin t) / t^3
   if (t2 < 1e-8) {  // series: the next terms are below 1e-20
     a = 0.5 - t2 / 24.0;
     b = 1.0 / 6.0 - t2 / 120.0;
@@ -87,16 +87,12 @@ Eigen::Vector3d boxminus(const Eigen::Quaterniond& q, const Eigen::Quaterniond& 
   return logQuat(q_ref.conjugate() * q);
 }
 
-Eigen::Quaterniond weightedMean(const std::vector<Eigen::Quaterniond>& rotations,
-                                const std::vector<double>& weights,
-                                const Eigen::Quaterniond& initial, int max_iterations,
-                                double tolerance) {
+Eigen::Quaterniond weightedMean(const std::vector<Eigen::Quaterniond>& rotations, const std::vector<double>& weights,
+                                const Eigen::Quaterniond& initial, int max_iterations, double tolerance) {
   Eigen::Quaterniond mean = initial.normalized();
   for (int it = 0; it < max_iterations; ++it) {
     Eigen::Vector3d step = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < rotations.size(); ++i) {
-      step += weights[i] * boxminus(rotations[i], mean);
-    }
+    for (std::size_t i = 0; i < rotations.size(); ++i) { step += weights[i] * boxminus(rotations[i], mean); }
     mean = boxplus(mean, step);
     if (step.norm() < tolerance) break;
   }

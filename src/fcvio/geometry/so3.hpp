@@ -46,10 +46,8 @@ Eigen::Vector3d boxminus(const Eigen::Quaterniond& q, const Eigen::Quaterniond& 
 /// q <- q * Exp(sum_i w_i Log(q^-1 q_i)), starting at `initial`. Weights must sum
 /// to 1 and may be negative (unscented weights). Converges in a few iterations
 /// for spreads far below pi; returns after `max_iterations` otherwise.
-Eigen::Quaterniond weightedMean(const std::vector<Eigen::Quaterniond>& rotations,
-                                const std::vector<double>& weights,
-                                const Eigen::Quaterniond& initial, int max_iterations = 20,
-                                double tolerance = 1e-13);
+Eigen::Quaterniond weightedMean(const std::vector<Eigen::Quaterniond>& rotations, const std::vector<double>& weights,
+                                const Eigen::Quaterniond& initial, int max_iterations = 20, double tolerance = 1e-13);
 
 /// Rotation of `a` onto `b` from roll (x), pitch (y), yaw (z): R = Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Quaterniond fromRollPitchYaw(double roll, double pitch, double yaw);

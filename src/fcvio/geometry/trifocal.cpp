@@ -27,23 +27,20 @@ Matrix34d RelativeCamera::matrix() const {
 TrifocalTensor trifocalFromCameras(const Matrix34d& P2, const Matrix34d& P1) {
   TrifocalTensor tensor;
   for (int i = 0; i < 3; ++i) {
-    tensor.T[static_cast<std::size_t>(i)] =
-        P2.col(i) * P1.col(3).transpose() - P2.col(3) * P1.col(i).transpose();
+    tensor.T[static_cast<std::size_t>(i)] = P2.col(i) * P1.col(3).transpose() - P2.col(3) * P1.col(i).transpose();
   }
   return tensor;
 }
 
-GeometryStatus fundamentalFromCamera(const RelativeCamera& cam2, Eigen::Matrix3d* F_2_3,
-                                     double min_baseline) {
+GeometryStatus fundamentalFromCamera(const RelativeCamera& cam2, Eigen::Matrix3d* F_2_3, double min_baseline) {
   if (!cam2.R_ck_c3.allFinite() || !cam2.t_ck_c3.allFinite()) return GeometryStatus::kNotFinite;
   if (cam2.t_ck_c3.norm() < min_baseline) return GeometryStatus::kZeroBaseline;
   *F_2_3 = skew(cam2.t_ck_c3) * cam2.R_ck_c3;
   return GeometryStatus::kOk;
 }
 
-GeometryStatus perpendicularLine(const PinholeCamera& cam, const RelativeCamera& cam2,
-                                 const Eigen::Vector2d& x3_px, const Eigen::Vector2d& x2_px,
-                                 Eigen::Vector3d* l2_n, double min_baseline) {
+GeometryStatus perpendicularLine(const PinholeCamera& cam, const RelativeCamera& cam2, const Eigen::Vector2d& x3_px,
+                                 const Eigen::Vector2d& x2_px, Eigen::Vector3d* l2_n, double min_baseline) {
   if (!x3_px.allFinite() || !x2_px.allFinite()) return GeometryStatus::kNotFinite;
   Eigen::Matrix3d F_n;
   const GeometryStatus st = fundamentalFromCamera(cam2, &F_n, min_baseline);
@@ -64,23 +61,19 @@ GeometryStatus perpendicularLine(const PinholeCamera& cam, const RelativeCamera&
   return GeometryStatus::kOk;
 }
 
-Eigen::Vector3d transfer(const TrifocalTensor& tensor, const Eigen::Vector3d& x3_n,
-                         const Eigen::Vector3d& l2_n) {
+Eigen::Vector3d transfer(const TrifocalTensor& tensor, const Eigen::Vector3d& x3_n, const Eigen::Vector3d& l2_n) {
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
   for (int i = 0; i < 3; ++i) M += x3_n(i) * tensor.T[static_cast<std::size_t>(i)].transpose();
   return M * l2_n;
 }
 
-GeometryStatus transferClosedForm(const RelativeCamera& cam2, const RelativeCamera& cam1,
-                                  const Eigen::Vector3d& x3_n, const Eigen::Vector3d& l2_n,
-                                  Eigen::Vector3d* x1_n) {
+GeometryStatus transferClosedForm(const RelativeCamera& cam2, const RelativeCamera& cam1, const Eigen::Vector3d& x3_n,
+                                  const Eigen::Vector3d& l2_n, Eigen::Vector3d* x1_n) {
   const double l_A_x3 = l2_n.dot(cam2.R_ck_c3 * x3_n);
   const double l_a4 = l2_n.dot(cam2.t_ck_c3);
   const Eigen::Vector3d x1 = l_A_x3 * cam1.t_ck_c3 - l_a4 * (cam1.R_ck_c3 * x3_n);
   if (!x1.allFinite()) return GeometryStatus::kNotFinite;
-  if (!(std::abs(x1.z()) > 1e-12 * x1.norm()) || x1.norm() == 0.0) {
-    return GeometryStatus::kDegenerateTransfer;
-  }
+  if (!(std::abs(x1.z()) > 1e-12 * x1.norm()) || x1.norm() == 0.0) { return GeometryStatus::kDegenerateTransfer; }
   *x1_n = x1 / x1.z();
   return GeometryStatus::kOk;
 }

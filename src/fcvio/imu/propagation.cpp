@@ -7,8 +7,8 @@ namespace fcvio::imu {
 using geometry::expQuat;
 using geometry::skew;
 
-void integrateStep(KinematicState& s, const Eigen::Vector3d& accel_corrected_i,
-                   const Eigen::Vector3d& gyro_corrected_i, double dt, const Eigen::Vector3d& g_w) {
+void integrateStep(KinematicState& s, const Eigen::Vector3d& accel_corrected_i, const Eigen::Vector3d& gyro_corrected_i,
+                   double dt, const Eigen::Vector3d& g_w) {
   const Eigen::Quaterniond q_mid = s.q_w_i * expQuat(gyro_corrected_i * (0.5 * dt));
   const Eigen::Vector3d a_w = q_mid * accel_corrected_i + g_w;
   s.p_w += s.v_w * dt + a_w * (0.5 * dt * dt);
@@ -16,21 +16,18 @@ void integrateStep(KinematicState& s, const Eigen::Vector3d& accel_corrected_i,
   s.q_w_i = (s.q_w_i * expQuat(gyro_corrected_i * dt)).normalized();
 }
 
-KinematicState propagate(const KinematicState& s, const Eigen::Vector3d& ba,
-                         const Eigen::Vector3d& bg, const ImuSample& held,
-                         std::span<const ImuSample> samples, TimestampNs t_a_ns,
+KinematicState propagate(const KinematicState& s, const Eigen::Vector3d& ba, const Eigen::Vector3d& bg,
+                         const ImuSample& held, std::span<const ImuSample> samples, TimestampNs t_a_ns,
                          TimestampNs t_b_ns, const Eigen::Vector3d& g_w, bool zero_order_hold) {
   KinematicState out = s;
-  forEachSegment(held, samples, t_a_ns, t_b_ns, zero_order_hold, [&](const ImuSample& m, double dt) {
-    integrateStep(out, m.accel_i - ba, m.gyro_i - bg, dt, g_w);
-  });
+  forEachSegment(held, samples, t_a_ns, t_b_ns, zero_order_hold,
+                 [&](const ImuSample& m, double dt) { integrateStep(out, m.accel_i - ba, m.gyro_i - bg, dt, g_w); });
   return out;
 }
 
-Matrix15d processNoise(const KinematicState& s, const Eigen::Vector3d& ba,
-                       const Eigen::Vector3d& bg, const ImuSample& held,
-                       std::span<const ImuSample> samples, TimestampNs t_a_ns, TimestampNs t_b_ns,
-                       const ImuNoiseParams& noise) {
+Matrix15d processNoise(const KinematicState& s, const Eigen::Vector3d& ba, const Eigen::Vector3d& bg,
+                       const ImuSample& held, std::span<const ImuSample> samples, TimestampNs t_a_ns,
+                       TimestampNs t_b_ns, const ImuNoiseParams& noise) {
   Matrix15d Q = Matrix15d::Zero();
   KinematicState mean = s;
   const Eigen::Vector3d g_w = gravityWorld(noise);

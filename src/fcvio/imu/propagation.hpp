@@ -32,8 +32,8 @@ struct KinematicState {
 ///   p' = p + v dt + a_w dt^2 / 2, v' = v + a_w dt.
 /// The mid-interval attitude removes the first-order error of using the
 /// start attitude while the body turns (the paper's form uses R(q)).
-void integrateStep(KinematicState& s, const Eigen::Vector3d& accel_corrected_i,
-                   const Eigen::Vector3d& gyro_corrected_i, double dt, const Eigen::Vector3d& g_w);
+void integrateStep(KinematicState& s, const Eigen::Vector3d& accel_corrected_i, const Eigen::Vector3d& gyro_corrected_i,
+                   double dt, const Eigen::Vector3d& g_w);
 
 /// The constant-input segments covering [t_a_ns, t_b_ns]: `held` is the
 /// sample at or before t_a, `samples` the samples with t in (t_a, t_b] in
@@ -42,8 +42,8 @@ void integrateStep(KinematicState& s, const Eigen::Vector3d& accel_corrected_i,
 /// held reading (zero_order_hold) or the mean of the readings at the segment's
 /// ends, interpolated linearly between `held` and the next sample.
 template <class Fn>
-void forEachSegment(const ImuSample& held, std::span<const ImuSample> samples, TimestampNs t_a_ns,
-                    TimestampNs t_b_ns, bool zero_order_hold, Fn&& fn) {
+void forEachSegment(const ImuSample& held, std::span<const ImuSample> samples, TimestampNs t_a_ns, TimestampNs t_b_ns,
+                    bool zero_order_hold, Fn&& fn) {
   ImuSample current = held;
   TimestampNs t = t_a_ns;
   // Reading at time `at` on the line from `a` to `b` (a.t_ns < b.t_ns).
@@ -82,11 +82,9 @@ void forEachSegment(const ImuSample& held, std::span<const ImuSample> samples, T
 
 /// Propagates `s` over [t_a, t_b] with biases ba, bg (see forEachSegment for
 /// which samples drive which part of the interval).
-KinematicState propagate(const KinematicState& s, const Eigen::Vector3d& ba,
-                         const Eigen::Vector3d& bg, const ImuSample& held,
-                         std::span<const ImuSample> samples, TimestampNs t_a_ns,
-                         TimestampNs t_b_ns, const Eigen::Vector3d& g_w,
-                         bool zero_order_hold = false);
+KinematicState propagate(const KinematicState& s, const Eigen::Vector3d& ba, const Eigen::Vector3d& bg,
+                         const ImuSample& held, std::span<const ImuSample> samples, TimestampNs t_a_ns,
+                         TimestampNs t_b_ns, const Eigen::Vector3d& g_w, bool zero_order_hold = false);
 
 using Matrix15d = Eigen::Matrix<double, 15, 15>;
 
@@ -95,10 +93,9 @@ using Matrix15d = Eigen::Matrix<double, 15, 15>;
 /// by pushing the white-noise and bias-walk densities through the linearised
 /// error dynamics of every segment: Q <- F Q F^T + G Qd G^T. Linearised about
 /// `s` (the mean) with its biases.
-Matrix15d processNoise(const KinematicState& s, const Eigen::Vector3d& ba,
-                       const Eigen::Vector3d& bg, const ImuSample& held,
-                       std::span<const ImuSample> samples, TimestampNs t_a_ns, TimestampNs t_b_ns,
-                       const ImuNoiseParams& noise);
+Matrix15d processNoise(const KinematicState& s, const Eigen::Vector3d& ba, const Eigen::Vector3d& bg,
+                       const ImuSample& held, std::span<const ImuSample> samples, TimestampNs t_a_ns,
+                       TimestampNs t_b_ns, const ImuNoiseParams& noise);
 
 /// g_w = (0, 0, -g).
 inline Eigen::Vector3d gravityWorld(const ImuNoiseParams& p) { return {0.0, 0.0, -p.gravity_mps2}; }

@@ -84,8 +84,8 @@ void YamlFieldWriter::leaf(const std::string& key, std::uint64_t value, const st
 void YamlFieldWriter::leaf(const std::string& key, const std::string& value, const std::string& doc) {
   line(key, yamlString(value), doc, "");
 }
-void YamlFieldWriter::choice(const std::string& key, const std::string& value,
-                             const std::vector<std::string>& allowed, const std::string& doc) {
+void YamlFieldWriter::choice(const std::string& key, const std::string& value, const std::vector<std::string>& allowed,
+                             const std::string& doc) {
   line(key, yamlString(value), doc, joinChoices(allowed));
 }
 
@@ -93,10 +93,9 @@ void YamlFieldWriter::matrix(const std::string& key, const std::vector<double>& 
                              const std::string& doc) {
   std::vector<std::string> text;
   for (double v : flat) text.push_back(formatDouble(v));
-  const std::string shape = (rows == 1 || cols == 1)
-                                ? std::to_string(flat.size()) + " numbers"
-                                : std::to_string(rows) + "x" + std::to_string(cols) +
-                                      " row-major, " + std::to_string(flat.size()) + " numbers";
+  const std::string shape = (rows == 1 || cols == 1) ? std::to_string(flat.size()) + " numbers"
+                                                     : std::to_string(rows) + "x" + std::to_string(cols) +
+                                                           " row-major, " + std::to_string(flat.size()) + " numbers";
   if (rows == 1 || cols == 1) {
     std::string v = "[";
     for (std::size_t i = 0; i < text.size(); ++i) v += (i ? ", " : "") + text[i];
@@ -123,8 +122,7 @@ void YamlFieldWriter::matrix(const std::string& key, const std::vector<double>& 
   line(key, v, doc, shape);
 }
 
-void YamlFieldWriter::closeSection(const std::string& key, const YamlFieldWriter& child,
-                                   const std::string& doc) {
+void YamlFieldWriter::closeSection(const std::string& key, const YamlFieldWriter& child, const std::string& doc) {
   if (!out_.empty()) out_ += "\n";
   if (!doc.empty()) comment(doc);
   out_ += pad() + key + (child.str().empty() ? ": {}\n" : ":\n" + child.str());

@@ -4,8 +4,8 @@
 //
 //   template <class V> void describe(V& v, SimImuParams& p) {
 //     v.field("rate_hz", p.rate_hz, 10.0, 1000.0, "IMU sample rate, Hz");  // double/int/int64: min, max, doc
-//     v.field("seed", p.seed, "seed of the IMU-noise stream");              // uint64, bool, string, Eigen fixed-size: doc
-//     v.choice("kind", p.kind, {"straight", "turn"}, "segment kind");       // string from a fixed set
+//     v.field("seed", p.seed, "seed of the IMU-noise stream");              // uint64, bool, string, Eigen fixed-size:
+//     doc v.choice("kind", p.kind, {"straight", "turn"}, "segment kind");       // string from a fixed set
 //     v.section("imu", p.imu, "IMU synthesis");                              // nested struct with describe()
 //     v.list("segments", p.segments, "trajectory segments, in order");       // std::vector<Struct with describe()>
 //   }
@@ -166,10 +166,8 @@ class YamlFieldWriter {
   const std::string& str() const { return out_; }
 
  private:
-  void line(const std::string& key, const std::string& value, const std::string& doc,
-            const std::string& extra);
-  void matrix(const std::string& key, const std::vector<double>& flat, int rows, int cols,
-              const std::string& doc);
+  void line(const std::string& key, const std::string& value, const std::string& doc, const std::string& extra);
+  void matrix(const std::string& key, const std::vector<double>& flat, int rows, int cols, const std::string& doc);
   std::string pad() const { return std::string(static_cast<std::size_t>(indent_), ' '); }
 
   int indent_;

@@ -26,10 +26,8 @@ std::string rangeText(double min, double max) {
 
 std::string rangeText(std::int64_t min, std::int64_t max) {
   // The limits of int and of int64 both count as "no bound".
-  const bool lo = min != std::numeric_limits<std::int64_t>::min() &&
-                  min != std::numeric_limits<int>::min();
-  const bool hi = max != std::numeric_limits<std::int64_t>::max() &&
-                  max != std::numeric_limits<int>::max();
+  const bool lo = min != std::numeric_limits<std::int64_t>::min() && min != std::numeric_limits<int>::min();
+  const bool hi = max != std::numeric_limits<std::int64_t>::max() && max != std::numeric_limits<int>::max();
   if (lo && hi) return "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
   if (lo) return ">= " + std::to_string(min);
   if (hi) return "<= " + std::to_string(max);

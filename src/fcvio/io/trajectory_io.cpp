@@ -19,8 +19,7 @@ constexpr double kMaxQuaternionNormError = 1e-3;
 
 void appendNumber(std::string& out, double v) {
   std::array<char, 40> buf{};
-  const auto res =
-      std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::scientific, 9);
+  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::scientific, 9);
   out.append(buf.data(), res.ptr);
 }
 
@@ -53,8 +52,7 @@ std::vector<Line> splitLines(const std::string& text) {
   throw Error(source + ":" + std::to_string(line) + ": " + what);
 }
 
-double parseNumber(const std::string& tok, const std::string& source, const Line& line,
-                   std::size_t index) {
+double parseNumber(const std::string& tok, const std::string& source, const Line& line, std::size_t index) {
   const char* begin = tok.data();
   const char* end = tok.data() + tok.size();
   if (begin != end && *begin == '+') ++begin;
@@ -79,8 +77,7 @@ double parsePosition(const std::string& tok, const std::string& source, const Li
   return v;
 }
 
-void checkCount(const std::string& source, const Line& line, std::size_t expected,
-                const std::string& format) {
+void checkCount(const std::string& source, const Line& line, std::size_t expected, const std::string& format) {
   if (line.tokens.size() != expected) {
     failLine(source, line.number,
              "expected " + std::to_string(expected) + " numbers (" + format + "), got " +
@@ -94,8 +91,7 @@ void checkCount(const std::string& source, const Line& line, std::size_t expecte
 
 std::string formatSeconds(TimestampNs t_ns) {
   const bool neg = t_ns < 0;
-  const std::uint64_t mag =
-      neg ? static_cast<std::uint64_t>(-(t_ns + 1)) + 1 : static_cast<std::uint64_t>(t_ns);
+  const std::uint64_t mag = neg ? static_cast<std::uint64_t>(-(t_ns + 1)) + 1 : static_cast<std::uint64_t>(t_ns);
   std::string frac = std::to_string(mag % 1000000000ULL);
   frac.insert(0, 9 - frac.size(), '0');
   return (neg ? "-" : "") + std::to_string(mag / 1000000000ULL) + "." + frac;
@@ -177,8 +173,8 @@ std::vector<Pose> parseKittiPoses(const std::string& text, const std::string& so
     // Negated tests, so that a NaN from overflowing products is rejected too.
     if (!(err <= kMaxRotationError) || !(R.determinant() > 0.0)) {
       std::ostringstream os;
-      os << "rotation is not orthonormal with det +1 (max |R^T R - I| = " << err
-         << ", det = " << R.determinant() << ")";
+      os << "rotation is not orthonormal with det +1 (max |R^T R - I| = " << err << ", det = " << R.determinant()
+         << ")";
       failLine(source_name, line.number, os.str());
     }
     Pose T;
@@ -193,15 +189,11 @@ void writeKittiPoses(const std::string& path, const std::vector<Pose>& poses) {
   std::string text;
   try {
     text = formatKittiPoses(poses);
-  } catch (const Error& e) {
-    throw Error("cannot write '" + path + "': " + e.what());
-  }
+  } catch (const Error& e) { throw Error("cannot write '" + path + "': " + e.what()); }
   writeTextAtomic(path, text);
 }
 
-std::vector<Pose> readKittiPoses(const std::string& path) {
-  return parseKittiPoses(readTextFile(path), path);
-}
+std::vector<Pose> readKittiPoses(const std::string& path) { return parseKittiPoses(readTextFile(path), path); }
 
 // ---- TUM -----------------------------------------------------------------------
 
@@ -211,8 +203,8 @@ std::string formatTumPoses(const std::vector<StampedPose>& poses) {
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const StampedPose& s = poses[i];
     if (i > 0 && s.t_ns <= poses[i - 1].t_ns) {
-      throw Error("TUM pose " + std::to_string(i) + ": timestamp " + formatSeconds(s.t_ns) +
-                  " is not after " + formatSeconds(poses[i - 1].t_ns));
+      throw Error("TUM pose " + std::to_string(i) + ": timestamp " + formatSeconds(s.t_ns) + " is not after " +
+                  formatSeconds(poses[i - 1].t_ns));
     }
     if (!s.pose.q.coeffs().allFinite() || !s.pose.p.allFinite() || s.pose.q.norm() < 1e-12) {
       throw Error("TUM pose " + std::to_string(i) + " is not finite or has a zero quaternion");
@@ -235,9 +227,7 @@ std::vector<StampedPose> parseTumPoses(const std::string& text, const std::strin
     StampedPose s;
     try {
       s.t_ns = parseSeconds(line.tokens[0]);
-    } catch (const Error& e) {
-      failLine(source_name, line.number, e.what());
-    }
+    } catch (const Error& e) { failLine(source_name, line.number, e.what()); }
     std::array<double, 7> v{};
     for (std::size_t k = 0; k < 7; ++k) {
       v[k] = k < 3 ? parsePosition(line.tokens[k + 1], source_name, line, k + 1)
@@ -252,8 +242,7 @@ std::vector<StampedPose> parseTumPoses(const std::string& text, const std::strin
     }
     if (!poses.empty() && s.t_ns <= poses.back().t_ns) {
       failLine(source_name, line.number,
-               "timestamp " + formatSeconds(s.t_ns) + " is not after the previous " +
-                   formatSeconds(poses.back().t_ns));
+               "timestamp " + formatSeconds(s.t_ns) + " is not after the previous " + formatSeconds(poses.back().t_ns));
     }
     s.pose.q = q.normalized();
     s.pose.p = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -266,14 +255,10 @@ void writeTumPoses(const std::string& path, const std::vector<StampedPose>& pose
   std::string text;
   try {
     text = formatTumPoses(poses);
-  } catch (const Error& e) {
-    throw Error("cannot write '" + path + "': " + e.what());
-  }
+  } catch (const Error& e) { throw Error("cannot write '" + path + "': " + e.what()); }
   writeTextAtomic(path, text);
 }
 
-std::vector<StampedPose> readTumPoses(const std::string& path) {
-  return parseTumPoses(readTextFile(path), path);
-}
+std::vector<StampedPose> readTumPoses(const std::string& path) { return parseTumPoses(readTextFile(path), path); }
 
 }  // namespace fcvio::io

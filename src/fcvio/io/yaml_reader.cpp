@@ -52,9 +52,7 @@ YamlSection::YamlSection(YAML::Node node, std::string path, std::string source)
   }
 }
 
-std::string YamlSection::fullKey(const std::string& key) const {
-  return path_.empty() ? key : path_ + "." + key;
-}
+std::string YamlSection::fullKey(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 void YamlSection::fail(const std::string& key, const std::string& what) const {
   YAML::Node n = has(key) ? node_[key] : node_;
@@ -71,8 +69,7 @@ std::optional<T> YamlSection::scalar(const std::string& key, const std::string& 
   used_.insert(key);
   const YAML::Node n = node_[key];
   // yaml-cpp 0.7 rejects "-1" for unsigned types itself; older versions wrap it around.
-  const bool negative_unsigned =
-      std::is_same_v<T, std::uint64_t> && n.IsScalar() && n.Scalar().rfind('-', 0) == 0;
+  const bool negative_unsigned = std::is_same_v<T, std::uint64_t> && n.IsScalar() && n.Scalar().rfind('-', 0) == 0;
   T v{};
   if (!n.IsScalar() || negative_unsigned || !YAML::convert<T>::decode(n, v)) {
     fail(key, "expected " + expected + ", got " + describeNode(n));
@@ -88,8 +85,7 @@ void YamlSection::read(const std::string& key, double& value, double min, double
   value = *v;
 }
 
-void YamlSection::read(const std::string& key, std::int64_t& value, std::int64_t min,
-                       std::int64_t max) {
+void YamlSection::read(const std::string& key, std::int64_t& value, std::int64_t min, std::int64_t max) {
   const std::optional<std::int64_t> v = scalar<std::int64_t>(key, "an integer");
   if (!v) return;
   if (*v < min || *v > max) fail(key, "value " + std::to_string(*v) + " outside " + rangeText(min, max));
@@ -110,8 +106,7 @@ void YamlSection::read(const std::string& key, bool& value) {
   if (const auto v = scalar<bool>(key, "true or false")) value = *v;
 }
 
-void YamlSection::read(const std::string& key, std::string& value,
-                       const std::vector<std::string>& allowed) {
+void YamlSection::read(const std::string& key, std::string& value, const std::vector<std::string>& allowed) {
   const std::optional<std::string> s = scalar<std::string>(key, "a string");
   if (!s) return;
   if (!allowed.empty()) {
@@ -126,15 +121,13 @@ void YamlSection::read(const std::string& key, std::string& value,
   value = *s;
 }
 
-bool YamlSection::readList(const std::string& key, std::vector<double>& values,
-                           int expected_size) {
+bool YamlSection::readList(const std::string& key, std::vector<double>& values, int expected_size) {
   if (!has(key)) return false;
   used_.insert(key);
   const YAML::Node n = node_[key];
   if (!n.IsSequence()) fail(key, "expected a list of numbers, got " + describeNode(n));
   if (expected_size >= 0 && static_cast<int>(n.size()) != expected_size) {
-    fail(key, "expected " + std::to_string(expected_size) + " numbers (row-major), got " +
-                  std::to_string(n.size()));
+    fail(key, "expected " + std::to_string(expected_size) + " numbers (row-major), got " + std::to_string(n.size()));
   }
   std::vector<double> out;
   out.reserve(n.size());
@@ -170,9 +163,7 @@ void YamlSection::finish() const {
   if (!node_.IsDefined() || !node_.IsMap()) return;
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();
-    if (used_.count(key) == 0) {
-      throw Error(source_ + lineSuffix(kv.first) + ": unknown key '" + fullKey(key) + "'");
-    }
+    if (used_.count(key) == 0) { throw Error(source_ + lineSuffix(kv.first) + ": unknown key '" + fullKey(key) + "'"); }
   }
 }
 

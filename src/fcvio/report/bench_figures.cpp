@@ -134,8 +134,8 @@ std::optional<Figure> benchSpreadFigure(const BenchData& b, std::vector<std::str
         // The mean as a short horizontal tick over the dots.
         const double mean = sum / static_cast<double>(v.size());
         const double half = 0.3 * 0.8 / groups;
-        means.x.insert(means.x.end(), {static_cast<double>(d) + offset - half,
-                                       static_cast<double>(d) + offset + half, kNaN});
+        means.x.insert(means.x.end(),
+                       {static_cast<double>(d) + offset - half, static_cast<double>(d) + offset + half, kNaN});
         means.y.insert(means.y.end(), {mean, mean, kNaN});
       }
     }

@@ -39,8 +39,8 @@ double cell(const CsvTable& t, const std::string& col, int row) {
 std::optional<Figure> confidenceFigure(const RunData& run, int frame, std::vector<std::string>& notes) {
   const int frames = static_cast<int>(run.frames.rows.size());
   if (frame < 0 || frame >= frames) {
-    throw Error("--confidence-frames: frame " + std::to_string(frame) + " is out of range (" +
-                run.frames.path + " has frames 0.." + std::to_string(frames - 1) + ")");
+    throw Error("--confidence-frames: frame " + std::to_string(frame) + " is out of range (" + run.frames.path +
+                " has frames 0.." + std::to_string(frames - 1) + ")");
   }
   for (const char* col : {"v_cam_x_mps", "v_cam_y_mps", "v_cam_z_mps", "gyro_norm_dps"}) {
     if (!run.frames.has(col)) {
@@ -107,7 +107,8 @@ std::optional<Figure> confidenceFigure(const RunData& run, int frame, std::vecto
   }
   for (int y = 0; y < r.height; ++y) {
     for (int x = 0; x < r.width; ++x) {
-      const std::size_t at = static_cast<std::size_t>(y) * static_cast<std::size_t>(r.width) + static_cast<std::size_t>(x);
+      const std::size_t at =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(r.width) + static_cast<std::size_t>(x);
       Color col = colormap(field[at] / scale);
       if (!small.empty()) {
         // Field and image blended: both stay readable.
@@ -120,8 +121,7 @@ std::optional<Figure> confidenceFigure(const RunData& run, int frame, std::vecto
 
   Axes ax;
   char title[200];
-  const filter::FeatureConfidence centre =
-      filter::featureConfidence(v_c, Eigen::Vector3d(0, 0, 1), gyro, params);
+  const filter::FeatureConfidence centre = filter::featureConfidence(v_c, Eigen::Vector3d(0, 0, 1), gyro, params);
   std::snprintf(title, sizeof title, "Frame %d (t = %.2f s): tau = %.2f, |v| = %.1f m/s, mapping %s%s", frame,
                 t - cell(run.frames, "t_s", 0), centre.tau, v_c.norm(), params.mapping.c_str(),
                 image.empty() ? ", no image" : "");

@@ -47,13 +47,13 @@ void check(cairo_status_t status, const std::string& path) {
 
 Color paletteColor(int index) {
   static const std::array<Color, 8> colors{{{0.00, 0.45, 0.70, 1},
-                                           {0.84, 0.37, 0.00, 1},
-                                           {0.00, 0.62, 0.45, 1},
-                                           {0.80, 0.47, 0.65, 1},
-                                           {0.90, 0.62, 0.00, 1},
-                                           {0.34, 0.71, 0.91, 1},
-                                           {0.60, 0.30, 0.20, 1},
-                                           {0.40, 0.40, 0.40, 1}}};
+                                            {0.84, 0.37, 0.00, 1},
+                                            {0.00, 0.62, 0.45, 1},
+                                            {0.80, 0.47, 0.65, 1},
+                                            {0.90, 0.62, 0.00, 1},
+                                            {0.34, 0.71, 0.91, 1},
+                                            {0.60, 0.30, 0.20, 1},
+                                            {0.40, 0.40, 0.40, 1}}};
   const int n = static_cast<int>(colors.size());
   return colors[static_cast<std::size_t>(((index % n) + n) % n)];
 }

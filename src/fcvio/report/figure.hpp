@@ -25,14 +25,14 @@ Color colormap(double t);
 enum class Style { kLine, kScatter };
 
 struct Series {
-  std::string label;               ///< legend entry; empty: not in the legend
-  std::vector<double> x, y;        ///< NaN breaks a line
+  std::string label;         ///< legend entry; empty: not in the legend
+  std::vector<double> x, y;  ///< NaN breaks a line
   Color color;
   Style style = Style::kLine;
-  double width = 1.5;              ///< line width, or marker radius, px
+  double width = 1.5;  ///< line width, or marker radius, px
   bool dashed = false;
-  std::vector<Color> point_colors; ///< scatter: one colour per point (else `color`)
-  Color outline{0, 0, 0, 0.6};     ///< scatter: ring around each dot
+  std::vector<Color> point_colors;  ///< scatter: one colour per point (else `color`)
+  Color outline{0, 0, 0, 0.6};      ///< scatter: ring around each dot
   double outline_width = 0.6;
 };
 
@@ -41,7 +41,7 @@ struct Marker {
   double x = 0, y = 0;
   std::string text;
   Color color;
-  bool square = false;             ///< square instead of a circle
+  bool square = false;  ///< square instead of a circle
 };
 
 /// Grouped bars: values[g][c] for group (method) g and category (drive) c;
@@ -70,14 +70,14 @@ struct Axes {
   std::string title, x_label, y_label;
   std::vector<Series> series;
   std::vector<Marker> markers;
-  std::optional<Bars> bars;        ///< categories are x_categories (x = 0..n-1)
+  std::optional<Bars> bars;  ///< categories are x_categories (x = 0..n-1)
   std::optional<Raster> image;
   std::optional<ColorBar> colorbar;
-  bool equal_aspect = false;       ///< one metre is as long in x as in y
-  bool y_down = false;             ///< y grows downwards (image coordinates)
+  bool equal_aspect = false;                                  ///< one metre is as long in x as in y
+  bool y_down = false;                                        ///< y grows downwards (image coordinates)
   std::optional<std::pair<double, double>> x_range, y_range;  ///< else from the data
-  std::vector<std::string> x_categories;  ///< tick labels at x = 0..n-1 (bars, strip plots)
-  std::string empty_note;          ///< shown when the panel has no data
+  std::vector<std::string> x_categories;                      ///< tick labels at x = 0..n-1 (bars, strip plots)
+  std::string empty_note;                                     ///< shown when the panel has no data
 };
 
 /// An empty panel with its title and axis labels.
@@ -90,9 +90,9 @@ inline Axes axesOf(std::string title, std::string y_label, std::string x_label =
 }
 
 struct Figure {
-  int width = 960, height = 540;   ///< px (PNG size, SVG points)
+  int width = 960, height = 540;  ///< px (PNG size, SVG points)
   std::string title;
-  int columns = 1;                 ///< panels fill the grid row by row
+  int columns = 1;  ///< panels fill the grid row by row
   std::vector<Axes> panels;
 };
 

@@ -66,7 +66,6 @@ Range finish(Range r, double pad) {
   return Range{r.lo - p, r.hi + p};
 }
 
-
 std::vector<LegendEntry> legendOf(const Axes& ax) {
   std::vector<LegendEntry> out;
   for (const Series& s : ax.series) {
@@ -85,8 +84,7 @@ std::vector<LegendEntry> legendOf(const Axes& ax) {
 }
 
 /// Rows of legend entries that fit into `width`.
-std::vector<std::vector<LegendEntry>> legendRows(cairo_t* cr, const std::vector<LegendEntry>& e,
-                                                 double width) {
+std::vector<std::vector<LegendEntry>> legendRows(cairo_t* cr, const std::vector<LegendEntry>& e, double width) {
   std::vector<std::vector<LegendEntry>> rows;
   double x = 0;
   setFont(cr, kTickFont);

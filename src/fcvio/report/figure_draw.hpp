@@ -53,8 +53,8 @@ Range finish(Range r, double pad);
 struct LegendEntry {
   std::string text;
   Color color;
-  bool box = false;     ///< bar-style square, else a line
-  bool dot = false;     ///< scatter-style dot
+  bool box = false;  ///< bar-style square, else a line
+  bool dot = false;  ///< scatter-style dot
   bool dashed = false;
   Color outline{0, 0, 0, 0};
 };
@@ -62,8 +62,7 @@ struct LegendEntry {
 /// The labelled series and bar groups of a panel.
 std::vector<LegendEntry> legendOf(const Axes& ax);
 /// Rows of legend entries that fit into `width`.
-std::vector<std::vector<LegendEntry>> legendRows(cairo_t* cr, const std::vector<LegendEntry>& entries,
-                                                 double width);
+std::vector<std::vector<LegendEntry>> legendRows(cairo_t* cr, const std::vector<LegendEntry>& entries, double width);
 /// The rows from (x, y) down, kLegendRowHeight apart.
 void drawLegend(cairo_t* cr, const std::vector<std::vector<LegendEntry>>& rows, double x, double y);
 /// The colour map in `bar`, with ticks and the label to its right.

@@ -208,13 +208,12 @@ class PanelPainter {
     const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_ARGB32, r.width);
     std::vector<unsigned char> bytes(static_cast<std::size_t>(stride) * static_cast<std::size_t>(r.height));
     for (int row = 0; row < r.height; ++row) {
-      std::copy_n(r.argb.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(r.width),
-                  r.width,
-                  reinterpret_cast<std::uint32_t*>(bytes.data() + static_cast<std::size_t>(row) *
-                                                                      static_cast<std::size_t>(stride)));
+      std::copy_n(r.argb.data() + static_cast<std::size_t>(row) * static_cast<std::size_t>(r.width), r.width,
+                  reinterpret_cast<std::uint32_t*>(bytes.data() +
+                                                   static_cast<std::size_t>(row) * static_cast<std::size_t>(stride)));
     }
-    cairo_surface_t* img = cairo_image_surface_create_for_data(bytes.data(), CAIRO_FORMAT_ARGB32,
-                                                               r.width, r.height, stride);
+    cairo_surface_t* img =
+        cairo_image_surface_create_for_data(bytes.data(), CAIRO_FORMAT_ARGB32, r.width, r.height, stride);
     cairo_save(cr_);
     const double x0 = px(r.x0), y0 = py(r.y0);
     cairo_translate(cr_, x0, y0);

@@ -7,7 +7,8 @@
 namespace fcvio::report {
 namespace {
 
-constexpr const char* kStyle = R"(body{font-family:sans-serif;margin:24px auto;max-width:1200px;color:#222;background:#fafafa}
+constexpr const char* kStyle =
+    R"(body{font-family:sans-serif;margin:24px auto;max-width:1200px;color:#222;background:#fafafa}
 h1{font-size:24px}h2{font-size:20px;border-bottom:1px solid #ccc;padding-bottom:4px;margin-top:36px}
 h3{font-size:16px}figure{margin:18px 0}figure img{max-width:100%;height:auto;border:1px solid #ddd;background:#fff}
 figcaption{font-size:13px;color:#444;margin-top:4px}table{border-collapse:collapse;margin:10px 0;font-size:13px;background:#fff}
@@ -47,8 +48,7 @@ std::string escapeHtml(const std::string& s) {
   return out;
 }
 
-std::string htmlTable(const std::vector<std::string>& header,
-                      const std::vector<std::vector<std::string>>& rows) {
+std::string htmlTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
   std::string out = "<table>\n<tr>";
   for (const std::string& h : header) out += "<th>" + h + "</th>";
   out += "</tr>\n";
@@ -111,10 +111,10 @@ std::string reportHtml(const std::string& title, const std::vector<HtmlSection>&
     const HtmlSection& s = sections[i];
     out += "<h2 id=\"s" + std::to_string(i) + "\">" + escapeHtml(s.title) + "</h2>\n" + s.body_html;
     for (const ReportFigure& f : s.figures) {
-      out += "<figure>\n<img src=\"" + escapeHtml(f.png) + "\" width=\"" + std::to_string(f.width) +
-             "\" height=\"" + std::to_string(f.height) + "\" alt=\"" + escapeHtml(f.title) + "\">\n";
-      out += "<figcaption><b>" + escapeHtml(f.title) + ".</b> " + escapeHtml(f.caption) +
-             " <a href=\"" + escapeHtml(f.svg) + "\">SVG</a></figcaption>\n</figure>\n";
+      out += "<figure>\n<img src=\"" + escapeHtml(f.png) + "\" width=\"" + std::to_string(f.width) + "\" height=\"" +
+             std::to_string(f.height) + "\" alt=\"" + escapeHtml(f.title) + "\">\n";
+      out += "<figcaption><b>" + escapeHtml(f.title) + ".</b> " + escapeHtml(f.caption) + " <a href=\"" +
+             escapeHtml(f.svg) + "\">SVG</a></figcaption>\n</figure>\n";
     }
   }
   if (!notes.empty()) {

@@ -26,7 +26,6 @@ std::string escapeHtml(const std::string& s);
 std::string markdownToHtml(const std::string& markdown);
 
 /// A table: header row, then rows (cells already escaped HTML).
-std::string htmlTable(const std::vector<std::string>& header,
-                      const std::vector<std::vector<std::string>>& rows);
+std::string htmlTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);
 
 }  // namespace fcvio::report

@@ -25,10 +25,9 @@ class FigureWriter {
     fs::create_directories(dir_ / "figures", ec);
     if (ec) throw Error("cannot create '" + (dir_ / "figures").string() + "': " + ec.message());
   }
-  ReportFigure write(const Figure& f, const std::string& name, const std::string& section,
-                     const std::string& title, const std::string& caption) {
-    ReportFigure r{section, title, caption, "figures/" + name + ".png", "figures/" + name + ".svg",
-                   f.width, f.height};
+  ReportFigure write(const Figure& f, const std::string& name, const std::string& section, const std::string& title,
+                     const std::string& caption) {
+    ReportFigure r{section, title, caption, "figures/" + name + ".png", "figures/" + name + ".svg", f.width, f.height};
     writePng(f, (dir_ / r.png).string());
     writeSvg(f, (dir_ / r.svg).string());
     return r;
@@ -49,15 +48,15 @@ std::string metricsTable(const std::vector<RunData>& runs) {
   std::vector<std::vector<std::string>> rows;
   for (const RunData& r : runs) {
     const nlohmann::json& m = r.metrics;
-    rows.push_back({escapeHtml(r.label), fixed(m, "frames", 0), fixed(m, "path_length_m", 1),
-                    fixed(m, "ate_rmse_m", 3), fixed(m, "final_drift_pct", 2),
-                    fixed(m, "paper_100m_trans_pct", 2), fixed(m, "paper_100m_rot_deg_per_m", 3, 100),
-                    fixed(m, "kitti_devkit_trans_pct", 2), fixed(m, "kitti_devkit_rot_deg_per_m", 3, 100),
-                    fixed(m, "speed_err_rms_mps", 3), fixed(m, "nees_pose_mean", 2)});
+    rows.push_back({escapeHtml(r.label), fixed(m, "frames", 0), fixed(m, "path_length_m", 1), fixed(m, "ate_rmse_m", 3),
+                    fixed(m, "final_drift_pct", 2), fixed(m, "paper_100m_trans_pct", 2),
+                    fixed(m, "paper_100m_rot_deg_per_m", 3, 100), fixed(m, "kitti_devkit_trans_pct", 2),
+                    fixed(m, "kitti_devkit_rot_deg_per_m", 3, 100), fixed(m, "speed_err_rms_mps", 3),
+                    fixed(m, "nees_pose_mean", 2)});
   }
-  return htmlTable({"Method", "Frames", "Path (m)", "ATE RMSE (m)", "Final drift (%)",
-                    "Paper 100 m trans. (%)", "Paper 100 m rot. (deg/100 m)", "Devkit trans. (%)",
-                    "Devkit rot. (deg/100 m)", "Speed err. RMS (m/s)", "NEES pose"},
+  return htmlTable({"Method", "Frames", "Path (m)", "ATE RMSE (m)", "Final drift (%)", "Paper 100 m trans. (%)",
+                    "Paper 100 m rot. (deg/100 m)", "Devkit trans. (%)", "Devkit rot. (deg/100 m)",
+                    "Speed err. RMS (m/s)", "NEES pose"},
                    rows);
 }
 
@@ -154,7 +153,8 @@ void addBenchSections(const BenchData& bench, FigureWriter& out, std::vector<Htm
     table.body_html = "<p>table.md is missing.</p>\n";
     notes.push_back(bench.dir + ": table.md is missing");
   }
-  if (bench.failed > 0) notes.push_back(bench.dir + ": " + std::to_string(bench.failed) + " failed runs in results.csv");
+  if (bench.failed > 0)
+    notes.push_back(bench.dir + ": " + std::to_string(bench.failed) + " failed runs in results.csv");
   if (auto f = benchBarsFigure(bench, notes)) {
     table.figures.push_back(out.write(*f, "bench_drives", "Bench", "Translation error per drive",
                                       "Mean over the Monte Carlo runs of each drive and method; whiskers "
@@ -180,9 +180,7 @@ std::vector<int> parseFrameList(const std::string& list) {
       int v = -1;
       try {
         v = std::stoi(cur, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
+      } catch (const std::exception&) { used = 0; }
       if (used != cur.size() || v < 0) throw Error("--confidence-frames: '" + cur + "' is not a frame number");
       out.push_back(v);
       cur.clear();
@@ -209,7 +207,8 @@ ReportResult writeReport(const ReportOptions& options) {
     runs = runsUnder(dir);
   }
   if (!bench && runs.empty()) {
-    throw Error("report: '" + options.dir + "' is not a run directory (no frames.csv), a bench directory "
+    throw Error("report: '" + options.dir +
+                "' is not a run directory (no frames.csv), a bench directory "
                 "(no results.csv) or a directory of run directories");
   }
   if (!runs.empty()) {

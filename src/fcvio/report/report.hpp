@@ -25,14 +25,14 @@ struct ReportOptions {
 
 struct ReportFigure {
   std::string section, title, caption;
-  std::string png, svg;   ///< relative to the report directory
+  std::string png, svg;  ///< relative to the report directory
   int width = 0, height = 0;
 };
 
 struct ReportResult {
   std::string html_path;
   std::vector<ReportFigure> figures;
-  std::vector<std::string> notes;   ///< what could not be drawn, and why
+  std::vector<std::string> notes;  ///< what could not be drawn, and why
 };
 
 /// Writes the report. Throws fcvio::Error naming the file for a directory that

@@ -72,9 +72,7 @@ nlohmann::json readJsonIfPresent(const fs::path& p, std::vector<std::string>* no
   }
   try {
     return nlohmann::json::parse(io::readTextFile(p.string()));
-  } catch (const nlohmann::json::exception& e) {
-    throw Error("'" + p.string() + "': malformed JSON: " + e.what());
-  }
+  } catch (const nlohmann::json::exception& e) { throw Error("'" + p.string() + "': malformed JSON: " + e.what()); }
 }
 
 /// images.txt: "t_s path" per line; relative paths are relative to the run directory.
@@ -142,8 +140,8 @@ CsvTable readCsv(const std::string& path) {
       continue;
     }
     if (fields.size() != t.header.size()) {
-      throw Error(path + ":" + std::to_string(n) + ": " + std::to_string(fields.size()) +
-                  " fields, the header has " + std::to_string(t.header.size()));
+      throw Error(path + ":" + std::to_string(n) + ": " + std::to_string(fields.size()) + " fields, the header has " +
+                  std::to_string(t.header.size()));
     }
     t.rows.push_back(std::move(fields));
     t.lines.push_back(n);
@@ -192,30 +190,22 @@ RunData readRunDirectory(const std::string& dir) {
   return run;
 }
 
-bool isBenchDirectory(const std::string& dir) {
-  return fs::is_regular_file(fs::path(dir) / "results.csv");
-}
+bool isBenchDirectory(const std::string& dir) { return fs::is_regular_file(fs::path(dir) / "results.csv"); }
 
 BenchData readBenchDirectory(const std::string& dir) {
   const fs::path d(dir);
   BenchData b;
   b.dir = dir;
   const CsvTable t = readCsv((d / "results.csv").string());
-  const std::vector<std::string> drive = t.texts("drive"), method = t.texts("method"),
-                                 status = t.texts("status");
+  const std::vector<std::string> drive = t.texts("drive"), method = t.texts("method"), status = t.texts("status");
   const std::vector<double> run = t.numbers("run"), frames = t.numbers("frames"),
-                            pt = t.numbers("paper_100m_trans_pct"),
-                            pr = t.numbers("paper_100m_rot_deg_per_m"),
-                            kt = t.numbers("kitti_devkit_trans_pct"),
-                            kr = t.numbers("kitti_devkit_rot_deg_per_m"),
-                            ate = t.numbers("ate_rmse_m"),
-                            paper_pairs = t.numbers("paper_100m_pairs"),
+                            pt = t.numbers("paper_100m_trans_pct"), pr = t.numbers("paper_100m_rot_deg_per_m"),
+                            kt = t.numbers("kitti_devkit_trans_pct"), kr = t.numbers("kitti_devkit_rot_deg_per_m"),
+                            ate = t.numbers("ate_rmse_m"), paper_pairs = t.numbers("paper_100m_pairs"),
                             devkit_pairs = t.numbers("kitti_devkit_pairs");
   for (std::size_t i = 0; i < t.rows.size(); ++i) {
     if (std::find(b.drives.begin(), b.drives.end(), drive[i]) == b.drives.end()) b.drives.push_back(drive[i]);
-    if (std::find(b.methods.begin(), b.methods.end(), method[i]) == b.methods.end()) {
-      b.methods.push_back(method[i]);
-    }
+    if (std::find(b.methods.begin(), b.methods.end(), method[i]) == b.methods.end()) { b.methods.push_back(method[i]); }
     if (status[i] != "ok") {
       ++b.failed;
       continue;

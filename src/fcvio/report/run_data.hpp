@@ -36,23 +36,23 @@ CsvTable readCsv(const std::string& path);
 
 /// features.csv (runner/outputs.hpp), parsed once: one entry per feature per frame.
 struct FeatureTable {
-  std::vector<int> frame;                 ///< row of frames.csv
+  std::vector<int> frame;  ///< row of frames.csv
   std::vector<double> u_px, v_px, confidence;
-  std::vector<std::string> status;        ///< inlier | rejected | unused
+  std::vector<std::string> status;  ///< inlier | rejected | unused
 };
 
 /// One run directory (`fcvio run|demo --out DIR`).
 struct RunData {
   std::string dir;
-  std::string label;                      ///< method (metrics.json) or the folder name
-  CsvTable frames;                        ///< frames.csv (required)
-  std::vector<Eigen::Matrix4d> est, gt;   ///< trajectory_kitti.txt, groundtruth_kitti.txt
-  nlohmann::json metrics;                 ///< metrics.json (empty object when missing)
-  std::optional<config::Config> config;       ///< config.yaml when present
-  std::optional<FeatureTable> features;   ///< features.csv when present
+  std::string label;                     ///< method (metrics.json) or the folder name
+  CsvTable frames;                       ///< frames.csv (required)
+  std::vector<Eigen::Matrix4d> est, gt;  ///< trajectory_kitti.txt, groundtruth_kitti.txt
+  nlohmann::json metrics;                ///< metrics.json (empty object when missing)
+  std::optional<config::Config> config;  ///< config.yaml when present
+  std::optional<FeatureTable> features;  ///< features.csv when present
   /// images.txt when present: (t_s, image path) of every camera frame of the recording.
   std::vector<std::pair<double, std::string>> images;
-  std::vector<std::string> notes;         ///< what was missing (shown in the report)
+  std::vector<std::string> notes;  ///< what was missing (shown in the report)
 };
 
 /// True when `dir` holds a frames.csv.
@@ -69,7 +69,7 @@ bool isBenchDirectory(const std::string& dir);
 struct BenchResult {
   std::string drive, method;
   int run = 0;
-  double paper_trans_pct = 0, paper_rot_deg_per_m = 0;   ///< NaN when undefined
+  double paper_trans_pct = 0, paper_rot_deg_per_m = 0;  ///< NaN when undefined
   double devkit_trans_pct = 0, devkit_rot_deg_per_m = 0;
   double ate_rmse_m = 0;
   int frames = 0;
@@ -77,11 +77,11 @@ struct BenchResult {
 
 struct BenchData {
   std::string dir;
-  std::vector<BenchResult> results;       ///< status ok only
+  std::vector<BenchResult> results;  ///< status ok only
   int failed = 0;
   std::vector<std::string> drives, methods;  ///< in file order
-  std::string table_md;                   ///< table.md ("" when missing)
-  nlohmann::json summary;                 ///< summary.json (empty object when missing)
+  std::string table_md;                      ///< table.md ("" when missing)
+  nlohmann::json summary;                    ///< summary.json (empty object when missing)
 };
 
 BenchData readBenchDirectory(const std::string& dir);

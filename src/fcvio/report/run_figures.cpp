@@ -22,8 +22,7 @@ std::vector<double> secondsFromStart(const RunData& run) {
   return t;
 }
 
-Series line(const std::string& label, std::vector<double> x, std::vector<double> y, Color c,
-            double width = 1.5) {
+Series line(const std::string& label, std::vector<double> x, std::vector<double> y, Color c, double width = 1.5) {
   Series s;
   s.label = label;
   s.x = std::move(x);
@@ -88,8 +87,8 @@ std::optional<Figure> trajectoryFigure(const std::vector<RunData>& runs, std::ve
   ax.x_label = std::string(1, names[axes[0]]) + " (m)";
   ax.y_label = std::string(1, names[axes[1]]) + " (m)";
   ax.equal_aspect = true;
-  const auto add = [&](const std::vector<Eigen::Matrix4d>& traj, const std::string& label, Color c,
-                       double width, bool dashed) {
+  const auto add = [&](const std::vector<Eigen::Matrix4d>& traj, const std::string& label, Color c, double width,
+                       bool dashed) {
     Series s = line(label, {}, {}, c, width);
     s.dashed = dashed;
     for (const Eigen::Matrix4d& T : traj) {
@@ -194,8 +193,7 @@ Figure featureCountsFigure(const std::vector<RunData>& runs) {
   const std::vector<double> t0 = secondsFromStart(first);
   counts.series.push_back(line("features", t0, first.frames.numbers("features"), {0.55, 0.55, 0.55, 1}));
   if (first.frames.has("three_view")) {
-    counts.series.push_back(line("three-view tracks", t0, first.frames.numbers("three_view"),
-                                 {0.75, 0.6, 0.2, 1}));
+    counts.series.push_back(line("three-view tracks", t0, first.frames.numbers("three_view"), {0.75, 0.6, 0.2, 1}));
   }
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::vector<double> t = secondsFromStart(runs[i]);
@@ -241,21 +239,20 @@ std::vector<int> chooseConfidenceFrames(const RunData& run, int count) {
     for (const int i : candidates) {
       if (std::isfinite(tau[static_cast<std::size_t>(i)])) by_tau.push_back(i);
     }
-    std::stable_sort(by_tau.begin(), by_tau.end(), [&](int a, int b) {
-      return tau[static_cast<std::size_t>(a)] > tau[static_cast<std::size_t>(b)];
-    });
+    std::stable_sort(by_tau.begin(), by_tau.end(),
+                     [&](int a, int b) { return tau[static_cast<std::size_t>(a)] > tau[static_cast<std::size_t>(b)]; });
     if (!by_tau.empty()) {
       // Most forward, most turning, then the median.
       for (const std::size_t k : {std::size_t{0}, by_tau.size() - 1, by_tau.size() / 2}) {
-        if (static_cast<int>(out.size()) < count &&
-            std::find(out.begin(), out.end(), by_tau[k]) == out.end()) {
+        if (static_cast<int>(out.size()) < count && std::find(out.begin(), out.end(), by_tau[k]) == out.end()) {
           out.push_back(by_tau[k]);
         }
       }
     }
   }
   for (int k = 0; static_cast<int>(out.size()) < count && k < count; ++k) {
-    const int i = candidates[candidates.size() * static_cast<std::size_t>(2 * k + 1) / (2 * static_cast<std::size_t>(count))];
+    const int i =
+        candidates[candidates.size() * static_cast<std::size_t>(2 * k + 1) / (2 * static_cast<std::size_t>(count))];
     if (std::find(out.begin(), out.end(), i) == out.end()) out.push_back(i);
   }
   std::sort(out.begin(), out.end());

@@ -12,9 +12,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double secondsSince(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 }  // namespace
 
@@ -47,8 +45,7 @@ Eigen::Matrix3d integrateGyro(const std::vector<ImuSample>& imu, TimestampNs t0,
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   if (imu.empty() || t1 <= t0) return R;
   // The sample at or before t0 holds from t0 on (the first one if none is).
-  auto it = std::upper_bound(imu.begin(), imu.end(), t0,
-                             [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
+  auto it = std::upper_bound(imu.begin(), imu.end(), t0, [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
   if (it != imu.begin()) --it;
   TimestampNs t = t0;
   while (t < t1) {
@@ -66,9 +63,8 @@ ImageFrames trackRecordingImages(const frontend::FrontendParams& params, const d
                                  std::size_t first, const std::vector<ImuSample>& imu,
                                  const std::function<void(int, int)>& progress) {
   if (rec.image_paths.size() != rec.frame_times.size()) {
-    throw Error("recording '" + rec.name + "' has " + std::to_string(rec.image_paths.size()) +
-                " images for " + std::to_string(rec.frame_times.size()) +
-                " frames; --features images needs an image for every frame");
+    throw Error("recording '" + rec.name + "' has " + std::to_string(rec.image_paths.size()) + " images for " +
+                std::to_string(rec.frame_times.size()) + " frames; --features images needs an image for every frame");
   }
   const auto tracker = frontend::makeTracker(params, frontendCamera(rec));
   const Eigen::Matrix3d R_i_c = rec.T_i_c.q.toRotationMatrix();

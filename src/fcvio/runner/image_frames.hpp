@@ -17,18 +17,18 @@
 namespace fcvio::runner {
 
 struct ImageFrames {
-  std::vector<FrameObservations> frames;        ///< one per used recording frame
-  std::vector<frontend::TrackerStats> stats;    ///< parallel to frames
-  double decode_s = 0;                          ///< time reading and decoding images
-  double track_s = 0;                           ///< time in the front-end
+  std::vector<FrameObservations> frames;      ///< one per used recording frame
+  std::vector<frontend::TrackerStats> stats;  ///< parallel to frames
+  double decode_s = 0;                        ///< time reading and decoding images
+  double track_s = 0;                         ///< time in the front-end
 };
 
 /// What the front-end did over a run, for logs and the README.
 struct FrontendSummary {
-  std::string type;               ///< frontend.type
+  std::string type;  ///< frontend.type
   int frames = 0;
-  double mean_reported = 0;       ///< features reported a frame
-  double mean_three_view = 0;     ///< of them, reported in the two previous frames too (frames 2..)
+  double mean_reported = 0;    ///< features reported a frame
+  double mean_three_view = 0;  ///< of them, reported in the two previous frames too (frames 2..)
   double decode_ms_per_frame = 0;
   double track_ms_per_frame = 0;
 };
@@ -45,9 +45,8 @@ Eigen::Matrix3d integrateGyro(const std::vector<ImuSample>& imu, TimestampNs t0,
 /// gets) gives the rotation hints. `progress(done, total)` may be empty.
 /// Throws fcvio::Error: no images, an image that does not decode (naming the
 /// file), front-end parameter errors.
-ImageFrames trackRecordingImages(const frontend::FrontendParams& params,
-                                 const datasets::Recording& recording, std::size_t first,
-                                 const std::vector<ImuSample>& imu,
+ImageFrames trackRecordingImages(const frontend::FrontendParams& params, const datasets::Recording& recording,
+                                 std::size_t first, const std::vector<ImuSample>& imu,
                                  const std::function<void(int, int)>& progress = {});
 
 }  // namespace fcvio::runner

@@ -53,9 +53,9 @@ const std::vector<std::string>& knownMethods() {
 }
 
 const std::vector<std::string>& knownMethodModifiers() {
-  static const std::vector<std::string> names{"ransac1",  "ransac3",     "conf-none", "conf-intent",
+  static const std::vector<std::string> names{"ransac1",      "ransac3",  "conf-none",   "conf-intent",
                                               "conf-literal", "epipolar", "no-epipolar", "nullspace",
-                                              "transfer", "anchor",   "no-anchor"};
+                                              "transfer",     "anchor",   "no-anchor"};
   return names;
 }
 

@@ -50,16 +50,16 @@ nlohmann::json jsonValue(int v) { return v; }
 
 const std::vector<std::string>& framesCsvColumns() {
   static const std::vector<std::string> columns{
-      "t_s",           "kind",         "features",      "three_view", "usable",
-      "inliers",       "rejected",     "median_flow_px", "speed_est_mps", "speed_gt_mps",
-      "speed_err_mps", "pos_err_m",    "nees_pose",     "note",       "tau",
-      "accel_norm_mps2", "gyro_norm_dps", "v_cam_x_mps", "v_cam_y_mps", "v_cam_z_mps", "nis", "nis_rows"};
+      "t_s",         "kind",           "features",      "three_view",      "usable",        "inliers",
+      "rejected",    "median_flow_px", "speed_est_mps", "speed_gt_mps",    "speed_err_mps", "pos_err_m",
+      "nees_pose",   "note",           "tau",           "accel_norm_mps2", "gyro_norm_dps", "v_cam_x_mps",
+      "v_cam_y_mps", "v_cam_z_mps",    "nis",           "nis_rows"};
   return columns;
 }
 
 const std::vector<std::string>& featuresCsvColumns() {
-  static const std::vector<std::string> columns{"frame", "t_s", "track_id", "u_px", "v_px",
-                                                "confidence", "noise_scale", "status"};
+  static const std::vector<std::string> columns{"frame", "t_s",        "track_id",    "u_px",
+                                                "v_px",  "confidence", "noise_scale", "status"};
   return columns;
 }
 
@@ -116,10 +116,14 @@ std::string metricsJson(const RunResult& result) {
   nlohmann::json j;
   j["fcvio_version"] = kVersion;
   j["seed"] = result.seed ? nlohmann::json(*result.seed) : nlohmann::json();
-  j["seeds"] = {{"sim.trajectory", c.sim.trajectory.seed}, {"sim.scene", c.sim.scene.seed},
-                {"sim.imu", c.sim.imu.seed},               {"sim.imu_bias", c.sim.imu.bias_seed},
-                {"sim.camera", c.sim.camera.seed},         {"sim.outliers", c.sim.outliers.seed},
-                {"sim.traffic", c.sim.traffic.seed},       {"sim.bucketing", c.sim.bucketing.seed},
+  j["seeds"] = {{"sim.trajectory", c.sim.trajectory.seed},
+                {"sim.scene", c.sim.scene.seed},
+                {"sim.imu", c.sim.imu.seed},
+                {"sim.imu_bias", c.sim.imu.bias_seed},
+                {"sim.camera", c.sim.camera.seed},
+                {"sim.outliers", c.sim.outliers.seed},
+                {"sim.traffic", c.sim.traffic.seed},
+                {"sim.bucketing", c.sim.bucketing.seed},
                 {"filter.ransac", c.filter.ransac.seed}};
   j["trajectory_frame"] = "cam0 poses in the first ground-truth camera frame";
   forEachMetric(m, [&j](const char* key, const auto& value) { j[key] = jsonValue(value); });
@@ -154,7 +158,8 @@ std::string configYaml(const RunResult& result) {
   if (!result.recording) return config::dumpConfig(result.config);
   const RecordingInfo& r = *result.recording;
   std::string header = std::string(kEffectiveRecordingConfigLine) + "\n";
-  header += "# Run " + std::to_string(r.run) + " on the recording " + r.recording + ".\n"
+  header += "# Run " + std::to_string(r.run) + " on the recording " + r.recording +
+            ".\n"
             "# The filter settings below are the ones that ran: a run with this file (fcvio run\n"
             "# --dataset kitti|euroc --config) uses them as they are, as the line above tells it.\n"
             "# Set on every run as well: the seeds (from recording and run), camera.* (the recording's\n"
@@ -166,8 +171,8 @@ std::string configYaml(const RunResult& result) {
   } else {
     header += "# Recording adjustments applied by this run (configured -> effective):\n";
     for (const ConfigAdjustment& a : r.config_adjustments) {
-      header += "#   " + a.key + ": " + io::formatDouble(a.configured) + " -> " + io::formatDouble(a.effective) +
-                ", " + a.rule + "\n";
+      header += "#   " + a.key + ": " + io::formatDouble(a.configured) + " -> " + io::formatDouble(a.effective) + ", " +
+                a.rule + "\n";
     }
   }
   return header + "\n" + config::dumpConfig(result.config);
@@ -190,8 +195,8 @@ void prepareOutputDirectory(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir)) {
-    throw Error("cannot create output directory '" + dir + "': " +
-                (ec ? ec.message() : std::string("not a directory")));
+    throw Error("cannot create output directory '" + dir +
+                "': " + (ec ? ec.message() : std::string("not a directory")));
   }
 }
 

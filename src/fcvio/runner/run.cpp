@@ -21,9 +21,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 Eigen::Vector3d entryOr(const std::vector<Eigen::Vector3d>& v, std::size_t k) {
   return k < v.size() ? v[k] : Eigen::Vector3d::Zero();
@@ -35,7 +33,7 @@ std::vector<StampedImuState> groundTruthSeries(const sim::SimulatedDataset& d) {
   series.reserve(d.gt_T_w_i.size());
   for (std::size_t k = 0; k < d.gt_T_w_i.size(); ++k) {
     series.push_back({d.gt_T_w_i[k].t_ns, ImuState{d.gt_T_w_i[k].pose, entryOr(d.gt_v_w, k),
-                                                    entryOr(d.gt_accel_bias, k), entryOr(d.gt_gyro_bias, k)}});
+                                                   entryOr(d.gt_accel_bias, k), entryOr(d.gt_gyro_bias, k)}});
   }
   return series;
 }
@@ -121,17 +119,14 @@ void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservat
   const config::Config& config = result.config;
   result.T_i_c = rig.T_i_c;
   if (frames.size() < 2) {
-    throw Error("the run has " + std::to_string(frames.size()) +
-                " camera frames; at least 2 are needed");
+    throw Error("the run has " + std::to_string(frames.size()) + " camera frames; at least 2 are needed");
   }
   if (truth.size() != frames.size()) throw Error("runFilterOverFrames: one ground truth per frame needed");
   const TimestampNs t0 = frames.front().t_ns;
   // The sample at or before t0 drives the first interval.
-  auto next = std::upper_bound(imu.begin(), imu.end(), t0,
-                               [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
-  if (next == imu.begin()) {
-    throw Error("the IMU starts after the first camera frame; no sample at or before t0");
-  }
+  auto next =
+      std::upper_bound(imu.begin(), imu.end(), t0, [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
+  if (next == imu.begin()) { throw Error("the IMU starts after the first camera frame; no sample at or before t0"); }
   ImuSample held = *(next - 1);
 
   // 2. Initialise the filter and the IMU-only reference from the ground truth.
@@ -161,13 +156,13 @@ void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservat
     } else {
       // Samples in (t_prev, t_k].
       const auto first = next;
-      next = std::upper_bound(first, imu.end(), frame.t_ns,
-                              [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
+      next =
+          std::upper_bound(first, imu.end(), frame.t_ns, [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
       const std::span<const ImuSample> samples(first, next);
       rec.report = vio.processFrame(frame, samples);
       // The same integrator and sample convention as the filter's prediction.
-      dead_reckoning = imu::propagate(dead_reckoning, init.ba, init.bg, held, samples, t_prev,
-                                      frame.t_ns, g_w, config.filter.imu.zero_order_hold);
+      dead_reckoning = imu::propagate(dead_reckoning, init.ba, init.bg, held, samples, t_prev, frame.t_ns, g_w,
+                                      config.filter.imu.zero_order_hold);
       if (!samples.empty()) held = samples.back();
     }
     filter_s += std::chrono::duration<double>(Clock::now() - t_step).count();
@@ -197,8 +192,8 @@ void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservat
   result.metrics = computeMetrics(result.frames);
   result.wall_time_s = filter_s;
   result.ms_per_frame = 1000.0 * filter_s / total;
-  result.realtime_factor = filter_s > 0 ? result.metrics.duration_s / filter_s
-                                        : std::numeric_limits<double>::infinity();
+  result.realtime_factor =
+      filter_s > 0 ? result.metrics.duration_s / filter_s : std::numeric_limits<double>::infinity();
 }
 
 RunMetrics computeMetrics(const std::vector<FrameRecord>& frames) {
@@ -232,8 +227,7 @@ RunMetrics computeMetrics(const std::vector<FrameRecord>& frames) {
     }
   }
   const eval::AteResult ate = eval::absoluteTrajectoryError(cam_est, cam_gt, eval::Alignment::kSE3);
-  const eval::AteResult sim3 =
-      eval::absoluteTrajectoryError(cam_est, cam_gt, eval::Alignment::kSim3);
+  const eval::AteResult sim3 = eval::absoluteTrajectoryError(cam_est, cam_gt, eval::Alignment::kSim3);
   const eval::DriftResult drift = eval::finalDrift(cam_est, cam_gt);
   const eval::RpeResult rpe = eval::relativePoseError(cam_est, cam_gt, 1);
   const eval::SegmentErrorResult seg = eval::segmentError(cam_est, cam_gt, 100.0);
@@ -250,8 +244,7 @@ RunMetrics computeMetrics(const std::vector<FrameRecord>& frames) {
   m.segment_pairs = seg.pairs;
   m.segment_trans_pct = seg.trans_pct_mean;
   m.segment_rot_deg_per_m = seg.rot_deg_per_m_mean;
-  const eval::KittiOdometryResult paper =
-      eval::kittiOdometryError(cam_est, cam_gt, eval::SegmentProtocol::paper100m());
+  const eval::KittiOdometryResult paper = eval::kittiOdometryError(cam_est, cam_gt, eval::SegmentProtocol::paper100m());
   m.paper100_pairs = paper.pairs;
   m.paper100_trans_pct = paper.pairs > 0 ? paper.trans_pct : nan;
   m.paper100_rot_deg_per_m = paper.pairs > 0 ? paper.rot_deg_per_m : nan;
@@ -274,8 +267,7 @@ RunMetrics computeMetrics(const std::vector<FrameRecord>& frames) {
   const eval::DriftResult imu_drift = eval::finalDrift(cam_imu_only, cam_gt);
   m.imu_only_final_drift_pct = imu_drift.final_drift_pct;
   m.imu_only_end_error_m = imu_drift.end_error_m;
-  m.imu_only_ate_rmse_unaligned_m =
-      eval::absoluteTrajectoryError(cam_imu_only, cam_gt, eval::Alignment::kNone).rmse_m;
+  m.imu_only_ate_rmse_unaligned_m = eval::absoluteTrajectoryError(cam_imu_only, cam_gt, eval::Alignment::kNone).rmse_m;
   return m;
 }
 

@@ -59,10 +59,10 @@ struct FrameRecord {
                                ///< over the same noisy IMU (imu::propagate, the filter's hold setting)
   Pose T_w_c_imu_only;         ///< its camera pose
   Eigen::Vector3d v_w_est = Eigen::Vector3d::Zero(), v_w_gt = Eigen::Vector3d::Zero();
-  double speed_est_mps = 0;    ///< |v_w_est|
-  double speed_gt_mps = 0;     ///< |v_w_gt|
-  double speed_err_mps = 0;    ///< speed_est - speed_gt
-  double pos_err_m = 0;        ///< |p_w_i_est - p_w_i_gt| (unaligned, IMU origin)
+  double speed_est_mps = 0;  ///< |v_w_est|
+  double speed_gt_mps = 0;   ///< |v_w_gt|
+  double speed_err_mps = 0;  ///< speed_est - speed_gt
+  double pos_err_m = 0;      ///< |p_w_i_est - p_w_i_gt| (unaligned, IMU origin)
   /// NEES of the newest pose [dp; dth], dp = p_gt - p_est, dth = Log(q_est^-1 q_gt),
   /// with the covariance blocks p1 (0..2) and th1 (6..8). E = 6 when consistent.
   double nees_pose = 0;
@@ -94,7 +94,7 @@ struct RecordingInfo {
   /// The bias prior sigmas the filter used: the config's, raised to the
   /// recording's hint (datasets::Recording::gyro_bias_hint_radps).
   double filter_gyro_bias_prior_radps = 0, filter_accel_bias_prior_mps2 = 0;
-  int first_frame = 0;         ///< index of the first recording frame used
+  int first_frame = 0;  ///< index of the first recording frame used
   std::string initialization;
   std::vector<std::string> warnings;  ///< the reader's warnings
   /// config.yaml only: what this run changed (RunResult::config holds the
@@ -104,16 +104,16 @@ struct RecordingInfo {
 };
 
 struct RunResult {
-  config::Config config;                  ///< the effective config (seed applied; for a recorded dataset
+  config::Config config;              ///< the effective config (seed applied; for a recorded dataset
                                       ///< also its rig and adjustments): what config.yaml holds
   std::optional<std::uint64_t> seed;  ///< the --seed override, if any
   Pose T_i_c;                         ///< camera in IMU used for the camera poses
   std::vector<FrameRecord> frames;
   RunMetrics metrics;
-  double sim_wall_time_s = 0;         ///< time to simulate the dataset
-  double wall_time_s = 0;             ///< time in the filter (initialize + processFrame)
-  double ms_per_frame = 0;            ///< 1000 wall_time_s / frames
-  double realtime_factor = 0;         ///< duration_s / wall_time_s (> 1: faster than real time)
+  double sim_wall_time_s = 0;              ///< time to simulate the dataset
+  double wall_time_s = 0;                  ///< time in the filter (initialize + processFrame)
+  double ms_per_frame = 0;                 ///< 1000 wall_time_s / frames
+  double realtime_factor = 0;              ///< duration_s / wall_time_s (> 1: faster than real time)
   std::optional<RecordingInfo> recording;  ///< set by runRecording
 };
 

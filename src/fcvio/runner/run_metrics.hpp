@@ -31,11 +31,11 @@ struct RunMetrics {
   double paper100_trans_pct = 0, paper100_rot_deg_per_m = 0;  ///< NaN when no pair
   /// The KITTI devkit protocol: 100..800 m, every 10th frame, float as the devkit.
   int devkit_pairs = 0;
-  double devkit_trans_pct = 0, devkit_rot_deg_per_m = 0;      ///< NaN when no pair
+  double devkit_trans_pct = 0, devkit_rot_deg_per_m = 0;  ///< NaN when no pair
   double speed_err_rms_mps = 0, speed_err_max_mps = 0, speed_err_final_mps = 0;
   double pos_err_max_m = 0, pos_err_final_m = 0;  ///< IMU position error, unaligned
-  double nees_pose_mean = 0;          ///< mean NEES over frames 1.. (6 when consistent)
-  double nees_pose_frac_chi2_95 = 0;  ///< fraction of frames with NEES under 12.592 (chi2 6 dof, 95 %)
+  double nees_pose_mean = 0;                      ///< mean NEES over frames 1.. (6 when consistent)
+  double nees_pose_frac_chi2_95 = 0;              ///< fraction of frames with NEES under 12.592 (chi2 6 dof, 95 %)
   double imu_only_final_drift_pct = 0;
   double imu_only_end_error_m = 0;
   double imu_only_ate_rmse_unaligned_m = 0;

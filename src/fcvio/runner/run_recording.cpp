@@ -41,8 +41,7 @@ std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec,
   const std::size_t n = rec.frame_times.size() - first;
   // Virtual clock: frame k at t0 + k * dt, dt near the recording's mean period.
   const TimestampNs t0 = rec.frame_times[first];
-  const double mean_rate =
-      static_cast<double>(n - 1) / nsToSeconds(rec.frame_times.back() - t0);
+  const double mean_rate = static_cast<double>(n - 1) / nsToSeconds(rec.frame_times.back() - t0);
   config.sim.camera.rate_hz = std::clamp(mean_rate, 1.0, 100.0);
   config.sim.imu.rate_hz = 10.0;  // the simulated IMU is not used: cheapest rate
   const TimestampNs dt = sim::periodNs(config.sim.camera.rate_hz);
@@ -54,11 +53,10 @@ std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec,
   const auto t_sim = std::chrono::steady_clock::now();
   const sim::PoseSplineTrajectory trajectory(knots);
   sim::SimulatedDataset data = sim::simulate(config.sim, trajectory, rig.camera, rig.T_i_c);
-  result.sim_wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_sim).count();
+  result.sim_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_sim).count();
   if (data.frames.size() != n) {
-    throw Error("semi-synthetic features: the simulator made " + std::to_string(data.frames.size()) +
-                " frames for " + std::to_string(n) + " recorded frames");
+    throw Error("semi-synthetic features: the simulator made " + std::to_string(data.frames.size()) + " frames for " +
+                std::to_string(n) + " recorded frames");
   }
   // Real frame times.
   for (std::size_t k = 0; k < n; ++k) data.frames[k].t_ns = rec.frame_times[first + k];
@@ -91,8 +89,8 @@ std::vector<ConfigAdjustment> adjustFilterToRecording(config::Config& config, co
     const std::string period = " at the median IMU period dt = " + number(dt) + " s";
     set("filter.imu.accel_noise_density", fi.accel_noise_density,
         std::hypot(fi.accel_noise_density, noise.accel_sigma_mps2 * std::sqrt(dt)),
-        "sqrt(configured^2 + sigma^2 dt): the injected accelerometer noise sigma = " +
-            number(noise.accel_sigma_mps2) + " m/s^2" + period);
+        "sqrt(configured^2 + sigma^2 dt): the injected accelerometer noise sigma = " + number(noise.accel_sigma_mps2) +
+            " m/s^2" + period);
     set("filter.imu.gyro_noise_density", fi.gyro_noise_density,
         std::hypot(fi.gyro_noise_density, gyro_sigma_radps * std::sqrt(dt)),
         "sqrt(configured^2 + sigma^2 dt): the injected gyroscope noise sigma = " + number(noise.gyro_sigma_dps) +
@@ -116,8 +114,7 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
   }
   if (options.run < 0) throw Error("run index must be >= 0");
   if (rec.gt_T_w_i.size() != rec.frame_times.size() || rec.gt_v_w.size() != rec.frame_times.size()) {
-    throw Error("recording '" + rec.name +
-                "' has no ground truth at every frame; runs on recordings need it");
+    throw Error("recording '" + rec.name + "' has no ground truth at every frame; runs on recordings need it");
   }
   const std::size_t first = rec.first_valid_frame;
   if (rec.frame_times.size() < first + 2) {
@@ -126,8 +123,8 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
                 " usable frames; at least 2 are needed");
   }
   if (options.features == "images" && rec.image_paths.size() != rec.frame_times.size()) {
-    throw Error("recording '" + rec.name + "' has no images for its " +
-                std::to_string(rec.frame_times.size()) + " frames; use --features sim");
+    throw Error("recording '" + rec.name + "' has no images for its " + std::to_string(rec.frame_times.size()) +
+                " frames; use --features sim");
   }
   const std::size_t n = rec.frame_times.size() - first;
 
@@ -158,9 +155,7 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
     // The same noisy gyroscope the filter integrates gives the front-end's rotation hints.
     ImageFrames tracked = trackRecordingImages(config.frontend, rec, first, imu);
     result.sim_wall_time_s = tracked.decode_s + tracked.track_s;
-    if (options.frontend_summary != nullptr) {
-      *options.frontend_summary = summarize(config.frontend.type, tracked);
-    }
+    if (options.frontend_summary != nullptr) { *options.frontend_summary = summarize(config.frontend.type, tracked); }
     frames = std::move(tracked.frames);
   }
 

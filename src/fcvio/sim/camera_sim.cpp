@@ -37,9 +37,7 @@ void appendVisible(const std::vector<Eigen::Vector3d>& p_w, std::size_t first_so
 TrackBook::TrackBook(std::size_t source_count)
     : last_frame_(source_count, -2), age_(source_count, 0), id_(source_count, 0), outlier_(source_count, 0) {}
 
-int TrackBook::age(std::size_t source, int frame) const {
-  return last_frame_[source] == frame - 1 ? age_[source] : 0;
-}
+int TrackBook::age(std::size_t source, int frame) const { return last_frame_[source] == frame - 1 ? age_[source] : 0; }
 
 TrackBook::Selection TrackBook::select(std::size_t source, int frame) {
   Selection s;

@@ -16,10 +16,10 @@ namespace fcvio::sim {
 ImuSample idealImu(const TrajectoryState& state, double gravity_mps2, TimestampNs t_ns = 0);
 
 struct ImuSynthesis {
-  std::vector<ImuSample> clean;                 ///< without noise and bias
-  std::vector<ImuSample> noisy;                 ///< measured: clean + bias + white noise
-  std::vector<Eigen::Vector3d> accel_bias;      ///< true accel bias at each sample, m/s^2
-  std::vector<Eigen::Vector3d> gyro_bias;       ///< true gyro bias at each sample, rad/s
+  std::vector<ImuSample> clean;             ///< without noise and bias
+  std::vector<ImuSample> noisy;             ///< measured: clean + bias + white noise
+  std::vector<Eigen::Vector3d> accel_bias;  ///< true accel bias at each sample, m/s^2
+  std::vector<Eigen::Vector3d> gyro_bias;   ///< true gyro bias at each sample, rad/s
 };
 
 /// Samples at t0 + k * dt (dt = round(1e9 / rate) ns), k = 0.. until the first

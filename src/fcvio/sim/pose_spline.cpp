@@ -105,7 +105,8 @@ TrajectoryState PoseSplineTrajectory::evaluateRelative(double tau_s) const {
 
   // Position: natural cubic spline on [tau_k, tau_k+1].
   st.T_w_i.p = A * p_[k] + B * p_[k + 1] + ((A * A * A - A) * m2_[k] + (B * B * B - B) * m2_[k + 1]) * (h * h / 6.0);
-  st.v_w = (p_[k + 1] - p_[k]) / h - (3.0 * A * A - 1.0) / 6.0 * h * m2_[k] + (3.0 * B * B - 1.0) / 6.0 * h * m2_[k + 1];
+  st.v_w =
+      (p_[k + 1] - p_[k]) / h - (3.0 * A * A - 1.0) / 6.0 * h * m2_[k] + (3.0 * B * B - 1.0) / 6.0 * h * m2_[k + 1];
   st.a_w = A * m2_[k] + B * m2_[k + 1];
 
   // Rotation: R_k Exp(h(s)), cubic Hermite h with h(0) = 0, h(1) = rel,

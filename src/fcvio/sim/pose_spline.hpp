@@ -30,11 +30,11 @@ class PoseSplineTrajectory final : public Trajectory {
 
  private:
   std::vector<TimestampNs> t_ns_;
-  std::vector<double> tau_;                   ///< knot times relative to the first, s
-  std::vector<Eigen::Vector3d> p_, m2_;       ///< knot positions and spline second derivatives
-  std::vector<Eigen::Quaterniond> q_;         ///< knot rotations (sign-continuous)
-  std::vector<Eigen::Vector3d> omega_;        ///< knot angular rates (body), rad/s
-  std::vector<Eigen::Vector3d> rel_;          ///< Log(R_k^T R_k+1)
+  std::vector<double> tau_;              ///< knot times relative to the first, s
+  std::vector<Eigen::Vector3d> p_, m2_;  ///< knot positions and spline second derivatives
+  std::vector<Eigen::Quaterniond> q_;    ///< knot rotations (sign-continuous)
+  std::vector<Eigen::Vector3d> omega_;   ///< knot angular rates (body), rad/s
+  std::vector<Eigen::Vector3d> rel_;     ///< Log(R_k^T R_k+1)
 };
 
 /// Right Jacobian of SO(3): Exp(phi + d) ~ Exp(phi) Exp(J_r(phi) d).

@@ -15,8 +15,7 @@ class RoadPath {
   /// Samples `trajectory` every `sample_dt_s` over [start, end]; keeps vertices
   /// at least `min_spacing_m` apart and adds straight extensions of
   /// `extension_m` before the start and after the end.
-  RoadPath(const Trajectory& trajectory, double extension_m, double sample_dt_s = 0.05,
-           double min_spacing_m = 0.5);
+  RoadPath(const Trajectory& trajectory, double extension_m, double sample_dt_s = 0.05, double min_spacing_m = 0.5);
 
   /// Driven horizontal length (without the extensions), m.
   double length() const { return length_; }
@@ -46,9 +45,9 @@ class RoadPath {
   };
   std::size_t segmentIndex(double s) const;
 
-  std::vector<double> s_;                ///< vertex arc lengths (increasing)
-  std::vector<Eigen::Vector3d> p_;       ///< vertices
-  std::vector<double> heading_;          ///< heading at vertices (unwrapped)
+  std::vector<double> s_;           ///< vertex arc lengths (increasing)
+  std::vector<Eigen::Vector3d> p_;  ///< vertices
+  std::vector<double> heading_;     ///< heading at vertices (unwrapped)
   std::vector<Chunk> chunks_;
   std::vector<double> sample_tau_, sample_s_;
   double length_ = 0.0;

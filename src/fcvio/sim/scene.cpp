@@ -10,9 +10,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTol = 0.05;  // m: chord-versus-arc slack of the path polyline
 
-int countFor(double density, double area) {
-  return static_cast<int>(std::lround(std::max(0.0, density * area)));
-}
+int countFor(double density, double area) { return static_cast<int>(std::lround(std::max(0.0, density * area))); }
 
 /// Shared state of one generation: the path, the stream and the output.
 struct Builder {

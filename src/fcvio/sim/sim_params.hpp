@@ -20,9 +20,9 @@ namespace fcvio::sim {
 /// frame (x forward, y left, z up); the speed is continuous across segments.
 struct SimSegmentParams {
   std::string kind = "straight";  ///< straight | turn | speed_change | stop
-  double duration_s = 5.0;        ///< straight, speed_change, stop: duration, s (a turn's follows from angle and radius)
-  double angle_deg = 90.0;        ///< turn: signed heading change, deg (+ = left, - = right)
-  double radius_m = 25.0;         ///< turn: radius of the constant-rate part, m (yaw rate = speed / radius)
+  double duration_s = 5.0;  ///< straight, speed_change, stop: duration, s (a turn's follows from angle and radius)
+  double angle_deg = 90.0;  ///< turn: signed heading change, deg (+ = left, - = right)
+  double radius_m = 25.0;   ///< turn: radius of the constant-rate part, m (yaw rate = speed / radius)
   double target_speed_mps = 0.0;  ///< speed_change: speed at the end (minimum-jerk profile), m/s
 };
 
@@ -62,14 +62,14 @@ inline std::vector<SimSegmentParams> demoSegments() {
 }
 
 struct SimTrajectoryParams {
-  double initial_speed_mps = 8.0;                                   ///< speed at t0, m/s (0 = start at rest)
-  double initial_yaw_deg = 0.0;                                     ///< heading at t0, deg from world +x toward +y
-  Eigen::Vector3d initial_position_w = Eigen::Vector3d::Zero();     ///< IMU position at t0 in the world, m
-  double turn_ramp_s = 1.0;                                         ///< cosine ramp of the yaw rate at each end of a turn, s (0 = rate steps)
-  double undulation_amplitude_m = 0.4;                              ///< road height undulation amplitude, m (0 = flat); pitch follows the slope
-  double undulation_wavelength_m = 120.0;                           ///< undulation wavelength along the path, m
-  std::uint64_t seed = 1;                                           ///< trajectory stream (undulation phase)
-  std::vector<SimSegmentParams> segments = demoSegments();         ///< the drive, in order
+  double initial_speed_mps = 8.0;                                ///< speed at t0, m/s (0 = start at rest)
+  double initial_yaw_deg = 0.0;                                  ///< heading at t0, deg from world +x toward +y
+  Eigen::Vector3d initial_position_w = Eigen::Vector3d::Zero();  ///< IMU position at t0 in the world, m
+  double turn_ramp_s = 1.0;                ///< cosine ramp of the yaw rate at each end of a turn, s (0 = rate steps)
+  double undulation_amplitude_m = 0.4;     ///< road height undulation amplitude, m (0 = flat); pitch follows the slope
+  double undulation_wavelength_m = 120.0;  ///< undulation wavelength along the path, m
+  std::uint64_t seed = 1;                  ///< trajectory stream (undulation phase)
+  std::vector<SimSegmentParams> segments = demoSegments();  ///< the drive, in order
 };
 
 template <class V>
@@ -79,7 +79,8 @@ void describe(V& v, SimTrajectoryParams& p) {
   v.field("initial_position_w", p.initial_position_w, "IMU position at t0 in the world, m");
   v.field("turn_ramp_s", p.turn_ramp_s, 0.0, 10.0, "cosine ramp of the yaw rate at each end of a turn, s");
   v.field("undulation_amplitude_m", p.undulation_amplitude_m, 0.0, 10.0, "road height undulation amplitude, m");
-  v.field("undulation_wavelength_m", p.undulation_wavelength_m, 1.0, 10000.0, "undulation wavelength along the path, m");
+  v.field("undulation_wavelength_m", p.undulation_wavelength_m, 1.0, 10000.0,
+          "undulation wavelength along the path, m");
   v.field("seed", p.seed, "seed of the trajectory stream (undulation phase)");
   v.list("segments", p.segments, "trajectory segments, in order");
 }
@@ -89,18 +90,18 @@ void describe(V& v, SimTrajectoryParams& p) {
 /// IMU synthesis. White noise is given PER SAMPLE (as the paper adds it to the
 /// 10 Hz oxts data), independent of the rate.
 struct SimImuParams {
-  double rate_hz = 100.0;                                      ///< IMU sample rate, Hz (samples at t0 + k / rate, exactly periodic in ns)
-  bool noise = true;                                           ///< add white noise
-  double accel_noise_sigma_mps2 = 0.25;                        ///< accelerometer white noise, std per sample and axis, m/s^2
-  double gyro_noise_sigma_dps = 0.26;                          ///< gyro white noise, std per sample and axis, DEG/s (converted to rad/s)
-  Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();   ///< constant initial accelerometer bias, m/s^2
-  Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();   ///< constant initial gyro bias, rad/s
-  bool bias_walk = false;                                      ///< enable the bias random walk
-  double accel_bias_walk_density = 1e-3;                       ///< accel bias random walk, m/s^3/sqrt(Hz)
-  double gyro_bias_walk_density = 1e-5;                        ///< gyro bias random walk, rad/s^2/sqrt(Hz)
-  double gravity_mps2 = 9.81;                                  ///< gravity magnitude; g_w = (0, 0, -gravity)
-  std::uint64_t seed = 3;                                      ///< IMU white-noise stream
-  std::uint64_t bias_seed = 4;                                 ///< bias random-walk stream
+  double rate_hz = 100.0;                ///< IMU sample rate, Hz (samples at t0 + k / rate, exactly periodic in ns)
+  bool noise = true;                     ///< add white noise
+  double accel_noise_sigma_mps2 = 0.25;  ///< accelerometer white noise, std per sample and axis, m/s^2
+  double gyro_noise_sigma_dps = 0.26;    ///< gyro white noise, std per sample and axis, DEG/s (converted to rad/s)
+  Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();  ///< constant initial accelerometer bias, m/s^2
+  Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();  ///< constant initial gyro bias, rad/s
+  bool bias_walk = false;                                     ///< enable the bias random walk
+  double accel_bias_walk_density = 1e-3;                      ///< accel bias random walk, m/s^3/sqrt(Hz)
+  double gyro_bias_walk_density = 1e-5;                       ///< gyro bias random walk, rad/s^2/sqrt(Hz)
+  double gravity_mps2 = 9.81;                                 ///< gravity magnitude; g_w = (0, 0, -gravity)
+  std::uint64_t seed = 3;                                     ///< IMU white-noise stream
+  std::uint64_t bias_seed = 4;                                ///< bias random-walk stream
 };
 
 template <class V>
@@ -123,40 +124,40 @@ void describe(V& v, SimImuParams& p) {
 
 /// Static street scene generated along the driven path (the road centre line).
 struct SimSceneParams {
-  std::uint64_t seed = 2;                       ///< scene stream
-  double ground_below_path_m = 0.93;            ///< road surface below the trajectory (IMU height above the road), m
-  double path_extension_m = 120.0;              ///< scenery continues this far beyond both ends of the path, m
-  double facade_offset_min_m = 4.0;             ///< nearest facade distance from the road centre line, m
-  double facade_offset_max_m = 20.0;            ///< farthest facade distance from the road centre line, m
-  double facade_height_min_m = 4.0;             ///< lowest building, m (points span 0..height)
-  double facade_height_max_m = 12.0;            ///< highest building, m
-  double facade_length_min_m = 8.0;             ///< shortest building along the street, m
-  double facade_length_max_m = 30.0;            ///< longest building along the street, m
-  double facade_gap_max_m = 8.0;                ///< gap between buildings, uniform in [0, max], m
-  double facade_density_per_m2 = 0.6;           ///< facade points per m^2
-  bool trees = true;                            ///< trees (trunk + crown)
-  double tree_spacing_m = 15.0;                 ///< mean tree spacing per side, m
-  bool poles = true;                            ///< poles
-  double pole_spacing_m = 30.0;                 ///< mean pole spacing per side, m
-  double roadside_offset_min_m = 3.8;           ///< trees and poles: nearest offset from the centre line, m
-  double roadside_offset_max_m = 5.5;           ///< trees and poles: farthest offset, m
-  bool parked_cars = true;                      ///< parked cars on the right side
-  double parked_car_offset_m = 3.0;             ///< parked cars: offset of their centre, right of the centre line, m
-  double parked_car_probability = 0.35;         ///< probability that a 6.5 m slot holds a parked car
-  int points_per_parked_car = 30;               ///< points on each parked car's box
-  bool ground = true;                           ///< ground points (road texture, markings)
-  double ground_half_width_m = 12.0;            ///< ground points within this distance of the centre line, m
-  double ground_density_per_m2 = 0.15;          ///< ground points per m^2
-  bool far_structures = true;                   ///< large structures ahead of the path
-  double far_spacing_m = 20.0;                  ///< one far structure per this much path, m
-  double far_distance_min_m = 40.0;             ///< nearest far structure ahead of its anchor, m
-  double far_distance_max_m = 200.0;            ///< farthest far structure ahead of its anchor, m
-  double far_lateral_max_m = 60.0;              ///< lateral offset of far structures, uniform in [-max, max], m
-  double far_size_min_m = 10.0;                 ///< smallest far structure width / height, m
-  double far_size_max_m = 40.0;                 ///< largest far structure width / height, m
-  double far_density_per_m2 = 0.08;             ///< far structure points per m^2
-  double far_min_clearance_m = 20.0;            ///< far points closer than this to the path are dropped, m
-  double min_clearance_m = 2.5;                 ///< non-ground points closer than this to the path are dropped, m
+  std::uint64_t seed = 2;                ///< scene stream
+  double ground_below_path_m = 0.93;     ///< road surface below the trajectory (IMU height above the road), m
+  double path_extension_m = 120.0;       ///< scenery continues this far beyond both ends of the path, m
+  double facade_offset_min_m = 4.0;      ///< nearest facade distance from the road centre line, m
+  double facade_offset_max_m = 20.0;     ///< farthest facade distance from the road centre line, m
+  double facade_height_min_m = 4.0;      ///< lowest building, m (points span 0..height)
+  double facade_height_max_m = 12.0;     ///< highest building, m
+  double facade_length_min_m = 8.0;      ///< shortest building along the street, m
+  double facade_length_max_m = 30.0;     ///< longest building along the street, m
+  double facade_gap_max_m = 8.0;         ///< gap between buildings, uniform in [0, max], m
+  double facade_density_per_m2 = 0.6;    ///< facade points per m^2
+  bool trees = true;                     ///< trees (trunk + crown)
+  double tree_spacing_m = 15.0;          ///< mean tree spacing per side, m
+  bool poles = true;                     ///< poles
+  double pole_spacing_m = 30.0;          ///< mean pole spacing per side, m
+  double roadside_offset_min_m = 3.8;    ///< trees and poles: nearest offset from the centre line, m
+  double roadside_offset_max_m = 5.5;    ///< trees and poles: farthest offset, m
+  bool parked_cars = true;               ///< parked cars on the right side
+  double parked_car_offset_m = 3.0;      ///< parked cars: offset of their centre, right of the centre line, m
+  double parked_car_probability = 0.35;  ///< probability that a 6.5 m slot holds a parked car
+  int points_per_parked_car = 30;        ///< points on each parked car's box
+  bool ground = true;                    ///< ground points (road texture, markings)
+  double ground_half_width_m = 12.0;     ///< ground points within this distance of the centre line, m
+  double ground_density_per_m2 = 0.15;   ///< ground points per m^2
+  bool far_structures = true;            ///< large structures ahead of the path
+  double far_spacing_m = 20.0;           ///< one far structure per this much path, m
+  double far_distance_min_m = 40.0;      ///< nearest far structure ahead of its anchor, m
+  double far_distance_max_m = 200.0;     ///< farthest far structure ahead of its anchor, m
+  double far_lateral_max_m = 60.0;       ///< lateral offset of far structures, uniform in [-max, max], m
+  double far_size_min_m = 10.0;          ///< smallest far structure width / height, m
+  double far_size_max_m = 40.0;          ///< largest far structure width / height, m
+  double far_density_per_m2 = 0.08;      ///< far structure points per m^2
+  double far_min_clearance_m = 20.0;     ///< far points closer than this to the path are dropped, m
+  double min_clearance_m = 2.5;          ///< non-ground points closer than this to the path are dropped, m
 };
 
 template <class V>
@@ -201,18 +202,18 @@ void describe(V& v, SimSceneParams& p) {
 
 /// Other cars on the same road: ahead in the ego lane and oncoming on the left lane.
 struct SimTrafficParams {
-  bool enabled = true;                                        ///< generate moving cars
-  int ahead_count = 2;                                        ///< cars ahead, same direction, ego lane
-  double ahead_speed_mps = 9.0;                               ///< their speed, m/s (they never come closer than ahead_min_gap_m)
-  double ahead_start_min_m = 15.0;                            ///< nearest start distance ahead of the ego, m
-  double ahead_start_max_m = 60.0;                            ///< farthest start distance ahead of the ego, m
-  double ahead_min_gap_m = 8.0;                               ///< a car ahead keeps at least this gap (centre to ego IMU), m
-  int oncoming_count = 6;                                     ///< oncoming cars, meeting the ego at random times
-  double oncoming_speed_mps = 10.0;                           ///< their speed, m/s
-  double oncoming_lane_offset_m = 3.0;                        ///< oncoming lane centre, left of the path, m
-  int points_per_car = 40;                                    ///< points on each moving car's box
-  Eigen::Vector3d car_size_m = Eigen::Vector3d(4.2, 1.8, 1.5); ///< box length, width, height, m
-  std::uint64_t seed = 7;                                     ///< traffic stream
+  bool enabled = true;                  ///< generate moving cars
+  int ahead_count = 2;                  ///< cars ahead, same direction, ego lane
+  double ahead_speed_mps = 9.0;         ///< their speed, m/s (they never come closer than ahead_min_gap_m)
+  double ahead_start_min_m = 15.0;      ///< nearest start distance ahead of the ego, m
+  double ahead_start_max_m = 60.0;      ///< farthest start distance ahead of the ego, m
+  double ahead_min_gap_m = 8.0;         ///< a car ahead keeps at least this gap (centre to ego IMU), m
+  int oncoming_count = 6;               ///< oncoming cars, meeting the ego at random times
+  double oncoming_speed_mps = 10.0;     ///< their speed, m/s
+  double oncoming_lane_offset_m = 3.0;  ///< oncoming lane centre, left of the path, m
+  int points_per_car = 40;              ///< points on each moving car's box
+  Eigen::Vector3d car_size_m = Eigen::Vector3d(4.2, 1.8, 1.5);  ///< box length, width, height, m
+  std::uint64_t seed = 7;                                       ///< traffic stream
 };
 
 template <class V>
@@ -259,12 +260,13 @@ void describe(V& v, SimCameraParams& p) {
 /// outlier keeps its track id (so it reaches the filter as a three-view track)
 /// but every frame its pixel is replaced by a wrong one.
 struct SimOutlierParams {
-  bool enabled = true;            ///< generate outlier tracks
-  double fraction = 0.10;         ///< probability that a new track is an outlier
-  std::string mode = "offset";    ///< offset: true pixel + a fresh random offset each frame; uniform: uniform in the image
-  double min_offset_px = 15.0;    ///< offset mode: smallest offset, px
-  double max_offset_px = 60.0;    ///< offset mode: largest offset, px
-  std::uint64_t seed = 6;         ///< outlier stream
+  bool enabled = true;     ///< generate outlier tracks
+  double fraction = 0.10;  ///< probability that a new track is an outlier
+  std::string mode =
+      "offset";  ///< offset: true pixel + a fresh random offset each frame; uniform: uniform in the image
+  double min_offset_px = 15.0;  ///< offset mode: smallest offset, px
+  double max_offset_px = 60.0;  ///< offset mode: largest offset, px
+  std::uint64_t seed = 6;       ///< outlier stream
 };
 
 template <class V>
@@ -298,8 +300,9 @@ void describe(V& v, SimBucketingParams& p) {
 // ---- Top level -----------------------------------------------------------------
 
 struct SimParams {
-  std::int64_t t0_ns = 0;     ///< time of the first frame and IMU sample, ns
-  bool noise_free = false;    ///< master switch: no IMU noise, biases or walk, no pixel noise, no outliers, no moving cars
+  std::int64_t t0_ns = 0;  ///< time of the first frame and IMU sample, ns
+  bool noise_free =
+      false;  ///< master switch: no IMU noise, biases or walk, no pixel noise, no outliers, no moving cars
   SimTrajectoryParams trajectory;
   SimImuParams imu;
   SimSceneParams scene;

@@ -36,9 +36,7 @@ Eigen::Vector3d atTime(const std::vector<Eigen::Vector3d>& values, TimestampNs t
 
 }  // namespace
 
-SegmentTrajectory makeTrajectory(const SimParams& params) {
-  return SegmentTrajectory(params.trajectory, params.t0_ns);
-}
+SegmentTrajectory makeTrajectory(const SimParams& params) { return SegmentTrajectory(params.trajectory, params.t0_ns); }
 
 SimulatedDataset simulate(const SimParams& params, const geometry::PinholeCamera& camera, const Pose& T_i_c) {
   const SegmentTrajectory trajectory = makeTrajectory(params);
@@ -92,7 +90,8 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
     // 3b. Bucketing on the true pixels, preferring continuing tracks.
     candidates.clear();
     for (const VisiblePoint& v : visible) candidates.push_back({v.pixel, tracks.age(v.source, k)});
-    const std::vector<std::size_t> chosen = selectBucketed(candidates, p.bucketing, camera.width, camera.height, bucket_rng);
+    const std::vector<std::size_t> chosen =
+        selectBucketed(candidates, p.bucketing, camera.width, camera.height, bucket_rng);
 
     // 3c. Track ids, outlier decisions (per new track) and pixel noise (per feature).
     FrameObservations frame;
@@ -132,7 +131,8 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
     // 3d. Deliver in increasing track id.
     std::vector<std::size_t> perm(truth.size());
     std::iota(perm.begin(), perm.end(), std::size_t{0});
-    std::sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return truth[a].track_id < truth[b].track_id; });
+    std::sort(perm.begin(), perm.end(),
+              [&](std::size_t a, std::size_t b) { return truth[a].track_id < truth[b].track_id; });
     FrameObservations sorted{frame.t_ns, {}};
     std::vector<FeatureTruth> sorted_truth;
     for (const std::size_t i : perm) {

@@ -31,12 +31,12 @@ struct FeatureTruth {
 };
 
 struct SimulatedDataset {
-  std::vector<ImuSample> imu;                          ///< noisy IMU, increasing time, covering [t0, t_end]
-  std::vector<ImuSample> imu_clean;                    ///< the same without noise/bias
-  std::vector<FrameObservations> frames;               ///< camera frames (bucketed features, noisy)
-  std::vector<std::vector<FeatureTruth>> frame_truth;  ///< parallel to frames[k].features
-  std::vector<StampedPose> gt_T_w_i;                   ///< IMU pose at each frame time
-  std::vector<Eigen::Vector3d> gt_v_w;                 ///< IMU velocity in world at each frame time
+  std::vector<ImuSample> imu;                                ///< noisy IMU, increasing time, covering [t0, t_end]
+  std::vector<ImuSample> imu_clean;                          ///< the same without noise/bias
+  std::vector<FrameObservations> frames;                     ///< camera frames (bucketed features, noisy)
+  std::vector<std::vector<FeatureTruth>> frame_truth;        ///< parallel to frames[k].features
+  std::vector<StampedPose> gt_T_w_i;                         ///< IMU pose at each frame time
+  std::vector<Eigen::Vector3d> gt_v_w;                       ///< IMU velocity in world at each frame time
   std::vector<Eigen::Vector3d> gt_accel_bias, gt_gyro_bias;  ///< per frame
 };
 
@@ -53,7 +53,7 @@ SimulatedDataset simulate(const SimParams& params, const geometry::PinholeCamera
 /// The same along any trajectory (e.g. a PoseSplineTrajectory through recorded
 /// ground truth); params.trajectory and params.t0_ns are not used, the time
 /// range is the trajectory's.
-SimulatedDataset simulate(const SimParams& params, const Trajectory& trajectory,
-                          const geometry::PinholeCamera& camera, const Pose& T_i_c);
+SimulatedDataset simulate(const SimParams& params, const Trajectory& trajectory, const geometry::PinholeCamera& camera,
+                          const Pose& T_i_c);
 
 }  // namespace fcvio::sim

@@ -8,8 +8,7 @@
 
 namespace fcvio::sim {
 
-Traffic::Traffic(const RoadPath& path, const SimTrafficParams& params, double duration_s,
-                 double ground_below_path_m)
+Traffic::Traffic(const RoadPath& path, const SimTrafficParams& params, double duration_s, double ground_below_path_m)
     : path_(path), min_gap_m_(params.ahead_min_gap_m), ground_below_m_(ground_below_path_m) {
   if (!params.enabled) return;
   Rng rng(params.seed);

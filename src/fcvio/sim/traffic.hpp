@@ -30,9 +30,9 @@ class Traffic {
  private:
   struct Car {
     bool oncoming = false;
-    double lateral_m = 0.0;   ///< lane offset, left of the centre line
-    double s0 = 0.0;          ///< arc length at tau = 0 (before the gap rule)
-    double speed = 0.0;       ///< m/s along (ahead) or against (oncoming) the path
+    double lateral_m = 0.0;             ///< lane offset, left of the centre line
+    double s0 = 0.0;                    ///< arc length at tau = 0 (before the gap rule)
+    double speed = 0.0;                 ///< m/s along (ahead) or against (oncoming) the path
     std::vector<Eigen::Vector3d> body;  ///< points in the car frame (x forward, z up, origin on the road)
   };
 

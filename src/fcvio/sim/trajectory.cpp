@@ -16,14 +16,11 @@ constexpr double kDegToRad = kPi / 180.0;
 constexpr double kTurnNodeStep = 0.05;  // s between precomputed turn displacements
 
 // 5-point Gauss-Legendre on [-1, 1]: exact for polynomials of degree 9.
-constexpr double kGlX[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640,
-                            0.9061798459386640};
-constexpr double kGlW[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
-                            0.2369268850561891, 0.2369268850561891};
+constexpr double kGlX[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640, 0.9061798459386640};
+constexpr double kGlW[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665, 0.2369268850561891,
+                            0.2369268850561891};
 
-std::string segmentKey(std::size_t k) {
-  return "sim.trajectory.segments[" + std::to_string(k) + "]";
-}
+std::string segmentKey(std::size_t k) { return "sim.trajectory.segments[" + std::to_string(k) + "]"; }
 
 }  // namespace
 
@@ -79,7 +76,7 @@ SegmentTrajectory::SegmentTrajectory(const SimTrajectoryParams& params, Timestam
         seg.yaw_rate_peak = std::copysign(rate, seg.angle);
         const double t_rate = std::abs(seg.angle) / rate;  // duration at the plateau rate
         seg.ramp = std::min(params.turn_ramp_s, t_rate);
-        seg.duration = t_rate + seg.ramp;                   // two half-area ramps add one ramp
+        seg.duration = t_rate + seg.ramp;  // two half-area ramps add one ramp
       }
     } else {
       throw Error(segmentKey(k) + ".kind: unknown kind '" + sp.kind + "'");
@@ -159,8 +156,7 @@ SegmentTrajectory::Planar SegmentTrajectory::evalSegment(const Segment& seg, dou
     }
     case Kind::kTurn: {
       const std::size_t n = seg.nodes.size() - 1;
-      const std::size_t j =
-          std::min(n - 1, static_cast<std::size_t>(std::max(0.0, std::floor(tau / seg.node_step))));
+      const std::size_t j = std::min(n - 1, static_cast<std::size_t>(std::max(0.0, std::floor(tau / seg.node_step))));
       const double tau_j = static_cast<double>(j) * seg.node_step;
       const Eigen::Vector2d disp = seg.nodes[j] + turnDisplacement(seg, tau_j, tau);
       p.x += disp.x();
@@ -215,8 +211,7 @@ TrajectoryState SegmentTrajectory::evaluateRelative(double tau_s) const {
   // Pitch follows the slope (nose up when climbing: negative rotation about y).
   const double pitch = -std::atan(h1);
   const double pitch_rate = -h2 * p.speed / (1.0 + h1 * h1);
-  st.T_w_i.q = (Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
+  st.T_w_i.q = (Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
                    .normalized();
   // omega_w = yaw_rate e_z + pitch_rate Rz e_y, so omega_i = Ry^T (yaw_rate e_z) + pitch_rate e_y.
   st.omega_i = Eigen::Vector3d(-p.yaw_rate * std::sin(pitch), pitch_rate, p.yaw_rate * std::cos(pitch));

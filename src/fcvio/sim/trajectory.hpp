@@ -13,10 +13,10 @@ namespace fcvio::sim {
 
 /// Kinematic state of the IMU frame i at one time.
 struct TrajectoryState {
-  Pose T_w_i;                                           ///< IMU pose in the world
-  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();        ///< velocity of the IMU origin in the world, m/s
-  Eigen::Vector3d a_w = Eigen::Vector3d::Zero();        ///< acceleration of the IMU origin in the world, m/s^2 (no gravity)
-  Eigen::Vector3d omega_i = Eigen::Vector3d::Zero();    ///< angular rate of i w.r.t. the world, in i, rad/s
+  Pose T_w_i;                                     ///< IMU pose in the world
+  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();  ///< velocity of the IMU origin in the world, m/s
+  Eigen::Vector3d a_w = Eigen::Vector3d::Zero();  ///< acceleration of the IMU origin in the world, m/s^2 (no gravity)
+  Eigen::Vector3d omega_i = Eigen::Vector3d::Zero();  ///< angular rate of i w.r.t. the world, in i, rad/s
 };
 
 /// A trajectory defined on [startTime(), endTime()]; outside it extrapolates
@@ -30,9 +30,7 @@ class Trajectory {
   virtual TrajectoryState evaluateRelative(double tau_s) const = 0;
 
   /// State at absolute time t_ns.
-  TrajectoryState evaluate(TimestampNs t_ns) const {
-    return evaluateRelative(nsToSeconds(t_ns - startTime()));
-  }
+  TrajectoryState evaluate(TimestampNs t_ns) const { return evaluateRelative(nsToSeconds(t_ns - startTime())); }
 
   virtual TimestampNs startTime() const = 0;
   virtual TimestampNs endTime() const = 0;
@@ -62,12 +60,12 @@ class SegmentTrajectory final : public Trajectory {
 
   /// Planar state of the road centre line (before undulation).
   struct Planar {
-    double x = 0.0, y = 0.0;       ///< horizontal position, m
-    double yaw = 0.0;              ///< heading psi, rad (continuous, not wrapped)
-    double yaw_rate = 0.0;         ///< d psi / dt, rad/s
-    double s = 0.0;                ///< horizontal arc length since the start, m
-    double speed = 0.0;            ///< ds/dt, m/s
-    double accel = 0.0;            ///< d^2 s / dt^2, m/s^2
+    double x = 0.0, y = 0.0;  ///< horizontal position, m
+    double yaw = 0.0;         ///< heading psi, rad (continuous, not wrapped)
+    double yaw_rate = 0.0;    ///< d psi / dt, rad/s
+    double s = 0.0;           ///< horizontal arc length since the start, m
+    double speed = 0.0;       ///< ds/dt, m/s
+    double accel = 0.0;       ///< d^2 s / dt^2, m/s^2
   };
   Planar planarAt(double tau_s) const;
 
@@ -75,19 +73,19 @@ class SegmentTrajectory final : public Trajectory {
   enum class Kind { kStraight, kTurn, kSpeedChange, kStop };
   struct Segment {
     Kind kind = Kind::kStraight;
-    double t_start = 0.0;          ///< s since t0
-    double duration = 0.0;         ///< s
-    Planar start;                  ///< state at t_start
-    double v_end = 0.0;            ///< speed at the end (speed change)
-    double yaw_rate_peak = 0.0;    ///< turn: signed plateau yaw rate, rad/s
-    double ramp = 0.0;             ///< turn: ramp duration, s
-    double angle = 0.0;            ///< turn: signed heading change, rad
+    double t_start = 0.0;        ///< s since t0
+    double duration = 0.0;       ///< s
+    Planar start;                ///< state at t_start
+    double v_end = 0.0;          ///< speed at the end (speed change)
+    double yaw_rate_peak = 0.0;  ///< turn: signed plateau yaw rate, rad/s
+    double ramp = 0.0;           ///< turn: ramp duration, s
+    double angle = 0.0;          ///< turn: signed heading change, rad
     /// turn: cumulative horizontal displacement at node j (every node_step s).
     std::vector<Eigen::Vector2d> nodes;
     double node_step = 0.0;
   };
 
-  double turnYaw(const Segment& seg, double tau) const;      // psi - psi_start at tau into the segment
+  double turnYaw(const Segment& seg, double tau) const;  // psi - psi_start at tau into the segment
   double turnYawRate(const Segment& seg, double tau) const;
   Eigen::Vector2d turnDisplacement(const Segment& seg, double tau0, double tau1) const;
   Planar evalSegment(const Segment& seg, double tau) const;
@@ -95,7 +93,7 @@ class SegmentTrajectory final : public Trajectory {
   TimestampNs t0_ns_;
   double z0_;
   double amplitude_, wavenumber_, phase_;
-  Planar initial_;                  ///< state at t0
+  Planar initial_;  ///< state at t0
   std::vector<Segment> segments_;
   double total_duration_s_ = 0.0;
 };
