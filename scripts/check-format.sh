@@ -13,6 +13,11 @@ if [ "${1:-}" = "--fix" ]; then
   "$CLANG_FORMAT" -i "${files[@]}"
   exit 0
 fi
+# One run over every file (a second); file by file only to name the culprits.
+if "$CLANG_FORMAT" --dry-run --Werror "${files[@]}" > /dev/null 2>&1; then
+  echo "check-format: ${#files[@]} files formatted"
+  exit 0
+fi
 bad=()
 for f in "${files[@]}"; do
   if ! "$CLANG_FORMAT" --dry-run --Werror "$f" > /dev/null 2>&1; then bad+=("$f"); fi
@@ -20,6 +25,5 @@ done
 if [ ${#bad[@]} -gt 0 ]; then
   echo "check-format: ${#bad[@]} file(s) not formatted (run scripts/check-format.sh --fix):" >&2
   printf '  %s\n' "${bad[@]}" >&2
-  exit 1
 fi
-echo "check-format: ${#files[@]} files formatted"
+exit 1
