@@ -95,6 +95,30 @@ const char* toString(MeasurementModel model) {
 
 bool isDiagonal(const FeatureNoise& R) { return (R - FeatureNoise(R.diagonal().asDiagonal())).isZero(0.0); }
 
+bool kalmanStepOnFeatures(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z,
+                          std::span<const FeatureNoise> noise, int rows, std::span<const int> subset,
+                          const SigmaWeights& weights, const Eigen::MatrixXd& P, KalmanStep* step,
+                          Eigen::MatrixXd* P_post) {
+  const int D = rows;
+  const int n = static_cast<int>(subset.size());
+  Eigen::MatrixXd Zs(D * n, Z.cols());
+  Eigen::VectorXd zs(D * n), rs(D * n);
+  bool diagonal = true;
+  for (int s = 0; s < n; ++s) {
+    const int m = subset[static_cast<std::size_t>(s)];
+    Zs.middleRows(D * s, D) = Z.middleRows(D * m, D);
+    zs.segment(D * s, D) = z.segment(D * m, D);
+    const FeatureNoise& B = noise[static_cast<std::size_t>(m)];
+    rs.segment(D * s, D) = B.diagonal();
+    diagonal = diagonal && isDiagonal(B);
+  }
+  if (diagonal) return unscentedKalmanStepDiagonal(deltas, Zs, zs, rs, weights, P, step, P_post);
+  Eigen::MatrixXd Rs = Eigen::MatrixXd::Zero(D * n, D * n);
+  for (int s = 0; s < n; ++s)
+    Rs.block(D * s, D * s, D, D) = noise[static_cast<std::size_t>(subset[static_cast<std::size_t>(s)])];
+  return unscentedKalmanStep(deltas, Zs, zs, Rs, weights, P, step, P_post);
+}
+
 MeasurementSetup measurementSetup(MeasurementModel model, bool epipolar_rows, const geometry::PinholeCamera& camera,
                                   const Pose& T_i_c) {
   MeasurementSetup s;

@@ -12,10 +12,12 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "fcvio/filter/nullspace_measurement.hpp"
 #include "fcvio/filter/trifocal_measurement.hpp"
+#include "fcvio/filter/unscented.hpp"
 #include "fcvio/filter/window_state.hpp"
 #include "fcvio/geometry/camera.hpp"
 
@@ -41,6 +43,15 @@ using FeatureNoise =
 
 /// True when the off-diagonal entries are exactly zero (and the diagonal finite).
 bool isDiagonal(const FeatureNoise& R);
+
+/// The unscented Kalman step with the features `subset` (indices into the
+/// stacked predictions Z, observations z and noise blocks, `rows` rows each):
+/// the information form when every block is diagonal (transfer, null space),
+/// the dense form otherwise (transfer_eiv). P_post may be null (mean only).
+bool kalmanStepOnFeatures(const Eigen::MatrixXd& deltas, const Eigen::MatrixXd& Z, const Eigen::VectorXd& z,
+                          std::span<const FeatureNoise> noise, int rows, std::span<const int> subset,
+                          const SigmaWeights& weights, const Eigen::MatrixXd& P, KalmanStep* step,
+                          Eigen::MatrixXd* P_post);
 
 /// What stays fixed over one update: the model, its rows and the rig.
 struct MeasurementSetup {

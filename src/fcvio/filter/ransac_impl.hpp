@@ -83,28 +83,8 @@ std::vector<bool> ransacWithPrediction(const RansacProblem& pb, const RansacPara
     std::vector<int> in;
     for (int m = 0; m < M; ++m)
       if (best[static_cast<std::size_t>(m)]) in.push_back(m);
-    const int n = static_cast<int>(in.size());
-    Eigen::MatrixXd Zs(D * n, n_sigma);
-    Eigen::VectorXd zs(D * n), rs(D * n);
-    bool diagonal = true;
-    for (int s = 0; s < n; ++s) {
-      const int m = in[static_cast<std::size_t>(s)];
-      Zs.middleRows(D * s, D) = pb.Z.middleRows(D * m, D);
-      zs.segment(D * s, D) = pb.z.segment(D * m, D);
-      const FeatureNoise& B = pb.noise[static_cast<std::size_t>(m)];
-      rs.segment(D * s, D) = B.diagonal();
-      diagonal = diagonal && isDiagonal(B);
-    }
     KalmanStep step;
-    bool ok = false;
-    if (diagonal) {
-      ok = unscentedKalmanStepDiagonal(pb.deltas, Zs, zs, rs, pb.weights, pb.P, &step, nullptr);
-    } else {
-      Eigen::MatrixXd Rs = Eigen::MatrixXd::Zero(D * n, D * n);
-      for (int s = 0; s < n; ++s)
-        Rs.block(D * s, D * s, D, D) = pb.noise[static_cast<std::size_t>(in[static_cast<std::size_t>(s)])];
-      ok = unscentedKalmanStep(pb.deltas, Zs, zs, Rs, pb.weights, pb.P, &step, nullptr);
-    }
+    const bool ok = kalmanStepOnFeatures(pb.deltas, pb.Z, pb.z, pb.noise, D, in, pb.weights, pb.P, &step, nullptr);
     if (!ok) break;
     const int before = best_count;
     errors_at(&step.dx, errors);

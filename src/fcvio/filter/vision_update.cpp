@@ -117,26 +117,7 @@ double rmsInnovation(const MeasurementSetup& setup, const StackedMeasurements& s
 bool gainFromInliers(const MeasurementSetup& setup, const StackedMeasurements& st, const std::vector<int>& inliers,
                      const Sigma& sp, const Eigen::MatrixXd& P, const SigmaWeights& weights, KalmanStep* step,
                      Eigen::MatrixXd* P_post) {
-  const int D = setup.rows;
-  const int n_in = static_cast<int>(inliers.size());
-  const int n_sigma = static_cast<int>(sp.points.size());
-  Eigen::MatrixXd Zi(D * n_in, n_sigma);
-  Eigen::VectorXd zi(D * n_in);
-  Eigen::VectorXd ri(D * n_in);
-  bool diagonal = true;
-  for (int s = 0; s < n_in; ++s) {
-    const int m = inliers[static_cast<std::size_t>(s)];
-    Zi.middleRows(D * s, D) = st.Z.middleRows(D * m, D);
-    zi.segment(D * s, D) = st.z.segment(D * m, D);
-    const FeatureNoise& B = st.noise[static_cast<std::size_t>(m)];
-    ri.segment(D * s, D) = B.diagonal();
-    diagonal = diagonal && isDiagonal(B);
-  }
-  if (diagonal) return unscentedKalmanStepDiagonal(sp.deltas, Zi, zi, ri, weights, P, step, P_post);
-  Eigen::MatrixXd Ri = Eigen::MatrixXd::Zero(D * n_in, D * n_in);
-  for (int s = 0; s < n_in; ++s)
-    Ri.block(D * s, D * s, D, D) = st.noise[static_cast<std::size_t>(inliers[static_cast<std::size_t>(s)])];
-  return unscentedKalmanStep(sp.deltas, Zi, zi, Ri, weights, P, step, P_post);
+  return kalmanStepOnFeatures(sp.deltas, st.Z, st.z, st.noise, setup.rows, inliers, weights, P, step, P_post);
 }
 
 /// 5. The posterior of the step, checked (finite, NIS per row), then anchored.
