@@ -13,3 +13,5 @@ filter:
     points_per_hypothesis: 1
   confidence:
     mapping: none       # uniform noise: no feature confidence
+  road:
+    enabled: false      # beyond the paper: no road-plane measurement

@@ -23,6 +23,17 @@ camera:
               0.9999640487,    0.001034553284,  0.008412575209, -1.08908294,
               0,               0,               0,              1]
 
+# the vehicle the camera rides on
+vehicle:
+  # height of the camera's optical centre above the road, m (KITTI left cameras: 1.65); the prior of
+  # the filter's camera-height state; 0 = unknown: no road measurement; range [0, 100]
+  camera_height_m: 1.65
+  # std of that height, m (the filter estimates the height online from this prior); range [1e-06,
+  # 10]
+  camera_height_sigma_m: 0.05
+  # random walk of the camera height, m/sqrt(s); range [0, 1]
+  camera_height_walk: 1e-04
+
 # window UKF (Hu & Chen trifocal VIO baseline)
 filter:
   # IMU noise model the filter believes (not the simulator's)
@@ -44,13 +55,13 @@ filter:
   # scaled unscented transform (Wan & van der Merwe)
   ukf:
     # sigma-point spread of the scaled unscented transform, in (0, 1]; lambda = alpha^2 (L + kappa)
-    # - L with L = 27; range [1e-04, 1]
+    # - L with L = 28; range [1e-04, 1]
     alpha: 0.5
     # prior-distribution term (2 is optimal for Gaussians); range [0, 10]
     beta: 2
-    # secondary scaling; must exceed -L = -27 so that L + lambda > 0 (Hu & Chen: 3 - L = -24); range
-    # [-26.99, 100]
-    kappa: -24
+    # secondary scaling; must exceed -L = -28 so that L + lambda > 0 (Hu & Chen: 3 - L; -25 here,
+    # where the camera height makes L = 28); range [-27.99, 100]
+    kappa: -25
 
   # trifocal point-line-point measurement
   measurement:
@@ -171,6 +182,60 @@ filter:
     # below this speed the direction of motion is undefined: every feature gets factor 1, m/s; range
     # [1e-06, 100]
     min_speed_mps: 0.5
+
+  # road-plane measurement: metric scale from the camera's height above the road
+  road:
+    # road-plane measurement: the camera's distance to the plane of the road tracks, triangulated
+    # from the window, must equal the camera-height state (metric scale from the road); off for rigs
+    # not on a road; true or false
+    enabled: true
+    # road candidates: bearings at least this far below the horizon (from the filter's gravity),
+    # deg; range [0, 89]
+    min_below_horizon_deg: 2
+    # road candidates: depth along the camera axis at least this, m; range [0.1, 1000]
+    min_depth_m: 3
+    # road candidates: depth at most this, m; range [0.1, 1000]
+    max_depth_m: 35
+    # road candidates lie within this fraction of the camera height of the expected road; range [0,
+    # 1]
+    height_band: 0.5
+    # road candidates: a point's range std (pixel noise over its parallax) at most this fraction of
+    # its range (a triangulated range is biased long by about the square of that fraction); range
+    # [1e-04, 10]
+    max_range_sigma_ratio: 0.08
+    # road candidates: a point's height std from pixel noise at most this, m (keeps a kerb's step
+    # beyond the inlier threshold); range [1e-04, 10]
+    max_point_sigma_m: 0.07
+    # the fitted road's normal must be within this angle of the camera's up (gravity), deg; range
+    # [0, 90]
+    max_tilt_deg: 12
+    # plane inlier threshold: at least this, m...; range [1e-04, 10]
+    inlier_floor_m: 0.05
+    # ...and this many pixel sigmas of the point's height at its depth and the window's baseline;
+    # range [0, 100]
+    inlier_pixel_sigmas: 2
+    # RANSAC hypotheses of the plane fit, 3 points each; integer [1, 100000]
+    plane_hypotheses: 60
+    # fewer plane inliers than this: no road rows this frame; integer [3, 100000]
+    min_inliers: 8
+    # the plane inliers must span this much both across and along the road, m (a line fixes no
+    # plane); range [0, 1000]
+    min_spread_m: 1
+    # no road rows while the window's camera baseline (oldest to newest) is shorter, m; range [0,
+    # 100]
+    min_baseline_m: 0.3
+    # std of the height residual beyond the plane fit's own (camber, crests, suspension motion), m;
+    # range [0, 10]
+    model_sigma_m: 0.04
+    # the road row is not applied when its NIS (1 dof) exceeds this; range [0, 1e+12]
+    max_nis: 25
+    # seed of the plane-fit sampler; integer >= 0
+    seed: 11
+    # let the road rows move the camera-height state (online estimate); false: the height is a
+    # consider state (mean = vehicle.camera_height_m, its std carried in the covariance), because
+    # estimated online it walks with the speed at constant velocity (docs/results/road-scale.md);
+    # true or false
+    estimate_camera_height: false
 
 # street-driving simulator (fcvio::sim)
 sim:

@@ -12,3 +12,8 @@ filter:
   imu:
     accel_noise_density: 0.025       # m/s^2/sqrt(Hz), the default
     gyro_noise_density: 0.0004538    # rad/s/sqrt(Hz), the default
+# The left cameras ride 1.65 m above the road (KITTI's setup figure; the
+# default): the road-plane measurement's camera-height prior.
+vehicle:
+  camera_height_m: 1.65
+  camera_height_sigma_m: 0.05

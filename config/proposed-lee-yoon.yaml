@@ -14,3 +14,5 @@ filter:
     points_per_hypothesis: 3
   confidence:
     mapping: intent
+  road:
+    enabled: false      # beyond the paper: no road-plane measurement

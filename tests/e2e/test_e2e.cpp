@@ -32,6 +32,10 @@ config::Config noiseFreeConfig(const std::string& model, int decimation) {
   // The estimator as derived: the anchored window (a consider update that
   // gives up the absolute-position correction on purpose) is checked below.
   c.filter.measurement.anchor_window = false;
+  // The road rows take the road ahead to be a plane, which the undulating
+  // demo road is not (about 5 cm off 10 m ahead): approximate, not exact, so
+  // off here (tests/filter/test_road_plane.cpp checks them exact on a flat road).
+  c.filter.road.enabled = false;
   return c;
 }
 

@@ -50,10 +50,13 @@ Scene makeScene(std::uint64_t seed, double outlier_fraction) {
   set(filter::idx::kTh2, 0.002);
   set(filter::idx::kP3, 0.02);
   set(filter::idx::kTh3, 0.001);
+  s.P(filter::idx::kH, filter::idx::kH) = 0.05 * 0.05;
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   filter::ErrorVector dx;
-  for (int i = 0; i < filter::kErrorDim; ++i) dx(i) = std::sqrt(s.P(i, i)) * n01(rng);
+  // The camera height (last) is not perturbed: the features do not see it.
+  dx.setZero();
+  for (int i = 0; i < filter::idx::kH; ++i) dx(i) = std::sqrt(s.P(i, i)) * n01(rng);
   s.prior = filter::boxplus(s.truth, dx);
 
   const auto points = ft::corridorPoints(drive, 6.0, rng);

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "fcvio/filter/unscented.hpp"
+#include "fcvio/filter/window_state.hpp"
 
 using namespace fcvio::filter;
 
@@ -89,11 +90,11 @@ TEST(UkfLinear, EqualsKalmanFilterWithStandardWeights) {
 }
 
 TEST(UkfLinear, WeightsSumToOne) {
-  const SigmaWeights w = sigmaWeights(27, UkfParams{});
+  const SigmaWeights w = sigmaWeights(kErrorDim, UkfParams{});
   double sm = 0.0;
   for (double v : w.wm) sm += v;
   EXPECT_NEAR(sm, 1.0, 1e-12);
-  EXPECT_EQ(w.wm.size(), 55u);
+  EXPECT_EQ(w.wm.size(), static_cast<std::size_t>(2 * kErrorDim + 1));
   EXPECT_NEAR(w.gamma * w.gamma, 0.25 * 3.0, 1e-12);  // alpha^2 (L + kappa) with kappa = 3 - L
 }
 

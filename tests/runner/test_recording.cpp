@@ -134,6 +134,7 @@ TEST(RunRecording, AdjustmentsAreListedAndMarkedInConfigYaml) {
   for (std::size_t k = 0; k < rec.imu.size(); ++k)
     rec.imu[k].t_ns = static_cast<TimestampNs>(k) * 10'000'000;  // 100 Hz
   rec.gyro_bias_hint_radps = 0.1;
+  rec.on_road = true;  // a car: the road measurement stays on
   config::Config config = config::defaultConfig();
   const config::Config configured = config;
   const std::vector<ConfigAdjustment> changed = adjustFilterToRecording(config, rec, datasets::ImuNoiseInjection{});

@@ -64,6 +64,7 @@ struct Config {
 template <class V>
 void describe(V& v, Config& c) {
   v.section("camera", c.camera, "camera rig: rectified pinhole camera and its pose relative to the IMU");
+  v.section("vehicle", c.filter.vehicle, "the vehicle the camera rides on");
   v.section("filter", c.filter, "window UKF (Hu & Chen trifocal VIO baseline)");
   v.section("sim", c.sim, "street-driving simulator (fcvio::sim)");
   v.section("frontend", c.frontend, "image front-end for --features images (fcvio::frontend)");

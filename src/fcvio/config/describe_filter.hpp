@@ -32,11 +32,11 @@ template <class V>
 void describe(V& v, UkfParams& p) {
   v.field("alpha", p.alpha, 1e-4, 1.0,
           "sigma-point spread of the scaled unscented transform, in (0, 1]; "
-          "lambda = alpha^2 (L + kappa) - L with L = 27");
+          "lambda = alpha^2 (L + kappa) - L with L = 28");
   v.field("beta", p.beta, 0.0, 10.0, "prior-distribution term (2 is optimal for Gaussians)");
-  v.field("kappa", p.kappa, -26.99, 100.0,
-          "secondary scaling; must exceed -L = -27 so that L + lambda > 0 "
-          "(Hu & Chen: 3 - L = -24)");
+  v.field("kappa", p.kappa, -27.99, 100.0,
+          "secondary scaling; must exceed -L = -28 so that L + lambda > 0 "
+          "(Hu & Chen: 3 - L; -25 here, where the camera height makes L = 28)");
 }
 
 template <class V>
@@ -139,6 +139,54 @@ void describe(V& v, ConfidenceParams& p) {
 }
 
 template <class V>
+void describe(V& v, VehicleParams& p) {
+  v.field("camera_height_m", p.camera_height_m, 0.0, 100.0,
+          "height of the camera's optical centre above the road, m (KITTI left cameras: 1.65); the prior of the "
+          "filter's camera-height state; 0 = unknown: no road measurement");
+  v.field("camera_height_sigma_m", p.camera_height_sigma_m, 1e-6, 10.0,
+          "std of that height, m (the filter estimates the height online from this prior)");
+  v.field("camera_height_walk", p.camera_height_walk, 0.0, 1.0, "random walk of the camera height, m/sqrt(s)");
+}
+
+template <class V>
+void describe(V& v, RoadParams& p) {
+  v.field("enabled", p.enabled,
+          "road-plane measurement: the camera's distance to the plane of the road tracks, triangulated from the "
+          "window, must equal the camera-height state (metric scale from the road); off for rigs not on a road");
+  v.field("min_below_horizon_deg", p.min_below_horizon_deg, 0.0, 89.0,
+          "road candidates: bearings at least this far below the horizon (from the filter's gravity), deg");
+  v.field("min_depth_m", p.min_depth_m, 0.1, 1000.0, "road candidates: depth along the camera axis at least this, m");
+  v.field("max_depth_m", p.max_depth_m, 0.1, 1000.0, "road candidates: depth at most this, m");
+  v.field("height_band", p.height_band, 0.0, 1.0,
+          "road candidates lie within this fraction of the camera height of the expected road");
+  v.field("max_range_sigma_ratio", p.max_range_sigma_ratio, 1e-4, 10.0,
+          "road candidates: a point's range std (pixel noise over its parallax) at most this fraction of its range "
+          "(a triangulated range is biased long by about the square of that fraction)");
+  v.field("max_point_sigma_m", p.max_point_sigma_m, 1e-4, 10.0,
+          "road candidates: a point's height std from pixel noise at most this, m (keeps a kerb's step beyond the "
+          "inlier threshold)");
+  v.field("max_tilt_deg", p.max_tilt_deg, 0.0, 90.0,
+          "the fitted road's normal must be within this angle of the camera's up (gravity), deg");
+  v.field("inlier_floor_m", p.inlier_floor_m, 1e-4, 10.0, "plane inlier threshold: at least this, m...");
+  v.field("inlier_pixel_sigmas", p.inlier_pixel_sigmas, 0.0, 100.0,
+          "...and this many pixel sigmas of the point's height at its depth and the window's baseline");
+  v.field("plane_hypotheses", p.plane_hypotheses, 1, 100000, "RANSAC hypotheses of the plane fit, 3 points each");
+  v.field("min_inliers", p.min_inliers, 3, 100000, "fewer plane inliers than this: no road rows this frame");
+  v.field("min_spread_m", p.min_spread_m, 0.0, 1000.0,
+          "the plane inliers must span this much both across and along the road, m (a line fixes no plane)");
+  v.field("min_baseline_m", p.min_baseline_m, 0.0, 100.0,
+          "no road rows while the window's camera baseline (oldest to newest) is shorter, m");
+  v.field("model_sigma_m", p.model_sigma_m, 0.0, 10.0,
+          "std of the height residual beyond the plane fit's own (camber, crests, suspension motion), m");
+  v.field("max_nis", p.max_nis, 0.0, 1e12, "the road row is not applied when its NIS (1 dof) exceeds this");
+  v.field("seed", p.seed, "seed of the plane-fit sampler");
+  v.field("estimate_camera_height", p.estimate_camera_height,
+          "let the road rows move the camera-height state (online estimate); false: the height is a consider state "
+          "(mean = vehicle.camera_height_m, its std carried in the covariance), because estimated online it walks "
+          "with the speed at constant velocity (docs/results/road-scale.md)");
+}
+
+template <class V>
 void describe(V& v, FilterParams& p) {
   v.section("imu", p.imu, "IMU noise model the filter believes (not the simulator's)");
   v.section("ukf", p.ukf, "scaled unscented transform (Wan & van der Merwe)");
@@ -148,6 +196,8 @@ void describe(V& v, FilterParams& p) {
   v.section("prior", p.prior, "standard deviations of the initial covariance (error state)");
   v.section("confidence", p.confidence,
             "feature confidence (Lee & Yoon): noise of features near the focus of expansion");
+  v.section("road", p.road, "road-plane measurement: metric scale from the camera's height above the road");
+  // p.vehicle is the top-level section "vehicle" (config/config.hpp).
 }
 
 }  // namespace fcvio::filter

@@ -236,6 +236,7 @@ Recording loadKittiRaw(const KittiRawOptions& o) {
   const fs::path date_dir = drive_dir.parent_path();
   Recording rec;
   rec.name = drive_dir.filename().string();
+  rec.on_road = true;  // a car: the left cameras ride 1.65 m above the road (vehicle.camera_height_m)
 
   // 1. OXTS packets, checked (synced) or repaired (extract).
   const fs::path oxts_dir = drive_dir / "oxts";

@@ -40,6 +40,9 @@ struct Recording {
   /// defaults fit it); EuRoC's MEMS ADIS16448: degrees per second.
   double gyro_bias_hint_radps = 0.0;
   double accel_bias_hint_mps2 = 0.0;
+  /// Whether the camera rides on a road vehicle (KITTI) or not (EuRoC's
+  /// drone): without a road under it there is no road-plane measurement.
+  bool on_road = false;
 };
 
 /// Median spacing of increasing times (camera frames, IMU samples), s; 0 with

@@ -12,9 +12,12 @@ namespace fcvio::filter {
 
 /// Scaled unscented transform (Wan & van der Merwe). lambda = alpha^2 (L + kappa) - L.
 struct UkfParams {
-  double alpha = 0.5;    ///< sigma-point spread (Hu & Chen's code: 0.5)
-  double beta = 2.0;     ///< prior-distribution term (2 is optimal for Gaussians)
-  double kappa = -24.0;  ///< secondary scaling; Hu & Chen use 3 - L with L = 27
+  double alpha = 0.5;  ///< sigma-point spread (Hu & Chen's code: 0.5)
+  double beta = 2.0;   ///< prior-distribution term (2 is optimal for Gaussians)
+  /// Secondary scaling; Hu & Chen use 3 - L (their L = 27). Here L = 28 (the
+  /// camera height joins the state) and 3 - L = -25 keeps L + kappa = 3, so the
+  /// sigma points and weights of the other 27 dimensions are theirs.
+  double kappa = -25.0;
 };
 
 struct MeasurementParams {
@@ -104,6 +107,64 @@ struct PriorParams {
   double gyro_bias_sigma_radps = 0.002;
 };
 
+/// The vehicle the camera rides on.
+struct VehicleParams {
+  /// Height of the camera's optical centre above the road, m (KITTI: 1.65 m
+  /// for the left cameras, the setup's figure; 0 = unknown: no road measurement).
+  double camera_height_m = 1.65;
+  /// Std of that height, m: the prior of the camera-height state, which the
+  /// filter estimates online (a 3 % height error would be a 3 % scale error).
+  double camera_height_sigma_m = 0.05;
+  /// Random walk of the height, m/sqrt(s) (load, tyre pressure, suspension
+  /// set); its fast motion (heave, pitch) is measurement noise (RoadParams).
+  double camera_height_walk = 1e-4;
+};
+
+/// The road-plane measurement (road_plane.hpp, road_update.hpp): three-view
+/// tracks below the horizon whose points, triangulated from the window's
+/// poses, lie on one plane give the camera's distance to the road, which the
+/// camera-height state must equal: metric scale from the road.
+struct RoadParams {
+  bool enabled = true;                 ///< off: no road rows (EuRoC, or the height unknown)
+  double min_below_horizon_deg = 2.0;  ///< candidates: bearings at least this far below the horizon, deg
+  double min_depth_m = 3.0;            ///< candidates: depth along the camera axis at least this, m
+  double max_depth_m = 35.0;           ///< ...and at most this, m
+  /// Candidates lie this fraction of the camera height around the expected
+  /// road (0.5: between 0.5 h and 1.5 h below the camera).
+  double height_band = 0.5;
+  /// Candidates: a point's range std (pixel noise over its parallax) at most
+  /// this fraction of its range. A triangulated range is biased long by about
+  /// the square of its relative std (1/parallax is what the pixels measure),
+  /// and so would the road's distance be: 0.08 keeps that bias below 1 %.
+  double max_range_sigma_ratio = 0.08;
+  /// Candidates: a point's height std from pixel noise at most this, m, so
+  /// that a kerb's 0.12-0.15 m step is beyond the inlier threshold of every
+  /// candidate (inlier_pixel_sigmas of it: at most 0.14 m).
+  double max_point_sigma_m = 0.07;
+  double max_tilt_deg = 12.0;        ///< the road's normal within this angle of the camera's "up" (gravity), deg
+  double inlier_floor_m = 0.05;      ///< plane inlier threshold, m, at least...
+  double inlier_pixel_sigmas = 2.0;  ///< ...and this many pixel sigmas of a point's height at its depth
+  int plane_hypotheses = 60;         ///< RANSAC hypotheses of the plane fit (3 points each)
+  int min_inliers = 8;               ///< fewer plane inliers: no road rows this frame
+  /// The inliers must span this much across (and along) the road, m: points
+  /// on one line (a lane marking) do not fix a plane.
+  double min_spread_m = 1.0;
+  double min_baseline_m = 0.3;  ///< no road rows while the window's camera baseline is shorter, m
+  /// Std of the height residual beyond the fit's own: what a plane through
+  /// the road ahead misses (camber, crests, suspension motion), m.
+  double model_sigma_m = 0.04;
+  /// Gate: the road row is not applied when its NIS exceeds this (chi-square, 1 dof).
+  double max_nis = 25.0;
+  std::uint64_t seed = 11;  ///< seed of the plane-fit sampler
+  /// Let the road rows move the camera-height state (an online estimate).
+  /// Off (default): the height is a consider state, its mean the configured
+  /// height and its uncertainty carried in the covariance, because estimated
+  /// online it walked with the speed at constant velocity (60 s synthetic
+  /// straight, tests/filter/test_road_plane.cpp: 1.66 m to 1.03 m, the speed
+  /// 40 % low, the height's std still 0.04 m); see docs/results/road-scale.md.
+  bool estimate_camera_height = false;
+};
+
 struct FilterParams {
   imu::ImuNoiseParams imu;
   UkfParams ukf;
@@ -112,6 +173,8 @@ struct FilterParams {
   StandstillParams standstill;
   PriorParams prior;
   ConfidenceParams confidence;
+  VehicleParams vehicle;
+  RoadParams road;
 };
 
 }  // namespace fcvio::filter

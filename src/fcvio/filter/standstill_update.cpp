@@ -67,7 +67,8 @@ StandstillResult standstillUpdate(const WindowState& x, const ErrorCovariance& P
   }
   WindowState xa = xn;
   Eigen::MatrixXd Pd = Pn;
-  if (anchor_window) anchorOldestPosition(x, P, &xa, &Pd);
+  // Standing still says nothing of the road: the camera height is a consider state here.
+  considerPosterior(x, P, ConsiderSet{anchor_window, true}, &xa, &Pd);
   enforceSymmetricPositive(Pd);
   out.applied = true;
   out.posterior = xa;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/filter/road_update.hpp"
 #include "fcvio/filter/standstill_update.hpp"
 #include "fcvio/filter/vision_update.hpp"
 #include "fcvio/filter/window_manifold.hpp"
@@ -43,8 +44,14 @@ void checkImu(const ImuSample& s) {
 }  // namespace
 
 VioFilter::VioFilter(const FilterParams& params, const Rig& rig)
-    : params_(params), rig_(rig), rng_(params.ransac.seed), weights_(sigmaWeights(kErrorDim, params.ukf)) {
-  if (!(kErrorDim + weights_.lambda > 0.0)) { throw Error("ukf: alpha^2 (L + kappa) must be positive (L = 27)"); }
+    : params_(params),
+      rig_(rig),
+      rng_(params.ransac.seed),
+      road_rng_(params.road.seed),
+      weights_(sigmaWeights(kErrorDim, params.ukf)) {
+  if (!(kErrorDim + weights_.lambda > 0.0)) {
+    throw Error("ukf: alpha^2 (L + kappa) must be positive (L = " + std::to_string(kErrorDim) + ")");
+  }
   try {
     validate(params.confidence);
   } catch (const std::invalid_argument& e) { throw Error(std::string("filter.") + e.what()); }
@@ -70,6 +77,8 @@ ErrorCovariance VioFilter::initialCovariance(double sigma_scale) const {
   setBlock(idx::kV, pr.velocity_sigma_mps);
   setBlock(idx::kBa, pr.accel_bias_sigma_mps2);
   setBlock(idx::kBg, pr.gyro_bias_sigma_radps);
+  const double h_sigma = params_.vehicle.camera_height_sigma_m * sigma_scale;
+  P(idx::kH, idx::kH) = h_sigma * h_sigma;
   return P;
 }
 
@@ -81,6 +90,7 @@ void VioFilter::initialize(const InitialState& init, const FrameObservations& fi
   x_.v_w = init.v_w;
   x_.ba = init.ba;
   x_.bg = init.bg;
+  x_.camera_height_m = params_.vehicle.camera_height_m;
   P_ = initialCovariance(1.0);
   t_ns_ = first_frame.t_ns;
   last_imu_ = last_imu;
@@ -90,6 +100,7 @@ void VioFilter::initialize(const InitialState& init, const FrameObservations& fi
   frames_seen_ = 1;
   rest_frames_ = 0;
   rng_.seed(params_.ransac.seed);
+  road_rng_.seed(params_.road.seed);
   initialized_ = true;
 }
 
@@ -114,6 +125,8 @@ void VioFilter::predict(std::span<const ImuSample> imu, TimestampNs t_new_ns, Fr
   // Process noise of the newest pose, velocity and biases; the older poses are copies.
   ErrorCovariance Q = ErrorCovariance::Zero();
   Q.topLeftCorner<15, 15>() = imu::processNoise(k0, x_.ba, x_.bg, held, imu, t_a, t_new_ns, params_.imu);
+  const double walk = params_.vehicle.camera_height_walk;
+  Q(idx::kH, idx::kH) = walk * walk * nsToSeconds(t_new_ns - t_a);
   Eigen::MatrixXd P = P_;
   WindowState x = x_;
   unscentedPredict<WindowManifold>(&x, &P, f, Q, weights_);
@@ -257,6 +270,34 @@ void VioFilter::applyVision(const ThreeViewTracks& tracks, FrameReport& report) 
   addNote(report, res.note);
 }
 
+void VioFilter::applyRoad(const ThreeViewTracks& tracks, FrameReport& report) {
+  if (!roadEnabled() || frames_seen_ < 3) return;
+  // Tracks the vision update rejected (RANSAC, prior gate) are moving objects
+  // or mismatches: they stay out of the road too.
+  std::vector<ThreeViewFeature> usable;
+  usable.reserve(tracks.measured.size());
+  const bool vision = report.kind == UpdateKind::kVision;
+  for (std::size_t t = 0; t < tracks.measured.size(); ++t) {
+    if (vision && report.features[tracks.measured_feature[t]].use != FeatureUse::kInlier) continue;
+    usable.push_back(tracks.measured[t]);
+  }
+  const RoadUpdateResult res = roadUpdate(x_, P_, rig_.camera, rig_.T_i_c, usable, params_.measurement.pixel_sigma,
+                                          params_.road, weights_, params_.measurement.anchor_window, road_rng_);
+  report.road_candidates = res.candidates;
+  report.road_inliers = res.inliers;
+  report.road_distance_m = res.fitted_distance_m;
+  report.road_residual_m = res.residual_m;
+  report.road_sigma_m = res.sigma_m;
+  if (!res.applied) {
+    if (!res.note.empty()) addNote(report, res.note);
+    return;
+  }
+  x_ = res.posterior;
+  P_ = res.P_post;
+  report.road_applied = true;
+  if (report.kind != UpdateKind::kVision) addNote(report, "road row only");
+}
+
 void VioFilter::shiftObservations(const FrameObservations& frame) {
   obs3_ = std::move(obs2_);
   obs2_.clear();
@@ -289,8 +330,10 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
   if (restTest(motion, report) && applyStandstill(report)) {
     report.kind = UpdateKind::kStandstill;
   } else {
-    // 5. Otherwise the vision update, once the window holds three frames with a baseline.
+    // 5. Otherwise the vision update, once the window holds three frames with
+    // a baseline, and the road-plane update.
     applyVision(tracks, report);
+    applyRoad(tracks, report);
   }
 
   // 6. Report: this frame's observations become the window's frame 2.

@@ -67,7 +67,14 @@ struct FrameReport {
   double rms_innovation_px = 0;
   double nis = 0;    ///< normalised innovation squared of the vision update (0: none)
   int nis_rows = 0;  ///< its measurement rows (NIS / rows is about 1 when consistent)
-  std::string note;  ///< why a frame coasted or was rejected
+  // The road-plane update (road_update.hpp):
+  bool road_applied = false;     ///< the road row was applied
+  int road_candidates = 0;       ///< three-view tracks that passed the road candidate tests
+  int road_inliers = 0;          ///< tracks on the fitted road plane (0: no plane)
+  double road_distance_m = 0.0;  ///< camera's distance to the fitted plane at the update's prior, m (0: none)
+  double road_residual_m = 0.0;  ///< that distance - the camera-height state, m
+  double road_sigma_m = 0.0;     ///< std of the road row, m
+  std::string note;              ///< why a frame coasted or was rejected
   // Motion cues of the confidence (predicted state, newest IMU sample):
   double tau = 0.0;                               ///< forward motion ratio
   double accel_norm_mps2 = 0.0;                   ///< |accelerometer| of the newest sample
@@ -125,6 +132,7 @@ class VioFilter {
   int frames_seen_ = 0;
   int rest_frames_ = 0;  ///< consecutive frames in which the image says 'at rest'
   std::mt19937_64 rng_;
+  std::mt19937_64 road_rng_;  ///< the road plane's RANSAC: its own stream, so the road leaves the features' draws alone
   SigmaWeights weights_;
   NoiseModel noise_model_;
 
@@ -145,6 +153,10 @@ class VioFilter {
   bool applyStandstill(FrameReport& report);
   /// The vision update of the measured three-view tracks, when the window allows one.
   void applyVision(const ThreeViewTracks& tracks, FrameReport& report);
+  /// The road-plane update from the measured tracks that the vision update
+  /// did not reject, when params.road is on.
+  void applyRoad(const ThreeViewTracks& tracks, FrameReport& report);
+  bool roadEnabled() const { return params_.road.enabled && params_.vehicle.camera_height_m > 0.0; }
   /// Frame 2 becomes frame 3, this frame frame 2.
   void shiftObservations(const FrameObservations& frame);
 };

@@ -136,11 +136,11 @@ void anchoredPosterior(const VisionUpdateInput& in, const Eigen::MatrixXd& P, co
                " rows exceeds measurement.max_nis_per_row";
     return;
   }
-  if (params.anchor_window) {
-    anchorOldestPosition(in.prior, P, &out.posterior, &P_post);
-    enforceSymmetricPositive(P_post);
-    out.P_post = P_post;
-  }
+  // The features do not see the road: the camera height is a consider state here.
+  const ConsiderSet consider{params.anchor_window, true};
+  considerPosterior(in.prior, P, consider, &out.posterior, &P_post);
+  enforceSymmetricPositive(P_post);
+  out.P_post = P_post;
   out.applied = true;
 }
 

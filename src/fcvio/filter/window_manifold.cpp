@@ -11,6 +11,7 @@ WindowState WindowManifold::mean(const std::vector<WindowState>& pts, const std:
   m.bg.setZero();
   m.p_w_i2.setZero();
   m.p_w_i3.setZero();
+  m.camera_height_m = 0.0;
   std::vector<Eigen::Quaterniond> q1, q2, q3;
   q1.reserve(pts.size());
   q2.reserve(pts.size());
@@ -22,6 +23,7 @@ WindowState WindowManifold::mean(const std::vector<WindowState>& pts, const std:
     m.bg += w[i] * pts[i].bg;
     m.p_w_i2 += w[i] * pts[i].p_w_i2;
     m.p_w_i3 += w[i] * pts[i].p_w_i3;
+    m.camera_height_m += w[i] * pts[i].camera_height_m;
     q1.push_back(pts[i].q_w_i1);
     q2.push_back(pts[i].q_w_i2);
     q3.push_back(pts[i].q_w_i3);

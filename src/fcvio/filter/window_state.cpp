@@ -1,12 +1,15 @@
 #include "fcvio/filter/window_state.hpp"
 
+#include <cmath>
+
 #include "fcvio/geometry/so3.hpp"
 
 namespace fcvio::filter {
 
 bool WindowState::allFinite() const {
   return p_w_i1.allFinite() && v_w.allFinite() && q_w_i1.coeffs().allFinite() && ba.allFinite() && bg.allFinite() &&
-         p_w_i2.allFinite() && q_w_i2.coeffs().allFinite() && p_w_i3.allFinite() && q_w_i3.coeffs().allFinite();
+         p_w_i2.allFinite() && q_w_i2.coeffs().allFinite() && p_w_i3.allFinite() && q_w_i3.coeffs().allFinite() &&
+         std::isfinite(camera_height_m);
 }
 
 WindowState boxplus(const WindowState& x, const ErrorVector& dx) {
@@ -21,6 +24,7 @@ WindowState boxplus(const WindowState& x, const ErrorVector& dx) {
   y.q_w_i2 = boxplus(x.q_w_i2, dx.segment<3>(idx::kTh2));
   y.p_w_i3 = x.p_w_i3 + dx.segment<3>(idx::kP3);
   y.q_w_i3 = boxplus(x.q_w_i3, dx.segment<3>(idx::kTh3));
+  y.camera_height_m = x.camera_height_m + dx(idx::kH);
   return y;
 }
 
@@ -36,6 +40,7 @@ ErrorVector boxminus(const WindowState& x, const WindowState& x_ref) {
   d.segment<3>(idx::kTh2) = boxminus(x.q_w_i2, x_ref.q_w_i2);
   d.segment<3>(idx::kP3) = x.p_w_i3 - x_ref.p_w_i3;
   d.segment<3>(idx::kTh3) = boxminus(x.q_w_i3, x_ref.q_w_i3);
+  d(idx::kH) = x.camera_height_m - x_ref.camera_height_m;
   return d;
 }
 
@@ -47,6 +52,36 @@ void anchorOldestPosition(const WindowState& prior, const Eigen::MatrixXd& P_pri
   const Eigen::Matrix3d M33 = P_prior.block<3, 3>(idx::kP3, idx::kP3) - P_posterior->block<3, 3>(idx::kP3, idx::kP3);
   for (const int a : {idx::kP1, idx::kP2, idx::kP3})
     for (const int b : {idx::kP1, idx::kP2, idx::kP3}) P_posterior->block<3, 3>(a, b) += M33;
+  *posterior = boxplus(prior, dx);
+}
+
+void considerPosterior(const WindowState& prior, const Eigen::MatrixXd& P_prior, const ConsiderSet& set,
+                       WindowState* posterior, Eigen::MatrixXd* P_posterior) {
+  if (!set.camera_height) {
+    if (set.oldest_position) anchorOldestPosition(prior, P_prior, posterior, P_posterior);
+    return;
+  }
+  if (!set.oldest_position) {
+    ErrorVector dx = boxminus(*posterior, prior);
+    dx(idx::kH) = 0.0;
+    (*P_posterior)(idx::kH, idx::kH) = P_prior(idx::kH, idx::kH);
+    *posterior = boxplus(prior, dx);
+    return;
+  }
+  // Both: A = A_p + A_h, and A M A^T has the cross terms of the two.
+  const Eigen::MatrixXd M = P_prior - *P_posterior;
+  ErrorVector dx = boxminus(*posterior, prior);
+  const Eigen::Vector3d dp3 = dx.segment<3>(idx::kP3);
+  for (const int k : {idx::kP1, idx::kP2, idx::kP3}) dx.segment<3>(k) -= dp3;
+  dx(idx::kH) = 0.0;
+  const Eigen::Matrix3d M33 = M.block<3, 3>(idx::kP3, idx::kP3);
+  const Eigen::Vector3d M3h = M.block<3, 1>(idx::kP3, idx::kH);
+  for (const int a : {idx::kP1, idx::kP2, idx::kP3}) {
+    for (const int b : {idx::kP1, idx::kP2, idx::kP3}) P_posterior->block<3, 3>(a, b) += M33;
+    P_posterior->block<3, 1>(a, idx::kH) += M3h;
+    P_posterior->block<1, 3>(idx::kH, a) += M3h.transpose();
+  }
+  (*P_posterior)(idx::kH, idx::kH) += M(idx::kH, idx::kH);
   *posterior = boxplus(prior, dx);
 }
 

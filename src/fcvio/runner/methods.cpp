@@ -26,6 +26,7 @@ void setHuChen(config::Config& config) {
   config.filter.ransac.points_per_hypothesis = 1;
   config.filter.confidence.mapping = "none";
   config.filter.measurement.anchor_window = false;
+  config.filter.road.enabled = false;  // beyond the paper
 }
 
 bool applyModifier(config::Config& config, const std::string& m) {
@@ -41,6 +42,8 @@ bool applyModifier(config::Config& config, const std::string& m) {
   else if (m == "transfer") f.measurement.model = "transfer";
   else if (m == "anchor") f.measurement.anchor_window = true;
   else if (m == "no-anchor") f.measurement.anchor_window = false;
+  else if (m == "road") f.road.enabled = true;
+  else if (m == "no-road") f.road.enabled = false;
   else return false;
   return true;
 }
@@ -53,9 +56,9 @@ const std::vector<std::string>& knownMethods() {
 }
 
 const std::vector<std::string>& knownMethodModifiers() {
-  static const std::vector<std::string> names{"ransac1",      "ransac3",  "conf-none",   "conf-intent",
-                                              "conf-literal", "epipolar", "no-epipolar", "nullspace",
-                                              "transfer",     "anchor",   "no-anchor"};
+  static const std::vector<std::string> names{"ransac1",   "ransac3",     "conf-none", "conf-intent", "conf-literal",
+                                              "epipolar",  "no-epipolar", "nullspace", "transfer",    "anchor",
+                                              "no-anchor", "road",        "no-road"};
   return names;
 }
 

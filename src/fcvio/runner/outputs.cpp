@@ -49,11 +49,36 @@ nlohmann::json jsonValue(int v) { return v; }
 }  // namespace
 
 const std::vector<std::string>& framesCsvColumns() {
-  static const std::vector<std::string> columns{
-      "t_s",         "kind",           "features",      "three_view",      "usable",        "inliers",
-      "rejected",    "median_flow_px", "speed_est_mps", "speed_gt_mps",    "speed_err_mps", "pos_err_m",
-      "nees_pose",   "note",           "tau",           "accel_norm_mps2", "gyro_norm_dps", "v_cam_x_mps",
-      "v_cam_y_mps", "v_cam_z_mps",    "nis",           "nis_rows"};
+  static const std::vector<std::string> columns{"t_s",
+                                                "kind",
+                                                "features",
+                                                "three_view",
+                                                "usable",
+                                                "inliers",
+                                                "rejected",
+                                                "median_flow_px",
+                                                "speed_est_mps",
+                                                "speed_gt_mps",
+                                                "speed_err_mps",
+                                                "pos_err_m",
+                                                "nees_pose",
+                                                "note",
+                                                "tau",
+                                                "accel_norm_mps2",
+                                                "gyro_norm_dps",
+                                                "v_cam_x_mps",
+                                                "v_cam_y_mps",
+                                                "v_cam_z_mps",
+                                                "nis",
+                                                "nis_rows",
+                                                "road_applied",
+                                                "road_candidates",
+                                                "road_inliers",
+                                                "road_distance_m",
+                                                "road_residual_m",
+                                                "road_sigma_m",
+                                                "camera_height_est_m",
+                                                "camera_height_sigma_m"};
   return columns;
 }
 
@@ -105,6 +130,14 @@ std::string framesCsv(const RunResult& result) {
     for (int a = 0; a < 3; ++a) out += ',' + csvNumber(r.v_c(a));
     out += ',' + csvNumber(r.nis);
     out += ',' + std::to_string(r.nis_rows);
+    out += ',' + std::to_string(r.road_applied ? 1 : 0);
+    out += ',' + std::to_string(r.road_candidates);
+    out += ',' + std::to_string(r.road_inliers);
+    out += ',' + csvNumber(r.road_distance_m);
+    out += ',' + csvNumber(r.road_residual_m);
+    out += ',' + csvNumber(r.road_sigma_m);
+    out += ',' + csvNumber(f.camera_height_est_m);
+    out += ',' + csvNumber(f.camera_height_sigma_m);
     out += '\n';
   }
   return out;

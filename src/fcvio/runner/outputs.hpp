@@ -44,6 +44,14 @@ namespace fcvio::runner {
 ///                   predicted camera velocity in the newest camera frame, m/s
 ///   nis             normalised innovation squared of the vision update (0: none)
 ///   nis_rows        its measurement rows (nis / nis_rows is about 1 when consistent)
+///   road_applied    1 when the road-plane row was applied this frame
+///   road_candidates three-view tracks that passed the road candidate tests
+///   road_inliers    tracks on the fitted road plane (0: no plane)
+///   road_distance_m camera's distance to the fitted road plane, m (0: none)
+///   road_residual_m that distance minus the camera-height state, m
+///   road_sigma_m    std of the road row, m
+///   camera_height_est_m, camera_height_sigma_m
+///                   the filter's camera-height state after the frame and its std, m
 const std::vector<std::string>& framesCsvColumns();
 
 /// The column names of features.csv, in order:

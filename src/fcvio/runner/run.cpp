@@ -183,6 +183,8 @@ void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservat
     rec.speed_gt_mps = gt.v_w.norm();
     rec.speed_err_mps = rec.speed_est_mps - rec.speed_gt_mps;
     rec.pos_err_m = (rec.T_w_i_est.p - rec.T_w_i_gt.p).norm();
+    rec.camera_height_est_m = x.camera_height_m;
+    rec.camera_height_sigma_m = std::sqrt(vio.covariance()(filter::idx::kH, filter::idx::kH));
     rec.nees_pose = eval::poseNees(rec.T_w_i_est, rec.T_w_i_gt, poseCovariance(vio.covariance()));
     result.frames.push_back(std::move(rec));
     if (progress) progress({k + 1, total, secondsSince(t_start)});

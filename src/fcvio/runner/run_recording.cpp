@@ -96,6 +96,10 @@ std::vector<ConfigAdjustment> adjustFilterToRecording(config::Config& config, co
         "sqrt(configured^2 + sigma^2 dt): the injected gyroscope noise sigma = " + number(noise.gyro_sigma_dps) +
             " deg/s" + period);
   }
+  if (!rec.on_road && config.filter.road.enabled) {
+    changed.push_back({"filter.road.enabled", 1.0, 0.0, "off: the recording's camera does not ride on a road vehicle"});
+    config.filter.road.enabled = false;
+  }
   auto& prior = config.filter.prior;
   set("filter.prior.gyro_bias_sigma_radps", prior.gyro_bias_sigma_radps,
       std::max(prior.gyro_bias_sigma_radps, rec.gyro_bias_hint_radps),

@@ -1,0 +1,273 @@
+// The road-plane measurement: exact at the true state on a noise-free scene,
+// robust to a car ahead and a raised sidewalk, silent without a road, and in
+// the filter: metric speed held at constant velocity, where the accelerometer
+// sees nothing.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+#include "fcvio/filter/road_plane.hpp"
+#include "fcvio/filter/road_update.hpp"
+#include "fcvio/filter/vio_filter.hpp"
+#include "synthetic_drive.hpp"
+
+namespace fcvio::filter {
+namespace {
+
+using testing::kittiLikeRig;
+using testing::SyntheticDrive;
+
+constexpr double kImuAboveRoad = 0.93;  // the road is this far below the IMU (KITTI's OXTS)
+
+/// True height of the rig's camera above the flat road z = -kImuAboveRoad.
+double trueCameraHeight(const Rig& rig) { return kImuAboveRoad + rig.T_i_c.p.z(); }
+
+/// The window of a drive at frames t - 0.2, t - 0.1, t (true state).
+WindowState trueWindow(const SyntheticDrive& d, double t, double camera_height) {
+  WindowState x;
+  const Pose T1 = d.T_w_i(t), T2 = d.T_w_i(t - 0.1), T3 = d.T_w_i(t - 0.2);
+  x.p_w_i1 = T1.p;
+  x.q_w_i1 = T1.q;
+  x.p_w_i2 = T2.p;
+  x.q_w_i2 = T2.q;
+  x.p_w_i3 = T3.p;
+  x.q_w_i3 = T3.q;
+  x.v_w = d.v_w(t);
+  x.camera_height_m = camera_height;
+  return x;
+}
+
+/// A world point seen at three times; `velocity` moves it (a car ahead).
+struct ScenePoint {
+  Eigen::Vector3d X_w;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  int kind = 0;  // 0 road, 1 car, 2 sidewalk, 3 facade
+};
+
+/// Three-view tracks of the points visible in all three frames (ids = index).
+std::vector<ThreeViewFeature> observe(const SyntheticDrive& d, const Rig& rig, double t,
+                                      const std::vector<ScenePoint>& pts, double pixel_sigma, std::mt19937_64& rng,
+                                      std::vector<int>* kinds = nullptr) {
+  std::normal_distribution<double> n01;
+  std::vector<ThreeViewFeature> out;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    ThreeViewFeature f;
+    f.track_id = i;
+    bool ok = true;
+    Eigen::Vector2d* px[3] = {&f.x1_px, &f.x2_px, &f.x3_px};
+    for (int k = 0; k < 3 && ok; ++k) {
+      const double tk = t - 0.1 * k;
+      const Eigen::Vector3d X = pts[i].X_w + pts[i].velocity * tk;
+      const Eigen::Vector3d X_c = (d.T_w_i(tk) * rig.T_i_c).inverse() * X;
+      const auto p = rig.camera.project(X_c, 0.5);
+      ok = p && rig.camera.inside(*p);
+      if (ok) *px[k] = *p + pixel_sigma * Eigen::Vector2d(n01(rng), n01(rng));
+    }
+    if (!ok) continue;
+    out.push_back(f);
+    if (kinds) kinds->push_back(pts[i].kind);
+  }
+  return out;
+}
+
+/// Road points ahead of the car at time t over [t - 1, t + 40] s of the drive.
+std::vector<ScenePoint> roadPoints(const SyntheticDrive& d, double t, int n, double half_width, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> along(t - 1.0, t + 4.0), across(-half_width, half_width);
+  std::vector<ScenePoint> pts;
+  for (int i = 0; i < n; ++i) {
+    const Pose T = d.T_w_i(along(rng));
+    Eigen::Vector3d X = T * Eigen::Vector3d(0.0, across(rng), 0.0);
+    X.z() = -kImuAboveRoad;
+    pts.push_back({X});
+  }
+  return pts;
+}
+
+RoadParams testRoadParams() { return RoadParams{}; }
+
+TEST(RoadPlane, ExactAtTheTrueStateOnANoiseFreeScene) {
+  const SyntheticDrive d{10.0, 0.0, 0.05};
+  const Rig rig = kittiLikeRig();
+  std::mt19937_64 rng(1);
+  const std::vector<ScenePoint> pts = roadPoints(d, 2.0, 1500, 5.0, rng);
+  const auto tracks = observe(d, rig, 2.0, pts, 0.0, rng);
+  ASSERT_GT(tracks.size(), 50u);
+  const double h = trueCameraHeight(rig);
+  const WindowState x = trueWindow(d, 2.0, h);
+  std::mt19937_64 plane_rng(2);
+  const RoadFit fit = findRoad(x, rig.camera, rig.T_i_c, tracks, 1.0, testRoadParams(), plane_rng);
+  ASSERT_TRUE(fit.found) << fit.note;
+  EXPECT_GT(fit.inliers.size(), 0.9 * static_cast<double>(fit.candidates.size()));
+  EXPECT_NEAR(fit.plane.distance(), h, 1e-9);
+  std::vector<TrackBearings> b;
+  for (const std::size_t i : fit.inliers) b.push_back(trackBearings(rig.camera, tracks[i]));
+  double distance = 0.0;
+  ASSERT_TRUE(roadDistanceAt(x, rig.T_i_c, b, fit, &distance));
+  EXPECT_NEAR(distance - x.camera_height_m, 0.0, 1e-9);
+  // The distance scales with the window's translation: metric scale.
+  // Camera centres c_k = p_k + R_k p_i_c moved 10 % farther from c_1.
+  WindowState scaled = x;
+  const Eigen::Vector3d c1 = x.p_w_i1 + x.q_w_i1 * rig.T_i_c.p;
+  const auto scaleCentre = [&](const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+    const Eigen::Vector3d c = p + q * rig.T_i_c.p;
+    return Eigen::Vector3d(c1 + 1.1 * (c - c1) - q * rig.T_i_c.p);
+  };
+  scaled.p_w_i2 = scaleCentre(x.p_w_i2, x.q_w_i2);
+  scaled.p_w_i3 = scaleCentre(x.p_w_i3, x.q_w_i3);
+  ASSERT_TRUE(roadDistanceAt(scaled, rig.T_i_c, b, fit, &distance));
+  EXPECT_NEAR(distance, 1.1 * h, 1e-9);
+}
+
+TEST(RoadPlane, KeepsACarAheadAndARaisedSidewalkOut) {
+  const SyntheticDrive d{10.0, 0.0, 0.0};
+  const Rig rig = kittiLikeRig();
+  std::mt19937_64 rng(3);
+  std::vector<ScenePoint> pts = roadPoints(d, 2.0, 1000, 3.5, rng);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  // A car 12 m ahead of the camera driving at 6 m/s: its rear face and bumper.
+  // At t = 2 s the camera is at x = 10 * 2 + 1.08; the car's points move with it.
+  for (int i = 0; i < 40; ++i) {
+    const Eigen::Vector3d X_at_2s(20.0 + 1.08 + 12.0, -0.9 + 1.8 * u(rng), -kImuAboveRoad + 0.2 + 1.2 * u(rng));
+    pts.push_back({X_at_2s - Eigen::Vector3d(6.0 * 2.0, 0, 0), {6.0, 0, 0}, 1});
+  }
+  // A sidewalk 0.15 m above the road, 4 to 7 m to the left.
+  std::uniform_real_distribution<double> along(15.0, 60.0), left(4.0, 7.0);
+  for (int i = 0; i < 60; ++i) pts.push_back({{along(rng), left(rng), -kImuAboveRoad + 0.15}, {0, 0, 0}, 2});
+  std::vector<int> kinds;
+  const auto tracks = observe(d, rig, 2.0, pts, 0.0, rng, &kinds);
+  const double h = trueCameraHeight(rig);
+  const WindowState x = trueWindow(d, 2.0, h);
+  std::mt19937_64 plane_rng(4);
+  const RoadFit fit = findRoad(x, rig.camera, rig.T_i_c, tracks, 1.0, testRoadParams(), plane_rng);
+  ASSERT_TRUE(fit.found) << fit.note;
+  int car = 0, sidewalk = 0, road = 0;
+  for (const std::size_t i : fit.inliers) {
+    car += kinds[i] == 1;
+    sidewalk += kinds[i] == 2;
+    road += kinds[i] == 0;
+  }
+  EXPECT_EQ(car, 0);
+  EXPECT_EQ(sidewalk, 0);
+  EXPECT_GT(road, 50);
+  EXPECT_NEAR(fit.plane.distance(), h, 1e-9);
+}
+
+TEST(RoadPlane, NoRoadNoRowsAndANote) {
+  const SyntheticDrive d{10.0, 0.0, 0.0};
+  const Rig rig = kittiLikeRig();
+  std::mt19937_64 rng(5);
+  std::vector<ScenePoint> pts;
+  std::uniform_real_distribution<double> along(5.0, 60.0), up(0.0, 8.0);
+  for (int i = 0; i < 200; ++i) pts.push_back({{along(rng), (i % 2 ? 6.0 : -6.0), up(rng)}, {0, 0, 0}, 3});
+  const auto tracks = observe(d, rig, 2.0, pts, 0.5, rng);
+  ASSERT_GT(tracks.size(), 50u);
+  const WindowState x = trueWindow(d, 2.0, trueCameraHeight(rig));
+  ErrorCovariance P = ErrorCovariance::Identity() * 1e-4;
+  std::mt19937_64 plane_rng(6);
+  const RoadUpdateResult res = roadUpdate(x, P, rig.camera, rig.T_i_c, tracks, 1.0, testRoadParams(),
+                                          sigmaWeights(kErrorDim, UkfParams{}), true, plane_rng);
+  EXPECT_FALSE(res.applied);
+  EXPECT_NE(res.note.find("road"), std::string::npos);
+  EXPECT_EQ(res.inliers, 0);
+  EXPECT_TRUE(std::isfinite(res.residual_m));
+  // No tracks at all: the same, never a NaN.
+  const RoadUpdateResult empty = roadUpdate(x, P, rig.camera, rig.T_i_c, {}, 1.0, testRoadParams(),
+                                            sigmaWeights(kErrorDim, UkfParams{}), true, plane_rng);
+  EXPECT_FALSE(empty.applied);
+  EXPECT_FALSE(empty.note.empty());
+}
+
+/// A straight drive at constant speed over a road with facades: the filter
+/// starts 1 m/s off the true speed; the accelerometer reads gravity only.
+struct SpeedHold {
+  double final_speed_error = 0.0;
+  double max_late_speed_error = 0.0;  ///< over the last 30 s
+  int road_rows = 0;
+  double final_height = 0.0;
+};
+
+SpeedHold holdSpeed(bool road, double duration) {
+  const SyntheticDrive d{10.0, 0.0, 0.0};
+  const Rig rig = kittiLikeRig();
+  std::mt19937_64 rng(7);
+  std::vector<ScenePoint> pts;
+  std::uniform_real_distribution<double> along(0.0, 10.0 * (duration + 6.0)), across(-5.0, 5.0), side(6.0, 15.0),
+      up(-0.9, 8.0);
+  std::bernoulli_distribution left(0.5);
+  // About 3 road points per m^2, and a facade point per 1.7 m of road.
+  for (int i = 0; i < static_cast<int>(duration * 330); ++i) pts.push_back({{along(rng), across(rng), -kImuAboveRoad}});
+  for (int i = 0; i < static_cast<int>(duration * 60); ++i) {
+    pts.push_back({{along(rng), (left(rng) ? 1.0 : -1.0) * side(rng), up(rng)}, {0, 0, 0}, 3});
+  }
+  FilterParams params;
+  params.road.enabled = road;
+  params.vehicle.camera_height_m = trueCameraHeight(rig);
+  params.prior.velocity_sigma_mps = 1.0;
+  const double px_sigma = 1.0;
+  VioFilter filter(params, rig);
+  std::normal_distribution<double> n01;
+  const auto frameAt = [&](double t) {
+    FrameObservations f;
+    f.t_ns = secondsToNs(t);
+    const Pose T_c_w = (d.T_w_i(t) * rig.T_i_c).inverse();
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const Eigen::Vector3d X_c = T_c_w * pts[i].X_w;
+      if (X_c.z() > 60.0) continue;
+      const auto p = rig.camera.project(X_c, 0.5);
+      if (!p || !rig.camera.inside(*p)) continue;
+      f.features.push_back({i, *p + px_sigma * Eigen::Vector2d(n01(rng), n01(rng))});
+    }
+    return f;
+  };
+  ImuState init;
+  init.T_w_i = d.T_w_i(0.0);
+  init.v_w = d.v_w(0.0) * 1.1;
+  filter.initialize(init, frameAt(0.0), d.imu(0.0));
+  SpeedHold out;
+  const int frames = static_cast<int>(duration * 10);
+  for (int k = 1; k <= frames; ++k) {
+    std::vector<ImuSample> imu;
+    for (int j = 1; j <= 10; ++j) imu.push_back(d.imu((k - 1) * 0.1 + j * 0.01));
+    const double t = k * 0.1;
+    const FrameReport r = filter.processFrame(frameAt(t), imu);
+    out.road_rows += r.road_applied ? 1 : 0;
+    const double err = filter.state().v_w.norm() - d.speed(t);
+    if (std::getenv("FCVIO_PROBE") && k % 10 == 0) {
+      std::printf("t %5.1f err %+.3f road %d cand %d inl %d dist %.3f res %+.3f sig %.3f h %.3f nis %.2f %s\n", t, err,
+                  r.road_applied, r.road_candidates, r.road_inliers, r.road_distance_m, r.road_residual_m,
+                  r.road_sigma_m, filter.state().camera_height_m, r.nis / std::max(1, r.nis_rows), r.note.c_str());
+      const auto& x = filter.state();
+      std::printf("   ba %+.4f %+.4f %+.4f bg %+.5f %+.5f %+.5f v %+.3f %+.3f %+.3f sig_h %.4f usable %d inl %d\n", x.ba.x(),
+                  x.ba.y(), x.ba.z(), x.bg.x(), x.bg.y(), x.bg.z(), x.v_w.x(), x.v_w.y(), x.v_w.z(),
+                  std::sqrt(filter.covariance()(idx::kH, idx::kH)), r.usable, r.inliers);
+      std::printf("   sig_v %.4f corr_vx_h %+.3f\n", std::sqrt(filter.covariance()(idx::kV, idx::kV)), filter.covariance()(idx::kV, idx::kH) / std::sqrt(filter.covariance()(idx::kV, idx::kV) * filter.covariance()(idx::kH, idx::kH)));
+    }
+    if (t > duration - 30.0) out.max_late_speed_error = std::max(out.max_late_speed_error, std::abs(err));
+    out.final_speed_error = err;
+  }
+  out.final_height = filter.state().camera_height_m;
+  return out;
+}
+
+TEST(RoadFilter, HoldsTheSpeedAtConstantVelocityWhereTheFilterWithoutTheRoadCannot) {
+  const SpeedHold with_road = holdSpeed(true, 60.0);
+  const SpeedHold without = holdSpeed(false, 60.0);
+  RecordProperty("with_road_final_speed_error", std::to_string(with_road.final_speed_error));
+  RecordProperty("without_road_final_speed_error", std::to_string(without.final_speed_error));
+  EXPECT_GT(with_road.road_rows, 300);
+  EXPECT_EQ(without.road_rows, 0);
+  // The height's 3 % prior (0.05 m of 1.66 m) is the only absolute scale at
+  // constant speed: the speed stays within about twice its 0.3 m/s.
+  EXPECT_LT(with_road.max_late_speed_error, 0.6);
+  EXPECT_NEAR(with_road.final_height, trueCameraHeight(kittiLikeRig()), 1e-9);  // a consider state
+  // Without the road, nothing observes the 1 m/s start error at constant speed.
+  EXPECT_GT(std::abs(without.final_speed_error), 2.0 * with_road.max_late_speed_error);
+}
+
+}  // namespace
+}  // namespace fcvio::filter
