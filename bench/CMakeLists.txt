@@ -10,3 +10,10 @@ add_executable(bench_frontend bench_frontend.cpp)
 target_link_libraries(bench_frontend PRIVATE fcvio::frontend opencv_features2d opencv_imgcodecs benchmark::benchmark)
 target_compile_definitions(bench_frontend PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 fcvio_warnings(bench_frontend)
+
+# Road tracks per frame on real KITTI frames and on the simulator, counted the
+# same way (docs/results/road-features.md). Not a Google Benchmark: one table.
+add_executable(road_tracks road_tracks.cpp)
+target_link_libraries(road_tracks PRIVATE fcvio::runner fcvio::datasets fcvio::sim fcvio::config)
+target_compile_definitions(road_tracks PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+fcvio_warnings(road_tracks)

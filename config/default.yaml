@@ -289,6 +289,21 @@ sim:
         # speed_change: final speed, m/s; range [0, 60]
         target_speed_mps: 0
 
+    # body pitch, roll and heave on the suspension
+    body:
+      # body pitch per m/s^2 of deceleration, deg (nose down when braking); range [0, 10]
+      pitch_gain_deg_per_mps2: 0.5
+      # body roll per m/s^2 of lateral acceleration, deg (outward in a turn); range [0, 10]
+      roll_gain_deg_per_mps2: 0.45
+      # first-order lag of body pitch and roll, s; range [0.01, 10]
+      time_constant_s: 0.3
+      # suspension heave bound, m (0 = none); range [0, 1]
+      heave_amplitude_m: 0.025
+      # shortest heave wavelength, m; range [0.5, 1000]
+      heave_wavelength_min_m: 10
+      # longest heave wavelength, m; range [0.5, 1000]
+      heave_wavelength_max_m: 40
+
   # IMU synthesis
   imu:
     # IMU sample rate, Hz; range [10, 1000]
@@ -365,7 +380,7 @@ sim:
     # ground points half width, m; range [0, 100]
     ground_half_width_m: 12
     # ground points per m^2; range [0, 20]
-    ground_density_per_m2: 0.15
+    ground_density_per_m2: 0.04
     # generate far structures ahead; true or false
     far_structures: true
     # path length per far structure, m; range [1, 1000]
@@ -386,6 +401,16 @@ sim:
     far_min_clearance_m: 20
     # non-ground points this close to the path are dropped, m; range [0, 50]
     min_clearance_m: 2.5
+    # road cross slope from the crown to both sides (0.02 = 2 %); range [0, 0.2]
+    road_camber: 0.02
+    # road crown left of the path, m; range [-50, 50]
+    road_crown_offset_m: 1.5
+    # kerbs left and right of the path, m; range [0.1, 100]
+    kerb_offset_m: 3.8
+    # sidewalk height above the road edge, m (0 = none); range [0, 1]
+    kerb_height_m: 0.13
+    # points per m on each kerb face; range [0, 100]
+    kerb_points_per_m: 0.3
 
   # moving cars
   traffic:

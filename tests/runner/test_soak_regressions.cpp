@@ -11,6 +11,7 @@
 #include "fcvio/config/config.hpp"
 #include "fcvio/runner/methods.hpp"
 #include "fcvio/runner/run.hpp"
+#include "fcvio/sim/legacy_world.hpp"
 
 namespace fcvio::app {
 namespace {
@@ -23,6 +24,10 @@ constexpr std::uint64_t kSoakSeed = 2026;
 template <class Tweak>
 runner::RunMetrics soakRun(int run, Tweak tweak) {
   config::Config config = config::defaultConfig();
+  // The soak these runs were found in ran in the simulator's world before
+  // issue 14; in today's world run 237 no longer loses its stop (1.36 % drift
+  // without the overrule), so they keep that world.
+  config.sim = sim::legacyWorld(config.sim);
   runner::applyMethod(config, "fcvio");
   tweak(config);
   return runSimulatedBenchRun(config, kSoakSeed, run, true);

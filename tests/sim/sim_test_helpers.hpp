@@ -3,9 +3,12 @@
 // datasets, simulated once per test binary (they are immutable).
 
 #include <Eigen/Core>
+#include <cmath>
+#include <utility>
 
 #include "fcvio/core/types.hpp"
 #include "fcvio/geometry/so3.hpp"
+#include "fcvio/sim/legacy_world.hpp"
 #include "fcvio/sim/simulator.hpp"
 
 namespace fcvio::sim::test {
@@ -21,14 +24,38 @@ inline Pose kittiTic() {
   return Pose::fromMatrix(m);
 }
 
-/// A 90 degree left turn at a constant 10 m/s and yaw rate: no ramp, no undulation.
+/// A 90 degree left turn at a constant 10 m/s and yaw rate: no ramp, no undulation, a rigid body.
 inline SimTrajectoryParams quarterTurnAt10mps() {
   SimTrajectoryParams p;
   p.initial_speed_mps = 10.0;
   p.turn_ramp_s = 0.0;
   p.undulation_amplitude_m = 0.0;
+  p.body = rigidBody();
   p.segments = {makeSegment("turn", 0.0, 90.0, 20.0)};
   return p;
+}
+
+/// The world before body motion, camber and kerbs (every new feature at 0).
+inline SimParams legacyWorld(SimParams p) { return sim::legacyWorld(std::move(p)); }
+
+/// A straight drive along world +x from the origin (no undulation): the path is y = 0, z = 0,
+/// so road geometry can be checked against closed forms. Brakes from 10 m/s to 4 m/s on the way.
+inline SimParams straightDrive() {
+  SimParams p = demoSimParams();
+  p.trajectory.initial_speed_mps = 10.0;
+  p.trajectory.undulation_amplitude_m = 0.0;
+  p.trajectory.segments = {makeSegment("straight", 3.0), makeSegment("speed_change", 3.0, 0.0, 25.0, 4.0),
+                           makeSegment("straight", 3.0)};
+  return p;
+}
+
+/// The road profile of SimSceneParams in closed form (sim/road_surface.hpp's file comment).
+inline double expectedProfile(const SimSceneParams& s, double lateral) {
+  auto road = [&](double l) {
+    return s.road_camber * (std::abs(s.road_crown_offset_m) - std::abs(l - s.road_crown_offset_m));
+  };
+  if (std::abs(lateral) < s.kerb_offset_m) return road(lateral);
+  return road(lateral > 0 ? s.kerb_offset_m : -s.kerb_offset_m) + s.kerb_height_m;
 }
 
 inline const SimulatedDataset& demoDataset() {

@@ -13,8 +13,10 @@
 namespace fcvio::sim {
 namespace {
 
+/// No undulation, and the world before camber, kerbs and body motion: the road exactly
+/// ground_below_path_m below the path, flat across (the old ground geometry).
 SimParams flatParams() {
-  SimParams p = demoSimParams();
+  SimParams p = test::legacyWorld(demoSimParams());
   p.trajectory.undulation_amplitude_m = 0.0;
   return p;
 }
@@ -67,6 +69,52 @@ TEST(Scene, FacadesAndObjectsKeepTheirDistances) {
     EXPECT_GT(count[k], 100) << static_cast<int>(k);
 }
 
+TEST(Scene, GroundLiesOnTheCamberedRoadAndRaisedSidewalks) {
+  // A straight drive along +x: lateral = y, the road level under the path is -ground_below_path_m.
+  const SimParams p = test::straightDrive();
+  ASSERT_GT(p.scene.road_camber, 0.0);
+  ASSERT_GT(p.scene.kerb_height_m, 0.0);
+  const SegmentTrajectory traj = makeTrajectory(p);
+  const RoadPath road(traj, p.scene.path_extension_m);
+  const double level = -p.scene.ground_below_path_m;
+  std::map<PointKind, int> count;
+  double max_rise = 0.0;
+  for (const ScenePoint& sp : generateScene(road, p.scene)) {
+    ++count[sp.kind];
+    const double y = sp.p_w.y(), z = sp.p_w.z();
+    switch (sp.kind) {
+      case PointKind::kGround:
+        EXPECT_LT(std::abs(y), p.scene.kerb_offset_m);
+        EXPECT_NEAR(z, level + test::expectedProfile(p.scene, y), 1e-9) << y;
+        max_rise = std::max(max_rise, z - level);
+        break;
+      case PointKind::kSidewalk:
+        EXPECT_GE(std::abs(y), p.scene.kerb_offset_m);
+        EXPECT_NEAR(z, level + test::expectedProfile(p.scene, y), 1e-9) << y;
+        break;
+      case PointKind::kKerb: {
+        EXPECT_NEAR(std::abs(y), p.scene.kerb_offset_m, 1e-9);
+        const double edge = level + test::expectedProfile(p.scene, std::copysign(p.scene.kerb_offset_m - 1e-6, y));
+        EXPECT_GE(z, edge - 1e-6);
+        EXPECT_LE(z, edge + p.scene.kerb_height_m + 1e-9);
+        break;
+      }
+      default: break;
+    }
+  }
+  EXPECT_GT(count[PointKind::kGround], 50);  // 0.04 per m^2 over 7.6 m x 318 m
+  EXPECT_GT(count[PointKind::kSidewalk], 100);
+  EXPECT_GT(count[PointKind::kKerb], 50);
+  // The crown, 1.5 m left, is 3 cm above the road under the path: the camber is there.
+  EXPECT_NEAR(max_rise, p.scene.road_camber * p.scene.road_crown_offset_m, 2e-3);
+  // The surface model gives the same heights and the tilted normal of the right-hand slope.
+  const RoadSurface surface(road, p.scene);
+  EXPECT_NEAR(surface.heightAt(10.0, -2.0), level + test::expectedProfile(p.scene, -2.0), 1e-12);
+  const Eigen::Vector3d n = surface.normalAt(10.0, -2.0);
+  EXPECT_LT((n - Eigen::Vector3d(0.0, -0.02, 1.0).normalized()).norm(), 1e-12);
+  EXPECT_LT((surface.normalAt(10.0, 3.0) - Eigen::Vector3d(0.0, 0.02, 1.0).normalized()).norm(), 1e-12);
+}
+
 TEST(Scene, EveryFrameSeesSeveralHundredPoints) {
   const SimParams p = demoSimParams();
   const SegmentTrajectory traj = makeTrajectory(p);
@@ -113,7 +161,8 @@ TEST(Traffic, CarsMoveRigidlyAheadAndOncoming) {
   const SimParams p = demoSimParams();
   const SegmentTrajectory traj = makeTrajectory(p);
   const RoadPath road(traj, p.scene.path_extension_m);
-  const Traffic traffic(road, p.traffic, traj.durationSeconds(), p.scene.ground_below_path_m);
+  const RoadSurface surface(road, p.scene);
+  const Traffic traffic(surface, p.traffic, traj.durationSeconds());
   const auto n_cars = static_cast<std::size_t>(p.traffic.ahead_count + p.traffic.oncoming_count);
   ASSERT_EQ(traffic.pointCount(), n_cars * static_cast<std::size_t>(p.traffic.points_per_car));
   std::vector<Eigen::Vector3d> x0, x1;
@@ -130,7 +179,7 @@ TEST(Traffic, CarsMoveRigidlyAheadAndOncoming) {
   }
   SimTrafficParams off = p.traffic;
   off.enabled = false;
-  EXPECT_EQ(Traffic(road, off, traj.durationSeconds(), 0.9).pointCount(), 0u);
+  EXPECT_EQ(Traffic(surface, off, traj.durationSeconds()).pointCount(), 0u);
 }
 
 }  // namespace

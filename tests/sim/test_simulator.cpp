@@ -72,7 +72,7 @@ TEST(Simulator, FeaturesAreVisible) {
 }
 
 TEST(Simulator, NoiseFreeFeaturesReprojectExactly) {
-  const SimulatedDataset& d = noiseFreeDataset();
+  const SimulatedDataset& d = test::noiseFreeDataset();
   const geometry::PinholeCamera cam = kittiLikeCamera();
   const Pose T_i_c = kittiTic();
   for (std::size_t k = 0; k < d.imu.size(); ++k) ASSERT_EQ(d.imu[k].accel_i, d.imu_clean[k].accel_i);
@@ -252,6 +252,60 @@ TEST(Simulator, RunsAlongARecordedPoseSequence) {
   for (std::size_t k = 0; k < d.frames.size(); k += 50) {
     EXPECT_GE(d.frames[k].features.size(), 90u);
     EXPECT_LT((d.gt_T_w_i[k].pose.p - poses[k].pose.p).norm(), 1e-9);
+  }
+}
+
+TEST(Simulator, ReportsTheTrueCameraHeightAboveTheRoad) {
+  // Straight drive along +x with the body pitching under braking and heaving: the
+  // camera's height above the cambered road below it, against the closed form.
+  const SimParams p = test::straightDrive();
+  const SimulatedDataset d = simulate(p, kittiLikeCamera(), kittiTic());
+  ASSERT_EQ(d.gt_cam_height_m.size(), d.frames.size());
+  ASSERT_EQ(d.gt_road_normal_c.size(), d.frames.size());
+  double lo = 1e9, hi = -1e9;
+  for (std::size_t k = 0; k < d.frames.size(); ++k) {
+    const Pose T_w_c = d.gt_T_w_i[k].pose * kittiTic();
+    const double road_z = -p.scene.ground_below_path_m + test::expectedProfile(p.scene, T_w_c.p.y());
+    EXPECT_NEAR(d.gt_cam_height_m[k], T_w_c.p.z() - road_z, 1e-9) << k;
+    // The camera is 0.31 m right of the path, on the slope rising to the crown on the left.
+    const Eigen::Vector3d n_w = Eigen::Vector3d(0.0, -p.scene.road_camber, 1.0).normalized();
+    EXPECT_LT((d.gt_road_normal_c[k] - T_w_c.q.conjugate() * n_w).norm(), 1e-9) << k;
+    EXPECT_NEAR(d.gt_cam_plane_distance_m[k], d.gt_cam_height_m[k] * n_w.z(), 1e-12);
+    lo = std::min(lo, d.gt_cam_height_m[k]);
+    hi = std::max(hi, d.gt_cam_height_m[k]);
+  }
+  // About 1.66 m (0.93 + 0.73), moved by heave and by the 1.08 m lever of the pitch.
+  EXPECT_GT(lo, 1.55);
+  EXPECT_LT(hi, 1.75);
+  EXPECT_GT(hi - lo, 0.01);
+  // The old world: rigid body on a flat road, the height is exactly 0.93 m plus the camera's lever.
+  const SimParams flat = test::legacyWorld(p);
+  const SimulatedDataset f = simulate(flat, kittiLikeCamera(), kittiTic());
+  for (std::size_t k = 0; k < f.frames.size(); ++k) {
+    const double lever = (f.gt_T_w_i[k].pose.q * kittiTic().p).z();
+    EXPECT_NEAR(f.gt_cam_height_m[k], flat.scene.ground_below_path_m + lever, 1e-9);
+    EXPECT_LT(
+        (f.gt_road_normal_c[k] - (f.gt_T_w_i[k].pose * kittiTic()).q.conjugate() * Eigen::Vector3d::UnitZ()).norm(),
+        1e-12);
+  }
+}
+
+TEST(Simulator, ReportedCameraHeightFollowsTheRoadInTurns) {
+  // The demo drive (turns, undulation): the point straight below the camera lies on the
+  // surface, and the height stays near the rig's 1.66 m.
+  const SimulatedDataset& d = test::noiseFreeDataset();
+  const SimParams p = test::noiseFreeParams();
+  const SegmentTrajectory traj = makeTrajectory(p);
+  const RoadPath road(traj, p.scene.path_extension_m);
+  const RoadSurface surface(road, p.scene);
+  for (std::size_t k = 0; k < d.frames.size(); k += 7) {
+    const Eigen::Vector3d c = (d.gt_T_w_i[k].pose * kittiTic()).p;
+    const Eigen::Vector3d foot = c - d.gt_cam_height_m[k] * Eigen::Vector3d::UnitZ();
+    const RoadSurface::Below b = surface.below(foot, road.arcLengthAtTime(nsToSeconds(d.frames[k].t_ns)));
+    EXPECT_NEAR(b.height, 0.0, 1e-9) << k;
+    EXPECT_NEAR((surface.pointAt(b.s, b.lateral) - foot).norm(), 0.0, 1e-9) << k;
+    EXPECT_LT(std::abs(b.lateral), 1.5) << k;  // the camera is near the path
+    EXPECT_NEAR(d.gt_cam_height_m[k], 1.66, 0.1) << k;
   }
 }
 

@@ -36,15 +36,120 @@ TEST(SegmentTrajectory, DerivativesMatchFiniteDifferences) {
     expectDerivativesMatch(traj, tau, 1e-6, 2e-4, 1e-6);
 }
 
-TEST(SegmentTrajectory, BodyXIsAlongVelocity) {
+TEST(SegmentTrajectory, ReferenceXIsAlongVelocity) {
+  // The road-following reference drives along its x; the body pitches and rolls on top of it.
   const SegmentTrajectory traj = makeTrajectory(demoSimParams());
   for (double tau = 0.0; tau < 40.0; tau += 1.3) {
-    const TrajectoryState s = traj.evaluateRelative(tau);
+    const TrajectoryState s = traj.referenceRelative(tau);
     const Eigen::Vector3d v_i = s.T_w_i.q.conjugate() * s.v_w;  // car drives along +x_i
     EXPECT_NEAR(v_i.y(), 0.0, 1e-9);
     EXPECT_NEAR(v_i.z(), 0.0, 1e-9);
     EXPECT_GE(v_i.x(), 0.0);
   }
+}
+
+TEST(SegmentTrajectory, RigidBodyOnAFlatRoadIsTheReference) {
+  // Every body feature at 0 gives back the trajectory of earlier versions bit for bit.
+  const SimParams p = test::legacyWorld(demoSimParams());
+  const SegmentTrajectory traj = makeTrajectory(p);
+  for (double tau = -1.0; tau < traj.durationSeconds() + 1.0; tau += 0.37) {
+    const TrajectoryState a = traj.evaluateRelative(tau), b = traj.referenceRelative(tau);
+    EXPECT_EQ(a.T_w_i.p, b.T_w_i.p);
+    EXPECT_EQ(a.T_w_i.q.coeffs(), b.T_w_i.q.coeffs());
+    EXPECT_EQ(a.v_w, b.v_w);
+    EXPECT_EQ(a.a_w, b.a_w);
+    EXPECT_EQ(a.omega_i, b.omega_i);
+  }
+}
+
+/// Body pitch and roll at tau from the full pose: R_ref^T R = Ry(pitch) Rx(roll) when the
+/// reference has no roll (crown on the path: no cross-slope roll).
+Eigen::Vector2d bodyAngles(const SegmentTrajectory& traj, double tau) {
+  const Eigen::Matrix3d R =
+      (traj.referenceRelative(tau).T_w_i.q.conjugate() * traj.evaluateRelative(tau).T_w_i.q).toRotationMatrix();
+  return {std::asin(-R(2, 0)), std::atan2(R(2, 1), R(2, 2))};
+}
+
+SimTrajectoryParams bodyOnly(std::vector<SimSegmentParams> segments, double speed) {
+  SimTrajectoryParams p;
+  p.initial_speed_mps = speed;
+  p.undulation_amplitude_m = 0.0;
+  p.segments = std::move(segments);
+  return p;
+}
+
+TEST(SegmentTrajectory, BodyPitchFollowsTheAccelerationNoseDownWhenBraking) {
+  // A slow brake (40 s) so the 0.3 s lag is negligible at its mid point: pitch = -gain * accel.
+  const SimTrajectoryParams p = bodyOnly(
+      {makeSegment("straight", 2.0), makeSegment("speed_change", 40.0, 0, 25, 0.0), makeSegment("stop", 2.0)}, 20.0);
+  const SegmentTrajectory traj(p, 0);
+  const double gain = p.body.pitch_gain_deg_per_mps2 * kPi / 180.0;
+  const double tau_mid = 22.0;
+  const double accel = traj.planarAt(tau_mid).accel;  // -1.875 * 20 / 40 = -0.9375 m/s^2
+  ASSERT_LT(accel, -0.9);
+  const Eigen::Vector2d angles = bodyAngles(traj, tau_mid);
+  EXPECT_NEAR(angles.x(), -gain * accel, 2e-3 * gain);  // + = nose down (lag error ~ T^2 u'' ~ 1e-3)
+  EXPECT_GT(angles.x(), 0.0);
+  EXPECT_NEAR(angles.y(), 0.0, 1e-12);
+  EXPECT_LT((traj.evaluateRelative(tau_mid).T_w_i.q * Eigen::Vector3d::UnitX()).z(), -0.5 * gain * 0.9);  // nose dips
+  // Before the brake the body is level; when it stops the pitch decays with the time constant.
+  EXPECT_NEAR(bodyAngles(traj, 1.0).x(), 0.0, 1e-12);
+  // Against an independent solution of the lag: RK4 on pitch' = (-k a - pitch) / T at a fine step.
+  double y = 0.0, max_err = 0.0;
+  const double T = p.body.time_constant_s, h = 1e-3;
+  auto f = [&](double t, double yy) { return (-gain * traj.planarAt(t).accel - yy) / T; };
+  for (double t = 0.0; t < 43.0; t += h) {
+    const double k1 = f(t, y), k2 = f(t + h / 2, y + h / 2 * k1), k3 = f(t + h / 2, y + h / 2 * k2),
+                 k4 = f(t + h, y + h * k3);
+    y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    max_err = std::max(max_err, std::abs(y - traj.bodyAttitudeAt(t + h).pitch));
+  }
+  EXPECT_LT(max_err, 1e-9);
+  // A fast brake lags: the peak pitch comes after the peak deceleration and stays below gain * peak.
+  const SegmentTrajectory fast(
+      bodyOnly({makeSegment("speed_change", 1.0, 0, 25, 18.0), makeSegment("straight", 3.0)}, 20.0), 0);
+  const double peak_decel = 1.875 * 2.0 / 1.0;  // at 0.5 s
+  EXPECT_LT(fast.bodyAttitudeAt(0.5).pitch, 0.9 * gain * peak_decel);
+  EXPECT_GT(fast.bodyAttitudeAt(0.7).pitch, fast.bodyAttitudeAt(0.5).pitch);
+}
+
+TEST(SegmentTrajectory, BodyRollsOutwardInATurnAndSquatsWhenAccelerating) {
+  const double gain = SimBodyParams{}.roll_gain_deg_per_mps2 * kPi / 180.0;
+  for (const double angle : {90.0, -90.0}) {
+    const SegmentTrajectory traj(bodyOnly({makeSegment("turn", 0.0, angle, 25.0)}, 10.0), 0);
+    const double tau = 0.5 * traj.durationSeconds();  // on the constant-rate arc, lag settled
+    const double a_lat = 10.0 * 10.0 / 25.0 * (angle > 0 ? 1.0 : -1.0);
+    const Eigen::Vector2d angles = bodyAngles(traj, tau);
+    EXPECT_NEAR(angles.y(), gain * a_lat, 0.02 * gain * 4.0) << angle;
+    // Left turn: the right side goes down, so the body's left axis points up (and the reverse).
+    const double left_up = (traj.evaluateRelative(tau).T_w_i.q * Eigen::Vector3d::UnitY()).z();
+    EXPECT_GT(angle > 0 ? left_up : -left_up, 0.5 * gain * 4.0) << angle;
+  }
+  const SegmentTrajectory go(bodyOnly({makeSegment("speed_change", 30.0, 0, 25, 20.0)}, 0.0), 0);
+  EXPECT_LT(bodyAngles(go, 15.0).x(), 0.0);  // nose up when accelerating
+}
+
+TEST(SegmentTrajectory, HeaveStaysWithinItsBoundAndStandsStillWithTheCar) {
+  const SimParams p = demoSimParams();
+  const SegmentTrajectory traj = makeTrajectory(p);
+  const double bound = p.trajectory.body.heave_amplitude_m;
+  double max_heave = 0.0;
+  for (double tau = 0.0; tau < traj.durationSeconds(); tau += 0.05) {
+    const double heave = traj.evaluateRelative(tau).T_w_i.p.z() - traj.referenceRelative(tau).T_w_i.p.z();
+    EXPECT_LE(std::abs(heave), bound + 1e-12);
+    max_heave = std::max(max_heave, std::abs(heave));
+  }
+  EXPECT_GT(max_heave, 0.4 * bound);  // it moves, by centimetres
+  // During the 5 s stop (33.9..38.9 s) the body does not move (heave is a function of the path).
+  const TrajectoryState a = traj.evaluateRelative(34.5), b = traj.evaluateRelative(38.5);
+  EXPECT_LT((a.T_w_i.p - b.T_w_i.p).norm(), 1e-12);
+  EXPECT_LT(a.v_w.norm() + a.a_w.norm(), 1e-12);
+  // Its own sub-stream: same seed same heave, another seed another.
+  SimParams q = p;
+  q.trajectory.seed = 99;
+  const double h1 = makeTrajectory(p).heaveAt(123.0), h2 = makeTrajectory(p).heaveAt(123.0);
+  EXPECT_EQ(h1, h2);
+  EXPECT_NE(h1, makeTrajectory(q).heaveAt(123.0));
 }
 
 TEST(SegmentTrajectory, ConstantRateTurnIsAQuarterCircle) {

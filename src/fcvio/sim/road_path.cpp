@@ -36,7 +36,7 @@ RoadPath::RoadPath(const Trajectory& trajectory, double extension_m, double samp
   Eigen::Vector3d prev = Eigen::Vector3d::Zero();
   for (int k = 0; k <= n; ++k) {
     const double tau = std::min(duration, k * sample_dt_s);
-    const TrajectoryState st = trajectory.evaluateRelative(tau);
+    const TrajectoryState st = trajectory.referenceRelative(tau);  // the road, not the body on its springs
     double head = headingOf(st.T_w_i.q);
     if (k > 0) {
       s += (st.T_w_i.p - prev).head<2>().norm();
@@ -109,6 +109,18 @@ double RoadPath::headingAt(double s) const {
   const std::size_t i = segmentIndex(s);
   const double t = (s - s_[i]) / (s_[i + 1] - s_[i]);
   return (1.0 - t) * heading_[i] + t * heading_[i + 1];
+}
+
+Eigen::Vector3d RoadPath::pointSlopeAt(double s) const {
+  if (s_.size() < 2 || s < s_.front() || s > s_.back()) return tangentAt(s);
+  const std::size_t i = segmentIndex(s);
+  return (p_[i + 1] - p_[i]) / (s_[i + 1] - s_[i]);
+}
+
+double RoadPath::headingSlopeAt(double s) const {
+  if (s_.size() < 2 || s <= s_.front() || s >= s_.back()) return 0.0;
+  const std::size_t i = segmentIndex(s);
+  return (heading_[i + 1] - heading_[i]) / (s_[i + 1] - s_[i]);
 }
 
 Eigen::Vector3d RoadPath::tangentAt(double s) const {

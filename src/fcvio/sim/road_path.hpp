@@ -1,7 +1,8 @@
 #pragma once
-// The road centre line: the horizontal path of a trajectory, parameterised by
-// arc length, extended straight beyond both ends. The scene and the moving cars
-// are laid out along it.
+// The road centre line: the horizontal path of a trajectory (its
+// referenceRelative: the road, without the body's motion on its suspension),
+// parameterised by arc length, extended straight beyond both ends. The scene
+// and the moving cars are laid out along it (on its RoadSurface).
 
 #include <Eigen/Core>
 #include <vector>
@@ -30,6 +31,10 @@ class RoadPath {
   /// Unit horizontal tangent and left normal at s.
   Eigen::Vector3d tangentAt(double s) const;
   Eigen::Vector3d leftNormalAt(double s) const;
+  /// d pointAt / ds (3D, so its z is the road's slope along the path) and
+  /// d headingAt / ds (rad/m), of the polyline at s.
+  Eigen::Vector3d pointSlopeAt(double s) const;
+  double headingSlopeAt(double s) const;
 
   /// Arc length reached by the trajectory at `tau_s` seconds after its start (clamped).
   double arcLengthAtTime(double tau_s) const;

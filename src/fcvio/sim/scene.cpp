@@ -18,14 +18,11 @@ struct Builder {
   const SimSceneParams& p;
   Rng rng;
   std::vector<ScenePoint> out;
+  RoadSurface surface{path, p};
 
   double groundZ(double s) const { return path.pointAt(s).z() - p.ground_below_path_m; }
-  /// Road point at arc length s, `lateral` to the left, `height` above the road.
-  Eigen::Vector3d at(double s, double lateral, double height) const {
-    Eigen::Vector3d x = path.pointAt(s) + lateral * path.leftNormalAt(s);
-    x.z() = groundZ(s) + height;
-    return x;
-  }
+  /// Point at arc length s, `lateral` to the left, `height` above the road or sidewalk surface there.
+  Eigen::Vector3d at(double s, double lateral, double height) const { return surface.pointAt(s, lateral, height); }
   bool clear(const Eigen::Vector3d& x, double clearance) const {
     return path.distanceToPath(x.head<2>(), clearance) >= clearance;
   }
@@ -115,7 +112,26 @@ void ground(Builder& b) {
   const int n = countFor(p.ground_density_per_m2, len * 2.0 * p.ground_half_width_m);
   for (int i = 0; i < n; ++i) {
     const double s = uniform(b.rng, b.path.sMin(), b.path.sMax());
-    b.add(b.at(s, uniform(b.rng, -p.ground_half_width_m, p.ground_half_width_m), 0.0), PointKind::kGround);
+    const double lateral = uniform(b.rng, -p.ground_half_width_m, p.ground_half_width_m);
+    b.add(b.at(s, lateral, 0.0), b.surface.onSidewalk(lateral) ? PointKind::kSidewalk : PointKind::kGround);
+  }
+}
+
+// 7. Kerb faces: points on the vertical step between the roadway edge and the sidewalk.
+void kerbs(Builder& b) {
+  const SimSceneParams& p = b.p;
+  if (!(p.kerb_height_m > 0.0) || p.kerb_offset_m > p.ground_half_width_m) return;
+  const double len = b.path.sMax() - b.path.sMin();
+  for (const double side : {1.0, -1.0}) {
+    const int n = countFor(p.kerb_points_per_m, len);
+    const double lateral = side * p.kerb_offset_m;
+    for (int i = 0; i < n; ++i) {
+      const double s = uniform(b.rng, b.path.sMin(), b.path.sMax());
+      const double up = uniform(b.rng, 0.0, p.kerb_height_m);  // above the roadway edge
+      Eigen::Vector3d x = b.at(s, lateral, 0.0);
+      x.z() = b.surface.heightAt(s, lateral) - p.kerb_height_m + up;
+      b.add(x, PointKind::kKerb);
+    }
   }
 }
 
@@ -181,6 +197,8 @@ std::vector<ScenePoint> generateScene(const RoadPath& path, const SimSceneParams
   if (params.ground) ground(b);
   b.rng.seed(subSeed(params.seed, 5));
   if (params.far_structures) farStructures(b);
+  b.rng.seed(subSeed(params.seed, 6));
+  if (params.ground) kerbs(b);
   return b.out;
 }
 

@@ -8,6 +8,7 @@
 
 #include "fcvio/sim/random.hpp"
 #include "fcvio/sim/road_path.hpp"
+#include "fcvio/sim/road_surface.hpp"
 #include "fcvio/sim/sim_params.hpp"
 
 namespace fcvio::sim {
@@ -21,6 +22,8 @@ enum class PointKind : int {
   kGround = 4,
   kFarStructure = 5,
   kMovingCar = 6,
+  kSidewalk = 7,  ///< ground texture on a raised sidewalk (beyond a kerb)
+  kKerb = 8,      ///< on the vertical face of a kerb
 };
 
 struct ScenePoint {
@@ -30,8 +33,11 @@ struct ScenePoint {
 
 /// Generates the static scene from the scene stream (params.seed) only, so it
 /// does not depend on the camera, the noise or the traffic.
+/// Every object stands on the RoadSurface at its lateral offset (the cambered
+/// road or a raised sidewalk); ground points lie on it (kGround on the roadway,
+/// kSidewalk beyond a kerb) and kKerb points on the kerb faces.
 /// Facades lie facade_offset_min..max from the centre line and span 0..height
-/// above the road; far structures stand far_distance_min..max ahead of anchors
+/// above the surface; far structures stand far_distance_min..max ahead of anchors
 /// every far_spacing_m along the path, facing it. Objects that another part of
 /// the path passes too close to (a facade inside a turn) are dropped.
 std::vector<ScenePoint> generateScene(const RoadPath& path, const SimSceneParams& params);

@@ -61,6 +61,49 @@ inline std::vector<SimSegmentParams> demoSegments() {
           makeSegment("straight", 12.0)};
 }
 
+/// The car body on its suspension, relative to the road-following reference
+/// pose (which drives the path, pitched with the road's slope and rolled with
+/// its cross slope under the path). Rotations are about the IMU origin, heave
+/// along world z; the IMU and camera ride on the body, the road does not move.
+/// Pitch and roll follow the acceleration through a first-order lag:
+///   pitch' = (-k_p a_long - pitch) / tau,  roll' = (k_r a_lat - roll) / tau,
+/// a_long = d(speed)/dt, a_lat = speed * yaw rate (+ = left), so the nose dips
+/// under braking (+ pitch about y) and the body rolls outward in a turn (left
+/// turn: right side down, + roll about x). Heave is a sum of three sines along
+/// the path (it stands still when the car does), amplitudes 0.5, 0.3, 0.2 of
+/// the bound, wavelengths and phases from a sub-stream of the trajectory seed.
+/// Defaults: a passenger car (pitch about 0.5 deg and roll 0.3-0.6 deg per
+/// m/s^2, suspension lag 0.2-0.5 s, heave of a few cm). All gains 0 = a rigid body.
+struct SimBodyParams {
+  double pitch_gain_deg_per_mps2 = 0.5;  ///< body pitch per m/s^2 of longitudinal deceleration, deg (nose down braking)
+  double roll_gain_deg_per_mps2 = 0.45;  ///< body roll per m/s^2 of lateral acceleration, deg (outward in a turn)
+  double time_constant_s = 0.3;          ///< first-order lag of pitch and roll behind the acceleration, s
+  double heave_amplitude_m = 0.025;      ///< suspension heave bound: |heave| <= this, m (0 = none)
+  double heave_wavelength_min_m = 10.0;  ///< shortest heave wavelength along the path, m
+  double heave_wavelength_max_m = 40.0;  ///< longest heave wavelength along the path, m
+};
+
+template <class V>
+void describe(V& v, SimBodyParams& p) {
+  v.field("pitch_gain_deg_per_mps2", p.pitch_gain_deg_per_mps2, 0.0, 10.0,
+          "body pitch per m/s^2 of deceleration, deg (nose down when braking)");
+  v.field("roll_gain_deg_per_mps2", p.roll_gain_deg_per_mps2, 0.0, 10.0,
+          "body roll per m/s^2 of lateral acceleration, deg (outward in a turn)");
+  v.field("time_constant_s", p.time_constant_s, 0.01, 10.0, "first-order lag of body pitch and roll, s");
+  v.field("heave_amplitude_m", p.heave_amplitude_m, 0.0, 1.0, "suspension heave bound, m (0 = none)");
+  v.field("heave_wavelength_min_m", p.heave_wavelength_min_m, 0.5, 1000.0, "shortest heave wavelength, m");
+  v.field("heave_wavelength_max_m", p.heave_wavelength_max_m, 0.5, 1000.0, "longest heave wavelength, m");
+}
+
+/// A rigid body: no pitch, roll or heave relative to the road (the world before body motion existed).
+inline SimBodyParams rigidBody() {
+  SimBodyParams b;
+  b.pitch_gain_deg_per_mps2 = 0.0;
+  b.roll_gain_deg_per_mps2 = 0.0;
+  b.heave_amplitude_m = 0.0;
+  return b;
+}
+
 struct SimTrajectoryParams {
   double initial_speed_mps = 8.0;                                ///< speed at t0, m/s (0 = start at rest)
   double initial_yaw_deg = 0.0;                                  ///< heading at t0, deg from world +x toward +y
@@ -68,8 +111,9 @@ struct SimTrajectoryParams {
   double turn_ramp_s = 1.0;                ///< cosine ramp of the yaw rate at each end of a turn, s (0 = rate steps)
   double undulation_amplitude_m = 0.4;     ///< road height undulation amplitude, m (0 = flat); pitch follows the slope
   double undulation_wavelength_m = 120.0;  ///< undulation wavelength along the path, m
-  std::uint64_t seed = 1;                  ///< trajectory stream (undulation phase)
+  std::uint64_t seed = 1;                  ///< trajectory stream (undulation phase; heave from a sub-stream)
   std::vector<SimSegmentParams> segments = demoSegments();  ///< the drive, in order
+  SimBodyParams body;                                       ///< the body on its suspension
 };
 
 template <class V>
@@ -83,6 +127,7 @@ void describe(V& v, SimTrajectoryParams& p) {
           "undulation wavelength along the path, m");
   v.field("seed", p.seed, "seed of the trajectory stream (undulation phase)");
   v.list("segments", p.segments, "trajectory segments, in order");
+  v.section("body", p.body, "body pitch, roll and heave on the suspension");
 }
 
 // ---- IMU -----------------------------------------------------------------------
@@ -147,17 +192,25 @@ struct SimSceneParams {
   int points_per_parked_car = 30;        ///< points on each parked car's box
   bool ground = true;                    ///< ground points (road texture, markings)
   double ground_half_width_m = 12.0;     ///< ground points within this distance of the centre line, m
-  double ground_density_per_m2 = 0.15;   ///< ground points per m^2
-  bool far_structures = true;            ///< large structures ahead of the path
-  double far_spacing_m = 20.0;           ///< one far structure per this much path, m
-  double far_distance_min_m = 40.0;      ///< nearest far structure ahead of its anchor, m
-  double far_distance_max_m = 200.0;     ///< farthest far structure ahead of its anchor, m
-  double far_lateral_max_m = 60.0;       ///< lateral offset of far structures, uniform in [-max, max], m
-  double far_size_min_m = 10.0;          ///< smallest far structure width / height, m
-  double far_size_max_m = 40.0;          ///< largest far structure width / height, m
-  double far_density_per_m2 = 0.08;      ///< far structure points per m^2
-  double far_min_clearance_m = 20.0;     ///< far points closer than this to the path are dropped, m
-  double min_clearance_m = 2.5;          ///< non-ground points closer than this to the path are dropped, m
+  double ground_density_per_m2 =
+      0.04;  ///< ground points per m^2 (0.04: as many road tracks as KITTI, docs/results/road-features.md)
+  bool far_structures = true;         ///< large structures ahead of the path
+  double far_spacing_m = 20.0;        ///< one far structure per this much path, m
+  double far_distance_min_m = 40.0;   ///< nearest far structure ahead of its anchor, m
+  double far_distance_max_m = 200.0;  ///< farthest far structure ahead of its anchor, m
+  double far_lateral_max_m = 60.0;    ///< lateral offset of far structures, uniform in [-max, max], m
+  double far_size_min_m = 10.0;       ///< smallest far structure width / height, m
+  double far_size_max_m = 40.0;       ///< largest far structure width / height, m
+  double far_density_per_m2 = 0.08;   ///< far structure points per m^2
+  double far_min_clearance_m = 20.0;  ///< far points closer than this to the path are dropped, m
+  double min_clearance_m = 2.5;       ///< non-ground points closer than this to the path are dropped, m
+  // Road cross-section (fcvio::sim::RoadSurface). Lateral = left of the path.
+  double road_camber = 0.02;  ///< cross slope: the road falls this much per m from its crown to both sides
+  double road_crown_offset_m =
+      1.5;                      ///< the crown (road centre line) this far left of the path, m (the ego lane is right)
+  double kerb_offset_m = 3.8;   ///< kerbs this far left and right of the path, m
+  double kerb_height_m = 0.13;  ///< sidewalk above the road edge, m (0 = no kerb: flat beyond it)
+  double kerb_points_per_m = 0.3;  ///< points on each kerb face per m of kerb
 };
 
 template <class V>
@@ -196,6 +249,20 @@ void describe(V& v, SimSceneParams& p) {
   v.field("far_density_per_m2", p.far_density_per_m2, 0.0, 20.0, "far structure points per m^2");
   v.field("far_min_clearance_m", p.far_min_clearance_m, 0.0, 500.0, "far points this close to the path are dropped, m");
   v.field("min_clearance_m", p.min_clearance_m, 0.0, 50.0, "non-ground points this close to the path are dropped, m");
+  v.field("road_camber", p.road_camber, 0.0, 0.2, "road cross slope from the crown to both sides (0.02 = 2 %)");
+  v.field("road_crown_offset_m", p.road_crown_offset_m, -50.0, 50.0, "road crown left of the path, m");
+  v.field("kerb_offset_m", p.kerb_offset_m, 0.1, 100.0, "kerbs left and right of the path, m");
+  v.field("kerb_height_m", p.kerb_height_m, 0.0, 1.0, "sidewalk height above the road edge, m (0 = none)");
+  v.field("kerb_points_per_m", p.kerb_points_per_m, 0.0, 100.0, "points per m on each kerb face");
+}
+
+/// The road's rise per m to the LEFT directly under the path: +camber when
+/// the crown is left of the path (the ego lane falls to the right), -camber
+/// when it is right, 0 on the crown. The body sits rolled on it.
+inline double roadCrossSlopeAtPath(const SimSceneParams& s) {
+  if (s.road_crown_offset_m > 0.0) return s.road_camber;
+  if (s.road_crown_offset_m < 0.0) return -s.road_camber;
+  return 0.0;
 }
 
 // ---- Moving cars ---------------------------------------------------------------

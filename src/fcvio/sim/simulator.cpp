@@ -36,7 +36,9 @@ Eigen::Vector3d atTime(const std::vector<Eigen::Vector3d>& values, TimestampNs t
 
 }  // namespace
 
-SegmentTrajectory makeTrajectory(const SimParams& params) { return SegmentTrajectory(params.trajectory, params.t0_ns); }
+SegmentTrajectory makeTrajectory(const SimParams& params) {
+  return SegmentTrajectory(params.trajectory, params.t0_ns, roadCrossSlopeAtPath(params.scene));
+}
 
 SimulatedDataset simulate(const SimParams& params, const geometry::PinholeCamera& camera, const Pose& T_i_c) {
   const SegmentTrajectory trajectory = makeTrajectory(params);
@@ -65,7 +67,8 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
     static_w.push_back(sp.p_w);
     static_kind.push_back(sp.kind);
   }
-  const Traffic traffic(road, p.traffic, duration, p.scene.ground_below_path_m);
+  const RoadSurface surface(road, p.scene);
+  const Traffic traffic(surface, p.traffic, duration);
   const std::size_t n_static = static_w.size();
   TrackBook tracks(n_static + traffic.pointCount());
 
@@ -147,6 +150,14 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
     out.gt_v_w.push_back(st.v_w);
     out.gt_accel_bias.push_back(atTime(imu.accel_bias, t0, imu_dt, t));
     out.gt_gyro_bias.push_back(atTime(imu.gyro_bias, t0, imu_dt, t));
+    // The road under the camera (searched from the ego's arc length plus the camera's lead).
+    const Pose T_w_c = st.T_w_i * T_i_c;
+    const double s_ego = road.arcLengthAtTime(nsToSeconds(t - t0));
+    const double s_guess = s_ego + (T_w_c.p - st.T_w_i.p).head<2>().dot(road.tangentAt(s_ego).head<2>());
+    const RoadSurface::Below under = surface.below(T_w_c.p, s_guess);
+    out.gt_cam_height_m.push_back(under.height);
+    out.gt_road_normal_c.push_back(T_w_c.q.conjugate() * under.normal_w);
+    out.gt_cam_plane_distance_m.push_back(under.height * under.normal_w.z());
   }
   return out;
 }

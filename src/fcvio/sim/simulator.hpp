@@ -38,6 +38,14 @@ struct SimulatedDataset {
   std::vector<StampedPose> gt_T_w_i;                         ///< IMU pose at each frame time
   std::vector<Eigen::Vector3d> gt_v_w;                       ///< IMU velocity in world at each frame time
   std::vector<Eigen::Vector3d> gt_accel_bias, gt_gyro_bias;  ///< per frame
+  /// Road under the camera, per frame: the camera centre's height above the
+  /// road surface vertically below it (world z), m; the road's unit normal
+  /// there in the camera frame; and the camera's distance to the road's tangent
+  /// plane there (height times the normal's world z), m. Sidewalk height counts
+  /// where the camera is above a sidewalk.
+  std::vector<double> gt_cam_height_m;
+  std::vector<Eigen::Vector3d> gt_road_normal_c;
+  std::vector<double> gt_cam_plane_distance_m;
 };
 
 /// The drive of params.trajectory starting at params.t0_ns.

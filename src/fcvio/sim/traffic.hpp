@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fcvio/sim/road_path.hpp"
+#include "fcvio/sim/road_surface.hpp"
 #include "fcvio/sim/sim_params.hpp"
 
 namespace fcvio::sim {
@@ -16,9 +17,9 @@ class Traffic {
  public:
   /// Draws the cars from the traffic stream (params.seed). `duration_s` is the
   /// length of the drive (oncoming cars meet the ego at uniform times in it);
-  /// `ground_below_path_m` puts the cars on the road surface. Keeps a reference
-  /// to `path`, which must outlive this object.
-  Traffic(const RoadPath& path, const SimTrafficParams& params, double duration_s, double ground_below_path_m);
+  /// each car stands on `surface` at its lane's offset. Keeps a reference to
+  /// `surface` and its path, which must outlive this object.
+  Traffic(const RoadSurface& surface, const SimTrafficParams& params, double duration_s);
 
   /// Number of points over all cars (constant over time).
   std::size_t pointCount() const { return point_count_; }
@@ -37,8 +38,8 @@ class Traffic {
   };
 
   const RoadPath& path_;
+  const RoadSurface& surface_;
   double min_gap_m_;
-  double ground_below_m_;
   std::vector<Car> cars_;
   std::size_t point_count_ = 0;
 };

@@ -24,9 +24,11 @@ std::string segmentKey(std::size_t k) { return "sim.trajectory.segments[" + std:
 
 }  // namespace
 
-SegmentTrajectory::SegmentTrajectory(const SimTrajectoryParams& params, TimestampNs t0_ns)
+SegmentTrajectory::SegmentTrajectory(const SimTrajectoryParams& params, TimestampNs t0_ns, double road_cross_slope)
     : t0_ns_(t0_ns),
       z0_(params.initial_position_w.z()),
+      body_(params.body),
+      cross_roll_(std::atan(road_cross_slope)),
       amplitude_(params.undulation_amplitude_m),
       wavenumber_(2.0 * kPi / std::max(params.undulation_wavelength_m, 1e-9)),
       phase_(0.0) {
@@ -100,6 +102,73 @@ SegmentTrajectory::SegmentTrajectory(const SimTrajectoryParams& params, Timestam
     t += seg.duration;
   }
   total_duration_s_ = t;
+
+  // Body: heave components (own sub-stream of the trajectory seed) and the pitch / roll lag grid.
+  if (!(body_.time_constant_s > 0.0)) throw Error("sim.trajectory.body.time_constant_s: must be > 0");
+  Rng heave_rng(subSeed(params.seed, 1));
+  constexpr double kHeaveShare[3] = {0.5, 0.3, 0.2};
+  const double lambda_lo = std::min(body_.heave_wavelength_min_m, body_.heave_wavelength_max_m);
+  const double lambda_hi = std::max(body_.heave_wavelength_min_m, body_.heave_wavelength_max_m);
+  for (int j = 0; j < 3; ++j) {
+    heave_amp_[j] = kHeaveShare[j] * body_.heave_amplitude_m;
+    heave_k_[j] = 2.0 * kPi / std::max(1e-9, uniform(heave_rng, lambda_lo, lambda_hi));
+    heave_phase_[j] = uniform(heave_rng, 0.0, 2.0 * kPi);
+  }
+  if (body_.pitch_gain_deg_per_mps2 != 0.0 || body_.roll_gain_deg_per_mps2 != 0.0) {
+    const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(total_duration_s_ / lag_step_)));
+    lag_.reserve(n + 1);
+    lag_.push_back(lagInput(0.0));  // at rest on its springs at the start
+    for (std::size_t j = 0; j < n; ++j) lag_.push_back(lagFrom(j, static_cast<double>(j + 1) * lag_step_));
+    const auto j_end = std::min(n - 1, static_cast<std::size_t>(std::floor(total_duration_s_ / lag_step_)));
+    lag_end_ = lagFrom(j_end, total_duration_s_);
+  }
+}
+
+Eigen::Vector2d SegmentTrajectory::lagInput(double tau_s) const {
+  const Planar p = planarAt(tau_s);
+  const double kp = body_.pitch_gain_deg_per_mps2 * kDegToRad, kr = body_.roll_gain_deg_per_mps2 * kDegToRad;
+  return {-kp * p.accel, kr * p.speed * p.yaw_rate};
+}
+
+Eigen::Vector2d SegmentTrajectory::lagFrom(std::size_t node, double tau_s) const {
+  // y(tau) = e^{-d/T} y_j + integral_{t_j}^{tau} e^{-(tau - t)/T} u(t) / T dt, d = tau - t_j.
+  const double T = body_.time_constant_s, tj = static_cast<double>(node) * lag_step_, d = tau_s - tj;
+  Eigen::Vector2d y = std::exp(-d / T) * lag_[node];
+  const double half = 0.5 * d;
+  for (int i = 0; i < 5; ++i) {
+    const double t = tj + half * (1.0 + kGlX[i]);
+    y += half * kGlW[i] * std::exp(-(tau_s - t) / T) / T * lagInput(t);
+  }
+  return y;
+}
+
+SegmentTrajectory::BodyAttitude SegmentTrajectory::bodyAttitudeAt(double tau_s) const {
+  BodyAttitude b;
+  if (lag_.empty()) return b;
+  const double T = body_.time_constant_s;
+  Eigen::Vector2d y, rate;
+  if (tau_s < 0.0) {
+    y = lag_.front();
+    rate.setZero();
+  } else if (tau_s >= total_duration_s_) {
+    y = std::exp(-(tau_s - total_duration_s_) / T) * lag_end_;  // the input is 0 after the end
+    rate = -y / T;
+  } else {
+    const auto j = std::min(lag_.size() - 2, static_cast<std::size_t>(std::floor(tau_s / lag_step_)));
+    y = lagFrom(j, tau_s);
+    rate = (lagInput(tau_s) - y) / T;
+  }
+  b.pitch = y.x();
+  b.roll = y.y();
+  b.pitch_rate = rate.x();
+  b.roll_rate = rate.y();
+  return b;
+}
+
+double SegmentTrajectory::heaveAt(double s) const {
+  double h = 0.0;
+  for (int j = 0; j < 3; ++j) h += heave_amp_[j] * std::sin(heave_k_[j] * s + heave_phase_[j]);
+  return h;
 }
 
 double SegmentTrajectory::turnYaw(const Segment& seg, double tau) const {
@@ -193,7 +262,11 @@ SegmentTrajectory::Planar SegmentTrajectory::planarAt(double tau_s) const {
 
 double SegmentTrajectory::pathLength() const { return planarAt(total_duration_s_).s; }
 
-TrajectoryState SegmentTrajectory::evaluateRelative(double tau_s) const {
+TrajectoryState SegmentTrajectory::evaluateRelative(double tau_s) const { return evaluateImpl(tau_s, true); }
+
+TrajectoryState SegmentTrajectory::referenceRelative(double tau_s) const { return evaluateImpl(tau_s, false); }
+
+TrajectoryState SegmentTrajectory::evaluateImpl(double tau_s, bool body) const {
   const Planar p = planarAt(tau_s);
   // Height h(s) = A (sin(k s + phi) - sin(phi)) and its derivatives along s.
   const double arg = wavenumber_ * p.s + phase_;
@@ -209,12 +282,33 @@ TrajectoryState SegmentTrajectory::evaluateRelative(double tau_s) const {
                            h2 * p.speed * p.speed + h1 * p.accel);
 
   // Pitch follows the slope (nose up when climbing: negative rotation about y).
-  const double pitch = -std::atan(h1);
-  const double pitch_rate = -h2 * p.speed / (1.0 + h1 * h1);
-  st.T_w_i.q = (Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
+  double pitch = -std::atan(h1);
+  double pitch_rate = -h2 * p.speed / (1.0 + h1 * h1);
+  double roll = 0.0, roll_rate = 0.0;
+  if (body) {
+    // The body on its suspension: pitch and roll lags, the cross-slope roll, heave along world z.
+    const BodyAttitude b = bodyAttitudeAt(tau_s);
+    pitch += b.pitch;
+    pitch_rate += b.pitch_rate;
+    roll = cross_roll_ + b.roll;
+    roll_rate = b.roll_rate;
+    double hv1 = 0.0, hv2 = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      const double arg_j = heave_k_[j] * p.s + heave_phase_[j];
+      hv1 += heave_amp_[j] * heave_k_[j] * std::cos(arg_j);
+      hv2 -= heave_amp_[j] * heave_k_[j] * heave_k_[j] * std::sin(arg_j);
+    }
+    st.T_w_i.p.z() += heaveAt(p.s);
+    st.v_w.z() += hv1 * p.speed;
+    st.a_w.z() += hv2 * p.speed * p.speed + hv1 * p.accel;
+  }
+  st.T_w_i.q = (Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
                    .normalized();
-  // omega_w = yaw_rate e_z + pitch_rate Rz e_y, so omega_i = Ry^T (yaw_rate e_z) + pitch_rate e_y.
-  st.omega_i = Eigen::Vector3d(-p.yaw_rate * std::sin(pitch), pitch_rate, p.yaw_rate * std::cos(pitch));
+  // R = Rz(yaw) Ry(pitch) Rx(roll): omega_i = Rx^T Ry^T (yaw_rate e_z) + Rx^T (pitch_rate e_y) + roll_rate e_x.
+  const double sp = std::sin(pitch), cp = std::cos(pitch), sr = std::sin(roll), cr = std::cos(roll);
+  st.omega_i = Eigen::Vector3d(roll_rate - p.yaw_rate * sp, pitch_rate * cr + p.yaw_rate * cp * sr,
+                               -pitch_rate * sr + p.yaw_rate * cp * cr);
   return st;
 }
 
