@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_sim.hpp"
+#include "run_dataset.hpp"
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
 #include "fcvio/io/format.hpp"
@@ -150,8 +151,16 @@ std::string benchCsv(const std::vector<BenchRow>& rows, bool with_seconds) {
   return out;
 }
 
+std::string benchInitialization(const BenchArgs& args) {
+  config::Config c = loadRecordingConfig(args.config_path).config;
+  applyInitOption(c, args.init);
+  return c.filter.init.mode == "self" ? "self-initialised (filter.init, no ground truth in the filter; errors after "
+                                        "first-pose alignment)"
+                                      : "initialised from the ground truth pose and velocity at the first frame";
+}
+
 std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std::string>& drives,
-                       const std::vector<std::string>& methods) {
+                       const std::vector<std::string>& methods, const std::string& initialization) {
   std::map<std::pair<std::string, std::string>, Cell> cells;
   std::map<std::string, Cell> all;
   std::map<std::string, int> drive_frames;
@@ -227,8 +236,8 @@ std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std:
       "Rotation in 1e-2 deg/m, translation in %, averaged over the runs of each drive "
       "(every segment pair weighted equally); \"All\" pools every pair of every drive, "
       "\"Mean of drives\" is the plain mean of the drive rows. "
-      "Whole drives, ground truth from OXTS, initialised from the ground truth pose and "
-      "velocity at the first frame.\n\n";
+      "Whole drives, ground truth from OXTS, " +
+      initialization + ".\n\n";
   table("Paper protocol: 100 m from every frame", false);
   table("KITTI devkit protocol: 100..800 m, every 10th frame", true);
   out +=
@@ -254,7 +263,8 @@ int benchCommand(const BenchArgs& args) {
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   const std::filesystem::path dir(args.out_dir);
   io::writeTextAtomic((dir / "results.csv").string(), benchCsv(rows));
-  const std::string table = benchTable(rows, drives, methods);
+  const std::string initialization = benchInitialization(args);
+  const std::string table = benchTable(rows, drives, methods, initialization);
   io::writeTextAtomic((dir / "table.md").string(), table);
 
   nlohmann::json s;
@@ -264,7 +274,7 @@ int benchCommand(const BenchArgs& args) {
   s["features"] = args.features;
   s["jobs"] = args.jobs;
   s["wall_time_s"] = wall;
-  s["initialization"] = "ground truth pose and velocity at the first frame";
+  s["initialization"] = initialization;
   nlohmann::json failed = nlohmann::json::array();
   std::map<std::string, Cell> pooled;
   for (const BenchRow& r : rows) {
@@ -345,6 +355,7 @@ CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
   b->add_flag("--quiet,-q", a.quiet, "No progress display and no table on stdout");
   b->add_option("--seed", a.seed, "sim: seed of the runs (run r uses a seed derived from it and r)")
       ->capture_default_str();
+  addInitOption(b, a.init);
   b->add_flag("--hard-conditions", a.hard_conditions,
               "sim: draw per run (from the seed) outliers up to 30 %, moving cars, a standstill, a "
               "feature dropout and an IMU noise scale; writes conditions.csv");

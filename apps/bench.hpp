@@ -37,6 +37,7 @@ struct BenchArgs {
   std::uint64_t seed = 1;         ///< sim: seed of every run (simRunSeed)
   bool hard_conditions = false;   ///< sim: randomised hard conditions per run
   bool resume = false;            ///< load the persisted tasks of an interrupted bench
+  std::string init;               ///< --init self | groundtruth ("" = the config's filter.init.mode)
 };
 
 /// The paper's 16 residential drives (Table I), without the _sync suffix.
@@ -63,8 +64,13 @@ std::string benchCsv(const std::vector<BenchRow>& rows, bool with_seconds = true
 /// table.md: per drive frames, rotation (1e-2 deg/m) and translation (%) per
 /// method averaged over runs, an "All" row pooled over every segment pair;
 /// the paper's 100 m protocol, then the KITTI devkit protocol, then the paper's numbers.
+/// `initialization` says in words how the filter started (benchInitialization).
 std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std::string>& drives,
-                       const std::vector<std::string>& methods);
+                       const std::vector<std::string>& methods,
+                       const std::string& initialization = "initialised from the ground truth pose and velocity at "
+                                                           "the first frame");
+/// How the bench's runs start, in words, from --init and the --config file.
+std::string benchInitialization(const BenchArgs& args);
 
 /// Runs every task; returns the rows in (drive, method, run) order. With
 /// args.out_dir set, each finished task is persisted in OUT/runs/ and, with

@@ -81,6 +81,7 @@ std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::str
   for (const std::string& m : methods) {
     configs.push_back(base);
     runner::applyMethod(configs.back(), m);  // unknown names fail before any work
+    applyInitOption(configs.back(), args.init);
     // An effective config runs without the recording adjustments: another result.
     config_hashes.push_back(fnv1aHex(config::dumpConfig(configs.back())) + (given.is_effective ? "+effective" : ""));
   }

@@ -43,6 +43,7 @@ struct RunArgs {
   std::string dataset;
   std::string config_path;
   bool no_report = false;
+  std::string init;  ///< --init ("" = the config's filter.init.mode)
 };
 
 void addCommonOptions(CLI::App* cmd, RunArgs& args) {
@@ -53,6 +54,7 @@ void addCommonOptions(CLI::App* cmd, RunArgs& args) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet,-q", args.quiet, "No progress display (the summary is still printed)");
   fcvio::app::addNoReportFlag(cmd, args.no_report);
+  fcvio::app::addInitOption(cmd, args.init);
 }
 
 /// The report at the end of demo / run / bench, unless --no-report.
@@ -79,7 +81,14 @@ void printSummary(const std::string& title, const fcvio::runner::RunResult& r, c
   std::printf("  final drift         %.2f %% (end error %.2f m, rotation %.2f deg)\n", m.final_drift_pct, m.end_error_m,
               m.rotation_error_end_deg);
   std::printf("  IMU-only drift      %.2f %% (end error %.2f m)\n", m.imu_only_final_drift_pct, m.imu_only_end_error_m);
-  std::printf("  speed error RMS     %.3f m/s\n", m.speed_err_rms_mps);
+  std::printf("  speed error RMS     %.3f m/s (below 0.3 m/s from %.2f s on)\n", m.speed_err_rms_mps,
+              m.time_to_speed_err_0p3_s);
+  std::printf("  init                %s%s%s\n", r.config.filter.init.mode.c_str(), r.self_init ? ": " : "",
+              r.self_init ? r.self_init->summary.c_str() : "");
+  if (r.self_init) {
+    std::printf("  first-pose aligned  end error %.2f m (%.2f %%), ATE %.3f m\n", m.first_pose_end_error_m,
+                m.first_pose_final_drift_pct, m.first_pose_ate_rmse_m);
+  }
   std::printf("  frames              %d vision, %d standstill, %d coasted, %d rejected\n", m.frames_vision,
               m.frames_standstill, m.frames_coasted, m.frames_rejected);
   std::printf("  timing              %.2f ms/frame, %.1fx real time\n", r.ms_per_frame, r.realtime_factor);
@@ -88,8 +97,9 @@ void printSummary(const std::string& title, const fcvio::runner::RunResult& r, c
   std::fflush(stdout);
 }
 
-int runPipeline(const std::string& title, const fcvio::config::Config& config, const RunArgs& args,
+int runPipeline(const std::string& title, fcvio::config::Config config, const RunArgs& args,
                 fcvio::app::ProgressPrinter& progress) {
+  fcvio::app::applyInitOption(config, args.init);
   fcvio::runner::prepareOutputDirectory(args.out_dir);  // fail before a long run
   fcvio::runner::RunOptions options;
   options.seed = args.seed;
@@ -234,6 +244,7 @@ int main(int argc, char** argv) {
       rec_args.out_dir = run_args.out_dir;
       rec_args.config_path = run_args.config_path;
       rec_args.quiet = run_args.quiet;
+      rec_args.init = run_args.init;
       const int status = fcvio::app::runRecordingCommand(rec_args);
       autoReport(rec_args.out_dir, run_args.no_report);
       return status;

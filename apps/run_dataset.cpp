@@ -25,6 +25,19 @@ RecordingConfig loadRecordingConfig(const std::string& path) {
   return {config::parseConfig(text, path), runner::isEffectiveRecordingConfig(text)};
 }
 
+void addInitOption(CLI::App* cmd, std::string& init) {
+  cmd->add_option("--init", init,
+                  "How the filter starts: self (from its own IMU and images over filter.init.window_s; never reads "
+                  "ground truth, which is then for evaluation only, and the estimate is judged after aligning its "
+                  "first pose in position and yaw) or groundtruth (from the ground-truth pose, velocity and biases "
+                  "of the first frame, the paper's protocol); default: the config's filter.init.mode (self)")
+      ->check(CLI::IsMember({"self", "groundtruth"}));
+}
+
+void applyInitOption(config::Config& config, const std::string& init) {
+  if (!init.empty()) config.filter.init.mode = init;
+}
+
 void addRunRecordingOptions(CLI::App* cmd, RunRecordingArgs& args) {
   cmd->add_option("--path", args.path,
                   "Recorded dataset: KITTI raw root (holds <date>/) or EuRoC sequence folder "
@@ -79,6 +92,7 @@ int runRecordingCommand(const RunRecordingArgs& args) {
   const RecordingConfig loaded = loadRecordingConfig(args.config_path);
   config::Config base = loaded.config;
   runner::applyMethod(base, args.method);
+  applyInitOption(base, args.init);
   if (args.features != "sim" && args.features != "images") {
     throw Error("unknown --features '" + args.features + "'; known: sim, images");
   }
@@ -135,6 +149,10 @@ int runRecordingCommand(const RunRecordingArgs& args) {
     }
     std::printf("  end point error     %.3f m (%.2f %% of %.1f m), IMU only %.3f m; rotation at the end %.3f deg\n",
                 m.end_error_m, m.final_drift_pct, m.path_length_m, m.imu_only_end_error_m, m.rotation_error_end_deg);
+    std::printf("  init                %s%s%s; speed error RMS %.3f m/s, below 0.3 m/s from %.2f s on%s\n",
+                r.config.filter.init.mode.c_str(), r.self_init ? ", " : "",
+                r.self_init ? r.self_init->summary.c_str() : "", m.speed_err_rms_mps, m.time_to_speed_err_0p3_s,
+                r.has_ground_truth ? "" : " (no ground truth: errors are NaN)");
     std::printf("  output              %s\n", dir.c_str());
     std::fflush(stdout);
     runs.push_back(nlohmann::json::parse(runner::metricsJson(r)));

@@ -25,7 +25,13 @@ struct RunRecordingArgs {
   std::string config_path;  ///< optional YAML config ("" = defaults)
   std::string out_dir;
   bool quiet = false;
+  std::string init;  ///< --init self | groundtruth ("" = the config's filter.init.mode)
 };
+
+/// `--init self|groundtruth`: how the filter starts (filter.init.mode).
+void addInitOption(CLI::App* cmd, std::string& init);
+/// Sets config.filter.init.mode to `init` unless it is empty.
+void applyInitOption(config::Config& config, const std::string& init);
 
 /// True for the datasets runRecordingCommand handles (kitti, euroc).
 bool isRecordedDataset(const std::string& dataset);

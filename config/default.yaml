@@ -172,6 +172,48 @@ filter:
     # [1e-06, 100]
     min_speed_mps: 0.5
 
+  # how the filter starts: self-initialisation or ground truth (filter/initializer.hpp)
+  init:
+    # how the filter starts: self = from its own IMU and images (never reads ground truth;
+    # standstill or motion detected); groundtruth = from the ground-truth pose, velocity and biases
+    # of the first frame (the paper's protocol, for comparisons); one of: self, groundtruth
+    mode: self
+    # self: sensor data before the filter's first frame, s (the frames in it are reported as
+    # initialising); range [0, 10]
+    window_s: 0.3
+    # self: at rest only if the accelerometer's std over the window (norm over axes) is below this,
+    # m/s^2; range [0, 100]
+    rest_max_accel_std_mps2: 0.5
+    # self: at rest only if the gyroscope's std over the window (norm over axes) is below this,
+    # rad/s; range [0, 10]
+    rest_max_gyro_std_radps: 0.05
+    # self: at rest only if |mean gyroscope| is below this, rad/s (above any turn-on bias: at rest
+    # the mean is the bias); the image must agree too (filter.standstill.max_median_flow_px, first
+    # to last frame); range [0, 10]
+    rest_max_gyro_norm_radps: 0.2
+    # self, at rest: initial velocity std, m/s; range [1e-06, 10]
+    rest_velocity_sigma_mps: 0.05
+    # self, moving: initial speed, m/s (one camera and a fraction of a second of IMU do not observe
+    # it); range [0, 100]
+    moving_speed_guess_mps: 5
+    # self, moving: std of that guess, m/s; range [0.001, 100]
+    moving_speed_sigma_mps: 5
+    # self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity
+    # estimate by a/g and sets the tilt std; range [0, 20]
+    moving_accel_sigma_mps2: 0.7
+    # self, moving: smallest std of the velocity direction from the epipolar estimate, rad; range
+    # [1e-06, 3.2]
+    moving_direction_sigma_rad: 0.03
+    # self, moving: tracks (first and last frame of the window) the direction needs; integer [2,
+    # 100000]
+    direction_min_tracks: 8
+    # self, moving: epipolar inlier threshold, px (distance from the epipolar line, over the focal
+    # length); range [0.001, 1000]
+    direction_inlier_px: 1.5
+    # self, moving: 2-point RANSAC hypotheses of the direction (seeded by filter.ransac.seed);
+    # integer [1, 100000]
+    direction_hypotheses: 64
+
 # street-driving simulator (fcvio::sim)
 sim:
   # time of the first frame, ns; integer [0, 4000000000000000000]

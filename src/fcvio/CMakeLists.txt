@@ -14,13 +14,13 @@ fcvio_module(imu SOURCES imu/propagation.cpp PUBLIC fcvio::core PRIVATE fcvio::g
 fcvio_module(filter SOURCES filter/window_state.cpp filter/window_manifold.cpp filter/unscented.cpp
   filter/trifocal_measurement.cpp filter/nullspace_measurement.cpp filter/feature_measurement.cpp
   filter/confidence.cpp filter/vision_update.cpp filter/standstill_update.cpp filter/three_view_tracks.cpp
-  filter/vio_filter.cpp
+  filter/vio_filter.cpp filter/initializer.cpp
   PUBLIC fcvio::core fcvio::geometry fcvio::imu)
 fcvio_module(sim SOURCES sim/trajectory.cpp sim/pose_spline.cpp sim/imu_synth.cpp sim/road_path.cpp sim/scene.cpp
   sim/traffic.cpp sim/camera_sim.cpp sim/bucketing.cpp sim/simulator.cpp
   PUBLIC fcvio::core fcvio::geometry)
 fcvio_module(eval SOURCES eval/alignment.cpp eval/metrics.cpp eval/kitti_odometry.cpp eval/association.cpp
-  eval/evaluate.cpp PUBLIC fcvio::core)
+  eval/evaluate.cpp eval/first_pose.cpp PUBLIC fcvio::core)
 # The front-end's parameter structs (one header, no OpenCV), for config, which
 # sets them without running a tracker.
 add_library(fcvio_frontend_params INTERFACE)

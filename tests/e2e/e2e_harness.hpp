@@ -20,7 +20,11 @@ struct E2eResult {
   int vision_frames = 0, standstill_frames = 0, frames = 0;
 };
 
-inline E2eResult runOnSimulation(const config::Config& config) {
+/// From the true start (filter.init.mode groundtruth, the paper's protocol):
+/// the bounds of these tests were measured so; self-initialisation has its own
+/// (tests/runner/test_self_init.cpp).
+inline E2eResult runOnSimulation(config::Config config) {
+  config.filter.init.mode = "groundtruth";
   const runner::RunResult run = runner::runSimulated(config);
   const runner::RunMetrics& m = run.metrics;
   E2eResult out;

@@ -45,6 +45,7 @@ TEST(EndToEndHard, ThirtyPercentOutliers) {
 // 18.4 %. Default seed, here: fcvio 1.99 %, proposed 3.33 %.
 TEST(EndToEndHard, MovingCarsFillingTheViewStayBounded) {
   config::Config c = config::defaultConfig();
+  c.filter.init.mode = "groundtruth";  // the numbers above are from the true start
   c.sim.traffic.ahead_count = 4;
   c.sim.traffic.oncoming_count = 12;
   config::Config proposed = c;

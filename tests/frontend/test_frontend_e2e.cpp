@@ -24,6 +24,7 @@ runner::RunResult runImages(const datasets::Recording& rec, const std::string& m
                               ? config::defaultConfig()
                               : config::loadConfig(std::string(FCVIO_SOURCE_DIR) + "/config/" + config_file);
   runner::applyMethod(config, method);
+  config.filter.init.mode = "groundtruth";  // the bounds below were measured from the true start
   runner::RecordingRunOptions options;
   options.method = method;
   options.features = "images";

@@ -322,6 +322,13 @@ TEST(Config, FilterStructsAreFullyDescribed) {
     std::string a;
     double b, c, d, e;
   };
+  struct Init {
+    std::string a;
+    double b, c, d, e, f, g, h, i, j;
+    int k;
+    double l;
+    int m;
+  };
   const char* msg = "a field was added: describe it in src/fcvio/config/describe_filter.hpp";
   EXPECT_EQ(sizeof(fcvio::imu::ImuNoiseParams), sizeof(Imu)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::UkfParams), sizeof(Ukf)) << msg;
@@ -330,7 +337,8 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::StandstillParams), sizeof(Stand)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::PriorParams), sizeof(Prior)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::ConfidenceParams), sizeof(Conf)) << msg;
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u);
+  EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 13u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.

@@ -193,7 +193,9 @@ TEST(RunRecording, KittiSemiSyntheticWritesEverythingDeterministically) {
     EXPECT_TRUE(std::filesystem::is_regular_file(tmp.path() / "a" / f)) << f;
   }
   const nlohmann::json j = nlohmann::json::parse(test::readFile(tmp.path() / "a" / "metrics.json"));
-  EXPECT_EQ(j["initialization"], "ground truth pose and velocity at the first frame");
+  // The default start: from the filter's own sensors (filter.init.mode self).
+  EXPECT_EQ(j["initialization"], "self: from the IMU and the images of the first filter.init.window_s (no ground truth)");
+  EXPECT_EQ(j["init"]["mode"], "self");
   EXPECT_EQ(j["method"], "fcvio");
   EXPECT_EQ(j["features"], "sim");
   EXPECT_EQ(j["imu_noise"]["accel_sigma_mps2"], 0.25);

@@ -25,6 +25,7 @@ namespace {
 /// A 10 s straight drive at 8 m/s (100 frames at 10 Hz).
 config::Config shortDrive() {
   config::Config c = config::defaultConfig();
+  c.filter.init.mode = "groundtruth";  // these tests check the records of a run from the true start
   c.sim.trajectory.segments = {sim::makeSegment("straight", 10.0)};
   return c;
 }

@@ -139,6 +139,39 @@ void describe(V& v, ConfidenceParams& p) {
 }
 
 template <class V>
+void describe(V& v, InitParams& p) {
+  v.choice("mode", p.mode, {"self", "groundtruth"},
+           "how the filter starts: self = from its own IMU and images (never reads ground truth; standstill or "
+           "motion detected); groundtruth = from the ground-truth pose, velocity and biases of the first frame "
+           "(the paper's protocol, for comparisons)");
+  v.field("window_s", p.window_s, 0.0, 10.0,
+          "self: sensor data before the filter's first frame, s (the frames in it are reported as initialising)");
+  v.field("rest_max_accel_std_mps2", p.rest_max_accel_std_mps2, 0.0, 100.0,
+          "self: at rest only if the accelerometer's std over the window (norm over axes) is below this, m/s^2");
+  v.field("rest_max_gyro_std_radps", p.rest_max_gyro_std_radps, 0.0, 10.0,
+          "self: at rest only if the gyroscope's std over the window (norm over axes) is below this, rad/s");
+  v.field("rest_max_gyro_norm_radps", p.rest_max_gyro_norm_radps, 0.0, 10.0,
+          "self: at rest only if |mean gyroscope| is below this, rad/s (above any turn-on bias: at rest the mean is "
+          "the bias); the image must agree too (filter.standstill.max_median_flow_px, first to last frame)");
+  v.field("rest_velocity_sigma_mps", p.rest_velocity_sigma_mps, 1e-6, 10.0,
+          "self, at rest: initial velocity std, m/s");
+  v.field("moving_speed_guess_mps", p.moving_speed_guess_mps, 0.0, 100.0,
+          "self, moving: initial speed, m/s (one camera and a fraction of a second of IMU do not observe it)");
+  v.field("moving_speed_sigma_mps", p.moving_speed_sigma_mps, 1e-3, 100.0, "self, moving: std of that guess, m/s");
+  v.field("moving_accel_sigma_mps2", p.moving_accel_sigma_mps2, 0.0, 20.0,
+          "self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity estimate by a/g "
+          "and sets the tilt std");
+  v.field("moving_direction_sigma_rad", p.moving_direction_sigma_rad, 1e-6, 3.2,
+          "self, moving: smallest std of the velocity direction from the epipolar estimate, rad");
+  v.field("direction_min_tracks", p.direction_min_tracks, 2, 100000,
+          "self, moving: tracks (first and last frame of the window) the direction needs");
+  v.field("direction_inlier_px", p.direction_inlier_px, 1e-3, 1000.0,
+          "self, moving: epipolar inlier threshold, px (distance from the epipolar line, over the focal length)");
+  v.field("direction_hypotheses", p.direction_hypotheses, 1, 100000,
+          "self, moving: 2-point RANSAC hypotheses of the direction (seeded by filter.ransac.seed)");
+}
+
+template <class V>
 void describe(V& v, FilterParams& p) {
   v.section("imu", p.imu, "IMU noise model the filter believes (not the simulator's)");
   v.section("ukf", p.ukf, "scaled unscented transform (Wan & van der Merwe)");
@@ -148,6 +181,7 @@ void describe(V& v, FilterParams& p) {
   v.section("prior", p.prior, "standard deviations of the initial covariance (error state)");
   v.section("confidence", p.confidence,
             "feature confidence (Lee & Yoon): noise of features near the focus of expansion");
+  v.section("init", p.init, "how the filter starts: self-initialisation or ground truth (filter/initializer.hpp)");
 }
 
 }  // namespace fcvio::filter

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fcvio/filter/confidence.hpp"
+#include "fcvio/filter/init_params.hpp"
 #include "fcvio/imu/imu_params.hpp"
 
 namespace fcvio::filter {
@@ -112,6 +113,7 @@ struct FilterParams {
   StandstillParams standstill;
   PriorParams prior;
   ConfidenceParams confidence;
+  InitParams init;  ///< how the filter starts (filter/initializer.hpp)
 };
 
 }  // namespace fcvio::filter

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/filter/standstill_update.hpp"
@@ -16,6 +17,7 @@ namespace fcvio::filter {
 const char* toString(UpdateKind kind) {
   switch (kind) {
     case UpdateKind::kInitialized: return "initialized";
+    case UpdateKind::kInitialising: return "initialising";
     case UpdateKind::kVision: return "vision";
     case UpdateKind::kStandstill: return "standstill";
     case UpdateKind::kCoasted: return "coasted";
@@ -91,6 +93,23 @@ void VioFilter::initialize(const InitialState& init, const FrameObservations& fi
   rest_frames_ = 0;
   rng_.seed(params_.ransac.seed);
   initialized_ = true;
+}
+
+void VioFilter::initialize(const InitialState& init, const imu::Matrix15d& prior_covariance,
+                           const FrameObservations& first_frame, const ImuSample& last_imu) {
+  if (!prior_covariance.allFinite()) throw Error("VioFilter::initialize: the prior covariance is not finite");
+  initialize(init, first_frame, last_imu);
+  // Blocks of [dp, dv, dth, dba, dbg] into the window's layout; poses 2 and 3
+  // (placeholders until two frames shift them in) get pose 1's blocks.
+  constexpr int kBlocks = 5;
+  const int at[kBlocks] = {idx::kP1, idx::kV, idx::kTh1, idx::kBa, idx::kBg};
+  for (int a = 0; a < kBlocks; ++a) {
+    for (int b = 0; b < kBlocks; ++b) P_.block<3, 3>(at[a], at[b]) = prior_covariance.block<3, 3>(3 * a, 3 * b);
+  }
+  for (const auto& [pose, p1] : {std::pair{idx::kP2, idx::kP1}, std::pair{idx::kTh2, idx::kTh1},
+                                 std::pair{idx::kP3, idx::kP1}, std::pair{idx::kTh3, idx::kTh1}}) {
+    P_.block<3, 3>(pose, pose) = P_.block<3, 3>(p1, p1);
+  }
 }
 
 void VioFilter::predict(std::span<const ImuSample> imu, TimestampNs t_new_ns, FrameReport& report) {

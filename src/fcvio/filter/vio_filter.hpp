@@ -20,6 +20,7 @@
 #include "fcvio/filter/vision_update.hpp"
 #include "fcvio/filter/window_state.hpp"
 #include "fcvio/geometry/camera.hpp"
+#include "fcvio/imu/propagation.hpp"
 
 namespace fcvio::filter {
 
@@ -33,7 +34,8 @@ struct Rig {
 using InitialState = ImuState;
 
 enum class UpdateKind {
-  kInitialized,  ///< first frame
+  kInitialized,   ///< first frame
+  kInitialising,  ///< before the first frame: data for the self-initialisation (no estimate of its own)
   kVision,       ///< trifocal update applied
   kStandstill,   ///< zero-velocity update applied
   kCoasted,      ///< no usable features (or the window is not full): IMU only
@@ -85,6 +87,11 @@ class VioFilter {
   /// Sets the state at the first frame. `last_imu` is the IMU sample at or just
   /// before t_ns (it drives the integration until the next sample).
   void initialize(const InitialState& init, const FrameObservations& first_frame, const ImuSample& last_imu);
+  /// The same with the prior covariance of [dp, dv, dth, dba, dbg] of the
+  /// first frame given (filter/initializer.hpp) instead of params.prior's
+  /// sigmas; the other states keep params.prior's.
+  void initialize(const InitialState& init, const imu::Matrix15d& prior_covariance, const FrameObservations& first_frame,
+                  const ImuSample& last_imu);
 
   /// Processes one camera frame: predict with the IMU, the rest test (and the
   /// zero-velocity update at rest), else the vision update; reports what

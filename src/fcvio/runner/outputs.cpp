@@ -125,8 +125,49 @@ std::string metricsJson(const RunResult& result) {
                 {"sim.traffic", c.sim.traffic.seed},
                 {"sim.bucketing", c.sim.bucketing.seed},
                 {"filter.ransac", c.filter.ransac.seed}};
-  j["trajectory_frame"] = "cam0 poses in the first ground-truth camera frame";
+  const bool self_init = result.self_init.has_value();
+  j["trajectory_frame"] = !result.has_ground_truth ? "cam0 poses in the first estimated camera frame (no ground truth)"
+                          : self_init ? "cam0 poses in the first ground-truth camera frame, the estimate after "
+                                        "first-pose alignment (position and yaw at the filter's first frame)"
+                                      : "cam0 poses in the first ground-truth camera frame";
+  j["ground_truth"] = result.has_ground_truth;
   forEachMetric(m, [&j](const char* key, const auto& value) { j[key] = jsonValue(value); });
+  // Which alignment each error metric used (segment and RPE metrics are relative: none needed).
+  const char* start = self_init ? "first_pose (position and yaw at the filter's first frame; roll, pitch estimated)"
+                                : "none (the filter starts at the ground-truth pose)";
+  j["alignment"] = {{"ate_rmse_m", "se3"},
+                    {"ate_sim3_rmse_m", "sim3"},
+                    {"ate_rmse_unaligned_m", start},
+                    {"final_drift_pct", start},
+                    {"end_error_m", start},
+                    {"rotation_error_end_deg", start},
+                    {"pos_err_max_m", start},
+                    {"pos_err_final_m", start},
+                    {"nees_pose_mean", start},
+                    {"imu_only_final_drift_pct", start},
+                    {"first_pose_end_error_m", "first_pose (position and yaw of the first evaluated camera pose)"},
+                    {"first_pose_final_drift_pct", "first_pose (position and yaw of the first evaluated camera pose)"},
+                    {"first_pose_ate_rmse_m", "first_pose (position and yaw of the first evaluated camera pose)"},
+                    {"speed_err_rms_mps", "none (speed is frame-free)"},
+                    {"segment_and_rpe", "relative (unchanged)"}};
+  nlohmann::json init;
+  init["mode"] = c.filter.init.mode;
+  init["first_filter_frame"] = result.first_filter_frame;
+  if (self_init) {
+    const filter::SelfInitResult& si = *result.self_init;
+    init["start"] = filter::toString(si.kind);
+    init["summary"] = si.summary;
+    init["image_decided"] = si.image_decided;
+    init["direction_inliers"] = si.direction_inliers;
+    init["sigma"] = {{"tilt_rad", si.sigma_tilt_rad},
+                     {"yaw_rad", si.sigma_yaw_rad},
+                     {"position_m", si.sigma_position_m},
+                     {"speed_mps", si.sigma_speed_mps},
+                     {"velocity_across_mps", si.sigma_velocity_across_mps},
+                     {"accel_bias_mps2", si.sigma_accel_bias_mps2},
+                     {"gyro_bias_radps", si.sigma_gyro_bias_radps}};
+  }
+  j["init"] = init;
   j["wall_time_s"] = jsonNumber(result.wall_time_s);
   j["sim_wall_time_s"] = jsonNumber(result.sim_wall_time_s);
   j["ms_per_frame"] = jsonNumber(result.ms_per_frame);
@@ -207,8 +248,10 @@ void writeRunOutputs(const std::string& dir, const RunResult& result) {
   const std::vector<StampedPose> gt = groundTruthCameraTrajectory(result);
   io::writeKittiPoses((d / "trajectory_kitti.txt").string(), eval::toPoses(est));
   io::writeTumPoses((d / "trajectory_tum.txt").string(), est);
-  io::writeKittiPoses((d / "groundtruth_kitti.txt").string(), eval::toPoses(gt));
-  io::writeTumPoses((d / "groundtruth_tum.txt").string(), gt);
+  if (result.has_ground_truth) {
+    io::writeKittiPoses((d / "groundtruth_kitti.txt").string(), eval::toPoses(gt));
+    io::writeTumPoses((d / "groundtruth_tum.txt").string(), gt);
+  }
   io::writeTumPoses((d / "imu_only_tum.txt").string(), imuOnlyCameraTrajectory(result));
   io::writeTextAtomic((d / "frames.csv").string(), framesCsv(result));
   io::writeTextAtomic((d / "features.csv").string(), featuresCsv(result));

@@ -8,9 +8,11 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <type_traits>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/core/state_interpolation.hpp"
+#include "fcvio/eval/first_pose.hpp"
 #include "fcvio/eval/kitti_odometry.hpp"
 #include "fcvio/eval/metrics.hpp"
 #include "fcvio/imu/propagation.hpp"
@@ -52,7 +54,8 @@ Eigen::Matrix<double, 6, 6> poseCovariance(const filter::ErrorCovariance& P) {
 std::vector<StampedPose> inFirstGtCameraFrame(const RunResult& r, Pose FrameRecord::*camera_pose) {
   std::vector<StampedPose> out;
   if (r.frames.empty()) return out;
-  const Pose T_c0_w = r.frames.front().T_w_c_gt.inverse();
+  // Without ground truth: in the first estimated camera frame.
+  const Pose T_c0_w = (r.has_ground_truth ? r.frames.front().T_w_c_gt : r.frames.front().T_w_c_est).inverse();
   out.reserve(r.frames.size());
   for (const FrameRecord& f : r.frames) out.push_back({f.t_ns, T_c0_w * (f.*camera_pose)});
   return out;
@@ -113,6 +116,61 @@ std::vector<ImuState> simulatedFrameTruth(const sim::SimulatedDataset& data) {
   return truth;
 }
 
+namespace {
+
+/// The filter's first frame with self-initialisation: the first frame at least
+/// window_s after frame 0, at least frame 1 (the window needs two frames) and
+/// at most the last but one (the filter must process a frame).
+std::size_t selfInitFrame(const std::vector<FrameObservations>& frames, double window_s) {
+  if (frames.size() < 3) {
+    throw Error("self-initialisation needs at least 3 camera frames, the run has " + std::to_string(frames.size()) +
+                " (use --init groundtruth)");
+  }
+  const TimestampNs t_end = frames.front().t_ns + secondsToNs(window_s);
+  std::size_t k = 1;
+  while (k + 2 < frames.size() && frames[k].t_ns < t_end) ++k;
+  return k;
+}
+
+/// Metrics of a run without ground truth: counts, times, path length of the
+/// estimate; every error is NaN.
+RunMetrics metricsWithoutGroundTruth(std::span<const FrameRecord> frames, RunMetrics m) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Pose> cam_est;
+  for (const FrameRecord& f : frames) {
+    cam_est.push_back(f.T_w_c_est);
+    switch (f.report.kind) {
+      case filter::UpdateKind::kVision: ++m.frames_vision; break;
+      case filter::UpdateKind::kStandstill: ++m.frames_standstill; break;
+      case filter::UpdateKind::kCoasted: ++m.frames_coasted; break;
+      case filter::UpdateKind::kRejected: ++m.frames_rejected; break;
+      case filter::UpdateKind::kInitialized: break;
+      case filter::UpdateKind::kInitialising: break;
+    }
+  }
+  m.path_length_m = nan;
+  forEachMetric(m, [](const char* key, auto& value) {
+    const std::string k = key;
+    if constexpr (std::is_same_v<std::remove_reference_t<decltype(value)>, double>) {
+      if (k != "duration_s") value = nan;
+    } else if (k.ends_with("_pairs")) {
+      value = 0;
+    }
+  });
+  m.estimate_path_length_m = eval::pathLength(cam_est);
+  return m;
+}
+
+/// [dp1; dth1] covariance of a trajectory moved by a rotation about world z
+/// (the first-pose alignment): dp rotates, dth (body frame) does not.
+Eigen::Matrix<double, 6, 6> rotatedPoseCovariance(const Eigen::Matrix<double, 6, 6>& C, const Eigen::Matrix3d& R) {
+  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
+  J.topLeftCorner<3, 3>() = R;
+  return J * C * J.transpose();
+}
+
+}  // namespace
+
 void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservations>& frames,
                          const std::vector<ImuSample>& imu, const std::vector<ImuState>& truth,
                          const std::function<void(const Progress&)>& progress, RunResult& result) {
@@ -121,7 +179,19 @@ void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservat
   if (frames.size() < 2) {
     throw Error("the run has " + std::to_string(frames.size()) + " camera frames; at least 2 are needed");
   }
-  if (truth.size() != frames.size()) throw Error("runFilterOverFrames: one ground truth per frame needed");
+  const std::string& mode = config.filter.init.mode;
+  if (mode != "self" && mode != "groundtruth") {
+    throw Error("filter.init.mode '" + mode + "' is not known; known: self, groundtruth");
+  }
+  const bool self_init = mode == "self";
+  const bool has_gt = !truth.empty();
+  if (!self_init && truth.size() != frames.size()) {
+    throw Error("runFilterOverFrames: one ground truth per frame needed (init mode groundtruth)");
+  }
+  if (has_gt && truth.size() != frames.size()) {
+    throw Error("runFilterOverFrames: one ground truth per frame needed (or none, init mode self)");
+  }
+  result.has_ground_truth = has_gt;
   const TimestampNs t0 = frames.front().t_ns;
   // The sample at or before t0 drives the first interval.
   auto next =
@@ -129,10 +199,32 @@ void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservat
   if (next == imu.begin()) { throw Error("the IMU starts after the first camera frame; no sample at or before t0"); }
   ImuSample held = *(next - 1);
 
-  // 2. Initialise the filter and the IMU-only reference from the ground truth.
-  const ImuState& init = truth.front();
+  // 2. The initial state: from the sensors of a short window (self), or from
+  // the ground truth of the first frame. The IMU-only reference starts there too.
+  std::size_t first = 0;  // the filter's first frame
+  filter::InitialState init;
+  result.self_init.reset();
+  if (self_init) {
+    first = selfInitFrame(frames, config.filter.init.window_s);
+    const auto window_end = std::upper_bound(next, imu.end(), frames[first].t_ns,
+                                             [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
+    const filter::InitWindow window{std::span<const FrameObservations>(frames.data(), first + 1), held,
+                                    std::span<const ImuSample>(next, window_end)};
+    result.self_init = filter::selfInitialize(config.filter, rig, window);
+    init = result.self_init->state;
+    if (window_end != next) held = *(window_end - 1);
+    next = window_end;
+  } else {
+    init = truth.front();
+  }
+  result.first_filter_frame = static_cast<int>(first);
   imu::KinematicState dead_reckoning{init.T_w_i.p, init.v_w, init.T_w_i.q};
   const Eigen::Vector3d g_w = imu::gravityWorld(config.filter.imu);
+  // Evaluation only: a self-initialised world is put on the ground truth's by
+  // its first pose (position and yaw); the filter never sees this.
+  const bool align = self_init && has_gt;
+  const Pose A = align ? eval::firstPoseAlignment(init.T_w_i, truth[first].T_w_i) : Pose{};
+  const auto aligned = [&](const Pose& T) { return align ? A * T : T; };
 
   const int total = static_cast<int>(frames.size());
   result.frames.clear();
@@ -140,25 +232,38 @@ void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservat
   const Clock::time_point t_start = Clock::now();
   double filter_s = 0;
   filter::VioFilter vio(config.filter, rig);
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-  TimestampNs t_prev = t0;
+  TimestampNs t_prev = frames[first].t_ns;
   for (int k = 0; k < total; ++k) {
-    const FrameObservations& frame = frames[static_cast<std::size_t>(k)];
+    const std::size_t uk = static_cast<std::size_t>(k);
+    const FrameObservations& frame = frames[uk];
     FrameRecord rec;
     rec.t_ns = frame.t_ns;
     // 3. Filter step, timed alone.
     const Clock::time_point t_step = Clock::now();
-    if (k == 0) {
-      vio.initialize(init, frame, held);
+    if (uk < first) {
+      rec.report.t_ns = frame.t_ns;
+      rec.report.kind = filter::UpdateKind::kInitialising;
+      rec.report.features_in_frame = static_cast<int>(frame.features.size());
+      rec.report.note = "initialising: sensor data for the start at frame " + std::to_string(first) +
+                        " (pose and velocity here: that start's)";
+    } else if (uk == first) {
+      if (self_init) {
+        vio.initialize(init, result.self_init->covariance, frame, held);
+        rec.report.note = result.self_init->summary;
+      } else {
+        vio.initialize(init, frame, held);
+      }
       rec.report.t_ns = frame.t_ns;
       rec.report.kind = filter::UpdateKind::kInitialized;
       rec.report.features_in_frame = static_cast<int>(frame.features.size());
     } else {
       // Samples in (t_prev, t_k].
-      const auto first = next;
+      const auto from = next;
       next =
-          std::upper_bound(first, imu.end(), frame.t_ns, [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
-      const std::span<const ImuSample> samples(first, next);
+          std::upper_bound(from, imu.end(), frame.t_ns, [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
+      const std::span<const ImuSample> samples(from, next);
       rec.report = vio.processFrame(frame, samples);
       // The same integrator and sample convention as the filter's prediction.
       dead_reckoning = imu::propagate(dead_reckoning, init.ba, init.bg, held, samples, t_prev, frame.t_ns, g_w,
@@ -166,42 +271,61 @@ void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservat
       if (!samples.empty()) held = samples.back();
     }
     filter_s += std::chrono::duration<double>(Clock::now() - t_step).count();
-    t_prev = frame.t_ns;
+    if (uk >= first) t_prev = frame.t_ns;
 
     // 4. Record against the ground truth.
-    const ImuState& gt = truth[static_cast<std::size_t>(k)];
+    const bool started = uk >= first;
     const filter::WindowState& x = vio.state();
-    rec.T_w_i_est = x.pose1();
-    rec.T_w_i_gt = gt.T_w_i;
-    rec.T_w_c_est = vio.cameraPose();
-    rec.T_w_c_gt = gt.T_w_i * rig.T_i_c;
-    rec.T_w_i_imu_only = Pose{dead_reckoning.q_w_i, dead_reckoning.p_w};
+    rec.T_w_i_est = aligned(started ? x.pose1() : init.T_w_i);
+    rec.T_w_c_est = aligned(started ? vio.cameraPose() : init.T_w_i * rig.T_i_c);
+    rec.T_w_i_imu_only = aligned(Pose{dead_reckoning.q_w_i, dead_reckoning.p_w});
     rec.T_w_c_imu_only = rec.T_w_i_imu_only * rig.T_i_c;
-    rec.v_w_est = x.v_w;
-    rec.v_w_gt = gt.v_w;
-    rec.speed_est_mps = x.v_w.norm();
-    rec.speed_gt_mps = gt.v_w.norm();
-    rec.speed_err_mps = rec.speed_est_mps - rec.speed_gt_mps;
-    rec.pos_err_m = (rec.T_w_i_est.p - rec.T_w_i_gt.p).norm();
-    rec.nees_pose = eval::poseNees(rec.T_w_i_est, rec.T_w_i_gt, poseCovariance(vio.covariance()));
+    rec.v_w_est = started ? x.v_w : init.v_w;
+    if (align) rec.v_w_est = A.q * rec.v_w_est;
+    rec.speed_est_mps = rec.v_w_est.norm();
+    if (has_gt) {
+      const ImuState& gt = truth[uk];
+      rec.T_w_i_gt = gt.T_w_i;
+      rec.T_w_c_gt = gt.T_w_i * rig.T_i_c;
+      rec.v_w_gt = gt.v_w;
+      rec.speed_gt_mps = gt.v_w.norm();
+      rec.speed_err_mps = rec.speed_est_mps - rec.speed_gt_mps;
+      rec.pos_err_m = (rec.T_w_i_est.p - rec.T_w_i_gt.p).norm();
+      const Eigen::Matrix<double, 6, 6> C = poseCovariance(vio.covariance());
+      rec.nees_pose = !started ? nan
+                               : eval::poseNees(rec.T_w_i_est, rec.T_w_i_gt,
+                                                align ? rotatedPoseCovariance(C, A.q.toRotationMatrix()) : C);
+    } else {
+      rec.T_w_i_gt = rec.T_w_i_est;  // no ground truth: the columns are empty, the poses unused
+      rec.T_w_c_gt = rec.T_w_c_est;
+      rec.speed_gt_mps = rec.speed_err_mps = rec.pos_err_m = rec.nees_pose = nan;
+    }
     result.frames.push_back(std::move(rec));
     if (progress) progress({k + 1, total, secondsSince(t_start)});
   }
 
   // 5. Metrics and timing.
-  result.metrics = computeMetrics(result.frames);
+  result.metrics = computeMetrics(result.frames, has_gt);
   result.wall_time_s = filter_s;
   result.ms_per_frame = 1000.0 * filter_s / total;
   result.realtime_factor =
       filter_s > 0 ? result.metrics.duration_s / filter_s : std::numeric_limits<double>::infinity();
 }
 
-RunMetrics computeMetrics(const std::vector<FrameRecord>& frames) {
-  if (frames.size() < 2) throw Error("computeMetrics: needs at least 2 frames");
+RunMetrics computeMetrics(const std::vector<FrameRecord>& all_frames, bool has_ground_truth) {
+  if (all_frames.size() < 2) throw Error("computeMetrics: needs at least 2 frames");
   RunMetrics m;
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  m.frames = static_cast<int>(frames.size());
-  m.duration_s = nsToSeconds(frames.back().t_ns - frames.front().t_ns);
+  m.frames = static_cast<int>(all_frames.size());
+  m.duration_s = nsToSeconds(all_frames.back().t_ns - all_frames.front().t_ns);
+  // Frames before the filter's first (self-initialisation window) are counted,
+  // not evaluated: their pose is the start's.
+  std::size_t first = 0;
+  while (first < all_frames.size() && all_frames[first].report.kind == filter::UpdateKind::kInitialising) ++first;
+  m.frames_initialising = static_cast<int>(first);
+  if (all_frames.size() - first < 2) throw Error("computeMetrics: needs at least 2 frames after the initialisation");
+  const std::span<const FrameRecord> frames(all_frames.data() + first, all_frames.size() - first);
+  if (!has_ground_truth) return metricsWithoutGroundTruth(frames, m);
   std::vector<Pose> cam_est, cam_gt, cam_imu_only;
   std::vector<double> speed_err, pos_err;
   double nees_sum = 0;
@@ -224,6 +348,7 @@ RunMetrics computeMetrics(const std::vector<FrameRecord>& frames) {
       case filter::UpdateKind::kCoasted: ++m.frames_coasted; break;
       case filter::UpdateKind::kRejected: ++m.frames_rejected; break;
       case filter::UpdateKind::kInitialized: break;
+      case filter::UpdateKind::kInitialising: break;
     }
   }
   const eval::AteResult ate = eval::absoluteTrajectoryError(cam_est, cam_gt, eval::Alignment::kSE3);
@@ -268,6 +393,16 @@ RunMetrics computeMetrics(const std::vector<FrameRecord>& frames) {
   m.imu_only_final_drift_pct = imu_drift.final_drift_pct;
   m.imu_only_end_error_m = imu_drift.end_error_m;
   m.imu_only_ate_rmse_unaligned_m = eval::absoluteTrajectoryError(cam_imu_only, cam_gt, eval::Alignment::kNone).rmse_m;
+  // Self-initialised runs: the first pose aligned in position and yaw (gauges).
+  const eval::FirstPoseResult fp = eval::firstPoseAlignedError(cam_est, cam_gt);
+  m.first_pose_end_error_m = fp.end_error_m;
+  m.first_pose_final_drift_pct = fp.final_drift_pct;
+  m.first_pose_ate_rmse_m = fp.ate_rmse_m;
+  std::vector<double> t_s;
+  for (const FrameRecord& f : all_frames) t_s.push_back(nsToSeconds(f.t_ns - all_frames.front().t_ns));
+  std::vector<double> all_speed_err;
+  for (const FrameRecord& f : all_frames) all_speed_err.push_back(f.speed_err_mps);
+  m.time_to_speed_err_0p3_s = eval::timeToStayBelow(t_s, all_speed_err, 0.3);
   return m;
 }
 

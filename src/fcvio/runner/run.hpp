@@ -12,6 +12,7 @@
 
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/types.hpp"
+#include "fcvio/filter/initializer.hpp"
 #include "fcvio/filter/vio_filter.hpp"
 #include "fcvio/runner/run_metrics.hpp"
 
@@ -115,10 +116,17 @@ struct RunResult {
   double ms_per_frame = 0;                 ///< 1000 wall_time_s / frames
   double realtime_factor = 0;              ///< duration_s / wall_time_s (> 1: faster than real time)
   std::optional<RecordingInfo> recording;  ///< set by runRecording
+  /// False for a recording without ground truth: the GT columns are empty,
+  /// the error metrics NaN, no groundtruth_* files are written.
+  bool has_ground_truth = true;
+  /// filter.init.mode self: how the filter started (rest or moving, the
+  /// prior's sigmas); empty with groundtruth.
+  std::optional<filter::SelfInitResult> self_init;
+  int first_filter_frame = 0;  ///< index of the frame the filter started at (frames before: initialising)
 };
 
-/// Simulates config.sim, initialises the filter from the ground truth at the
-/// first frame (pose, velocity, biases), feeds every frame with the IMU samples
+/// Simulates config.sim, initialises the filter (filter.init.mode: from its
+/// own sensors, or from the ground truth at the first frame), feeds every frame with the IMU samples
 /// in (t_prev, t_k], and evaluates. Throws fcvio::Error (bad config, filter
 /// input errors, fewer than 2 frames).
 RunResult runSimulated(const config::Config& config, const RunOptions& options = {});
@@ -127,17 +135,25 @@ RunResult runSimulated(const config::Config& config, const RunOptions& options =
 std::vector<ImuState> simulatedFrameTruth(const sim::SimulatedDataset& data);
 
 /// The core shared by runSimulated and runRecording: initialises the filter
-/// from truth[0] (truth: the ground-truth state of each frame), feeds every
+/// (config.filter.init.mode "groundtruth": from truth[0]; "self": from the
+/// sensors of the first window_s, filter/initializer.hpp, the frames before
+/// the filter's first reported as kInitialising) and feeds every
 /// frame with the IMU samples in (t_prev, t_k], records and evaluates into
 /// `result` (whose config is used; frames, metrics, T_i_c and timing are
-/// set). Throws fcvio::Error (fewer than 2 frames, no IMU sample at or before
-/// the first frame, filter input errors).
+/// set). truth: the ground-truth state of each frame, for evaluation only in
+/// self mode, where it may be empty (no ground truth). A self-initialised
+/// estimate is recorded after aligning its first pose to the ground truth's in
+/// position and yaw (eval/first_pose.hpp). Throws fcvio::Error (fewer than 2
+/// frames, 3 for self, no IMU sample at or before the first frame, filter
+/// input errors, groundtruth mode without ground truth).
 void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservations>& frames,
                          const std::vector<ImuSample>& imu, const std::vector<ImuState>& truth,
                          const std::function<void(const Progress&)>& progress, RunResult& result);
 
-/// Computes the metrics of recorded frames (used by runSimulated).
-RunMetrics computeMetrics(const std::vector<FrameRecord>& frames);
+/// Computes the metrics of recorded frames (used by runSimulated), from the
+/// first frame that is not kInitialising; without ground truth only counts,
+/// times and the estimate's path length (errors NaN).
+RunMetrics computeMetrics(const std::vector<FrameRecord>& frames, bool has_ground_truth = true);
 
 /// Camera trajectories expressed in the frame of the first ground-truth camera
 /// pose (so the first ground-truth pose is the identity, as in KITTI).

@@ -40,6 +40,18 @@ struct RunMetrics {
   double imu_only_end_error_m = 0;
   double imu_only_ate_rmse_unaligned_m = 0;
   int frames_vision = 0, frames_standstill = 0, frames_coasted = 0, frames_rejected = 0;
+  /// Self-initialisation: frames before the filter's first (reported, not
+  /// evaluated; every trajectory metric starts at the filter's first frame).
+  int frames_initialising = 0;
+  /// After aligning the first estimated camera pose to the ground truth's in
+  /// position and yaw only (eval/first_pose.hpp): the errors a self-initialised
+  /// run is judged by (with --init groundtruth the first poses agree already).
+  double first_pose_end_error_m = 0, first_pose_final_drift_pct = 0, first_pose_ate_rmse_m = 0;
+  /// Time from the run's first frame after which |speed error| stays below
+  /// 0.3 m/s to the end; NaN: never.
+  double time_to_speed_err_0p3_s = 0;
+  /// Path length of the estimated camera trajectory, m (runs without ground truth have no other).
+  double estimate_path_length_m = 0;
 };
 
 /// Calls visit(key, member) for every field of RunMetrics (const or not), in
@@ -83,6 +95,12 @@ constexpr void forEachMetric(Metrics& m, Visit&& visit) {
   visit("pos_err_final_m", m.pos_err_final_m);
   visit("nees_pose_frac_chi2_95", m.nees_pose_frac_chi2_95);
   visit("imu_only_ate_rmse_unaligned_m", m.imu_only_ate_rmse_unaligned_m);
+  visit("frames_initialising", m.frames_initialising);
+  visit("first_pose_end_error_m", m.first_pose_end_error_m);
+  visit("first_pose_final_drift_pct", m.first_pose_final_drift_pct);
+  visit("first_pose_ate_rmse_m", m.first_pose_ate_rmse_m);
+  visit("time_to_speed_err_0p3_s", m.time_to_speed_err_0p3_s);
+  visit("estimate_path_length_m", m.estimate_path_length_m);
 }
 
 /// How many fields forEachMetric visits.

@@ -17,7 +17,9 @@
 namespace fcvio::runner {
 namespace {
 
-constexpr const char* kInitialization = "ground truth pose and velocity at the first frame";
+constexpr const char* kInitializationGroundTruth = "ground truth pose and velocity at the first frame";
+constexpr const char* kInitializationSelf =
+    "self: from the IMU and the images of the first filter.init.window_s (no ground truth)";
 
 }  // namespace
 
@@ -113,8 +115,19 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
     throw Error("unknown features mode '" + options.features + "'; known: sim, images");
   }
   if (options.run < 0) throw Error("run index must be >= 0");
-  if (rec.gt_T_w_i.size() != rec.frame_times.size() || rec.gt_v_w.size() != rec.frame_times.size()) {
-    throw Error("recording '" + rec.name + "' has no ground truth at every frame; runs on recordings need it");
+  // Ground truth: evaluation only with self-initialisation, which also runs without any.
+  const bool has_gt = !rec.gt_T_w_i.empty() || !rec.gt_v_w.empty();
+  const bool self_init = config_in.filter.init.mode == "self";
+  if (has_gt && (rec.gt_T_w_i.size() != rec.frame_times.size() || rec.gt_v_w.size() != rec.frame_times.size())) {
+    throw Error("recording '" + rec.name + "' has ground truth at only some frames; it needs one at every frame");
+  }
+  if (!has_gt && !self_init) {
+    throw Error("recording '" + rec.name + "' has no ground truth; --init groundtruth needs it (use --init self)");
+  }
+  if (!has_gt && options.features == "sim") {
+    throw Error("recording '" + rec.name +
+                "' has no ground truth; semi-synthetic features (--features sim) are made along it "
+                "(use --features images)");
   }
   const std::size_t first = rec.first_valid_frame;
   if (rec.frame_times.size() < first + 2) {
@@ -161,8 +174,10 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
 
   // Real ground truth (zero biases: the recording has none).
   std::vector<ImuState> truth;
-  truth.reserve(n);
-  for (std::size_t k = 0; k < n; ++k) truth.push_back({rec.gt_T_w_i[first + k].pose, rec.gt_v_w[first + k]});
+  if (has_gt) {
+    truth.reserve(n);
+    for (std::size_t k = 0; k < n; ++k) truth.push_back({rec.gt_T_w_i[first + k].pose, rec.gt_v_w[first + k]});
+  }
 
   RecordingInfo info;
   info.dataset = options.dataset;
@@ -176,7 +191,7 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
   info.imu_noise_gyro_sigma_dps = noise.gyro_sigma_dps;
   info.imu_noise_enabled = noise.enabled;
   info.first_frame = static_cast<int>(first);
-  info.initialization = kInitialization;
+  info.initialization = self_init ? kInitializationSelf : kInitializationGroundTruth;
   info.warnings = rec.warnings;
   result.recording = std::move(info);
   result.seed = seed;

@@ -1,0 +1,42 @@
+#pragma once
+// Parameters of the filter's start (filter/initializer.hpp): self-initialisation
+// from the sensors, or (for comparisons with the paper) the ground truth of the
+// first frame. Plain struct; described in config/describe_filter.hpp.
+
+#include <string>
+
+namespace fcvio::filter {
+
+struct InitParams {
+  /// "self": the filter starts from its own sensors (IMU and image), never from
+  /// ground truth; "groundtruth": from the ground-truth pose, velocity and
+  /// biases of the first frame (the paper's protocol).
+  std::string mode = "self";
+  /// Sensor data the initializer looks at: the filter's first frame is the
+  /// first frame at least this long after the recording's first frame.
+  double window_s = 0.3;
+  /// Rest test of the IMU over the window (the image must agree, with the
+  /// filter's own standstill flow threshold).
+  double rest_max_accel_std_mps2 = 0.5;  ///< std of |accelerometer| per axis (norm over axes)
+  double rest_max_gyro_std_radps = 0.05;  ///< std of the gyroscope per axis (norm over axes)
+  /// |mean gyroscope|: a bound above any turn-on bias (EuRoC's MEMS: 0.08
+  /// rad/s), since at rest the mean IS the bias.
+  double rest_max_gyro_norm_radps = 0.2;
+  double rest_velocity_sigma_mps = 0.05;  ///< velocity std after a detected standstill
+  /// Moving start: the speed is not observable from one camera and the IMU in
+  /// a fraction of a second, so it starts from this guess with a large std.
+  double moving_speed_guess_mps = 5.0;
+  double moving_speed_sigma_mps = 5.0;
+  /// Unknown vehicle acceleration over the window (braking, speeding up,
+  /// bumps): it tilts the gravity estimate by about a / g.
+  double moving_accel_sigma_mps2 = 0.7;
+  /// Smallest std of the velocity direction from the epipolar estimate, rad.
+  double moving_direction_sigma_rad = 0.03;
+  /// Epipolar translation direction: tracks needed, inlier threshold and
+  /// RANSAC hypotheses (2-point samples, seeded by filter.ransac.seed).
+  int direction_min_tracks = 8;
+  double direction_inlier_px = 1.5;
+  int direction_hypotheses = 64;
+};
+
+}  // namespace fcvio::filter
