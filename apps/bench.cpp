@@ -13,12 +13,12 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_sim.hpp"
-#include "run_dataset.hpp"
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
 #include "fcvio/io/format.hpp"
 #include "fcvio/io/text_file.hpp"
 #include "fcvio/runner/outputs.hpp"
+#include "run_dataset.hpp"
 
 namespace fcvio::app {
 namespace {

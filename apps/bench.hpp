@@ -67,8 +67,9 @@ std::string benchCsv(const std::vector<BenchRow>& rows, bool with_seconds = true
 /// `initialization` says in words how the filter started (benchInitialization).
 std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std::string>& drives,
                        const std::vector<std::string>& methods,
-                       const std::string& initialization = "initialised from the ground truth pose and velocity at "
-                                                           "the first frame");
+                       const std::string& initialization =
+                           "initialised from the ground truth pose and velocity at "
+                           "the first frame");
 /// How the bench's runs start, in words, from --init and the --config file.
 std::string benchInitialization(const BenchArgs& args);
 

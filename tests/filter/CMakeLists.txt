@@ -1,3 +1,3 @@
 fcvio_test(test_filter SOURCES test_confidence.cpp test_ransac.cpp test_ukf_linear.cpp test_window_state.cpp
-  test_measurement_jacobians.cpp test_filter_inputs.cpp test_filter_synthetic.cpp test_filter_bias.cpp
+  test_measurement_jacobians.cpp test_filter_inputs.cpp test_filter_synthetic.cpp test_filter_bias.cpp test_initializer.cpp
   LIBS fcvio::filter fcvio::geometry)

@@ -1,4 +1,4 @@
-fcvio_test(test_runner SOURCES test_run.cpp test_metrics_records.cpp
+fcvio_test(test_runner SOURCES test_run.cpp test_metrics_records.cpp test_self_init.cpp
   LIBS fcvio::runner fcvio::config fcvio::sim nlohmann_json::nlohmann_json)
 
 # The command-line app, run as a child process.
@@ -6,7 +6,7 @@ fcvio_test(test_cli SOURCES test_cli.cpp LIBS fcvio::config nlohmann_json::nlohm
   TIMEOUT ${FCVIO_TIMEOUT_300})
 
 # Runs on recorded drives (real data under ../shared/data, skipped when absent).
-fcvio_test(test_recording SOURCES test_recording.cpp
+fcvio_test(test_recording SOURCES test_recording.cpp test_recording_self_init.cpp
   LIBS fcvio::runner fcvio::config fcvio::datasets nlohmann_json::nlohmann_json
   SHARED_DATA SOURCE_DIR TIMEOUT ${FCVIO_TIMEOUT_300})
 

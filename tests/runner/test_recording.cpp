@@ -194,7 +194,8 @@ TEST(RunRecording, KittiSemiSyntheticWritesEverythingDeterministically) {
   }
   const nlohmann::json j = nlohmann::json::parse(test::readFile(tmp.path() / "a" / "metrics.json"));
   // The default start: from the filter's own sensors (filter.init.mode self).
-  EXPECT_EQ(j["initialization"], "self: from the IMU and the images of the first filter.init.window_s (no ground truth)");
+  EXPECT_EQ(j["initialization"],
+            "self: from the IMU and the images of the first filter.init.window_s (no ground truth)");
   EXPECT_EQ(j["init"]["mode"], "self");
   EXPECT_EQ(j["method"], "fcvio");
   EXPECT_EQ(j["features"], "sim");

@@ -153,8 +153,7 @@ void describe(V& v, InitParams& p) {
   v.field("rest_max_gyro_norm_radps", p.rest_max_gyro_norm_radps, 0.0, 10.0,
           "self: at rest only if |mean gyroscope| is below this, rad/s (above any turn-on bias: at rest the mean is "
           "the bias); the image must agree too (filter.standstill.max_median_flow_px, first to last frame)");
-  v.field("rest_velocity_sigma_mps", p.rest_velocity_sigma_mps, 1e-6, 10.0,
-          "self, at rest: initial velocity std, m/s");
+  v.field("rest_velocity_sigma_mps", p.rest_velocity_sigma_mps, 1e-6, 10.0, "self, at rest: initial velocity std, m/s");
   v.field("moving_speed_guess_mps", p.moving_speed_guess_mps, 0.0, 100.0,
           "self, moving: initial speed, m/s (one camera and a fraction of a second of IMU do not observe it)");
   v.field("moving_speed_sigma_mps", p.moving_speed_sigma_mps, 1e-3, 100.0, "self, moving: std of that guess, m/s");

@@ -17,7 +17,7 @@ struct InitParams {
   double window_s = 0.3;
   /// Rest test of the IMU over the window (the image must agree, with the
   /// filter's own standstill flow threshold).
-  double rest_max_accel_std_mps2 = 0.5;  ///< std of |accelerometer| per axis (norm over axes)
+  double rest_max_accel_std_mps2 = 0.5;   ///< std of |accelerometer| per axis (norm over axes)
   double rest_max_gyro_std_radps = 0.05;  ///< std of the gyroscope per axis (norm over axes)
   /// |mean gyroscope|: a bound above any turn-on bias (EuRoC's MEMS: 0.08
   /// rad/s), since at rest the mean IS the bias.

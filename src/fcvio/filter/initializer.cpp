@@ -135,18 +135,28 @@ DirectionEstimate translationDirection(const std::vector<Eigen::Vector3d>& beari
   };
   std::mt19937_64 rng(seed);
   std::vector<std::size_t> best;
+  Eigen::Vector3d best_t = Eigen::Vector3d::UnitZ();
   for (int h = 0; h < hypotheses; ++h) {
     const std::size_t i = rng() % n, j = rng() % n;
-    const Eigen::Vector3d t = row[i].cross(row[j]);
-    if (i == j || !(t.norm() > 1e-12)) continue;
-    std::vector<std::size_t> in = inliersOf(t.normalized());
-    if (in.size() > best.size()) best = std::move(in);
+    const Eigen::Vector3d t_h = row[i].cross(row[j]);
+    if (i == j || !(t_h.norm() > 1e-12)) continue;
+    std::vector<std::size_t> in = inliersOf(t_h.normalized());
+    if (in.size() > best.size()) {
+      best = std::move(in);
+      best_t = t_h.normalized();
+    }
   }
-  // Local optimisation: the least-squares direction of the inliers, twice.
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  for (int round = 0; round < 2 && static_cast<int>(best.size()) >= min_tracks; ++round) {
+  if (static_cast<int>(best.size()) < min_tracks) return out;
+  // Local optimisation: the least-squares direction of the inliers, each row
+  // scaled to an angle (1 / |t x y| at the current direction) so that tracks
+  // with a large parallax do not dominate; re-classified each round.
+  Eigen::Vector3d t = best_t;
+  for (int round = 0; round < 4 && static_cast<int>(best.size()) >= min_tracks; ++round) {
     Eigen::MatrixXd A(best.size(), 3);
-    for (std::size_t k = 0; k < best.size(); ++k) A.row(static_cast<Eigen::Index>(k)) = row[best[k]].transpose();
+    for (std::size_t k = 0; k < best.size(); ++k) {
+      const double scale = t.cross(y[best[k]]).norm();
+      A.row(static_cast<Eigen::Index>(k)) = row[best[k]].transpose() / std::max(scale, 1e-6);
+    }
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
     t = svd.matrixV().col(2).normalized();
     best = inliersOf(t);
@@ -226,19 +236,20 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
       // The chord from the first to the last frame is the mean direction of
       // travel, half the window's turn from the direction in the body frame.
       const Eigen::Vector3d chord_i0 = R_i_c * dir.direction_a;
-      const Eigen::Vector3d d_body = geometry::expQuat(-0.5 * geometry::logQuat(raw.q_i0_i1)) * chord_i0;
-      v_iK = s * d_body.normalized();
+      const Eigen::Vector3d d_cam = geometry::expQuat(-0.5 * geometry::logQuat(raw.q_i0_i1)) * chord_i0;
+      // The camera moves with the IMU plus w x lever arm: v_i = v_c - w x p_ic.
+      const Eigen::Vector3d v_i = s * d_cam.normalized() - raw.mean_gyro.cross(rig.T_i_c.p);
+      v_iK = v_i.norm() > 0 ? Eigen::Vector3d(s * v_i.normalized()) : Eigen::Vector3d::Zero();
       stats = imuWindowStats(window, Eigen::Vector3d::Zero(), zoh, v_iK);
     }
     const double centripetal_sigma = stats.mean_gyro.norm() * ss;
-    r.sigma_tilt_rad = std::sqrt(ip.moving_accel_sigma_mps2 * ip.moving_accel_sigma_mps2 +
-                                 centripetal_sigma * centripetal_sigma + sigma_ba * sigma_ba +
-                                 sigma_f_mean * sigma_f_mean) /
-                       g;
+    r.sigma_tilt_rad =
+        std::sqrt(ip.moving_accel_sigma_mps2 * ip.moving_accel_sigma_mps2 + centripetal_sigma * centripetal_sigma +
+                  sigma_ba * sigma_ba + sigma_f_mean * sigma_f_mean) /
+        g;
     if (dir.found) {
       const Eigen::Vector3d d = v_iK.normalized();
-      const double across = std::sqrt(s * s + ss * ss) *
-                            std::hypot(ip.moving_direction_sigma_rad, r.sigma_tilt_rad);
+      const double across = std::sqrt(s * s + ss * ss) * std::hypot(ip.moving_direction_sigma_rad, r.sigma_tilt_rad);
       r.sigma_velocity_across_mps = across;
       Sigma_v_body = ss * ss * d * d.transpose() + across * across * (Eigen::Matrix3d::Identity() - d * d.transpose());
     } else {
@@ -253,8 +264,7 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
   // first frame's body, carried to the last frame with the gyro; then yaw 0.
   const Eigen::Quaterniond q_w_i0 = attitudeFromSpecificForce(stats.mean_f_i0);
   Eigen::Quaterniond q_w_iK = (q_w_i0 * stats.q_i0_i1).normalized();
-  q_w_iK = (Eigen::Quaterniond(Eigen::AngleAxisd(-yawOf(q_w_iK.toRotationMatrix()), Eigen::Vector3d::UnitZ())) *
-            q_w_iK)
+  q_w_iK = (Eigen::Quaterniond(Eigen::AngleAxisd(-yawOf(q_w_iK.toRotationMatrix()), Eigen::Vector3d::UnitZ())) * q_w_iK)
                .normalized();
   const Eigen::Matrix3d R_w_iK = q_w_iK.toRotationMatrix();
   r.state.T_w_i = Pose{q_w_iK, Eigen::Vector3d::Zero()};

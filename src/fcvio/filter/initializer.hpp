@@ -43,8 +43,8 @@ struct SelfInitResult {
   StartKind kind = StartKind::kRest;
   // What the decision saw.
   double accel_std_mps2 = 0, gyro_std_radps = 0, gyro_mean_norm_radps = 0;
-  double median_flow_px = 0;  ///< first to last frame of the window
-  int flow_tracks = 0;        ///< tracks seen in both
+  double median_flow_px = 0;   ///< first to last frame of the window
+  int flow_tracks = 0;         ///< tracks seen in both
   bool image_decided = false;  ///< false: too few tracks, the IMU alone decided
   int direction_inliers = 0;   ///< moving: epipolar inliers (0: no direction found)
   // 1-sigma values of the prior, for the log.

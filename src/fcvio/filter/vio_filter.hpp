@@ -36,10 +36,10 @@ using InitialState = ImuState;
 enum class UpdateKind {
   kInitialized,   ///< first frame
   kInitialising,  ///< before the first frame: data for the self-initialisation (no estimate of its own)
-  kVision,       ///< trifocal update applied
-  kStandstill,   ///< zero-velocity update applied
-  kCoasted,      ///< no usable features (or the window is not full): IMU only
-  kRejected,     ///< an update was computed but rejected (numerics): IMU only
+  kVision,        ///< trifocal update applied
+  kStandstill,    ///< zero-velocity update applied
+  kCoasted,       ///< no usable features (or the window is not full): IMU only
+  kRejected,      ///< an update was computed but rejected (numerics): IMU only
 };
 const char* toString(UpdateKind kind);
 
@@ -90,8 +90,8 @@ class VioFilter {
   /// The same with the prior covariance of [dp, dv, dth, dba, dbg] of the
   /// first frame given (filter/initializer.hpp) instead of params.prior's
   /// sigmas; the other states keep params.prior's.
-  void initialize(const InitialState& init, const imu::Matrix15d& prior_covariance, const FrameObservations& first_frame,
-                  const ImuSample& last_imu);
+  void initialize(const InitialState& init, const imu::Matrix15d& prior_covariance,
+                  const FrameObservations& first_frame, const ImuSample& last_imu);
 
   /// Processes one camera frame: predict with the IMU, the rest test (and the
   /// zero-velocity update at rest), else the vision update; reports what

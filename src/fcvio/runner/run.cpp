@@ -403,6 +403,7 @@ RunMetrics computeMetrics(const std::vector<FrameRecord>& all_frames, bool has_g
   std::vector<double> all_speed_err;
   for (const FrameRecord& f : all_frames) all_speed_err.push_back(f.speed_err_mps);
   m.time_to_speed_err_0p3_s = eval::timeToStayBelow(t_s, all_speed_err, 0.3);
+  m.estimate_path_length_m = eval::pathLength(cam_est);
   return m;
 }
 
