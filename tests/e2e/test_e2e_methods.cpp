@@ -26,6 +26,7 @@ Pooled runMethod(const std::string& method) {
   constexpr int kSeeds = 3;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     config::Config c = config::defaultConfig();
+    c.filter.init.mode = "groundtruth";  // the paper's protocol: the methods compared from the true start
     c.sim.traffic.ahead_count = 4;
     runner::applySeed(c, static_cast<std::uint64_t>(seed));
     runner::applyMethod(c, method);

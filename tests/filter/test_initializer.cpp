@@ -62,8 +62,8 @@ struct SyntheticDrive {
   std::vector<Pose> poses;  ///< at the frames
 };
 
-SyntheticDrive drive(const Rig& rig, const Eigen::Quaterniond& q0, const Eigen::Vector3d& v_i, const Eigen::Vector3d& w_i,
-                     const Eigen::Vector3d& bg, int frames, std::uint64_t seed) {
+SyntheticDrive drive(const Rig& rig, const Eigen::Quaterniond& q0, const Eigen::Vector3d& v_i,
+                     const Eigen::Vector3d& w_i, const Eigen::Vector3d& bg, int frames, std::uint64_t seed) {
   SyntheticDrive d;
   const auto points = scenePoints(150, seed);
   const TimestampNs dt = 10'000'000;  // 100 Hz
@@ -105,8 +105,8 @@ double tiltErrorRad(const Eigen::Quaterniond& q_est, const Eigen::Quaterniond& q
 }
 
 TEST(Initializer, AttitudeFromSpecificForceRecoversRollAndPitch) {
-  for (const auto& [roll, pitch] : {std::pair{0.0, 0.0}, std::pair{0.1, -0.05}, std::pair{-0.4, 0.3},
-                                    std::pair{3.0, 1.2}}) {
+  for (const auto& [roll, pitch] :
+       {std::pair{0.0, 0.0}, std::pair{0.1, -0.05}, std::pair{-0.4, 0.3}, std::pair{3.0, 1.2}}) {
     const Eigen::Quaterniond q = geometry::fromRollPitchYaw(roll, pitch, 0.7);
     const Eigen::Vector3d f_i = q.conjugate() * Eigen::Vector3d(0, 0, kG);
     EXPECT_LT(tiltErrorRad(attitudeFromSpecificForce(f_i), q), 1e-12) << roll << " " << pitch;

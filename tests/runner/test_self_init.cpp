@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "fcvio/config/config.hpp"
@@ -56,11 +56,12 @@ TEST(SelfInit, FromMotionOnTheSimulator) {
     const FrameRecord& f = r.frames[k];
     const double tilt = tiltErrorDeg(f.T_w_i_est, f.T_w_i_gt);
     const double dir = angleDeg(f.v_w_est, f.v_w_gt);
-    std::printf("seed %llu: tilt %.3f deg (sigma %.2f), direction %.3f deg, speed err %.2f m/s, time to 0.3 m/s "
-                "%.2f s, first-pose drift %.2f %%, speed RMS %.3f\n",
-                static_cast<unsigned long long>(seed), tilt, r.self_init->sigma_tilt_rad * 180 / 3.14159265, dir,
-                f.speed_err_mps, r.metrics.time_to_speed_err_0p3_s, r.metrics.first_pose_final_drift_pct,
-                r.metrics.speed_err_rms_mps);
+    std::printf(
+        "seed %llu: tilt %.3f deg (sigma %.2f), direction %.3f deg, speed err %.2f m/s, time to 0.3 m/s "
+        "%.2f s, first-pose drift %.2f %%, speed RMS %.3f\n",
+        static_cast<unsigned long long>(seed), tilt, r.self_init->sigma_tilt_rad * 180 / 3.14159265, dir,
+        f.speed_err_mps, r.metrics.time_to_speed_err_0p3_s, r.metrics.first_pose_final_drift_pct,
+        r.metrics.speed_err_rms_mps);
     EXPECT_LT(tilt, 1.5);
     EXPECT_LT(tilt, 3.0 * r.self_init->sigma_tilt_rad * 180 / 3.14159265);
     EXPECT_LT(dir, 1.5);
@@ -97,20 +98,19 @@ TEST(SelfInit, FromRestOnTheSimulator) {
     const FrameRecord& f = r.frames[static_cast<std::size_t>(r.first_filter_frame)];
     const double tilt = tiltErrorDeg(f.T_w_i_est, f.T_w_i_gt);
     const double bg_err = (r.self_init->state.bg - c.sim.imu.gyro_bias_radps).norm();
-    std::printf("seed %llu: tilt %.3f deg (sigma %.3f), gyro bias error %.5f rad/s (sigma %.5f), time to 0.3 m/s "
-                "%.2f s, speed RMS %.3f, first-pose drift %.2f %%\n",
-                static_cast<unsigned long long>(seed), tilt, r.self_init->sigma_tilt_rad * 180 / 3.14159265, bg_err,
-                r.self_init->sigma_gyro_bias_radps, r.metrics.time_to_speed_err_0p3_s, r.metrics.speed_err_rms_mps,
-                r.metrics.first_pose_final_drift_pct);
+    std::printf(
+        "seed %llu: tilt %.3f deg (sigma %.3f), gyro bias error %.5f rad/s (sigma %.5f), time to 0.3 m/s "
+        "%.2f s, speed RMS %.3f, first-pose drift %.2f %%\n",
+        static_cast<unsigned long long>(seed), tilt, r.self_init->sigma_tilt_rad * 180 / 3.14159265, bg_err,
+        r.self_init->sigma_gyro_bias_radps, r.metrics.time_to_speed_err_0p3_s, r.metrics.speed_err_rms_mps,
+        r.metrics.first_pose_final_drift_pct);
     EXPECT_LT(tilt, 0.6);
     EXPECT_LT(tilt, 3.0 * r.self_init->sigma_tilt_rad * 180 / 3.14159265);
     EXPECT_LT(bg_err, 0.003);  // 0.26 deg/s noise per sample, 30 samples
     EXPECT_LT(bg_err, 3.0 * std::sqrt(3.0) * r.self_init->sigma_gyro_bias_radps);
     EXPECT_EQ(f.v_w_est.norm(), 0.0);
     for (const FrameRecord& g : r.frames) {
-      if (nsToSeconds(g.t_ns - r.frames.front().t_ns) <= 4.0) {
-        EXPECT_LT(std::abs(g.speed_err_mps), 0.3);
-      }
+      if (nsToSeconds(g.t_ns - r.frames.front().t_ns) <= 4.0) { EXPECT_LT(std::abs(g.speed_err_mps), 0.3); }
     }
     config::Config from_truth = c;
     from_truth.filter.init.mode = "groundtruth";

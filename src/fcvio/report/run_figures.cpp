@@ -55,12 +55,13 @@ std::array<int, 2> groundPlaneAxes(const std::vector<Eigen::Matrix4d>& gt) {
 Color runColor(std::size_t i) { return paletteColor(static_cast<int>(i)); }
 
 /// The column with NaN on "initialized" frames: no IMU sample precedes the
-/// first frame, so its IMU magnitudes and tau are 0 placeholders, not data.
+/// first frame, so its IMU magnitudes and tau are 0 placeholders, not data
+/// (nor are they on the "initialising" frames before a self-initialised start).
 std::vector<double> withoutInitialFrame(const RunData& run, const std::string& column) {
   std::vector<double> v = run.frames.numbers(column);
   const std::vector<std::string> kind = run.frames.texts("kind");
   for (std::size_t i = 0; i < v.size(); ++i) {
-    if (kind[i] == "initialized") v[i] = kNaN;
+    if (kind[i] == "initialized" || kind[i] == "initialising") v[i] = kNaN;
   }
   return v;
 }
