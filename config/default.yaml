@@ -23,17 +23,6 @@ camera:
               0.9999640487,    0.001034553284,  0.008412575209, -1.08908294,
               0,               0,               0,              1]
 
-# the vehicle the camera rides on
-vehicle:
-  # height of the camera's optical centre above the road, m (KITTI left cameras: 1.65); the prior of
-  # the filter's camera-height state; 0 = unknown: no road measurement; range [0, 100]
-  camera_height_m: 1.65
-  # std of that height, m (the filter estimates the height online from this prior); range [1e-06,
-  # 10]
-  camera_height_sigma_m: 0.05
-  # random walk of the camera height, m/sqrt(s); range [0, 1]
-  camera_height_walk: 1e-04
-
 # window UKF (Hu & Chen trifocal VIO baseline)
 filter:
   # IMU noise model the filter believes (not the simulator's)
@@ -55,13 +44,13 @@ filter:
   # scaled unscented transform (Wan & van der Merwe)
   ukf:
     # sigma-point spread of the scaled unscented transform, in (0, 1]; lambda = alpha^2 (L + kappa)
-    # - L with L = 28; range [1e-04, 1]
+    # - L with L = 27; range [1e-04, 1]
     alpha: 0.5
     # prior-distribution term (2 is optimal for Gaussians); range [0, 10]
     beta: 2
-    # secondary scaling; must exceed -L = -28 so that L + lambda > 0 (Hu & Chen: 3 - L; -25 here,
-    # where the camera height makes L = 28); range [-27.99, 100]
-    kappa: -25
+    # secondary scaling; must exceed -L = -27 so that L + lambda > 0 (Hu & Chen: 3 - L = -24); range
+    # [-26.99, 100]
+    kappa: -24
 
   # trifocal point-line-point measurement
   measurement:
@@ -183,59 +172,47 @@ filter:
     # [1e-06, 100]
     min_speed_mps: 0.5
 
-  # road-plane measurement: metric scale from the camera's height above the road
-  road:
-    # road-plane measurement: the camera's distance to the plane of the road tracks, triangulated
-    # from the window, must equal the camera-height state (metric scale from the road); off for rigs
-    # not on a road; true or false
-    enabled: true
-    # road candidates: bearings at least this far below the horizon (from the filter's gravity),
-    # deg; range [0, 89]
-    min_below_horizon_deg: 2
-    # road candidates: depth along the camera axis at least this, m; range [0.1, 1000]
-    min_depth_m: 3
-    # road candidates: depth at most this, m; range [0.1, 1000]
-    max_depth_m: 35
-    # road candidates lie within this fraction of the camera height of the expected road; range [0,
-    # 1]
-    height_band: 0.5
-    # road candidates: a point's range std (pixel noise over its parallax) at most this fraction of
-    # its range (a triangulated range is biased long by about the square of that fraction); range
-    # [1e-04, 10]
-    max_range_sigma_ratio: 0.08
-    # road candidates: a point's height std from pixel noise at most this, m (keeps a kerb's step
-    # beyond the inlier threshold); range [1e-04, 10]
-    max_point_sigma_m: 0.07
-    # the fitted road's normal must be within this angle of the camera's up (gravity), deg; range
-    # [0, 90]
-    max_tilt_deg: 12
-    # plane inlier threshold: at least this, m...; range [1e-04, 10]
-    inlier_floor_m: 0.05
-    # ...and this many pixel sigmas of the point's height at its depth and the window's baseline;
-    # range [0, 100]
-    inlier_pixel_sigmas: 2
-    # RANSAC hypotheses of the plane fit, 3 points each; integer [1, 100000]
-    plane_hypotheses: 60
-    # fewer plane inliers than this: no road rows this frame; integer [3, 100000]
-    min_inliers: 8
-    # the plane inliers must span this much both across and along the road, m (a line fixes no
-    # plane); range [0, 1000]
-    min_spread_m: 1
-    # no road rows while the window's camera baseline (oldest to newest) is shorter, m; range [0,
-    # 100]
-    min_baseline_m: 0.3
-    # std of the height residual beyond the plane fit's own (camber, crests, suspension motion), m;
-    # range [0, 10]
-    model_sigma_m: 0.04
-    # the road row is not applied when its NIS (1 dof) exceeds this; range [0, 1e+12]
-    max_nis: 25
-    # seed of the plane-fit sampler; integer >= 0
-    seed: 11
-    # let the road rows move the camera-height state (online estimate); false: the height is a
-    # consider state (mean = vehicle.camera_height_m, its std carried in the covariance), because
-    # estimated online it walks with the speed at constant velocity (docs/results/road-scale.md);
-    # true or false
-    estimate_camera_height: false
+  # how the filter starts: self-initialisation or ground truth (filter/initializer.hpp)
+  init:
+    # how the filter starts: self = from its own IMU and images (never reads ground truth;
+    # standstill or motion detected); groundtruth = from the ground-truth pose, velocity and biases
+    # of the first frame (the paper's protocol, for comparisons); one of: self, groundtruth
+    mode: self
+    # self: sensor data before the filter's first frame, s (the frames in it are reported as
+    # initialising); range [0, 10]
+    window_s: 0.3
+    # self: at rest only if the accelerometer's std over the window (norm over axes) is below this,
+    # m/s^2; range [0, 100]
+    rest_max_accel_std_mps2: 0.5
+    # self: at rest only if the gyroscope's std over the window (norm over axes) is below this,
+    # rad/s; range [0, 10]
+    rest_max_gyro_std_radps: 0.05
+    # self: at rest only if |mean gyroscope| is below this, rad/s (above any turn-on bias: at rest
+    # the mean is the bias); the image must agree too (filter.standstill.max_median_flow_px, first
+    # to last frame); range [0, 10]
+    rest_max_gyro_norm_radps: 0.2
+    # self, at rest: initial velocity std, m/s; range [1e-06, 10]
+    rest_velocity_sigma_mps: 0.05
+    # self, moving: initial speed, m/s (one camera and a fraction of a second of IMU do not observe
+    # it); range [0, 100]
+    moving_speed_guess_mps: 5
+    # self, moving: std of that guess, m/s; range [0.001, 100]
+    moving_speed_sigma_mps: 5
+    # self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity
+    # estimate by a/g and sets the tilt std; range [0, 20]
+    moving_accel_sigma_mps2: 0.7
+    # self, moving: smallest std of the velocity direction from the epipolar estimate, rad; range
+    # [1e-06, 3.2]
+    moving_direction_sigma_rad: 0.03
+    # self, moving: tracks (first and last frame of the window) the direction needs; integer [2,
+    # 100000]
+    direction_min_tracks: 8
+    # self, moving: epipolar inlier threshold, px (distance from the epipolar line, over the focal
+    # length); range [0.001, 1000]
+    direction_inlier_px: 1.5
+    # self, moving: 2-point RANSAC hypotheses of the direction (seeded by filter.ransac.seed);
+    # integer [1, 100000]
+    direction_hypotheses: 64
 
 # street-driving simulator (fcvio::sim)
 sim:
@@ -354,21 +331,6 @@ sim:
         # speed_change: final speed, m/s; range [0, 60]
         target_speed_mps: 0
 
-    # body pitch, roll and heave on the suspension
-    body:
-      # body pitch per m/s^2 of deceleration, deg (nose down when braking); range [0, 10]
-      pitch_gain_deg_per_mps2: 0.5
-      # body roll per m/s^2 of lateral acceleration, deg (outward in a turn); range [0, 10]
-      roll_gain_deg_per_mps2: 0.45
-      # first-order lag of body pitch and roll, s; range [0.01, 10]
-      time_constant_s: 0.3
-      # suspension heave bound, m (0 = none); range [0, 1]
-      heave_amplitude_m: 0.025
-      # shortest heave wavelength, m; range [0.5, 1000]
-      heave_wavelength_min_m: 10
-      # longest heave wavelength, m; range [0.5, 1000]
-      heave_wavelength_max_m: 40
-
   # IMU synthesis
   imu:
     # IMU sample rate, Hz; range [10, 1000]
@@ -445,7 +407,7 @@ sim:
     # ground points half width, m; range [0, 100]
     ground_half_width_m: 12
     # ground points per m^2; range [0, 20]
-    ground_density_per_m2: 0.04
+    ground_density_per_m2: 0.15
     # generate far structures ahead; true or false
     far_structures: true
     # path length per far structure, m; range [1, 1000]
@@ -466,16 +428,6 @@ sim:
     far_min_clearance_m: 20
     # non-ground points this close to the path are dropped, m; range [0, 50]
     min_clearance_m: 2.5
-    # road cross slope from the crown to both sides (0.02 = 2 %); range [0, 0.2]
-    road_camber: 0.02
-    # road crown left of the path, m; range [-50, 50]
-    road_crown_offset_m: 1.5
-    # kerbs left and right of the path, m; range [0.1, 100]
-    kerb_offset_m: 3.8
-    # sidewalk height above the road edge, m (0 = none); range [0, 1]
-    kerb_height_m: 0.13
-    # points per m on each kerb face; range [0, 100]
-    kerb_points_per_m: 0.3
 
   # moving cars
   traffic:

@@ -333,6 +333,13 @@ TEST(Config, FilterStructsAreFullyDescribed) {
     std::uint64_t q;
     bool r;
   };
+  struct Init {
+    std::string a;
+    double b, c, d, e, f, g, h, i, j;
+    int k;
+    double l;
+    int m;
+  };
   const char* msg = "a field was added: describe it in src/fcvio/config/describe_filter.hpp";
   EXPECT_EQ(sizeof(fcvio::imu::ImuNoiseParams), sizeof(Imu)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::UkfParams), sizeof(Ukf)) << msg;
@@ -343,8 +350,9 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::ConfidenceParams), sizeof(Conf)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::VehicleParams), sizeof(Vehicle)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::RoadParams), sizeof(Road)) << msg;
+  EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
   // filter.* (the vehicle is the top-level section "vehicle").
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 18u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 18u + 13u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fcvio/filter/confidence.hpp"
+#include "fcvio/filter/init_params.hpp"
 #include "fcvio/imu/imu_params.hpp"
 
 namespace fcvio::filter {
@@ -175,6 +176,7 @@ struct FilterParams {
   ConfidenceParams confidence;
   VehicleParams vehicle;
   RoadParams road;
+  InitParams init;  ///< how the filter starts (filter/initializer.hpp)
 };
 
 }  // namespace fcvio::filter
