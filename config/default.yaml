@@ -523,3 +523,14 @@ frontend:
   # epipolar check between consecutive frames (RANSAC fundamental matrix, OpenCV's fixed seed): max
   # distance to the epipolar line, px; 0 = off; range [0, 100]
   epipolar_threshold_px: 2
+
+# --features sim on a recording: the path the simulated features are seen from
+# (sim/semi_synthetic_path.hpp)
+semi_synthetic:
+  # path the semi-synthetic features are seen from, and the ground truth of such a run: velocity
+  # (the recorded velocities integrated, pulled towards the recorded positions over
+  # position_time_constant_s) or positions (the recorded positions as they are, GPS jitter
+  # included); one of: velocity, positions
+  path: velocity
+  # velocity path: time constant of its pull towards the recorded positions, s; range [0.1, 1e+06]
+  position_time_constant_s: 20

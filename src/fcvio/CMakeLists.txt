@@ -17,7 +17,7 @@ fcvio_module(filter SOURCES filter/window_state.cpp filter/window_manifold.cpp f
   filter/vio_filter.cpp
   PUBLIC fcvio::core fcvio::geometry fcvio::imu)
 fcvio_module(sim SOURCES sim/trajectory.cpp sim/pose_spline.cpp sim/imu_synth.cpp sim/road_path.cpp sim/scene.cpp
-  sim/traffic.cpp sim/camera_sim.cpp sim/bucketing.cpp sim/simulator.cpp
+  sim/traffic.cpp sim/camera_sim.cpp sim/bucketing.cpp sim/simulator.cpp sim/semi_synthetic_path.cpp
   PUBLIC fcvio::core fcvio::geometry)
 fcvio_module(eval SOURCES eval/alignment.cpp eval/metrics.cpp eval/kitti_odometry.cpp eval/association.cpp
   eval/evaluate.cpp PUBLIC fcvio::core)

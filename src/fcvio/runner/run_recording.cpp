@@ -12,6 +12,7 @@
 #include "fcvio/runner/image_frames.hpp"
 #include "fcvio/sim/imu_synth.hpp"
 #include "fcvio/sim/pose_spline.hpp"
+#include "fcvio/sim/semi_synthetic_path.hpp"
 #include "fcvio/sim/simulator.hpp"
 
 namespace fcvio::runner {
@@ -34,9 +35,12 @@ std::uint64_t recordingRunSeed(const std::string& name, int run) {
 namespace {
 
 /// Semi-synthetic features: sim::simulate along the recorded motion (file
-/// comment of run_recording.hpp). Sets the simulator's config and its time.
+/// comment of run_recording.hpp), on the path config.semi_synthetic chooses
+/// (sim/semi_synthetic_path.hpp), returned in `path` (frames first..): the
+/// ground truth of the run. Sets the simulator's config and its time.
 std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec, std::size_t first,
-                                                 const filter::Rig& rig, RunResult& result) {
+                                                 const filter::Rig& rig, RunResult& result,
+                                                 std::vector<StampedPose>& path) {
   config::Config& config = result.config;
   const std::size_t n = rec.frame_times.size() - first;
   // Virtual clock: frame k at t0 + k * dt, dt near the recording's mean period.
@@ -45,11 +49,12 @@ std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec,
   config.sim.camera.rate_hz = std::clamp(mean_rate, 1.0, 100.0);
   config.sim.imu.rate_hz = 10.0;  // the simulated IMU is not used: cheapest rate
   const TimestampNs dt = sim::periodNs(config.sim.camera.rate_hz);
+  const auto from = static_cast<std::ptrdiff_t>(first);
+  path = sim::semiSyntheticPath({rec.gt_T_w_i.begin() + from, rec.gt_T_w_i.end()},
+                                {rec.gt_v_w.begin() + from, rec.gt_v_w.end()}, config.semi_synthetic);
   std::vector<StampedPose> knots;
   knots.reserve(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    knots.push_back({t0 + static_cast<TimestampNs>(k) * dt, rec.gt_T_w_i[first + k].pose});
-  }
+  for (std::size_t k = 0; k < n; ++k) knots.push_back({t0 + static_cast<TimestampNs>(k) * dt, path[k].pose});
   const auto t_sim = std::chrono::steady_clock::now();
   const sim::PoseSplineTrajectory trajectory(knots);
   sim::SimulatedDataset data = sim::simulate(config.sim, trajectory, rig.camera, rig.T_i_c);
@@ -149,8 +154,9 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
   const std::vector<ImuSample> imu = datasets::injectImuNoise(rec.imu, noise);
 
   std::vector<FrameObservations> frames;
+  std::vector<StampedPose> feature_path;  // sim: the ground truth
   if (options.features == "sim") {
-    frames = simulatedFeatures(rec, first, rig, result);
+    frames = simulatedFeatures(rec, first, rig, result, feature_path);
   } else {
     // The same noisy gyroscope the filter integrates gives the front-end's rotation hints.
     ImageFrames tracked = trackRecordingImages(config.frontend, rec, first, imu);
@@ -162,7 +168,10 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
   // Real ground truth (zero biases: the recording has none).
   std::vector<ImuState> truth;
   truth.reserve(n);
-  for (std::size_t k = 0; k < n; ++k) truth.push_back({rec.gt_T_w_i[first + k].pose, rec.gt_v_w[first + k]});
+  for (std::size_t k = 0; k < n; ++k) {
+    truth.push_back(
+        {feature_path.empty() ? rec.gt_T_w_i[first + k].pose : feature_path[k].pose, rec.gt_v_w[first + k]});
+  }
 
   RecordingInfo info;
   info.dataset = options.dataset;

@@ -1,0 +1,53 @@
+#pragma once
+// The path a semi-synthetic run's features are seen from (runner/run_recording.cpp:
+// features simulated along a recorded drive, the recorded IMU plus noise).
+//
+// A recording's ground-truth positions (KITTI: the OXTS GPS/INS blend) carry the
+// GPS's jitter and wander: on KITTI they disagree with the same unit's velocities
+// by 0.06-0.3 m over 1 s (docs/results/speed-heading-diagnosis.md), while the
+// recorded accelerations integrate to those velocities within 0.03 m. Features
+// simulated from the positions are seen from a path no car drives and that the
+// IMU contradicts. The "velocity" path integrates the recorded velocities (the
+// inertial, smooth part) and pulls the result softly towards the recorded
+// positions: the offset positions - integral is low-passed forward and backward
+// (zero phase, first order, time constant tau) and added back. Short-term the
+// path moves as the velocities (and so the IMU) say, long-term it stays where
+// the GPS says. Attitudes are the recording's (they agree with its gyroscope).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "fcvio/core/types.hpp"
+
+namespace fcvio::sim {
+
+struct SemiSyntheticPathParams {
+  /// "velocity": integrated recorded velocities, softly anchored to the recorded
+  /// positions; "positions": the recorded positions as they are (the old path).
+  std::string path = "velocity";
+  /// Time constant of the pull towards the recorded positions, s: offsets that
+  /// change faster than this are taken as the GPS's and dropped.
+  double position_time_constant_s = 20.0;
+};
+
+template <class V>
+void describe(V& v, SemiSyntheticPathParams& p) {
+  v.choice("path", p.path, {"velocity", "positions"},
+           "path the semi-synthetic features are seen from, and the ground truth of such a run: velocity "
+           "(the recorded velocities integrated, pulled towards the recorded positions over "
+           "position_time_constant_s) or positions (the recorded positions as they are, GPS jitter included)");
+  v.field("position_time_constant_s", p.position_time_constant_s, 0.1, 1.0e6,
+          "velocity path: time constant of its pull towards the recorded positions, s");
+}
+
+/// The poses along the chosen path at the stamps of `poses` (recorded poses,
+/// strictly increasing stamps) with `velocities` (world frame, m/s, one per
+/// pose): rotations and stamps unchanged, positions as described above.
+/// Throws fcvio::Error for an unknown path, a non-positive time constant or
+/// sizes that differ.
+std::vector<StampedPose> semiSyntheticPath(const std::vector<StampedPose>& poses,
+                                           const std::vector<Eigen::Vector3d>& velocities,
+                                           const SemiSyntheticPathParams& params);
+
+}  // namespace fcvio::sim
