@@ -88,6 +88,8 @@ def main():
                 e_pv.append(norm(sub(pv, pk[b]["p"])))
                 e_v.append(norm(sub(v, pk[b]["vel"])))
                 ds.append(dist(pk, a, b))
+            if not ds:
+                continue
             md = sum(ds) / len(ds)
             label = "whole" if w_s is None else f"{w_s:g} s"
             pct = lambda e: f"{rms(e):.2f} ({100 * rms(e) / md:.1f} %)" if md > 0.5 else f"{rms(e):.2f}"

@@ -13,3 +13,6 @@ fcvio_test(test_recording SOURCES test_recording.cpp
 # The bench harness of the app, compiled in.
 fcvio_test(test_bench SOURCES test_bench.cpp test_soak_regressions.cpp ${FCVIO_APP_BENCH_SOURCES}
   LIBS ${FCVIO_APP_BENCH_LIBS} INCLUDES ${PROJECT_SOURCE_DIR}/apps SHARED_DATA TIMEOUT ${FCVIO_TIMEOUT_300})
+
+# The semi-synthetic feature path (synthetic cases; real OXTS under ../shared/data, skipped when absent).
+fcvio_test(test_semi_synthetic_path SOURCES test_semi_synthetic_path.cpp LIBS fcvio::sim fcvio::datasets SHARED_DATA)

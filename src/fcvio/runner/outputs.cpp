@@ -53,7 +53,9 @@ const std::vector<std::string>& framesCsvColumns() {
       "t_s",         "kind",           "features",      "three_view",      "usable",        "inliers",
       "rejected",    "median_flow_px", "speed_est_mps", "speed_gt_mps",    "speed_err_mps", "pos_err_m",
       "nees_pose",   "note",           "tau",           "accel_norm_mps2", "gyro_norm_dps", "v_cam_x_mps",
-      "v_cam_y_mps", "v_cam_z_mps",    "nis",           "nis_rows"};
+      "v_cam_y_mps", "v_cam_z_mps",    "nis",           "nis_rows",        "ba_x_mps2",     "ba_y_mps2",
+      "ba_z_mps2",   "bg_x_radps",     "bg_y_radps",    "bg_z_radps",      "verr_x_mps",    "verr_y_mps",
+      "verr_z_mps"};
   return columns;
 }
 
@@ -105,6 +107,10 @@ std::string framesCsv(const RunResult& result) {
     for (int a = 0; a < 3; ++a) out += ',' + csvNumber(r.v_c(a));
     out += ',' + csvNumber(r.nis);
     out += ',' + std::to_string(r.nis_rows);
+    for (int a = 0; a < 3; ++a) out += ',' + csvNumber(f.ba_est(a));
+    for (int a = 0; a < 3; ++a) out += ',' + csvNumber(f.bg_est(a));
+    const Eigen::Vector3d v_err_i = f.T_w_i_gt.q.conjugate() * (f.v_w_est - f.v_w_gt);
+    for (int a = 0; a < 3; ++a) out += ',' + csvNumber(v_err_i(a));
     out += '\n';
   }
   return out;

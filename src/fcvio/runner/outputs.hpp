@@ -44,6 +44,12 @@ namespace fcvio::runner {
 ///                   predicted camera velocity in the newest camera frame, m/s
 ///   nis             normalised innovation squared of the vision update (0: none)
 ///   nis_rows        its measurement rows (nis / nis_rows is about 1 when consistent)
+///   ba_x_mps2, ba_y_mps2, ba_z_mps2
+///                   the filter's accelerometer bias, IMU frame, m/s^2
+///   bg_x_radps, bg_y_radps, bg_z_radps
+///                   the filter's gyroscope bias, IMU frame, rad/s
+///   verr_x_mps, verr_y_mps, verr_z_mps
+///                   velocity error v_est - v_gt in the true IMU frame, m/s
 const std::vector<std::string>& framesCsvColumns();
 
 /// The column names of features.csv, in order:

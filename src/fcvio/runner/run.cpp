@@ -179,6 +179,8 @@ void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservat
     rec.T_w_c_imu_only = rec.T_w_i_imu_only * rig.T_i_c;
     rec.v_w_est = x.v_w;
     rec.v_w_gt = gt.v_w;
+    rec.ba_est = x.ba;
+    rec.bg_est = x.bg;
     rec.speed_est_mps = x.v_w.norm();
     rec.speed_gt_mps = gt.v_w.norm();
     rec.speed_err_mps = rec.speed_est_mps - rec.speed_gt_mps;

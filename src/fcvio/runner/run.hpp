@@ -59,10 +59,11 @@ struct FrameRecord {
                                ///< over the same noisy IMU (imu::propagate, the filter's hold setting)
   Pose T_w_c_imu_only;         ///< its camera pose
   Eigen::Vector3d v_w_est = Eigen::Vector3d::Zero(), v_w_gt = Eigen::Vector3d::Zero();
-  double speed_est_mps = 0;  ///< |v_w_est|
-  double speed_gt_mps = 0;   ///< |v_w_gt|
-  double speed_err_mps = 0;  ///< speed_est - speed_gt
-  double pos_err_m = 0;      ///< |p_w_i_est - p_w_i_gt| (unaligned, IMU origin)
+  Eigen::Vector3d ba_est = Eigen::Vector3d::Zero(), bg_est = Eigen::Vector3d::Zero();  ///< the filter's biases
+  double speed_est_mps = 0;                                                            ///< |v_w_est|
+  double speed_gt_mps = 0;                                                             ///< |v_w_gt|
+  double speed_err_mps = 0;                                                            ///< speed_est - speed_gt
+  double pos_err_m = 0;  ///< |p_w_i_est - p_w_i_gt| (unaligned, IMU origin)
   /// NEES of the newest pose [dp; dth], dp = p_gt - p_est, dth = Log(q_est^-1 q_gt),
   /// with the covariance blocks p1 (0..2) and th1 (6..8). E = 6 when consistent.
   double nees_pose = 0;
