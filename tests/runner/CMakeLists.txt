@@ -7,7 +7,7 @@ fcvio_test(test_cli SOURCES test_cli.cpp LIBS fcvio::config nlohmann_json::nlohm
 
 # Runs on recorded drives (real data under ../shared/data, skipped when absent).
 fcvio_test(test_recording SOURCES test_recording.cpp
-  LIBS fcvio::runner fcvio::config fcvio::datasets nlohmann_json::nlohmann_json
+  LIBS fcvio::runner fcvio::config fcvio::datasets fcvio::sim nlohmann_json::nlohmann_json
   SHARED_DATA SOURCE_DIR TIMEOUT ${FCVIO_TIMEOUT_300})
 
 # The bench harness of the app, compiled in.

@@ -71,7 +71,9 @@ TEST(RunnerFormatting, CsvQuotesNotesAndJsonWritesNullForNan) {
   r.metrics.final_drift_pct = std::nan("");
   const std::string csv = framesCsv(r);
   EXPECT_NE(csv.find(",\"too few features, coasting \"\"IMU\"\"\","), std::string::npos);
-  EXPECT_NE(csv.find("\n0.400000000,vision,0,0,0,0,0,0,10,10,0,0,,,0,0,0,0,0,0,0,0\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n0.400000000,vision,0,0,0,0,0,0,10,10,0,0,,,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n"),
+            std::string::npos)
+      << csv;
   const auto j = nlohmann::json::parse(metricsJson(r));
   EXPECT_TRUE(j["final_drift_pct"].is_null());
   EXPECT_EQ(j["frames"].get<int>(), 101);

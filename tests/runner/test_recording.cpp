@@ -14,6 +14,7 @@
 #include "fcvio/datasets/kitti_raw.hpp"
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run_recording.hpp"
+#include "fcvio/sim/semi_synthetic_path.hpp"
 #include "test_support.hpp"
 
 namespace fcvio::runner {
@@ -178,9 +179,13 @@ TEST(RunRecording, KittiSemiSyntheticWritesEverythingDeterministically) {
   const datasets::Recording& rec = drive0005();
   const RunResult a = runMethod("fcvio", 0);
   ASSERT_EQ(a.frames.size(), rec.frame_times.size());
+  // The ground truth is the path the features were seen from (sim/semi_synthetic_path.hpp).
+  const std::vector<StampedPose> path = sim::semiSyntheticPath(rec.gt_T_w_i, rec.gt_v_w, a.config.semi_synthetic);
   for (std::size_t k = 0; k < a.frames.size(); ++k) {
     EXPECT_EQ(a.frames[k].t_ns, rec.frame_times[k]);
-    EXPECT_LT((a.frames[k].T_w_i_gt.p - rec.gt_T_w_i[k].pose.p).norm(), 1e-12);
+    EXPECT_LT((a.frames[k].T_w_i_gt.p - path[k].pose.p).norm(), 1e-12);
+    EXPECT_LT((a.frames[k].T_w_i_gt.p - rec.gt_T_w_i[k].pose.p).norm(), 3.0);  // within metres of the GPS
+    EXPECT_TRUE(a.frames[k].T_w_i_gt.q.isApprox(rec.gt_T_w_i[k].pose.q, 1e-12));
   }
   EXPECT_GT(a.metrics.path_length_m, 20.0);
   EXPECT_GT(a.metrics.frames_vision, 0);

@@ -99,8 +99,8 @@ std::vector<double> gpsAccuracy(const std::string& drive) {
 
 TEST(SemiSyntheticPath, KittiDrivesMoveAsTheirVelocitiesAndStayNearTheGps) {
   if (!fs::is_directory(kRaw)) GTEST_SKIP() << "no KITTI data at " << kRaw.string() << " (FCVIO_SHARED_DATA)";
-  for (const std::string drive : {"2011_09_26_drive_0022", "2011_09_26_drive_0005", "2011_09_30_drive_0027",
-                                  "2011_10_03_drive_0034"}) {
+  for (const std::string drive :
+       {"2011_09_26_drive_0022", "2011_09_26_drive_0005", "2011_09_30_drive_0027", "2011_10_03_drive_0034"}) {
     const datasets::Recording rec = datasets::loadKittiRaw({kRaw.string(), drive, 0, false});
     const auto out = semiSyntheticPath(rec.gt_T_w_i, rec.gt_v_w, {});
     const auto old = semiSyntheticPath(rec.gt_T_w_i, rec.gt_v_w, {"positions", 20.0});
@@ -123,9 +123,10 @@ TEST(SemiSyntheticPath, KittiDrivesMoveAsTheirVelocitiesAndStayNearTheGps) {
       worst = std::max(worst, d);
       worst_ratio = std::max(worst_ratio, d / acc[k + skipped]);
     }
-    std::printf("%s: step velocity vs OXTS velocity RMS %.3f m/s (recorded positions: %.3f m/s); horizontal "
-                "offset to the OXTS positions max %.2f m, max %.2f x pos_accuracy\n",
-                drive.c_str(), new_rms, old_rms, worst, worst_ratio);
+    std::printf(
+        "%s: step velocity vs OXTS velocity RMS %.3f m/s (recorded positions: %.3f m/s); horizontal "
+        "offset to the OXTS positions max %.2f m, max %.2f x pos_accuracy\n",
+        drive.c_str(), new_rms, old_rms, worst, worst_ratio);
     // Measured (tau 20 s): 0.010-0.075 m/s against 0.11-0.39 m/s for the recorded
     // positions; offsets 0.6-2.5 m. The OXTS's own pos_accuracy (0.06-0.5 m) and
     // vel_accuracy (0.02-0.07 m/s) cannot both hold: over 10 s its positions and
