@@ -146,8 +146,8 @@ Row count(const Sequence& seq, const Options& opt) {
         bool ground = false;
         if (!seq.kind.empty()) {
           const int kd = seq.kind[k][fi];
-          ground = kd == static_cast<int>(sim::PointKind::kGround) || kd == static_cast<int>(sim::PointKind::kSidewalk) ||
-                   kd == static_cast<int>(sim::PointKind::kKerb);
+          ground = kd == static_cast<int>(sim::PointKind::kGround) ||
+                   kd == static_cast<int>(sim::PointKind::kSidewalk) || kd == static_cast<int>(sim::PointKind::kKerb);
         }
         cands.push_back({k, height, resid_sq, ground});
       }
@@ -171,7 +171,8 @@ Row count(const Sequence& seq, const Options& opt) {
     for (double h = 0.0; h < 3.0; h += 0.05) {
       int c = 0;
       for (const Candidate& x : cands) c += x.height >= h && x.height < h + 0.05;
-      std::fprintf(stderr, "  %.2f %5d %s\n", h, c, std::string(static_cast<std::size_t>(std::min(c, 100)), '#').c_str());
+      std::fprintf(stderr, "  %.2f %5d %s\n", h, c,
+                   std::string(static_cast<std::size_t>(std::min(c, 100)), '#').c_str());
     }
   }
   Row row;
@@ -190,8 +191,8 @@ Row count(const Sequence& seq, const Options& opt) {
     resid += x.resid_sq;
     pure += x.is_ground;
   }
-  std::vector<double> counted(per_frame.begin() + std::min<std::ptrdiff_t>(2, static_cast<std::ptrdiff_t>(per_frame.size())),
-                              per_frame.end());
+  std::vector<double> counted(
+      per_frame.begin() + std::min<std::ptrdiff_t>(2, static_cast<std::ptrdiff_t>(per_frame.size())), per_frame.end());
   row.frames = static_cast<int>(counted.size());
   row.mean = counted.empty() ? 0.0 : std::accumulate(counted.begin(), counted.end(), 0.0) / counted.size();
   row.median = median(counted);
@@ -215,7 +216,8 @@ Row count(const Sequence& seq, const Options& opt) {
     row.frame_height_std = std::sqrt(ss / (fm.size() - 1));
   }
   if (!seq.true_height_m.empty())
-    row.true_height = std::accumulate(seq.true_height_m.begin(), seq.true_height_m.end(), 0.0) / seq.true_height_m.size();
+    row.true_height =
+        std::accumulate(seq.true_height_m.begin(), seq.true_height_m.end(), 0.0) / seq.true_height_m.size();
   if (!seq.kind.empty() && !heights.empty()) row.purity = static_cast<double>(pure) / heights.size();
   return row;
 }
@@ -328,8 +330,8 @@ int main(int argc, char** argv) {
         const char* name;
         int camera;
       };
-      for (const Drive d : {Drive{"2011_09_26_drive_0005", 0}, Drive{"2011_09_26_drive_0052", 2},
-                            Drive{"2011_10_03_drive_0027", 0}}) {
+      for (const Drive d :
+           {Drive{"2011_09_26_drive_0005", 0}, Drive{"2011_09_26_drive_0052", 2}, Drive{"2011_10_03_drive_0027", 0}}) {
         const std::string date = std::string(d.name).substr(0, 10);
         if (!std::filesystem::is_directory(opt.data + "/" + date + "/" + d.name + "_sync")) {
           std::fprintf(stderr, "road_tracks: %s not under %s, skipped\n", d.name, opt.data.c_str());

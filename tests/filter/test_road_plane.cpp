@@ -242,10 +242,12 @@ SpeedHold holdSpeed(bool road, double duration) {
                   r.road_applied, r.road_candidates, r.road_inliers, r.road_distance_m, r.road_residual_m,
                   r.road_sigma_m, filter.state().camera_height_m, r.nis / std::max(1, r.nis_rows), r.note.c_str());
       const auto& x = filter.state();
-      std::printf("   ba %+.4f %+.4f %+.4f bg %+.5f %+.5f %+.5f v %+.3f %+.3f %+.3f sig_h %.4f usable %d inl %d\n", x.ba.x(),
-                  x.ba.y(), x.ba.z(), x.bg.x(), x.bg.y(), x.bg.z(), x.v_w.x(), x.v_w.y(), x.v_w.z(),
+      std::printf("   ba %+.4f %+.4f %+.4f bg %+.5f %+.5f %+.5f v %+.3f %+.3f %+.3f sig_h %.4f usable %d inl %d\n",
+                  x.ba.x(), x.ba.y(), x.ba.z(), x.bg.x(), x.bg.y(), x.bg.z(), x.v_w.x(), x.v_w.y(), x.v_w.z(),
                   std::sqrt(filter.covariance()(idx::kH, idx::kH)), r.usable, r.inliers);
-      std::printf("   sig_v %.4f corr_vx_h %+.3f\n", std::sqrt(filter.covariance()(idx::kV, idx::kV)), filter.covariance()(idx::kV, idx::kH) / std::sqrt(filter.covariance()(idx::kV, idx::kV) * filter.covariance()(idx::kH, idx::kH)));
+      std::printf("   sig_v %.4f corr_vx_h %+.3f\n", std::sqrt(filter.covariance()(idx::kV, idx::kV)),
+                  filter.covariance()(idx::kV, idx::kH) /
+                      std::sqrt(filter.covariance()(idx::kV, idx::kV) * filter.covariance()(idx::kH, idx::kH)));
     }
     if (t > duration - 30.0) out.max_late_speed_error = std::max(out.max_late_speed_error, std::abs(err));
     out.final_speed_error = err;

@@ -7,9 +7,12 @@ fcvio_test(test_cli SOURCES test_cli.cpp LIBS fcvio::config nlohmann_json::nlohm
 
 # Runs on recorded drives (real data under ../shared/data, skipped when absent).
 fcvio_test(test_recording SOURCES test_recording.cpp test_recording_self_init.cpp
-  LIBS fcvio::runner fcvio::config fcvio::datasets nlohmann_json::nlohmann_json
+  LIBS fcvio::runner fcvio::config fcvio::datasets fcvio::sim nlohmann_json::nlohmann_json
   SHARED_DATA SOURCE_DIR TIMEOUT ${FCVIO_TIMEOUT_300})
 
 # The bench harness of the app, compiled in.
 fcvio_test(test_bench SOURCES test_bench.cpp test_soak_regressions.cpp ${FCVIO_APP_BENCH_SOURCES}
   LIBS ${FCVIO_APP_BENCH_LIBS} INCLUDES ${PROJECT_SOURCE_DIR}/apps SHARED_DATA TIMEOUT ${FCVIO_TIMEOUT_300})
+
+# The semi-synthetic feature path (synthetic cases; real OXTS under ../shared/data, skipped when absent).
+fcvio_test(test_semi_synthetic_path SOURCES test_semi_synthetic_path.cpp LIBS fcvio::sim fcvio::datasets SHARED_DATA)

@@ -84,13 +84,13 @@ bool fitRoadPlane(const LevelFrame& f, std::span<const Eigen::Vector3d> points, 
 /// The road found at one state of the window.
 struct RoadFit {
   bool found = false;
-  std::string note;                        ///< why not, when not found
-  std::vector<std::size_t> candidates;     ///< indices of the tracks that passed the candidate tests
-  std::vector<std::size_t> inliers;        ///< indices of the tracks on the plane (subset of candidates)
-  std::vector<double> inlier_sigma_m;      ///< vertical std of each inlier point, m (parallel to inliers)
-  RoadPlane plane;                         ///< through the inliers
-  double distance_sigma_m = 0.0;           ///< std of plane.distance() from the fit
-  LevelFrame frame;                        ///< the level frame the plane is written in
+  std::string note;                     ///< why not, when not found
+  std::vector<std::size_t> candidates;  ///< indices of the tracks that passed the candidate tests
+  std::vector<std::size_t> inliers;     ///< indices of the tracks on the plane (subset of candidates)
+  std::vector<double> inlier_sigma_m;   ///< vertical std of each inlier point, m (parallel to inliers)
+  RoadPlane plane;                      ///< through the inliers
+  double distance_sigma_m = 0.0;        ///< std of plane.distance() from the fit
+  LevelFrame frame;                     ///< the level frame the plane is written in
 };
 
 /// Candidates, RANSAC plane and its refit at the state `x` (the update's

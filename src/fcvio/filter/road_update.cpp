@@ -55,8 +55,8 @@ RoadUpdateResult roadUpdate(const WindowState& x, const ErrorCovariance& P_in, c
   }
   out.nis = step.nis;
   if (!(step.nis <= params.max_nis)) {
-    out.note = "road: height residual " + std::to_string(out.residual_m) + " m gated (NIS " +
-               std::to_string(step.nis) + ")";
+    out.note =
+        "road: height residual " + std::to_string(out.residual_m) + " m gated (NIS " + std::to_string(step.nis) + ")";
     return out;
   }
   enforceSymmetricPositive(P_post);

@@ -30,13 +30,13 @@ struct RoadUpdateResult {
   bool applied = false;
   WindowState posterior;
   ErrorCovariance P_post;
-  int candidates = 0;               ///< tracks that passed the candidate tests
-  int inliers = 0;                  ///< tracks on the road plane (0: no plane)
-  double fitted_distance_m = 0.0;   ///< the camera's distance to the plane at the prior mean, m (0: no plane)
-  double residual_m = 0.0;          ///< fitted distance - camera-height state at the prior mean, m
-  double sigma_m = 0.0;             ///< std of the row, m
+  int candidates = 0;              ///< tracks that passed the candidate tests
+  int inliers = 0;                 ///< tracks on the road plane (0: no plane)
+  double fitted_distance_m = 0.0;  ///< the camera's distance to the plane at the prior mean, m (0: no plane)
+  double residual_m = 0.0;         ///< fitted distance - camera-height state at the prior mean, m
+  double sigma_m = 0.0;            ///< std of the row, m
   double nis = 0.0;
-  std::string note;                 ///< why it was not applied
+  std::string note;  ///< why it was not applied
 };
 
 /// The update of (x, P) from the three-view tracks `tracks` of the window.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string_view>
 #include <system_error>
@@ -78,7 +79,16 @@ const std::vector<std::string>& framesCsvColumns() {
                                                 "road_residual_m",
                                                 "road_sigma_m",
                                                 "camera_height_est_m",
-                                                "camera_height_sigma_m"};
+                                                "camera_height_sigma_m",
+                                                "ba_x_mps2",
+                                                "ba_y_mps2",
+                                                "ba_z_mps2",
+                                                "bg_x_radps",
+                                                "bg_y_radps",
+                                                "bg_z_radps",
+                                                "verr_x_mps",
+                                                "verr_y_mps",
+                                                "verr_z_mps"};
   return columns;
 }
 
@@ -138,6 +148,12 @@ std::string framesCsv(const RunResult& result) {
     out += ',' + csvNumber(r.road_sigma_m);
     out += ',' + csvNumber(f.camera_height_est_m);
     out += ',' + csvNumber(f.camera_height_sigma_m);
+    for (int a = 0; a < 3; ++a) out += ',' + csvNumber(f.ba_est(a));
+    for (int a = 0; a < 3; ++a) out += ',' + csvNumber(f.bg_est(a));
+    const Eigen::Vector3d v_err_i = std::isfinite(f.speed_gt_mps)
+                                        ? Eigen::Vector3d(f.T_w_i_gt.q.conjugate() * (f.v_w_est - f.v_w_gt))
+                                        : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    for (int a = 0; a < 3; ++a) out += ',' + csvNumber(v_err_i(a));
     out += '\n';
   }
   return out;

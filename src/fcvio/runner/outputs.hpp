@@ -52,6 +52,12 @@ namespace fcvio::runner {
 ///   road_sigma_m    std of the road row, m
 ///   camera_height_est_m, camera_height_sigma_m
 ///                   the filter's camera-height state after the frame and its std, m
+///   ba_x_mps2, ba_y_mps2, ba_z_mps2
+///                   the filter's accelerometer bias, IMU frame, m/s^2
+///   bg_x_radps, bg_y_radps, bg_z_radps
+///                   the filter's gyroscope bias, IMU frame, rad/s
+///   verr_x_mps, verr_y_mps, verr_z_mps
+///                   velocity error v_est - v_gt in the true IMU frame, m/s
 const std::vector<std::string>& framesCsvColumns();
 
 /// The column names of features.csv, in order:

@@ -283,6 +283,8 @@ void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservat
     rec.v_w_est = started ? x.v_w : init.v_w;
     if (align) rec.v_w_est = A.q * rec.v_w_est;
     rec.speed_est_mps = rec.v_w_est.norm();
+    rec.ba_est = started ? x.ba : init.ba;
+    rec.bg_est = started ? x.bg : init.bg;
     rec.camera_height_est_m = started ? x.camera_height_m : config.filter.vehicle.camera_height_m;
     rec.camera_height_sigma_m = started ? std::sqrt(vio.covariance()(filter::idx::kH, filter::idx::kH))
                                         : config.filter.vehicle.camera_height_sigma_m;
