@@ -104,10 +104,8 @@ TEST(RoadPlane, ExactAtTheTrueStateOnANoiseFreeScene) {
   ASSERT_TRUE(fit.found) << fit.note;
   EXPECT_GT(fit.inliers.size(), 0.9 * static_cast<double>(fit.candidates.size()));
   EXPECT_NEAR(fit.plane.distance(), h, 1e-9);
-  std::vector<TrackBearings> b;
-  for (const std::size_t i : fit.inliers) b.push_back(trackBearings(rig.camera, tracks[i]));
   double distance = 0.0;
-  ASSERT_TRUE(roadDistanceAt(x, rig.T_i_c, b, fit, &distance));
+  ASSERT_TRUE(roadDistanceAt(x, rig.T_i_c, fit, &distance));
   EXPECT_NEAR(distance - x.camera_height_m, 0.0, 1e-9);
   // The distance scales with the window's translation: metric scale.
   // Camera centres c_k = p_k + R_k p_i_c moved 10 % farther from c_1.
@@ -119,7 +117,7 @@ TEST(RoadPlane, ExactAtTheTrueStateOnANoiseFreeScene) {
   };
   scaled.p_w_i2 = scaleCentre(x.p_w_i2, x.q_w_i2);
   scaled.p_w_i3 = scaleCentre(x.p_w_i3, x.q_w_i3);
-  ASSERT_TRUE(roadDistanceAt(scaled, rig.T_i_c, b, fit, &distance));
+  ASSERT_TRUE(roadDistanceAt(scaled, rig.T_i_c, fit, &distance));
   EXPECT_NEAR(distance, 1.1 * h, 1e-9);
 }
 

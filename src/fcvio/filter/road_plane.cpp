@@ -82,8 +82,7 @@ bool spreadEnough(const LevelFrame& f, const std::vector<Eigen::Vector3d>& point
 
 }  // namespace
 
-TrackBearings trackBearings(const geometry::PinholeCamera& camera, const ThreeViewFeature& f) {
-  const Eigen::Matrix3d K_inv = camera.K.inverse();
+TrackBearings trackBearings(const Eigen::Matrix3d& K_inv, const ThreeViewFeature& f) {
   return {(K_inv * f.x3_px.homogeneous()).normalized(), (K_inv * f.x2_px.homogeneous()).normalized(),
           (K_inv * f.x1_px.homogeneous()).normalized()};
 }
@@ -168,6 +167,11 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
   }
   const LevelFrame& f = fit.frame;
   const CamerasInNewest cams = camerasInNewest(x, T_i_c);
+  if (cams.p_c1_c3.norm() < params.min_baseline_m) {
+    fit.note = "road: baseline too small";
+    return fit;
+  }
+  const Eigen::Matrix3d K_inv = camera.K.inverse();
   const double h = x.camera_height_m;
   const double sigma_rad = pixel_sigma / camera.K(0, 0);
   const double sin_below = std::sin(params.min_below_horizon_deg * kDegToRad);
@@ -175,8 +179,9 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
   // 1. Candidates.
   std::vector<Eigen::Vector3d> points;
   std::vector<double> sigmas;
+  std::vector<TrackBearings> bearings;
   for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const TrackBearings b = trackBearings(camera, tracks[i]);
+    const TrackBearings b = trackBearings(K_inv, tracks[i]);
     if (-f.up.dot(b.b1) < sin_below) continue;
     Eigen::Vector3d X;
     if (!triangulateMidpoint(cams, b, &X)) continue;
@@ -188,6 +193,7 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
     fit.candidates.push_back(i);
     points.push_back(X);
     sigmas.push_back(ps.vertical_m);
+    bearings.push_back(b);
   }
   const std::size_t n = points.size();
   if (static_cast<int>(n) < params.min_inliers) {
@@ -262,18 +268,18 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
   for (const std::size_t k : best) {
     fit.inliers.push_back(fit.candidates[k]);
     fit.inlier_sigma_m.push_back(sigmas[k]);
+    fit.inlier_bearings.push_back(bearings[k]);
   }
   fit.found = true;
   return fit;
 }
 
-bool roadDistanceAt(const WindowState& x, const Pose& T_i_c, std::span<const TrackBearings> inlier_bearings,
-                    const RoadFit& fit, double* distance_m) {
+bool roadDistanceAt(const WindowState& x, const Pose& T_i_c, const RoadFit& fit, double* distance_m) {
   const CamerasInNewest cams = camerasInNewest(x, T_i_c);
   PlaneNormalEquations ne;
-  for (std::size_t k = 0; k < inlier_bearings.size(); ++k) {
+  for (std::size_t k = 0; k < fit.inlier_bearings.size(); ++k) {
     Eigen::Vector3d X;
-    if (!triangulateMidpoint(cams, inlier_bearings[k], &X)) return false;
+    if (!triangulateMidpoint(cams, fit.inlier_bearings[k], &X)) return false;
     const double s = fit.inlier_sigma_m[k];
     ne.add(fit.frame, X, 1.0 / (s * s));
   }

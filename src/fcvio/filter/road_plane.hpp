@@ -42,7 +42,7 @@ namespace fcvio::filter {
 struct TrackBearings {
   Eigen::Vector3d b3, b2, b1;
 };
-TrackBearings trackBearings(const geometry::PinholeCamera& camera, const ThreeViewFeature& f);
+TrackBearings trackBearings(const Eigen::Matrix3d& K_inv, const ThreeViewFeature& f);
 
 /// Poses of cameras 2 and 3 in camera 1: X_c1 = R_c1_ck X_ck + p_c1_ck.
 struct CamerasInNewest {
@@ -84,18 +84,20 @@ bool fitRoadPlane(const LevelFrame& f, std::span<const Eigen::Vector3d> points, 
 /// The road found at one state of the window.
 struct RoadFit {
   bool found = false;
-  std::string note;                     ///< why not, when not found
-  std::vector<std::size_t> candidates;  ///< indices of the tracks that passed the candidate tests
-  std::vector<std::size_t> inliers;     ///< indices of the tracks on the plane (subset of candidates)
-  std::vector<double> inlier_sigma_m;   ///< vertical std of each inlier point, m (parallel to inliers)
-  RoadPlane plane;                      ///< through the inliers
-  double distance_sigma_m = 0.0;        ///< std of plane.distance() from the fit
-  LevelFrame frame;                     ///< the level frame the plane is written in
+  std::string note;                            ///< why not, when not found
+  std::vector<std::size_t> candidates;         ///< indices of the tracks that passed the candidate tests
+  std::vector<std::size_t> inliers;            ///< indices of the tracks on the plane (subset of candidates)
+  std::vector<double> inlier_sigma_m;          ///< vertical std of each inlier point, m (parallel to inliers)
+  std::vector<TrackBearings> inlier_bearings;  ///< bearings of each inlier track (parallel to inliers)
+  RoadPlane plane;                             ///< through the inliers
+  double distance_sigma_m = 0.0;               ///< std of plane.distance() from the fit
+  LevelFrame frame;                            ///< the level frame the plane is written in
 };
 
 /// Candidates, RANSAC plane and its refit at the state `x` (the update's
-/// prior mean). `expected_height_m`: the camera-height state; `pixel_sigma`:
-/// the pixel noise std, px.
+/// prior mean; its camera-height state is the expected height), none while
+/// the window's baseline is below params.min_baseline_m. `pixel_sigma`: the
+/// pixel noise std, px.
 RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, const Pose& T_i_c,
                  std::span<const ThreeViewFeature> tracks, double pixel_sigma, const RoadParams& params,
                  std::mt19937_64& rng);
@@ -103,7 +105,6 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
 /// The camera's distance to the plane refitted through the inlier tracks of
 /// `fit` triangulated at the state `x` (a sigma point), in the fit's level
 /// frame; false when a track does not triangulate or the plane is degenerate.
-bool roadDistanceAt(const WindowState& x, const Pose& T_i_c, std::span<const TrackBearings> inlier_bearings,
-                    const RoadFit& fit, double* distance_m);
+bool roadDistanceAt(const WindowState& x, const Pose& T_i_c, const RoadFit& fit, double* distance_m);
 
 }  // namespace fcvio::filter

@@ -1,7 +1,6 @@
 #include "fcvio/filter/road_update.hpp"
 
 #include <cmath>
-#include <vector>
 
 #include "fcvio/filter/window_manifold.hpp"
 
@@ -13,11 +12,6 @@ RoadUpdateResult roadUpdate(const WindowState& x, const ErrorCovariance& P_in, c
                             std::mt19937_64& rng) {
   const bool hold_camera_height = !params.estimate_camera_height;
   RoadUpdateResult out;
-  const double baseline = (camerasInNewest(x, T_i_c).p_c1_c3).norm();
-  if (baseline < params.min_baseline_m) {
-    out.note = "road: baseline too small";
-    return out;
-  }
   const RoadFit fit = findRoad(x, camera, T_i_c, tracks, pixel_sigma, params, rng);
   out.candidates = static_cast<int>(fit.candidates.size());
   if (!fit.found) {
@@ -29,17 +23,13 @@ RoadUpdateResult roadUpdate(const WindowState& x, const ErrorCovariance& P_in, c
   out.residual_m = out.fitted_distance_m - x.camera_height_m;
   out.sigma_m = std::hypot(fit.distance_sigma_m, params.model_sigma_m);
 
-  std::vector<TrackBearings> bearings;
-  bearings.reserve(fit.inliers.size());
-  for (const std::size_t i : fit.inliers) bearings.push_back(trackBearings(camera, tracks[i]));
-
   // y(chi) = distance(chi) - h(chi) at every sigma point.
   const Eigen::MatrixXd P = P_in;
   const SigmaPoints<WindowManifold> sp = drawSigmaPoints<WindowManifold>(x, P, weights);
   Eigen::MatrixXd Z(1, static_cast<int>(sp.points.size()));
   for (std::size_t i = 0; i < sp.points.size(); ++i) {
     double distance = 0.0;
-    if (!roadDistanceAt(sp.points[i], T_i_c, bearings, fit, &distance)) {
+    if (!roadDistanceAt(sp.points[i], T_i_c, fit, &distance)) {
       out.note = "road: the plane is degenerate at a sigma point";
       return out;
     }

@@ -46,42 +46,32 @@ ErrorVector boxminus(const WindowState& x, const WindowState& x_ref) {
 
 void anchorOldestPosition(const WindowState& prior, const Eigen::MatrixXd& P_prior, WindowState* posterior,
                           Eigen::MatrixXd* P_posterior) {
-  ErrorVector dx = boxminus(*posterior, prior);
-  const Eigen::Vector3d dp3 = dx.segment<3>(idx::kP3);
-  for (const int k : {idx::kP1, idx::kP2, idx::kP3}) dx.segment<3>(k) -= dp3;
-  const Eigen::Matrix3d M33 = P_prior.block<3, 3>(idx::kP3, idx::kP3) - P_posterior->block<3, 3>(idx::kP3, idx::kP3);
-  for (const int a : {idx::kP1, idx::kP2, idx::kP3})
-    for (const int b : {idx::kP1, idx::kP2, idx::kP3}) P_posterior->block<3, 3>(a, b) += M33;
-  *posterior = boxplus(prior, dx);
+  considerPosterior(prior, P_prior, ConsiderSet{true, false}, posterior, P_posterior);
 }
 
 void considerPosterior(const WindowState& prior, const Eigen::MatrixXd& P_prior, const ConsiderSet& set,
                        WindowState* posterior, Eigen::MatrixXd* P_posterior) {
-  if (!set.camera_height) {
-    if (set.oldest_position) anchorOldestPosition(prior, P_prior, posterior, P_posterior);
-    return;
-  }
-  if (!set.oldest_position) {
-    ErrorVector dx = boxminus(*posterior, prior);
-    dx(idx::kH) = 0.0;
-    (*P_posterior)(idx::kH, idx::kH) = P_prior(idx::kH, idx::kH);
-    *posterior = boxplus(prior, dx);
-    return;
-  }
-  // Both: A = A_p + A_h, and A M A^T has the cross terms of the two.
-  const Eigen::MatrixXd M = P_prior - *P_posterior;
+  if (!set.oldest_position && !set.camera_height) return;
+  const Eigen::MatrixXd M = P_prior - *P_posterior;  // A M A^T reads its p3 and h blocks
+  constexpr int kPositions[] = {idx::kP1, idx::kP2, idx::kP3};
   ErrorVector dx = boxminus(*posterior, prior);
-  const Eigen::Vector3d dp3 = dx.segment<3>(idx::kP3);
-  for (const int k : {idx::kP1, idx::kP2, idx::kP3}) dx.segment<3>(k) -= dp3;
-  dx(idx::kH) = 0.0;
+  if (set.oldest_position) {
+    const Eigen::Vector3d dp3 = dx.segment<3>(idx::kP3);
+    for (const int k : kPositions) dx.segment<3>(k) -= dp3;
+  }
+  if (set.camera_height) dx(idx::kH) = 0.0;
   const Eigen::Matrix3d M33 = M.block<3, 3>(idx::kP3, idx::kP3);
   const Eigen::Vector3d M3h = M.block<3, 1>(idx::kP3, idx::kH);
-  for (const int a : {idx::kP1, idx::kP2, idx::kP3}) {
-    for (const int b : {idx::kP1, idx::kP2, idx::kP3}) P_posterior->block<3, 3>(a, b) += M33;
-    P_posterior->block<3, 1>(a, idx::kH) += M3h;
-    P_posterior->block<1, 3>(idx::kH, a) += M3h.transpose();
+  if (set.oldest_position) {
+    for (const int a : kPositions) {
+      for (const int b : kPositions) P_posterior->block<3, 3>(a, b) += M33;
+      if (set.camera_height) {
+        P_posterior->block<3, 1>(a, idx::kH) += M3h;
+        P_posterior->block<1, 3>(idx::kH, a) += M3h.transpose();
+      }
+    }
   }
-  (*P_posterior)(idx::kH, idx::kH) += M(idx::kH, idx::kH);
+  if (set.camera_height) (*P_posterior)(idx::kH, idx::kH) += M(idx::kH, idx::kH);
   *posterior = boxplus(prior, dx);
 }
 
