@@ -185,10 +185,14 @@ filter:
 
   # road-plane measurement: metric scale from the camera's height above the road
   road:
-    # road-plane measurement: the camera's distance to the plane of the road tracks, triangulated
-    # from the window, must equal the camera-height state (metric scale from the road); off for rigs
-    # not on a road; true or false
+    # the rig drives on a road, its camera vehicle.camera_height_m above it: the start's speed from
+    # the road (filter.init.road_speed) and, with `rows`, the road-plane rows; off for rigs not on a
+    # road; true or false
     enabled: true
+    # road-plane rows in the filter update: the camera's distance to the plane of the road tracks,
+    # triangulated from the window, must equal the camera-height state; off by default (biased:
+    # worse drift on the simulator, docs/results/road-scale.md); true or false
+    rows: false
     # road candidates: bearings at least this far below the horizon (from the filter's gravity),
     # deg; range [0, 89]
     min_below_horizon_deg: 2
@@ -231,6 +235,12 @@ filter:
     max_nis: 25
     # seed of the plane-fit sampler; integer >= 0
     seed: 11
+    # road candidates also from the three-view tracks the vision update does not measure (decimated
+    # out, and the front-end's road quota); false: only the vision update's inliers; true or false
+    use_unmeasured_tracks: true
+    # a vision inlier's point variance in the road fit is multiplied by this: its pixels are in the
+    # feature rows already (2: half weight in each update); range [1, 100]
+    shared_pixel_variance_scale: 2
     # let the road rows move the camera-height state (online estimate); false: the height is a
     # consider state (mean = vehicle.camera_height_m, its std carried in the covariance), because
     # estimated online it walks with the speed at constant velocity (docs/results/road-scale.md);
@@ -263,6 +273,17 @@ filter:
     moving_speed_guess_mps: 5
     # self, moving: std of that guess, m/s; range [0.001, 100]
     moving_speed_sigma_mps: 5
+    # self, moving, with filter.road on: the speed from the road (the window's first and last frames
+    # triangulated along the epipolar direction, scaled by vehicle.camera_height_m) instead of the
+    # guess; true or false
+    road_speed: true
+    # self, road speed: road-plane inliers needed, else the guess; integer [3, 100000]
+    road_speed_min_points: 6
+    # self, road speed: plane inliers within this fraction of the plane's distance; range [1e-04, 1]
+    road_speed_inlier_ratio: 0.05
+    # self, road speed: relative std beyond the fit's own and the height prior's (slope, pitch,
+    # points just off the road); range [0, 10]
+    road_speed_sigma_floor: 0.15
     # self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity
     # estimate by a/g and sets the tilt std; range [0, 20]
     moving_accel_sigma_mps2: 0.7
@@ -591,6 +612,19 @@ sim:
     # seed of the bucketing tie-break stream; integer >= 0
     seed: 8
 
+    # extra road-band tracks for the road measurement (frontend.road_quota)
+    road_quota:
+      # road-band features a frame beyond max_features, for the road measurement only; 0 = off;
+      # integer [0, 100000]
+      features: 40
+      # road band: at least this far below the axis, deg; range [0, 89]
+      min_below_axis_deg: 2.5
+      # road band: a level road's point within this many camera heights left or right; range [0,
+      # 100]
+      max_lateral_ratio: 2.5
+      # most road-quota features per cell of a grid twice as fine; integer [1, 100000]
+      max_per_cell: 4
+
 # image front-end for --features images (fcvio::frontend)
 frontend:
   # image front-end of --features images: sift = SIFT descriptors matched frame to frame (the
@@ -608,6 +642,24 @@ frontend:
     grid_cols: 8
     # at most this many reported features in one cell; integer [1, 100000]
     max_per_cell: 8
+
+  # extra features in the road band for the road measurement
+  road_quota:
+    # road-band features a frame beyond the bucketed report, for the road measurement only (the
+    # vision update skips them); 0 = off; integer [0, 100000]
+    features: 40
+    # road band: pixels at least this far below the optical axis, deg (2.5 at 1.65 m: the road
+    # within 38 m); range [0, 89]
+    min_below_axis_deg: 2.5
+    # road band: a level road's point at most this many camera heights left or right of the camera;
+    # range [0, 100]
+    max_lateral_ratio: 2.5
+    # road quota's grid cells over the whole image height; integer [1, 100]
+    grid_rows: 8
+    # road quota's grid cells over the image width; integer [1, 100]
+    grid_cols: 8
+    # at most this many road-quota features in one cell; integer [1, 100000]
+    max_per_cell: 4
 
   # SIFT front-end
   sift:

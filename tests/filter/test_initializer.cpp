@@ -62,10 +62,10 @@ struct SyntheticDrive {
   std::vector<Pose> poses;  ///< at the frames
 };
 
-SyntheticDrive drive(const Rig& rig, const Eigen::Quaterniond& q0, const Eigen::Vector3d& v_i,
-                     const Eigen::Vector3d& w_i, const Eigen::Vector3d& bg, int frames, std::uint64_t seed) {
+SyntheticDrive driveThrough(const Rig& rig, const Eigen::Quaterniond& q0, const Eigen::Vector3d& v_i,
+                            const Eigen::Vector3d& w_i, const Eigen::Vector3d& bg, int frames,
+                            const std::vector<Eigen::Vector3d>& points) {
   SyntheticDrive d;
-  const auto points = scenePoints(150, seed);
   const TimestampNs dt = 10'000'000;  // 100 Hz
   const int per_frame = 10;           // 10 Hz camera
   Eigen::Quaterniond q = q0;
@@ -88,6 +88,11 @@ SyntheticDrive drive(const Rig& rig, const Eigen::Quaterniond& q0, const Eigen::
     }
   }
   return d;
+}
+
+SyntheticDrive drive(const Rig& rig, const Eigen::Quaterniond& q0, const Eigen::Vector3d& v_i,
+                     const Eigen::Vector3d& w_i, const Eigen::Vector3d& bg, int frames, std::uint64_t seed) {
+  return driveThrough(rig, q0, v_i, w_i, bg, frames, scenePoints(150, seed));
 }
 
 InitWindow windowOf(const SyntheticDrive& d, int frames) {
@@ -143,9 +148,11 @@ TEST(Initializer, MovingTheDirectionOfTravelAndTheTiltAreFound) {
   const Eigen::Vector3d v_i(8.0, 0.0, 0.0), w_i(0.0, 0.0, 0.2);  // 8 m/s on a 40 m circle
   const SyntheticDrive d = drive(rig, q0, v_i, w_i, Eigen::Vector3d::Zero(), 4, 2);
   FilterParams params;
+  params.init.road_speed = false;  // the guess (the road's speed: RoadScaledSpeed* below)
   params.init.moving_speed_guess_mps = 8.0;
   const SelfInitResult r = selfInitialize(params, rig, windowOf(d, 4));
   ASSERT_EQ(r.kind, StartKind::kMoving) << r.summary;
+  EXPECT_FALSE(r.speed_from_road);
   EXPECT_GT(r.direction_inliers, 100);
   const Eigen::Vector3d v_true_w = d.poses.back().q * v_i;
   const Eigen::Vector3d v_est_body = r.state.T_w_i.q.conjugate() * r.state.v_w;
@@ -201,6 +208,85 @@ TEST(Initializer, TranslationDirectionRejectsOutliersAndPicksTheSignInFront) {
   EXPECT_LT((R_a_b * back.direction_a + d.direction_a).norm(), 0.03);
   // Too few tracks: no direction.
   EXPECT_FALSE(translationDirection({a[30], a[31]}, {b[30], b[31]}, R_a_b, 1.5 / 720, 64, 8, 3).found);
+}
+
+/// A street for the road-scaled speed: the road 1.65 m below the camera
+/// (world z = -0.95 with the camera 0.7 m above the IMU), raised sidewalks
+/// (0.13 m) beyond kerbs at +-3.8 m, a parked car, and facades.
+std::vector<Eigen::Vector3d> streetPoints(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ahead(5, 30), across(-3.6, 3.6), u(0, 1);
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i < 60; ++i) p.emplace_back(ahead(rng), across(rng), -0.95);          // road
+  for (int i = 0; i < 30; ++i) {                                                        // sidewalks
+    p.emplace_back(ahead(rng), (i % 2 ? 1 : -1) * (3.9 + 1.5 * u(rng)), -0.95 + 0.13);  // 0.13 m up
+  }
+  for (int i = 0; i < 25; ++i) p.emplace_back(9 + 4 * u(rng), -2.9 - 1.6 * u(rng), -0.75 + 1.1 * u(rng));  // car
+  for (int i = 0; i < 80; ++i) {                                                                           // facades
+    p.emplace_back(8 + 50 * u(rng), (i % 2 ? 1 : -1) * 9.0, -0.95 + 7 * u(rng));
+  }
+  return p;
+}
+
+// Moving, noise-free, on a street: the road under the car (not the sidewalk,
+// not the parked car) scales the epipolar direction, and the speed is found
+// without a guess.
+TEST(Initializer, RoadScaledSpeedIsExactWithoutNoise) {
+  const Rig rig = kittiLikeRig();
+  const Eigen::Quaterniond q0 = geometry::fromRollPitchYaw(0.015, 0.0, 0.4);
+  const Eigen::Vector3d v_i(11.0, 0.0, 0.0), w_i(0.0, 0.0, 0.05);
+  const SyntheticDrive d = driveThrough(rig, q0, v_i, w_i, Eigen::Vector3d::Zero(), 4, streetPoints(3));
+  FilterParams params;  // guess 5 m/s
+  const SelfInitResult r = selfInitialize(params, rig, windowOf(d, 4));
+  ASSERT_EQ(r.kind, StartKind::kMoving) << r.summary;
+  ASSERT_TRUE(r.speed_from_road) << r.summary;
+  // Road points, and the feet of facades at road level; a plane tilted
+  // through a sidewalk or the car would give a speed off by percents.
+  EXPECT_GE(r.road_speed_inliers, 30);
+  EXPECT_NEAR(r.state.v_w.norm(), 11.0, 11.0 * 2e-3) << r.summary;
+  // Its std: the floor (0.15) and the height prior (0.05 / 1.65) dominate.
+  EXPECT_NEAR(r.sigma_speed_mps / r.state.v_w.norm(), std::hypot(0.15, 0.05 / 1.65), 0.01);
+  // Without the road measurement the guess stays.
+  params.road.enabled = false;
+  const SelfInitResult guess = selfInitialize(params, rig, windowOf(d, 4));
+  EXPECT_FALSE(guess.speed_from_road);
+  EXPECT_NEAR(guess.state.v_w.norm(), 5.0, 0.05);
+}
+
+// With 0.7 px of pixel noise and a tenth of the tracks mismatched the road
+// speed stays within its std; without any point below the horizon there is no
+// road, and the guess is used.
+TEST(Initializer, RoadScaledSpeedWithNoiseAndWithoutARoad) {
+  const Rig rig = kittiLikeRig();
+  const Eigen::Quaterniond q0 = geometry::fromRollPitchYaw(-0.01, 0.0, 0.0);
+  const Eigen::Vector3d v_i(7.0, 0.0, 0.0), w_i(0.0, 0.0, -0.1);
+  SyntheticDrive d = driveThrough(rig, q0, v_i, w_i, Eigen::Vector3d::Zero(), 4, streetPoints(5));
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> noise(0.0, 0.7);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (auto& f : d.frames) {
+    for (auto& o : f.features) o.pixel += Eigen::Vector2d(noise(rng), noise(rng));
+  }
+  for (std::size_t i = 0; i < d.frames.back().features.size(); i += 10) {
+    d.frames.back().features[i].pixel = Eigen::Vector2d(1242 * u(rng), 375 * u(rng));
+  }
+  FilterParams params;
+  const SelfInitResult r = selfInitialize(params, rig, windowOf(d, 4));
+  ASSERT_TRUE(r.speed_from_road) << r.summary;
+  const double err = r.state.v_w.norm() - 7.0;
+  EXPECT_LT(std::abs(err), 0.05 * 7.0) << r.summary;
+  EXPECT_LT(std::abs(err), 2.0 * r.sigma_speed_mps) << r.summary;
+
+  // Only points above the camera: no road.
+  std::vector<Eigen::Vector3d> high;
+  for (const Eigen::Vector3d& p : streetPoints(5))
+    if (p.z() > 1.2) high.push_back(p);
+  const SyntheticDrive sky = driveThrough(rig, q0, v_i, w_i, Eigen::Vector3d::Zero(), 4, high);
+  const SelfInitResult none = selfInitialize(params, rig, windowOf(sky, 4));
+  ASSERT_EQ(none.kind, StartKind::kMoving);
+  EXPECT_FALSE(none.speed_from_road) << none.summary;
+  EXPECT_EQ(none.road_speed_inliers, 0);
+  EXPECT_NEAR(none.state.v_w.norm(), 5.0, 0.1) << none.summary;
 }
 
 }  // namespace

@@ -100,7 +100,7 @@ TEST(RoadPlane, ExactAtTheTrueStateOnANoiseFreeScene) {
   const double h = trueCameraHeight(rig);
   const WindowState x = trueWindow(d, 2.0, h);
   std::mt19937_64 plane_rng(2);
-  const RoadFit fit = findRoad(x, rig.camera, rig.T_i_c, tracks, 1.0, testRoadParams(), plane_rng);
+  const RoadFit fit = findRoad(x, rig.camera, rig.T_i_c, tracks, {}, 1.0, testRoadParams(), plane_rng);
   ASSERT_TRUE(fit.found) << fit.note;
   EXPECT_GT(fit.inliers.size(), 0.9 * static_cast<double>(fit.candidates.size()));
   EXPECT_NEAR(fit.plane.distance(), h, 1e-9);
@@ -141,7 +141,7 @@ TEST(RoadPlane, KeepsACarAheadAndARaisedSidewalkOut) {
   const double h = trueCameraHeight(rig);
   const WindowState x = trueWindow(d, 2.0, h);
   std::mt19937_64 plane_rng(4);
-  const RoadFit fit = findRoad(x, rig.camera, rig.T_i_c, tracks, 1.0, testRoadParams(), plane_rng);
+  const RoadFit fit = findRoad(x, rig.camera, rig.T_i_c, tracks, {}, 1.0, testRoadParams(), plane_rng);
   ASSERT_TRUE(fit.found) << fit.note;
   int car = 0, sidewalk = 0, road = 0;
   for (const std::size_t i : fit.inliers) {
@@ -167,14 +167,14 @@ TEST(RoadPlane, NoRoadNoRowsAndANote) {
   const WindowState x = trueWindow(d, 2.0, trueCameraHeight(rig));
   ErrorCovariance P = ErrorCovariance::Identity() * 1e-4;
   std::mt19937_64 plane_rng(6);
-  const RoadUpdateResult res = roadUpdate(x, P, rig.camera, rig.T_i_c, tracks, 1.0, testRoadParams(),
+  const RoadUpdateResult res = roadUpdate(x, P, rig.camera, rig.T_i_c, tracks, {}, 1.0, testRoadParams(),
                                           sigmaWeights(kErrorDim, UkfParams{}), true, plane_rng);
   EXPECT_FALSE(res.applied);
   EXPECT_NE(res.note.find("road"), std::string::npos);
   EXPECT_EQ(res.inliers, 0);
   EXPECT_TRUE(std::isfinite(res.residual_m));
   // No tracks at all: the same, never a NaN.
-  const RoadUpdateResult empty = roadUpdate(x, P, rig.camera, rig.T_i_c, {}, 1.0, testRoadParams(),
+  const RoadUpdateResult empty = roadUpdate(x, P, rig.camera, rig.T_i_c, {}, {}, 1.0, testRoadParams(),
                                             sigmaWeights(kErrorDim, UkfParams{}), true, plane_rng);
   EXPECT_FALSE(empty.applied);
   EXPECT_FALSE(empty.note.empty());
@@ -184,12 +184,17 @@ TEST(RoadPlane, NoRoadNoRowsAndANote) {
 /// starts 1 m/s off the true speed; the accelerometer reads gravity only.
 struct SpeedHold {
   double final_speed_error = 0.0;
-  double max_late_speed_error = 0.0;  ///< over the last 30 s
+  double max_late_speed_error = 0.0;  ///< over the second half
   int road_rows = 0;
   double final_height = 0.0;
+  double final_speed = 0.0;
 };
 
-SpeedHold holdSpeed(bool road, double duration) {
+/// How the road points reach the filter: in the report, as the front-end's
+/// road quota (road_only), or not at all.
+enum class RoadPoints { kReport, kQuota, kDropped };
+
+SpeedHold holdSpeed(bool road, double duration, RoadPoints road_points = RoadPoints::kReport) {
   const SyntheticDrive d{10.0, 0.0, 0.0};
   const Rig rig = kittiLikeRig();
   std::mt19937_64 rng(7);
@@ -203,7 +208,7 @@ SpeedHold holdSpeed(bool road, double duration) {
     pts.push_back({{along(rng), (left(rng) ? 1.0 : -1.0) * side(rng), up(rng)}, {0, 0, 0}, 3});
   }
   FilterParams params;
-  params.road.enabled = road;
+  params.road.enabled = params.road.rows = road;
   params.vehicle.camera_height_m = trueCameraHeight(rig);
   params.prior.velocity_sigma_mps = 1.0;
   const double px_sigma = 1.0;
@@ -218,7 +223,10 @@ SpeedHold holdSpeed(bool road, double duration) {
       if (X_c.z() > 60.0) continue;
       const auto p = rig.camera.project(X_c, 0.5);
       if (!p || !rig.camera.inside(*p)) continue;
-      f.features.push_back({i, *p + px_sigma * Eigen::Vector2d(n01(rng), n01(rng))});
+      const Eigen::Vector2d noise(n01(rng), n01(rng));  // drawn for every point, so the three modes share it
+      const bool on_road = pts[i].kind == 0;
+      if (on_road && road_points == RoadPoints::kDropped) continue;
+      f.features.push_back({i, *p + px_sigma * noise, on_road && road_points == RoadPoints::kQuota});
     }
     return f;
   };
@@ -247,19 +255,21 @@ SpeedHold holdSpeed(bool road, double duration) {
                   filter.covariance()(idx::kV, idx::kH) /
                       std::sqrt(filter.covariance()(idx::kV, idx::kV) * filter.covariance()(idx::kH, idx::kH)));
     }
-    if (t > duration - 30.0) out.max_late_speed_error = std::max(out.max_late_speed_error, std::abs(err));
+    if (t > 0.5 * duration) out.max_late_speed_error = std::max(out.max_late_speed_error, std::abs(err));
     out.final_speed_error = err;
   }
   out.final_height = filter.state().camera_height_m;
+  out.final_speed = filter.state().v_w.norm();
   return out;
 }
 
 TEST(RoadFilter, HoldsTheSpeedAtConstantVelocityWhereTheFilterWithoutTheRoadCannot) {
-  const SpeedHold with_road = holdSpeed(true, 60.0);
-  const SpeedHold without = holdSpeed(false, 60.0);
+  // 40 s (the sanitizer build runs it too: about 3 minutes there at 60 s).
+  const SpeedHold with_road = holdSpeed(true, 40.0);
+  const SpeedHold without = holdSpeed(false, 40.0);
   RecordProperty("with_road_final_speed_error", std::to_string(with_road.final_speed_error));
   RecordProperty("without_road_final_speed_error", std::to_string(without.final_speed_error));
-  EXPECT_GT(with_road.road_rows, 300);
+  EXPECT_GT(with_road.road_rows, 200);
   EXPECT_EQ(without.road_rows, 0);
   // The height's 3 % prior (0.05 m of 1.66 m) is the only absolute scale at
   // constant speed: the speed stays within about twice its 0.3 m/s.
@@ -267,6 +277,19 @@ TEST(RoadFilter, HoldsTheSpeedAtConstantVelocityWhereTheFilterWithoutTheRoadCann
   EXPECT_NEAR(with_road.final_height, trueCameraHeight(kittiLikeRig()), 1e-9);  // a consider state
   // Without the road, nothing observes the 1 m/s start error at constant speed.
   EXPECT_GT(std::abs(without.final_speed_error), 2.0 * with_road.max_late_speed_error);
+}
+
+// The front-end's road quota (road_only features) feeds the road rows only:
+// without the rows the filter is bit for bit the filter without those
+// features; with them, the road holds the speed from the quota alone.
+TEST(RoadFilter, RoadQuotaFeedsTheRoadRowsOnly) {
+  const SpeedHold quota_off = holdSpeed(false, 12.0, RoadPoints::kQuota);
+  const SpeedHold dropped = holdSpeed(false, 12.0, RoadPoints::kDropped);
+  EXPECT_EQ(quota_off.final_speed, dropped.final_speed);
+  EXPECT_EQ(quota_off.road_rows, 0);
+  const SpeedHold quota_on = holdSpeed(true, 12.0, RoadPoints::kQuota);
+  EXPECT_GT(quota_on.road_rows, 60);
+  EXPECT_LT(std::abs(quota_on.final_speed_error), 0.5 * std::abs(dropped.final_speed_error));
 }
 
 }  // namespace

@@ -20,9 +20,11 @@ namespace {
 constexpr int kWidth = 752;
 constexpr int kHeight = 480;
 
+/// The report alone: the road quota is off (RoadQuotaAddsRoadBandFeatures... tests it).
 frontend::FrontendParams paramsFor(const std::string& type) {
   frontend::FrontendParams p;
   p.type = type;
+  p.road_quota.features = 0;
   return p;
 }
 
@@ -117,6 +119,51 @@ TEST_P(TrackerTest, ReportIsCappedAndSpreadOverTheGrid) {
     EXPECT_LE(n, 3);
     EXPECT_GE(n, 1);
   }
+}
+
+// The road quota adds road-band features, marked road_only, beyond the
+// report, and leaves the report itself exactly as it is without the quota.
+TEST_P(TrackerTest, RoadQuotaAddsRoadBandFeaturesAndLeavesTheReportAlone) {
+  const cv::Mat a = synth::texturedImage(kWidth, kHeight, 15);
+  const Eigen::Matrix3d H = synth::smallHomography(kWidth, kHeight, 0.005, 1.01, 2.0, -1.0);
+  frontend::FrontendParams off = paramsFor(GetParam());
+  off.bucketing.max_features = 40;
+  frontend::FrontendParams on = off;
+  on.road_quota.features = 25;
+  const frontend::CameraModel camera = synth::testCamera(kWidth, kHeight);
+  const auto t_off = frontend::makeTracker(off, camera);
+  const auto t_on = frontend::makeTracker(on, camera);
+  Eigen::Matrix3d Hk = Eigen::Matrix3d::Identity();
+  int road_total = 0, road_continued = 0;
+  std::set<std::uint64_t> last_road;
+  for (int k = 0; k < 4; ++k) {
+    const cv::Mat img = synth::warped(a, Hk);
+    const FrameObservations f_off = t_off->track(k, img);
+    const FrameObservations f_on = t_on->track(k, img);
+    std::vector<FeatureObservation> report, road;
+    for (const auto& o : f_on.features) (o.road_only ? road : report).push_back(o);
+    ASSERT_EQ(report.size(), f_off.features.size()) << k;
+    for (std::size_t i = 0; i < report.size(); ++i) {
+      EXPECT_EQ(report[i].track_id, f_off.features[i].track_id);
+      EXPECT_EQ(report[i].pixel, f_off.features[i].pixel);
+    }
+    EXPECT_LE(road.size(), 25u);
+    EXPECT_EQ(t_on->lastStats().road_reported, static_cast<int>(road.size()));
+    std::set<std::uint64_t> ids;
+    for (const auto& o : report) ids.insert(o.track_id);
+    std::set<std::uint64_t> now;
+    for (const auto& o : road) {
+      EXPECT_TRUE(frontend::inRoadBand(o.pixel, camera.pinhole.K, on.road_quota)) << o.pixel.transpose();
+      EXPECT_EQ(ids.count(o.track_id), 0u) << "a feature is reported once";
+      road_continued += last_road.count(o.track_id) > 0 ? 1 : 0;
+      now.insert(o.track_id);
+    }
+    road_total += static_cast<int>(road.size());
+    last_road = now;
+    Hk = H * Hk;
+  }
+  EXPECT_GT(road_total, 40);
+  EXPECT_GT(road_continued, road_total / 3) << "quota tracks stay in the quota";
 }
 
 TEST_P(TrackerTest, SameInputGivesIdenticalOutput) {

@@ -245,8 +245,13 @@ TEST(RunRecording, BothMethodsOfARunSeeTheSameFeatures) {
     differ += f.frames[k].T_w_c_est.p != b.frames[k].T_w_c_est.p;
   }
   EXPECT_GT(differ, 0);  // the methods differ
-  // IMU-only dead reckoning depends on the injected noise only: same per run.
-  EXPECT_EQ(f.metrics.imu_only_end_error_m, b.metrics.imu_only_end_error_m);
+  // IMU-only dead reckoning starts from the method's own start (self-
+  // initialised, fcvio may take its speed from the road, the baseline has no
+  // road) and then depends on the injected noise only.
+  const auto k0 = static_cast<std::size_t>(f.first_filter_frame);
+  ASSERT_EQ(k0, static_cast<std::size_t>(b.first_filter_frame));
+  EXPECT_EQ(f.frames[k0].T_w_i_imu_only.p, f.frames[k0].T_w_i_est.p);
+  EXPECT_EQ(b.frames[k0].T_w_i_imu_only.p, b.frames[k0].T_w_i_est.p);
   EXPECT_NE(f.metrics.imu_only_end_error_m, other.metrics.imu_only_end_error_m);
 }
 

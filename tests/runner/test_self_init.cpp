@@ -65,7 +65,11 @@ TEST(SelfInit, FromMotionOnTheSimulator) {
     EXPECT_LT(tilt, 1.5);
     EXPECT_LT(tilt, 3.0 * r.self_init->sigma_tilt_rad * 180 / 3.14159265);
     EXPECT_LT(dir, 1.5);
-    EXPECT_NEAR(f.speed_est_mps, 5.0, 1e-9);  // the configured guess
+    // The speed from the road (the simulated front-end's road quota), not the
+    // 5 m/s guess: 7.1-9.0 m/s against the true 8 m/s on these seeds.
+    EXPECT_TRUE(r.self_init->speed_from_road) << r.self_init->summary;
+    EXPECT_LT(std::abs(f.speed_err_mps), 3.0 * r.self_init->sigma_speed_mps);
+    EXPECT_LT(std::abs(f.speed_err_mps), 1.5);
     EXPECT_LT(r.metrics.first_pose_final_drift_pct, 12.0);
     EXPECT_LT(r.metrics.speed_err_rms_mps, 3.0);
   }

@@ -159,9 +159,17 @@ TEST(Simulator, BucketingCapsAndThreeViewTracks) {
   const geometry::PinholeCamera cam = kittiLikeCamera();
   std::map<std::uint64_t, std::size_t> last_frame;  // ids live in one contiguous run of frames
   for (std::size_t k = 0; k < d.frames.size(); ++k) {
-    const auto& feats = d.frames[k].features;
+    // The bucketed report; the road quota's features (road_only) come on top.
+    std::vector<FeatureObservation> feats, road;
+    for (std::size_t j = 0; j < d.frames[k].features.size(); ++j) {
+      const FeatureObservation& f = d.frames[k].features[j];
+      (f.road_only ? road : feats).push_back(f);
+      // The band is below the axis (on the true pixel: 1 px noise, outliers anywhere).
+      if (f.road_only && !d.frame_truth[k][j].is_outlier) { EXPECT_GT(f.pixel.y(), cam.K(1, 2) + 20.0); }
+    }
     EXPECT_LE(feats.size(), 100u);
     EXPECT_GE(feats.size(), 90u);
+    EXPECT_LE(road.size(), static_cast<std::size_t>(bp.road_quota.features));
     std::set<std::uint64_t> ids;
     for (const FeatureObservation& f : feats) {
       EXPECT_TRUE(ids.insert(f.track_id).second);
@@ -181,7 +189,7 @@ TEST(Simulator, BucketingCapsAndThreeViewTracks) {
   for (const FrameObservations& f : noiseFreeDataset().frames) {
     std::vector<int> per_cell(static_cast<std::size_t>(bp.rows * bp.cols), 0);
     for (const FeatureObservation& o : f.features)
-      ++per_cell[static_cast<std::size_t>(bucketCell(o.pixel, bp, cam.width, cam.height))];
+      if (!o.road_only) ++per_cell[static_cast<std::size_t>(bucketCell(o.pixel, bp, cam.width, cam.height))];
     for (const int n : per_cell) EXPECT_LE(n, bp.max_per_cell);
   }
 }

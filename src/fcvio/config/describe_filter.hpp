@@ -151,8 +151,12 @@ void describe(V& v, VehicleParams& p) {
 template <class V>
 void describe(V& v, RoadParams& p) {
   v.field("enabled", p.enabled,
-          "road-plane measurement: the camera's distance to the plane of the road tracks, triangulated from the "
-          "window, must equal the camera-height state (metric scale from the road); off for rigs not on a road");
+          "the rig drives on a road, its camera vehicle.camera_height_m above it: the start's speed from the road "
+          "(filter.init.road_speed) and, with `rows`, the road-plane rows; off for rigs not on a road");
+  v.field("rows", p.rows,
+          "road-plane rows in the filter update: the camera's distance to the plane of the road tracks, "
+          "triangulated from the window, must equal the camera-height state; off by default (biased: worse drift "
+          "on the simulator, docs/results/road-scale.md)");
   v.field("min_below_horizon_deg", p.min_below_horizon_deg, 0.0, 89.0,
           "road candidates: bearings at least this far below the horizon (from the filter's gravity), deg");
   v.field("min_depth_m", p.min_depth_m, 0.1, 1000.0, "road candidates: depth along the camera axis at least this, m");
@@ -180,6 +184,12 @@ void describe(V& v, RoadParams& p) {
           "std of the height residual beyond the plane fit's own (camber, crests, suspension motion), m");
   v.field("max_nis", p.max_nis, 0.0, 1e12, "the road row is not applied when its NIS (1 dof) exceeds this");
   v.field("seed", p.seed, "seed of the plane-fit sampler");
+  v.field("use_unmeasured_tracks", p.use_unmeasured_tracks,
+          "road candidates also from the three-view tracks the vision update does not measure (decimated out, and "
+          "the front-end's road quota); false: only the vision update's inliers");
+  v.field("shared_pixel_variance_scale", p.shared_pixel_variance_scale, 1.0, 100.0,
+          "a vision inlier's point variance in the road fit is multiplied by this: its pixels are in the feature "
+          "rows already (2: half weight in each update)");
   v.field("estimate_camera_height", p.estimate_camera_height,
           "let the road rows move the camera-height state (online estimate); false: the height is a consider state "
           "(mean = vehicle.camera_height_m, its std carried in the covariance), because estimated online it walks "
@@ -205,6 +215,16 @@ void describe(V& v, InitParams& p) {
   v.field("moving_speed_guess_mps", p.moving_speed_guess_mps, 0.0, 100.0,
           "self, moving: initial speed, m/s (one camera and a fraction of a second of IMU do not observe it)");
   v.field("moving_speed_sigma_mps", p.moving_speed_sigma_mps, 1e-3, 100.0, "self, moving: std of that guess, m/s");
+  v.field("road_speed", p.road_speed,
+          "self, moving, with filter.road on: the speed from the road (the window's first and last frames "
+          "triangulated along the epipolar direction, scaled by vehicle.camera_height_m) instead of the guess");
+  v.field("road_speed_min_points", p.road_speed_min_points, 3, 100000,
+          "self, road speed: road-plane inliers needed, else the guess");
+  v.field("road_speed_inlier_ratio", p.road_speed_inlier_ratio, 1e-4, 1.0,
+          "self, road speed: plane inliers within this fraction of the plane's distance");
+  v.field("road_speed_sigma_floor", p.road_speed_sigma_floor, 0.0, 10.0,
+          "self, road speed: relative std beyond the fit's own and the height prior's (slope, pitch, points just "
+          "off the road)");
   v.field("moving_accel_sigma_mps2", p.moving_accel_sigma_mps2, 0.0, 20.0,
           "self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity estimate by a/g "
           "and sets the tilt std");

@@ -17,6 +17,20 @@ void describe(V& v, BucketingParams& p) {
 }
 
 template <class V>
+void describe(V& v, RoadQuotaParams& p) {
+  v.field("features", p.features, 0, 100000,
+          "road-band features a frame beyond the bucketed report, for the road measurement only (the vision update "
+          "skips them); 0 = off");
+  v.field("min_below_axis_deg", p.min_below_axis_deg, 0.0, 89.0,
+          "road band: pixels at least this far below the optical axis, deg (2.5 at 1.65 m: the road within 38 m)");
+  v.field("max_lateral_ratio", p.max_lateral_ratio, 0.0, 100.0,
+          "road band: a level road's point at most this many camera heights left or right of the camera");
+  v.field("grid_rows", p.grid_rows, 1, 100, "road quota's grid cells over the whole image height");
+  v.field("grid_cols", p.grid_cols, 1, 100, "road quota's grid cells over the image width");
+  v.field("max_per_cell", p.max_per_cell, 1, 100000, "at most this many road-quota features in one cell");
+}
+
+template <class V>
 void describe(V& v, SiftParams& p) {
   v.field("max_keypoints", p.max_keypoints, 1, 100000,
           "strongest SIFT keypoints kept a frame and matched (cv::SIFT nfeatures)");
@@ -56,6 +70,7 @@ void describe(V& v, FrontendParams& p) {
            "image front-end of --features images: sift = SIFT descriptors matched frame to frame "
            "(the paper); klt = good-features-to-track corners with pyramidal Lucas-Kanade (faster)");
   v.section("bucketing", p.bucketing, "selection of the reported features over an image grid");
+  v.section("road_quota", p.road_quota, "extra features in the road band for the road measurement");
   v.section("sift", p.sift, "SIFT front-end");
   v.section("klt", p.klt, "corner + optical-flow front-end");
   v.field("epipolar_threshold_px", p.epipolar_threshold_px, 0.0, 100.0,

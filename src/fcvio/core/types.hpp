@@ -28,6 +28,9 @@ struct ImuSample {
 struct FeatureObservation {
   std::uint64_t track_id = 0;
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  ///< pixel (u right, v down), undistorted
+  /// From the front-end's road quota (frontend.road_quota): for the road
+  /// measurement only; the vision update, the rest test and the initialiser skip it.
+  bool road_only = false;
 };
 
 /// All features seen in one camera frame.

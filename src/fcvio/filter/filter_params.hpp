@@ -126,7 +126,14 @@ struct VehicleParams {
 /// poses, lie on one plane give the camera's distance to the road, which the
 /// camera-height state must equal: metric scale from the road.
 struct RoadParams {
-  bool enabled = true;                 ///< off: no road rows (EuRoC, or the height unknown)
+  bool enabled = true;  ///< the rig drives on a road of known camera height; off: EuRoC, or the height unknown
+  /// Apply the road-plane rows in the filter's update. Off by default: with
+  /// the road tracks of the front-end's quota they fire on most frames and
+  /// made the simulator's drift worse (10 runs from the true start: 1.50 % ->
+  /// 4.05 %, docs/results/road-scale.md), the road's distance from a window's
+  /// tracks being biased and over-confident. The start (init.road_speed) uses
+  /// the road whenever `enabled`.
+  bool rows = false;
   double min_below_horizon_deg = 2.0;  ///< candidates: bearings at least this far below the horizon, deg
   double min_depth_m = 3.0;            ///< candidates: depth along the camera axis at least this, m
   double max_depth_m = 35.0;           ///< ...and at most this, m
@@ -164,6 +171,15 @@ struct RoadParams {
   /// straight, tests/filter/test_road_plane.cpp: 1.66 m to 1.03 m, the speed
   /// 40 % low, the height's std still 0.04 m); see docs/results/road-scale.md.
   bool estimate_camera_height = false;
+  /// Road candidates also from the three-view tracks the vision update does
+  /// not measure (decimated out by measurement.track_decimation, and the
+  /// front-end's road quota, FeatureObservation::road_only); false: only the
+  /// vision update's inliers.
+  bool use_unmeasured_tracks = true;
+  /// A vision inlier's pixels are in the feature rows already: in the road
+  /// fit its point's variance is multiplied by this, so that the two updates
+  /// together do not count its pixel noise twice (2: half weight in each).
+  double shared_pixel_variance_scale = 2.0;
 };
 
 struct FilterParams {

@@ -27,6 +27,17 @@ struct InitParams {
   /// a fraction of a second, so it starts from this guess with a large std.
   double moving_speed_guess_mps = 5.0;
   double moving_speed_sigma_mps = 5.0;
+  /// Moving start with the road measurement on (filter.road, vehicle.camera_height_m):
+  /// the speed from the road instead of the guess. The window's first and last
+  /// frames, triangulated along the epipolar direction, put the road plane at
+  /// a distance that the camera height turns into metres (road_baseline.hpp).
+  bool road_speed = true;
+  int road_speed_min_points = 6;          ///< road-plane inliers needed, else the guess
+  double road_speed_inlier_ratio = 0.05;  ///< plane inliers within this fraction of its distance
+  /// Relative std of the road speed beyond the fit's own and the height
+  /// prior's: slope and pitch under the car, points just off the road (one
+  /// window's road distance scatters by 10-13 % on real KITTI frames).
+  double road_speed_sigma_floor = 0.15;
   /// Unknown vehicle acceleration over the window (braking, speeding up,
   /// bumps): it tilts the gravity estimate by about a / g.
   double moving_accel_sigma_mps2 = 0.7;

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/filter/road_baseline.hpp"
 #include "fcvio/geometry/so3.hpp"
 
 namespace fcvio::filter {
@@ -38,14 +39,18 @@ struct Matches {
   std::vector<double> flow_px;
 };
 
-Matches matchFrames(const FrameObservations& a, const FrameObservations& b, const Eigen::Matrix3d& K_inv) {
+/// Tracks seen in both frames; the road quota's (FeatureObservation::road_only)
+/// only with `with_road_quota` (the road baseline; the rest test and the
+/// direction see what the filter's vision update sees).
+Matches matchFrames(const FrameObservations& a, const FrameObservations& b, const Eigen::Matrix3d& K_inv,
+                    bool with_road_quota = false) {
   std::unordered_map<std::uint64_t, Eigen::Vector2d> in_a;
   for (const auto& f : a.features)
-    if (f.pixel.allFinite()) in_a.emplace(f.track_id, f.pixel);
+    if (f.pixel.allFinite() && (with_road_quota || !f.road_only)) in_a.emplace(f.track_id, f.pixel);
   Matches m;
   for (const auto& f : b.features) {
     const auto it = in_a.find(f.track_id);
-    if (it == in_a.end() || !f.pixel.allFinite()) continue;
+    if (it == in_a.end() || !f.pixel.allFinite() || (f.road_only && !with_road_quota)) continue;
     m.bearings_a.push_back(K_inv * it->second.homogeneous());
     m.bearings_b.push_back(K_inv * f.pixel.homogeneous());
     m.flow_px.push_back((f.pixel - it->second).norm());
@@ -70,6 +75,19 @@ std::string fmt(double v, int digits = 3) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
+}
+
+RoadBaselineParams roadBaselineParams(const FilterParams& params) {
+  RoadBaselineParams p;
+  p.camera_height_m = params.vehicle.camera_height_m;
+  p.min_below_horizon_deg = params.road.min_below_horizon_deg;
+  p.min_depth_m = params.road.min_depth_m;
+  p.max_depth_m = params.road.max_depth_m;
+  p.max_tilt_deg = params.road.max_tilt_deg;
+  p.inlier_ratio = params.init.road_speed_inlier_ratio;
+  p.min_points = params.init.road_speed_min_points;
+  p.seed = params.road.seed;
+  return p;
 }
 
 }  // namespace
@@ -230,7 +248,24 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
         matches.bearings_a, matches.bearings_b, R_ca_cb, ip.direction_inlier_px / rig.camera.K(0, 0),
         ip.direction_hypotheses, ip.direction_min_tracks, params.ransac.seed);
     r.direction_inliers = dir.inliers;
-    const double s = ip.moving_speed_guess_mps, ss = ip.moving_speed_sigma_mps;
+    double s = ip.moving_speed_guess_mps, ss = ip.moving_speed_sigma_mps;
+    if (dir.found && ip.road_speed && params.road.enabled && params.vehicle.camera_height_m > 0.0) {
+      // Gravity from the raw mean specific force: its tilt error (the car's
+      // acceleration over g) is what the plane's own tilt absorbs.
+      const Eigen::Vector3d up_ca = R_i_c.transpose() * raw.mean_f_i0.normalized();
+      const Matches all = matchFrames(window.frames.front(), window.frames.back(), rig.camera.K.inverse(), true);
+      const RoadBaseline road = roadScaledBaseline(all.bearings_a, all.bearings_b, R_ca_cb, dir.direction_a, up_ca,
+                                                   roadBaselineParams(params));
+      r.road_speed_inliers = road.inliers;
+      const double dt = 1e-9 * static_cast<double>(window.frames.back().t_ns - window.frames.front().t_ns);
+      if (road.found && dt > 0.0) {
+        s = road.baseline_m / dt;
+        const double rel_h = params.vehicle.camera_height_sigma_m / params.vehicle.camera_height_m;
+        ss = s * std::sqrt(road.relative_sigma * road.relative_sigma + rel_h * rel_h +
+                           ip.road_speed_sigma_floor * ip.road_speed_sigma_floor);
+        r.speed_from_road = true;
+      }
+    }
     r.sigma_speed_mps = ss;
     if (dir.found) {
       // The chord from the first to the last frame is the mean direction of
@@ -297,7 +332,9 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
   if (r.kind == StartKind::kMoving) {
     s += r.direction_inliers > 0 ? "; direction from " + std::to_string(r.direction_inliers) + " epipolar inliers"
                                  : "; no direction (too few tracks): velocity 0";
-    s += "; speed guess " + fmt(ip.moving_speed_guess_mps) + " m/s";
+    s += r.speed_from_road ? "; speed " + fmt(r.state.v_w.norm()) + " m/s from the road (" +
+                                 std::to_string(r.road_speed_inliers) + " plane inliers)"
+                           : "; speed guess " + fmt(ip.moving_speed_guess_mps) + " m/s";
   } else {
     s += "; gyro bias " + fmt(r.state.bg.x()) + " " + fmt(r.state.bg.y()) + " " + fmt(r.state.bg.z()) + " rad/s";
   }

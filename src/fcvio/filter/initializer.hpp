@@ -10,7 +10,9 @@
 // body frame (rotation compensated with the gyro, centripetal acceleration
 // with the velocity estimate), the velocity DIRECTION comes from the epipolar
 // geometry of the first and last frames of the window (gyro rotation known),
-// and the speed from a configured guess with a large std.
+// and the speed from the road under the car (road_baseline.hpp: the camera
+// height scales the triangulated road) or, without a road, from a configured
+// guess with a large std.
 
 #include <span>
 #include <string>
@@ -43,10 +45,12 @@ struct SelfInitResult {
   StartKind kind = StartKind::kRest;
   // What the decision saw.
   double accel_std_mps2 = 0, gyro_std_radps = 0, gyro_mean_norm_radps = 0;
-  double median_flow_px = 0;   ///< first to last frame of the window
-  int flow_tracks = 0;         ///< tracks seen in both
-  bool image_decided = false;  ///< false: too few tracks, the IMU alone decided
-  int direction_inliers = 0;   ///< moving: epipolar inliers (0: no direction found)
+  double median_flow_px = 0;     ///< first to last frame of the window
+  int flow_tracks = 0;           ///< tracks seen in both
+  bool image_decided = false;    ///< false: too few tracks, the IMU alone decided
+  int direction_inliers = 0;     ///< moving: epipolar inliers (0: no direction found)
+  bool speed_from_road = false;  ///< moving: the speed came from the road (else the guess)
+  int road_speed_inliers = 0;    ///< moving: road-plane inliers of that estimate (0: none)
   // 1-sigma values of the prior, for the log.
   double sigma_tilt_rad = 0, sigma_yaw_rad = 0, sigma_position_m = 0;
   double sigma_speed_mps = 0, sigma_velocity_across_mps = 0;

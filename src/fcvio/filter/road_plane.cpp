@@ -158,9 +158,14 @@ bool fitRoadPlane(const LevelFrame& f, std::span<const Eigen::Vector3d> points, 
 }
 
 RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, const Pose& T_i_c,
-                 std::span<const ThreeViewFeature> tracks, double pixel_sigma, const RoadParams& params,
-                 std::mt19937_64& rng) {
+                 std::span<const ThreeViewFeature> tracks, std::span<const double> variance_scale, double pixel_sigma,
+                 const RoadParams& params, std::mt19937_64& rng) {
   RoadFit fit;
+  if (!variance_scale.empty() && variance_scale.size() != tracks.size()) {
+    fit.note = "road: " + std::to_string(variance_scale.size()) + " variance scales for " +
+               std::to_string(tracks.size()) + " tracks";
+    return fit;
+  }
   if (!levelFrame(x, T_i_c, &fit.frame)) {
     fit.note = "road: camera looks straight up or down";
     return fit;
@@ -178,7 +183,7 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
 
   // 1. Candidates.
   std::vector<Eigen::Vector3d> points;
-  std::vector<double> sigmas;
+  std::vector<double> sigmas, fit_sigmas;  // gates' std, and the refit's (variance scaled)
   std::vector<TrackBearings> bearings;
   for (std::size_t i = 0; i < tracks.size(); ++i) {
     const TrackBearings b = trackBearings(K_inv, tracks[i]);
@@ -193,6 +198,7 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
     fit.candidates.push_back(i);
     points.push_back(X);
     sigmas.push_back(ps.vertical_m);
+    fit_sigmas.push_back(ps.vertical_m * (variance_scale.empty() ? 1.0 : std::sqrt(variance_scale[i])));
     bearings.push_back(b);
   }
   const std::size_t n = points.size();
@@ -244,7 +250,7 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
     std::vector<double> in_sigmas;
     for (const std::size_t k : best) {
       in_points.push_back(points[k]);
-      in_sigmas.push_back(sigmas[k]);
+      in_sigmas.push_back(fit_sigmas[k]);
     }
     RoadPlane p;
     double sigma_d = 0.0;
@@ -267,7 +273,7 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
   }
   for (const std::size_t k : best) {
     fit.inliers.push_back(fit.candidates[k]);
-    fit.inlier_sigma_m.push_back(sigmas[k]);
+    fit.inlier_sigma_m.push_back(fit_sigmas[k]);
     fit.inlier_bearings.push_back(bearings[k]);
   }
   fit.found = true;

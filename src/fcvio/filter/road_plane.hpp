@@ -84,10 +84,10 @@ bool fitRoadPlane(const LevelFrame& f, std::span<const Eigen::Vector3d> points, 
 /// The road found at one state of the window.
 struct RoadFit {
   bool found = false;
-  std::string note;                            ///< why not, when not found
-  std::vector<std::size_t> candidates;         ///< indices of the tracks that passed the candidate tests
-  std::vector<std::size_t> inliers;            ///< indices of the tracks on the plane (subset of candidates)
-  std::vector<double> inlier_sigma_m;          ///< vertical std of each inlier point, m (parallel to inliers)
+  std::string note;                     ///< why not, when not found
+  std::vector<std::size_t> candidates;  ///< indices of the tracks that passed the candidate tests
+  std::vector<std::size_t> inliers;     ///< indices of the tracks on the plane (subset of candidates)
+  std::vector<double> inlier_sigma_m;   ///< vertical std of each inlier point in the fit, m (parallel to inliers)
   std::vector<TrackBearings> inlier_bearings;  ///< bearings of each inlier track (parallel to inliers)
   RoadPlane plane;                             ///< through the inliers
   double distance_sigma_m = 0.0;               ///< std of plane.distance() from the fit
@@ -97,10 +97,12 @@ struct RoadFit {
 /// Candidates, RANSAC plane and its refit at the state `x` (the update's
 /// prior mean; its camera-height state is the expected height), none while
 /// the window's baseline is below params.min_baseline_m. `pixel_sigma`: the
-/// pixel noise std, px.
+/// pixel noise std, px. `variance_scale` (empty, or one per track): the
+/// factor on a point's variance in the refit's weights and the distance's
+/// std (pixels another update uses too); the gates use the unscaled std.
 RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, const Pose& T_i_c,
-                 std::span<const ThreeViewFeature> tracks, double pixel_sigma, const RoadParams& params,
-                 std::mt19937_64& rng);
+                 std::span<const ThreeViewFeature> tracks, std::span<const double> variance_scale, double pixel_sigma,
+                 const RoadParams& params, std::mt19937_64& rng);
 
 /// The camera's distance to the plane refitted through the inlier tracks of
 /// `fit` triangulated at the state `x` (a sigma point), in the fit's level

@@ -7,12 +7,12 @@
 namespace fcvio::filter {
 
 RoadUpdateResult roadUpdate(const WindowState& x, const ErrorCovariance& P_in, const geometry::PinholeCamera& camera,
-                            const Pose& T_i_c, std::span<const ThreeViewFeature> tracks, double pixel_sigma,
-                            const RoadParams& params, const SigmaWeights& weights, bool anchor_window,
-                            std::mt19937_64& rng) {
+                            const Pose& T_i_c, std::span<const ThreeViewFeature> tracks,
+                            std::span<const double> variance_scale, double pixel_sigma, const RoadParams& params,
+                            const SigmaWeights& weights, bool anchor_window, std::mt19937_64& rng) {
   const bool hold_camera_height = !params.estimate_camera_height;
   RoadUpdateResult out;
-  const RoadFit fit = findRoad(x, camera, T_i_c, tracks, pixel_sigma, params, rng);
+  const RoadFit fit = findRoad(x, camera, T_i_c, tracks, variance_scale, pixel_sigma, params, rng);
   out.candidates = static_cast<int>(fit.candidates.size());
   if (!fit.found) {
     out.note = fit.note;

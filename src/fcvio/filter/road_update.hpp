@@ -40,10 +40,12 @@ struct RoadUpdateResult {
 };
 
 /// The update of (x, P) from the three-view tracks `tracks` of the window.
+/// `variance_scale`: per track, the factor on its point's variance in the
+/// fit (findRoad); empty: 1 for every track.
 /// `anchor_window`: the oldest position stays (anchorOldestPosition).
 RoadUpdateResult roadUpdate(const WindowState& x, const ErrorCovariance& P, const geometry::PinholeCamera& camera,
-                            const Pose& T_i_c, std::span<const ThreeViewFeature> tracks, double pixel_sigma,
-                            const RoadParams& params, const SigmaWeights& weights, bool anchor_window,
-                            std::mt19937_64& rng);
+                            const Pose& T_i_c, std::span<const ThreeViewFeature> tracks,
+                            std::span<const double> variance_scale, double pixel_sigma, const RoadParams& params,
+                            const SigmaWeights& weights, bool anchor_window, std::mt19937_64& rng);
 
 }  // namespace fcvio::filter

@@ -1,5 +1,8 @@
 #include "fcvio/filter/vio_filter.hpp"
 
+#include <algorithm>
+#include <unordered_map>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -98,7 +101,12 @@ void VioFilter::initialize(const InitialState& init, const FrameObservations& fi
   last_imu_ = last_imu;
   obs3_.clear();
   obs2_.clear();
-  for (const auto& f : first_frame.features) obs2_[f.track_id] = f.pixel;
+  road_obs3_.clear();
+  road_obs2_.clear();
+  for (const auto& f : first_frame.features) {
+    if (!f.road_only) obs2_[f.track_id] = f.pixel;
+    road_obs2_[f.track_id] = f.pixel;
+  }
   frames_seen_ = 1;
   rest_frames_ = 0;
   rng_.seed(params_.ransac.seed);
@@ -289,19 +297,38 @@ void VioFilter::applyVision(const ThreeViewTracks& tracks, FrameReport& report) 
   addNote(report, res.note);
 }
 
-void VioFilter::applyRoad(const ThreeViewTracks& tracks, FrameReport& report) {
+void VioFilter::applyRoad(const FrameObservations& frame, const ThreeViewTracks& tracks, FrameReport& report) {
   if (!roadEnabled() || frames_seen_ < 3) return;
-  // Tracks the vision update rejected (RANSAC, prior gate) are moving objects
-  // or mismatches: they stay out of the road too.
-  std::vector<ThreeViewFeature> usable;
-  usable.reserve(tracks.measured.size());
+  const RoadParams& road = params_.road;
+  // Measured tracks the vision update rejected (RANSAC, prior gate) are
+  // moving objects or mismatches: they stay out of the road too. An inlier's
+  // pixels are in the feature rows already: its variance is scaled up.
   const bool vision = report.kind == UpdateKind::kVision;
+  std::vector<ThreeViewFeature> usable;
+  std::vector<double> variance_scale;
+  std::unordered_map<std::uint64_t, bool> measured;  // track id -> usable for the road
+  usable.reserve(tracks.measured.size());
   for (std::size_t t = 0; t < tracks.measured.size(); ++t) {
-    if (vision && report.features[tracks.measured_feature[t]].use != FeatureUse::kInlier) continue;
+    const bool inlier = !vision || report.features[tracks.measured_feature[t]].use == FeatureUse::kInlier;
+    measured[tracks.measured[t].track_id] = inlier;
+    if (!inlier) continue;
     usable.push_back(tracks.measured[t]);
+    variance_scale.push_back(vision ? road.shared_pixel_variance_scale : 1.0);
   }
-  const RoadUpdateResult res = roadUpdate(x_, P_, rig_.camera, rig_.T_i_c, usable, params_.measurement.pixel_sigma,
-                                          params_.road, weights_, params_.measurement.anchor_window, road_rng_);
+  if (road.use_unmeasured_tracks) {
+    // Every three-view track of the whole frame (decimation 1), road quota
+    // included, that the vision update did not measure: no pixel of it is in
+    // another row. The plane fit is what keeps moving objects out of these.
+    const ThreeViewTracks all = gatherThreeViewTracks(frame, road_obs2_, road_obs3_, 1, frames_seen_);
+    for (const ThreeViewFeature& f : all.measured) {
+      if (measured.count(f.track_id) != 0) continue;
+      usable.push_back(f);
+      variance_scale.push_back(1.0);
+    }
+  }
+  const RoadUpdateResult res =
+      roadUpdate(x_, P_, rig_.camera, rig_.T_i_c, usable, variance_scale, params_.measurement.pixel_sigma, road,
+                 weights_, params_.measurement.anchor_window, road_rng_);
   report.road_candidates = res.candidates;
   report.road_inliers = res.inliers;
   report.road_distance_m = res.fitted_distance_m;
@@ -317,15 +344,39 @@ void VioFilter::applyRoad(const ThreeViewTracks& tracks, FrameReport& report) {
   if (report.kind != UpdateKind::kVision) addNote(report, "road row only");
 }
 
-void VioFilter::shiftObservations(const FrameObservations& frame) {
+void VioFilter::shiftObservations(const FrameObservations& frame, const FrameObservations& vision) {
   obs3_ = std::move(obs2_);
   obs2_.clear();
-  for (const auto& f : frame.features)
+  for (const auto& f : vision.features)
     if (f.pixel.allFinite()) obs2_[f.track_id] = f.pixel;
+  road_obs3_ = std::move(road_obs2_);
+  road_obs2_.clear();
+  if (!roadEnabled()) return;
+  for (const auto& f : frame.features)
+    if (f.pixel.allFinite()) road_obs2_[f.track_id] = f.pixel;
 }
 
-FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<const ImuSample> imu) {
-  checkInputs(frame, imu);
+namespace {
+
+/// `frame` without the road quota's features (FeatureObservation::road_only);
+/// `frame` itself when it has none.
+const FrameObservations& withoutRoadQuota(const FrameObservations& frame, FrameObservations& storage) {
+  const auto road_only = [](const FeatureObservation& f) { return f.road_only; };
+  if (std::none_of(frame.features.begin(), frame.features.end(), road_only)) return frame;
+  storage.t_ns = frame.t_ns;
+  storage.features.clear();
+  for (const auto& f : frame.features)
+    if (!f.road_only) storage.features.push_back(f);
+  return storage;
+}
+
+}  // namespace
+
+FrameReport VioFilter::processFrame(const FrameObservations& whole_frame, std::span<const ImuSample> imu) {
+  checkInputs(whole_frame, imu);
+  // The road quota feeds the road rows only: everything else sees the frame without it.
+  FrameObservations storage;
+  const FrameObservations& frame = withoutRoadQuota(whole_frame, storage);
   FrameReport report;
   report.t_ns = frame.t_ns;
   report.features_in_frame = static_cast<int>(frame.features.size());
@@ -352,11 +403,11 @@ FrameReport VioFilter::processFrame(const FrameObservations& frame, std::span<co
     // 5. Otherwise the vision update, once the window holds three frames with
     // a baseline, and the road-plane update.
     applyVision(tracks, report);
-    applyRoad(tracks, report);
+    applyRoad(whole_frame, tracks, report);
   }
 
   // 6. Report: this frame's observations become the window's frame 2.
-  shiftObservations(frame);
+  shiftObservations(whole_frame, frame);
   return report;
 }
 

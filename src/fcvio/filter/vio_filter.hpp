@@ -135,7 +135,8 @@ class VioFilter {
   WindowState x_;
   ErrorCovariance P_ = ErrorCovariance::Identity();
   ImuSample last_imu_;
-  TrackPixels obs2_, obs3_;  ///< observations of the two previous frames (frame 2, frame 3)
+  TrackPixels obs2_, obs3_;  ///< observations of the two previous frames (frame 2, frame 3), road quota excluded
+  TrackPixels road_obs2_, road_obs3_;  ///< the same with the road quota (FeatureObservation::road_only)
   int frames_seen_ = 0;
   int rest_frames_ = 0;  ///< consecutive frames in which the image says 'at rest'
   std::mt19937_64 rng_;
@@ -160,12 +161,16 @@ class VioFilter {
   bool applyStandstill(FrameReport& report);
   /// The vision update of the measured three-view tracks, when the window allows one.
   void applyVision(const ThreeViewTracks& tracks, FrameReport& report);
-  /// The road-plane update from the measured tracks that the vision update
-  /// did not reject, when params.road is on.
-  void applyRoad(const ThreeViewTracks& tracks, FrameReport& report);
-  bool roadEnabled() const { return params_.road.enabled && params_.vehicle.camera_height_m > 0.0; }
-  /// Frame 2 becomes frame 3, this frame frame 2.
-  void shiftObservations(const FrameObservations& frame);
+  /// The road-plane update, when params.road is on, from the measured tracks
+  /// that the vision update did not reject and (road.use_unmeasured_tracks)
+  /// the three-view tracks it does not measure, road quota included (`frame`
+  /// is the whole frame, `tracks` the vision update's).
+  void applyRoad(const FrameObservations& frame, const ThreeViewTracks& tracks, FrameReport& report);
+  bool roadEnabled() const {
+    return params_.road.enabled && params_.road.rows && params_.vehicle.camera_height_m > 0.0;
+  }
+  /// Frame 2 becomes frame 3, this frame frame 2 (`vision`: without the road quota).
+  void shiftObservations(const FrameObservations& frame, const FrameObservations& vision);
 };
 
 }  // namespace fcvio::filter

@@ -1,6 +1,7 @@
 #include "fcvio/frontend/bucketing.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <tuple>
 
@@ -74,6 +75,36 @@ std::vector<std::size_t> selectBucketed(const std::vector<BucketCandidate>& cand
   }
   std::sort(selected.begin(), selected.end());
   return selected;
+}
+
+bool inRoadBand(const Eigen::Vector2d& pixel, const Eigen::Matrix3d& K, const RoadQuotaParams& params) {
+  // Normalised coordinates: y below the axis, x to the side. A level road's
+  // point seen there lies x / y camera heights to the side.
+  const double x = (pixel.x() - K(0, 2)) / K(0, 0);
+  const double y = (pixel.y() - K(1, 2)) / K(1, 1);
+  if (y < std::tan(params.min_below_axis_deg * 3.14159265358979323846 / 180.0) || y <= 0.0) return false;
+  return std::abs(x) <= params.max_lateral_ratio * y;
+}
+
+std::vector<std::size_t> selectRoadQuota(const std::vector<BucketCandidate>& candidates, const std::vector<bool>& taken,
+                                         const Eigen::Matrix3d& K, const RoadQuotaParams& params, int width,
+                                         int height) {
+  if (params.features <= 0) return {};
+  std::vector<BucketCandidate> band;
+  std::vector<std::size_t> index;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (taken[i] || !inRoadBand(candidates[i].pixel, K, params)) continue;
+    band.push_back(candidates[i]);
+    index.push_back(i);
+  }
+  BucketingParams grid;
+  grid.max_features = params.features;
+  grid.grid_rows = params.grid_rows;
+  grid.grid_cols = params.grid_cols;
+  grid.max_per_cell = params.max_per_cell;
+  std::vector<std::size_t> chosen = selectBucketed(band, grid, width, height);
+  for (std::size_t& c : chosen) c = index[c];
+  return chosen;  // index is increasing, so chosen stays increasing
 }
 
 }  // namespace fcvio::frontend

@@ -32,4 +32,16 @@ int bucketCell(const Eigen::Vector2d& pixel, const BucketingParams& params, int 
 std::vector<std::size_t> selectBucketed(const std::vector<BucketCandidate>& candidates, const BucketingParams& params,
                                         int width, int height);
 
+/// Whether an undistorted pixel of a camera with intrinsics K lies in the
+/// road band of `params` (frontend_params.hpp, RoadQuotaParams).
+bool inRoadBand(const Eigen::Vector2d& pixel, const Eigen::Matrix3d& K, const RoadQuotaParams& params);
+
+/// The road quota: among the candidates not `taken` (the bucketed report)
+/// that lie in the road band, at most params.features, spread over the
+/// quota's grid with selectBucketed's preferences (BucketCandidate::selected_age
+/// is here the age in the quota). Increasing indices; empty when off.
+std::vector<std::size_t> selectRoadQuota(const std::vector<BucketCandidate>& candidates, const std::vector<bool>& taken,
+                                         const Eigen::Matrix3d& K, const RoadQuotaParams& params, int width,
+                                         int height);
+
 }  // namespace fcvio::frontend

@@ -51,9 +51,27 @@ struct KltParams {
   double redetect_fraction = 0.85;
 };
 
+/// Extra features for the road measurement (filter.road), beyond the bucketed
+/// report: up to `features` tracks a frame in the road band, reported with
+/// FeatureObservation::road_only set (the vision update does not use them, so
+/// the paper's 100 features stay what they were). The band is where the road
+/// in front of a roughly level camera is seen: pixels at least
+/// min_below_axis_deg below the optical axis whose point on a level road
+/// would lie within max_lateral_ratio camera heights left or right of the
+/// camera. The filter's plane fit decides what of it is road.
+struct RoadQuotaParams {
+  int features = 40;                ///< road-band features a frame beyond the report; 0 = off
+  double min_below_axis_deg = 2.5;  ///< at 1.65 m: the road within 38 m
+  double max_lateral_ratio = 2.5;   ///< at 1.65 m: 4.1 m either side
+  int grid_rows = 8;                ///< grid over the whole image; the band holds its lower rows
+  int grid_cols = 8;
+  int max_per_cell = 4;
+};
+
 struct FrontendParams {
   std::string type = "sift";  ///< "sift" | "klt"
   BucketingParams bucketing;
+  RoadQuotaParams road_quota;
   SiftParams sift;
   KltParams klt;
   /// Epipolar outlier check between consecutive frames (cv::findFundamentalMat,

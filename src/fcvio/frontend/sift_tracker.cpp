@@ -104,6 +104,9 @@ void SiftTracker::bridge(const std::vector<cv::Mat>& pyramid, const std::optiona
   std::vector<cv::Point2f> from;
   std::vector<Eigen::Vector2d> from_undistorted;
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    // Only the bucketed report is bridged: bridged points enter the epipolar
+    // check and the bucketing, so bridging the road quota too would change
+    // the report every method gets.
     if (matched[i] || tracks_[i].reported_age == 0 || bridged_[i] >= params_.sift.lk_bridge_frames) continue;
     which.push_back(i);
     from.push_back(raw_[i]);

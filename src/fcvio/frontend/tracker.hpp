@@ -33,6 +33,7 @@ struct TrackerStats {
   int epipolar_rejected = 0;    ///< continuations dropped by the epipolar check
   int reported = 0;             ///< features in the output
   int reported_three_view = 0;  ///< reported features also reported in the two previous frames
+  int road_reported = 0;        ///< features of the road quota in the output (beyond `reported`)
 };
 
 class FeatureTracker {

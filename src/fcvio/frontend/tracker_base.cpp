@@ -18,6 +18,12 @@ TrackerBase::TrackerBase(const FrontendParams& params, const CameraModel& camera
   // Throws for a bad grid before the first frame.
   bucketCell(Eigen::Vector2d::Zero(), params.bucketing, camera.pinhole.width, camera.pinhole.height);
   if (!(params.epipolar_threshold_px >= 0.0)) { throw Error("frontend.epipolar_threshold_px must be >= 0"); }
+  const RoadQuotaParams& q = params.road_quota;
+  if (q.features < 0 || q.grid_rows < 1 || q.grid_cols < 1 || q.max_per_cell < 1 || !(q.min_below_axis_deg >= 0.0) ||
+      !(q.max_lateral_ratio >= 0.0)) {
+    throw Error(
+        "frontend.road_quota: features must be >= 0, the grid and max_per_cell positive, the band's angles >= 0");
+  }
 }
 
 cv::Mat TrackerBase::greyImage(const cv::Mat& image, const std::string& source) const {
@@ -97,36 +103,50 @@ FrameObservations TrackerBase::finishFrame(TimestampNs t_ns, std::vector<Eigen::
                                            int epipolar_rejected) {
   std::vector<Track> tracks(current.size());
   std::vector<BucketCandidate> candidates(current.size());
+  std::vector<int> prev_road_age(current.size(), 0);
   int continued = 0;
   for (std::size_t i = 0; i < current.size(); ++i) {
     if (prev_index[i] >= 0) {
       const Track& prev = tracks_[static_cast<std::size_t>(prev_index[i])];
-      tracks[i] = {prev.id, prev.length + 1, 0};
+      tracks[i] = {prev.id, prev.length + 1, 0, 0};
       candidates[i].selected_age = prev.reported_age;
       candidates[i].track_length = prev.length + 1;
+      prev_road_age[i] = prev.road_age;
       ++continued;
     } else {
-      tracks[i] = {next_id_++, 1, 0};
+      tracks[i] = {next_id_++, 1, 0, 0};
     }
     candidates[i].pixel = current[i];
     candidates[i].strength = strength[i];
   }
-  const std::vector<std::size_t> chosen =
-      selectBucketed(candidates, params_.bucketing, camera_.pinhole.width, camera_.pinhole.height);
+  const int width = camera_.pinhole.width, height = camera_.pinhole.height;
+  const std::vector<std::size_t> chosen = selectBucketed(candidates, params_.bucketing, width, height);
 
   FrameObservations out;
   out.t_ns = t_ns;
   out.features.reserve(chosen.size());
   int three_view = 0;
+  std::vector<bool> taken(current.size(), false);
   for (const std::size_t i : chosen) {
     tracks[i].reported_age = candidates[i].selected_age + 1;
     if (tracks[i].reported_age >= 3) ++three_view;
     out.features.push_back({tracks[i].id, current[i]});
+    taken[i] = true;
   }
+  // The road quota: its own ages (a track stays in the quota), its own budget.
+  std::vector<BucketCandidate> road_candidates = candidates;
+  for (std::size_t i = 0; i < current.size(); ++i) road_candidates[i].selected_age = prev_road_age[i];
+  const std::vector<std::size_t> road =
+      selectRoadQuota(road_candidates, taken, camera_.pinhole.K, params_.road_quota, width, height);
+  for (const std::size_t i : road) {
+    tracks[i].road_age = prev_road_age[i] + 1;
+    out.features.push_back({tracks[i].id, current[i], true});
+  }
+  stats_.road_reported = static_cast<int>(road.size());
   stats_.points = static_cast<int>(current.size());
   stats_.continued = continued;
   stats_.epipolar_rejected = epipolar_rejected;
-  stats_.reported = static_cast<int>(out.features.size());
+  stats_.reported = static_cast<int>(chosen.size());
   stats_.reported_three_view = three_view;
   tracks_ = std::move(tracks);
   undistorted_ = std::move(current);

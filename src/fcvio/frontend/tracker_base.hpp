@@ -22,6 +22,7 @@ class TrackerBase : public FeatureTracker {
     std::uint64_t id = 0;
     int length = 1;        ///< frames followed, this one included
     int reported_age = 0;  ///< consecutive frames reported, this one included (0: not reported)
+    int road_age = 0;      ///< consecutive frames reported in the road quota (0: not)
   };
 
   /// 8-bit grey view or copy of `image`; throws fcvio::Error naming `source`.

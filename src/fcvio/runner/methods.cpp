@@ -42,7 +42,7 @@ bool applyModifier(config::Config& config, const std::string& m) {
   else if (m == "transfer") f.measurement.model = "transfer";
   else if (m == "anchor") f.measurement.anchor_window = true;
   else if (m == "no-anchor") f.measurement.anchor_window = false;
-  else if (m == "road") f.road.enabled = true;
+  else if (m == "road") f.road.enabled = f.road.rows = true;
   else if (m == "no-road") f.road.enabled = false;
   else return false;
   return true;

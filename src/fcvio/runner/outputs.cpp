@@ -208,6 +208,8 @@ std::string metricsJson(const RunResult& result) {
     init["summary"] = si.summary;
     init["image_decided"] = si.image_decided;
     init["direction_inliers"] = si.direction_inliers;
+    init["speed_from_road"] = si.speed_from_road;
+    init["road_speed_inliers"] = si.road_speed_inliers;
     init["sigma"] = {{"tilt_rad", si.sigma_tilt_rad},
                      {"yaw_rad", si.sigma_yaw_rad},
                      {"position_m", si.sigma_position_m},

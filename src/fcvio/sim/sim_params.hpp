@@ -346,6 +346,27 @@ void describe(V& v, SimOutlierParams& p) {
   v.field("seed", p.seed, "seed of the outlier stream");
 }
 
+/// The simulated front-end's road quota (as frontend.road_quota): extra tracks
+/// in the road band, marked road_only, for the road measurement only. Its own
+/// track book, ids, tie-break, noise and outlier streams, so the bucketed 100
+/// stay what they are with it on or off.
+struct SimRoadQuotaParams {
+  int features = 40;                ///< road-band features a frame beyond max_features; 0 = off
+  double min_below_axis_deg = 2.5;  ///< band: at least this far below the optical axis
+  double max_lateral_ratio = 2.5;   ///< band: a level road's point within this many camera heights to the side
+  int max_per_cell = 4;             ///< on a grid twice as fine as the bucketing's
+};
+
+template <class V>
+void describe(V& v, SimRoadQuotaParams& p) {
+  v.field("features", p.features, 0, 100000,
+          "road-band features a frame beyond max_features, for the road measurement only; 0 = off");
+  v.field("min_below_axis_deg", p.min_below_axis_deg, 0.0, 89.0, "road band: at least this far below the axis, deg");
+  v.field("max_lateral_ratio", p.max_lateral_ratio, 0.0, 100.0,
+          "road band: a level road's point within this many camera heights left or right");
+  v.field("max_per_cell", p.max_per_cell, 1, 100000, "most road-quota features per cell of a grid twice as fine");
+}
+
 /// Feature selection over a grid; part of the dataset (the same for every method).
 struct SimBucketingParams {
   int max_features = 100;  ///< most features per frame
@@ -353,6 +374,7 @@ struct SimBucketingParams {
   int cols = 8;            ///< grid columns
   int max_per_cell = 6;    ///< most features per cell
   std::uint64_t seed = 8;  ///< tie-breaking stream
+  SimRoadQuotaParams road_quota;
 };
 
 template <class V>
@@ -362,6 +384,7 @@ void describe(V& v, SimBucketingParams& p) {
   v.field("cols", p.cols, 1, 100, "bucketing grid columns");
   v.field("max_per_cell", p.max_per_cell, 1, 100000, "most features per grid cell");
   v.field("seed", p.seed, "seed of the bucketing tie-break stream");
+  v.section("road_quota", p.road_quota, "extra road-band tracks for the road measurement (frontend.road_quota)");
 }
 
 // ---- Top level -----------------------------------------------------------------

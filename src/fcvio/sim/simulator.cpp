@@ -25,6 +25,18 @@ void validate(const SimParams& p, const geometry::PinholeCamera& camera) {
     throw Error("sim.outliers.mode: unknown mode '" + p.outliers.mode + "'");
 }
 
+/// Road-quota track ids start here, apart from the bucketed ones.
+constexpr std::uint64_t kRoadQuotaIdOffset = std::uint64_t{1} << 40;
+constexpr std::uint64_t kRoadQuotaSeedOffset = 0x5eed0ad;
+
+/// The road band of frontend.road_quota (frontend/bucketing.cpp: inRoadBand), on the true pixel.
+bool inRoadBand(const Eigen::Vector2d& pixel, const Eigen::Matrix3d& K, const SimRoadQuotaParams& q) {
+  const double x = (pixel.x() - K(0, 2)) / K(0, 0);
+  const double y = (pixel.y() - K(1, 2)) / K(1, 1);
+  if (y <= 0.0 || y < std::tan(q.min_below_axis_deg * std::numbers::pi / 180.0)) return false;
+  return std::abs(x) <= q.max_lateral_ratio * y;
+}
+
 /// Linear interpolation of a per-sample quantity at time t (periodic samples from t0).
 Eigen::Vector3d atTime(const std::vector<Eigen::Vector3d>& values, TimestampNs t0, TimestampNs dt, TimestampNs t) {
   const TimestampNs k = (t - t0) / dt;
@@ -74,6 +86,16 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
 
   // 3. Frames (own streams: bucketing ties, pixel noise, outliers).
   Rng bucket_rng(p.bucketing.seed), noise_rng(p.camera.seed), outlier_rng(p.outliers.seed);
+  // The road quota's own book and streams (seeds offset from the main ones).
+  const SimRoadQuotaParams& quota = p.bucketing.road_quota;
+  TrackBook road_tracks(n_static + traffic.pointCount());
+  Rng road_bucket_rng(p.bucketing.seed + kRoadQuotaSeedOffset), road_noise_rng(p.camera.seed + kRoadQuotaSeedOffset),
+      road_outlier_rng(p.outliers.seed + kRoadQuotaSeedOffset);
+  SimBucketingParams road_grid = p.bucketing;
+  road_grid.max_features = quota.features;
+  road_grid.rows = 2 * p.bucketing.rows;
+  road_grid.cols = 2 * p.bucketing.cols;
+  road_grid.max_per_cell = quota.max_per_cell;
   const TimestampNs cam_dt = periodNs(p.camera.rate_hz);
   const Eigen::Vector2d pixel_max(camera.width - 1.0, camera.height - 1.0);
   std::vector<Eigen::Vector3d> moving_w;
@@ -100,23 +122,23 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
     FrameObservations frame;
     frame.t_ns = t;
     std::vector<FeatureTruth> truth;
-    for (const std::size_t c : chosen) {
-      const VisiblePoint& v = visible[c];
-      const TrackBook::Selection sel = tracks.select(v.source, k);
-      if (sel.is_new) tracks.setOutlier(v.source, p.outliers.enabled && bernoulli(outlier_rng, p.outliers.fraction));
+    const auto observe = [&](const VisiblePoint& v, TrackBook& book, std::uint64_t id_offset, bool road_only,
+                             Rng& noise, Rng& outliers) {
+      const TrackBook::Selection sel = book.select(v.source, k);
+      if (sel.is_new) book.setOutlier(v.source, p.outliers.enabled && bernoulli(outliers, p.outliers.fraction));
       Eigen::Vector2d px = v.pixel;
       if (p.camera.pixel_noise) {  // drawn for every feature, so outlier changes keep the inliers' noise
-        const double nx = gaussian(noise_rng), ny = gaussian(noise_rng);
+        const double nx = gaussian(noise), ny = gaussian(noise);
         px += p.camera.pixel_noise_sigma_px * Eigen::Vector2d(nx, ny);
       }
-      const bool outlier = tracks.isOutlier(v.source);
+      const bool outlier = book.isOutlier(v.source);
       if (outlier) {
         if (p.outliers.mode == "uniform") {
-          const double ux = uniform(outlier_rng, 0.0, pixel_max.x()), uy = uniform(outlier_rng, 0.0, pixel_max.y());
+          const double ux = uniform(outliers, 0.0, pixel_max.x()), uy = uniform(outliers, 0.0, pixel_max.y());
           px = Eigen::Vector2d(ux, uy);
         } else {
-          const double r = uniform(outlier_rng, p.outliers.min_offset_px, p.outliers.max_offset_px);
-          const double a = uniform(outlier_rng, 0.0, 2.0 * std::numbers::pi);
+          const double r = uniform(outliers, p.outliers.min_offset_px, p.outliers.max_offset_px);
+          const double a = uniform(outliers, 0.0, 2.0 * std::numbers::pi);
           Eigen::Vector2d offset = r * Eigen::Vector2d(std::cos(a), std::sin(a));
           // Mirror an axis that would leave the image, so the error stays r px.
           for (int i = 0; i < 2; ++i)
@@ -125,10 +147,27 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
         }
       }
       px = px.cwiseMax(Eigen::Vector2d::Zero()).cwiseMin(pixel_max);
-      frame.features.push_back({sel.track_id, px});
+      frame.features.push_back({sel.track_id + id_offset, px, road_only});
       const bool moving = v.source >= n_static;
       const int kind = static_cast<int>(moving ? PointKind::kMovingCar : static_kind[v.source]);
-      truth.push_back({sel.track_id, outlier, moving, v.depth_m, kind});
+      truth.push_back({sel.track_id + id_offset, outlier, moving, v.depth_m, kind});
+    };
+    for (const std::size_t c : chosen) observe(visible[c], tracks, 0, false, noise_rng, outlier_rng);
+
+    // 3c'. The road quota: band candidates the bucketing left, on a finer grid.
+    if (quota.features > 0) {
+      std::vector<bool> taken(visible.size(), false);
+      for (const std::size_t c : chosen) taken[c] = true;
+      std::vector<BucketCandidate> band;
+      std::vector<std::size_t> band_index;
+      for (std::size_t i = 0; i < visible.size(); ++i) {
+        if (taken[i] || !inRoadBand(visible[i].pixel, camera.K, quota)) continue;
+        band.push_back({visible[i].pixel, road_tracks.age(visible[i].source, k)});
+        band_index.push_back(i);
+      }
+      for (const std::size_t b : selectBucketed(band, road_grid, camera.width, camera.height, road_bucket_rng)) {
+        observe(visible[band_index[b]], road_tracks, kRoadQuotaIdOffset, true, road_noise_rng, road_outlier_rng);
+      }
     }
 
     // 3d. Deliver in increasing track id.

@@ -1,0 +1,151 @@
+#include "fcvio/filter/road_baseline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <Eigen/Dense>
+
+namespace fcvio::filter {
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+/// Plane n.X = d through three points, n oriented along -up (towards the road
+/// below), so that d > 0 is the camera's distance; false when degenerate.
+bool planeThrough(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                  const Eigen::Vector3d& down, Eigen::Vector3d* n, double* d) {
+  Eigen::Vector3d m = (b - a).cross(c - a);
+  if (!(m.norm() > 1e-12)) return false;
+  m.normalize();
+  if (m.dot(down) < 0.0) m = -m;
+  *n = m;
+  *d = m.dot(a);
+  return *d > 0.0;
+}
+
+}  // namespace
+
+RoadBaseline roadScaledBaseline(const std::vector<Eigen::Vector3d>& bearings_a,
+                                const std::vector<Eigen::Vector3d>& bearings_b, const Eigen::Matrix3d& R_a_b,
+                                const Eigen::Vector3d& direction_a, const Eigen::Vector3d& up_a,
+                                const RoadBaselineParams& p) {
+  RoadBaseline out;
+  const Eigen::Vector3d down = -up_a.normalized();
+  const Eigen::Vector3d c = direction_a.normalized();
+  const double sin_below = std::sin(p.min_below_horizon_deg * kDegToRad);
+  const double cos_parallax = std::cos(p.min_parallax_deg * kDegToRad);
+  // 1. Two-view midpoints at a unit baseline, below the horizon, in front of both cameras.
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> depth_per_baseline;
+  const std::size_t n = std::min(bearings_a.size(), bearings_b.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d xa = bearings_a[i].normalized();
+    const Eigen::Vector3d xb = (R_a_b * bearings_b[i]).normalized();
+    if (down.dot(xa) < sin_below || xa.dot(xb) > cos_parallax) continue;
+    Eigen::Matrix<double, 3, 2> M;
+    M.col(0) = xa;
+    M.col(1) = -xb;
+    const Eigen::Vector2d lambda = M.colPivHouseholderQr().solve(c);
+    if (!(lambda(0) > 0.0 && lambda(1) > 0.0)) continue;
+    const Eigen::Vector3d X = 0.5 * (lambda(0) * xa + c + lambda(1) * xb);
+    points.push_back(X);
+    depth_per_baseline.push_back(X.z());
+  }
+  out.candidates = static_cast<int>(points.size());
+  if (out.candidates < p.min_points) {
+    out.note = "road baseline: " + std::to_string(out.candidates) + " candidates";
+    return out;
+  }
+  // 2. RANSAC with a truncated quadratic cost (MSAC): a plane through the road
+  // costs less than one tilted through road and sidewalk, which may hold as
+  // many points within the threshold.
+  const double cos_tilt = std::cos(p.max_tilt_deg * kDegToRad);
+  const auto inliersOf = [&](const Eigen::Vector3d& nrm, double d) {
+    std::vector<std::size_t> in;
+    for (std::size_t k = 0; k < points.size(); ++k)
+      if (std::abs(nrm.dot(points[k]) - d) < p.inlier_ratio * d) in.push_back(k);
+    return in;
+  };
+  const auto costOf = [&](const Eigen::Vector3d& nrm, double d) {
+    const double t2 = std::pow(p.inlier_ratio * d, 2);
+    double cost = 0.0;  // relative to d, so that planes at any distance compare
+    for (const Eigen::Vector3d& X : points) cost += std::min(std::pow(nrm.dot(X) - d, 2), t2) / t2;
+    return cost;
+  };
+  std::mt19937_64 rng(p.seed);
+  std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
+  Eigen::Vector3d best_n = down;
+  double best_d = 0.0, best_cost = std::numeric_limits<double>::infinity();
+  for (int h = 0; h < p.hypotheses; ++h) {
+    const std::size_t i = pick(rng), j = pick(rng), k = pick(rng);
+    if (i == j || j == k || i == k) continue;
+    Eigen::Vector3d nrm;
+    double d = 0.0;
+    if (!planeThrough(points[i], points[j], points[k], down, &nrm, &d) || nrm.dot(down) < cos_tilt) continue;
+    const double cost = costOf(nrm, d);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_n = nrm;
+      best_d = d;
+    }
+  }
+  std::vector<std::size_t> best;
+  if (best_d > 0.0) best = inliersOf(best_n, best_d);
+  if (static_cast<int>(best.size()) < p.min_points) {
+    out.note = "road baseline: no plane with " + std::to_string(p.min_points) + " inliers among " +
+               std::to_string(points.size()) + " candidates";
+    return out;
+  }
+  // 3. Least-squares refit of the inliers (centroid and smallest principal
+  // axis), twice with re-classification; then the scaled depths must be a road's.
+  for (int round = 0; round < 2; ++round) {
+    // Weights 1 / range^2: a two-view height error grows with the range squared, so far points must not
+    // decide the plane (the full 1 / range^4 would leave it to the nearest few).
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    double w_sum = 0.0;
+    for (const std::size_t k : best) {
+      const double w = 1.0 / (points[k].squaredNorm());
+      mean += w * points[k];
+      w_sum += w;
+    }
+    mean /= w_sum;
+    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    for (const std::size_t k : best) S += (points[k] - mean) * (points[k] - mean).transpose() / points[k].squaredNorm();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S);
+    Eigen::Vector3d nrm = eig.eigenvectors().col(0);
+    if (nrm.dot(down) < 0.0) nrm = -nrm;
+    const double d = nrm.dot(mean);
+    if (!(d > 0.0) || nrm.dot(down) < cos_tilt) {
+      out.note = "road baseline: the inliers' plane is implausible";
+      return out;
+    }
+    best_n = nrm;
+    best_d = d;
+    std::vector<std::size_t> in = inliersOf(nrm, d);
+    const double scale = p.camera_height_m / d;
+    std::erase_if(in, [&](std::size_t k) {
+      const double z = depth_per_baseline[k] * scale;
+      return z < p.min_depth_m || z > p.max_depth_m;
+    });
+    if (static_cast<int>(in.size()) < p.min_points) {
+      out.note = "road baseline: " + std::to_string(in.size()) + " plane inliers at road depths";
+      return out;
+    }
+    best = std::move(in);
+  }
+  // The distance's std from the residuals: the mean offset of n points.
+  double ss = 0.0;
+  for (const std::size_t k : best) ss += std::pow(best_n.dot(points[k]) - best_d, 2);
+  const double m = static_cast<double>(best.size());
+  const double rms = std::sqrt(ss / std::max(1.0, m - 3.0));
+  out.found = true;
+  out.inliers = static_cast<int>(best.size());
+  out.baseline_m = p.camera_height_m / best_d;
+  out.relative_sigma = rms / best_d / std::sqrt(m);
+  out.tilt_deg = std::acos(std::clamp(best_n.dot(down), -1.0, 1.0)) / kDegToRad;
+  return out;
+}
+
+}  // namespace fcvio::filter
