@@ -12,6 +12,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "bench_shard.hpp"
 #include "bench_sim.hpp"
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
@@ -91,7 +92,7 @@ std::string fixed(double v, int digits) {
 /// a bench cut short never leaves an earlier bench's tables looking current.
 void removeFinalOutputs(const std::string& out_dir) {
   std::error_code ec;
-  for (const char* name : {"results.csv", "table.md", "summary.json", "conditions.csv"}) {
+  for (const char* name : {"results.csv", "table.md", "summary.json", "conditions.csv", "shard.json"}) {
     std::filesystem::remove(std::filesystem::path(out_dir) / name, ec);
   }
 }
@@ -247,34 +248,21 @@ std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std:
   return out;
 }
 
-int benchCommand(const BenchArgs& args) {
-  const bool simulated = args.dataset == "sim";
-  if (!simulated && args.dataset != "kitti") throw Error("--dataset '" + args.dataset + "': known: kitti, sim");
-  if (!simulated && args.path.empty()) throw Error("bench needs --path (KITTI raw root)");
-  if (!simulated && args.hard_conditions) throw Error("--hard-conditions needs --dataset sim");
-  const std::vector<std::string> drives =
-      simulated ? std::vector<std::string>{"sim"} : resolveDrives(args.path, args.drives);
-  const std::vector<std::string> methods = splitList(args.methods);
-  if (methods.empty()) throw Error("--methods: empty list");
-  runner::prepareOutputDirectory(args.out_dir);
-  removeFinalOutputs(args.out_dir);
-  const Clock::time_point start = Clock::now();
-  const std::vector<BenchRow> rows = runBench(args, drives, methods);
-  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-  const std::filesystem::path dir(args.out_dir);
+int writeBenchOutputs(const std::string& out_dir, const std::vector<BenchRow>& rows, const BenchDescription& bench,
+                      double wall, bool quiet, const nlohmann::json& extra) {
+  const std::filesystem::path dir(out_dir);
   io::writeTextAtomic((dir / "results.csv").string(), benchCsv(rows));
-  const std::string initialization = benchInitialization(args);
-  const std::string table = benchTable(rows, drives, methods, initialization);
+  const std::string table = benchTable(rows, bench.drives, bench.methods, bench.initialization);
   io::writeTextAtomic((dir / "table.md").string(), table);
 
   nlohmann::json s;
-  s["drives"] = drives;
-  s["methods"] = methods;
-  s["runs"] = args.runs;
-  s["features"] = args.features;
-  s["jobs"] = args.jobs;
+  s["drives"] = bench.drives;
+  s["methods"] = bench.methods;
+  s["runs"] = bench.runs;
+  s["features"] = bench.features;
+  s["jobs"] = bench.jobs;
   s["wall_time_s"] = wall;
-  s["initialization"] = initialization;
+  s["initialization"] = bench.initialization;
   nlohmann::json failed = nlohmann::json::array();
   std::map<std::string, Cell> pooled;
   for (const BenchRow& r : rows) {
@@ -296,28 +284,61 @@ int benchCommand(const BenchArgs& args) {
                            {"kitti_devkit_rot_deg_per_m", mean(c.dev_r, c.dev_pairs)}};
   }
   s["failed"] = failed;
-  if (simulated) {
-    s["seed"] = args.seed;
-    s["hard_conditions"] = args.hard_conditions;
+  if (bench.simulated) {
+    s["seed"] = bench.seed;
+    s["hard_conditions"] = bench.hard_conditions;
     s["soak"] = soakSummary(rows);
-    if (args.hard_conditions) {
+    if (bench.hard_conditions) {
       std::vector<HardConditions> conditions;
-      for (int r = 0; r < args.runs; ++r) conditions.push_back(drawHardConditions(args.seed, r));
+      for (int r = 0; r < bench.runs; ++r) conditions.push_back(drawHardConditions(bench.seed, r));
       io::writeTextAtomic((dir / "conditions.csv").string(), conditionsCsv(conditions));
     }
   }
   s["paper"] = {{"trans_pct_baseline", 7.19}, {"trans_pct_proposed", 5.63}, {"rot_deg_per_m", 0.0045}};
+  for (const auto& [key, value] : extra.items()) s[key] = value;
   io::writeTextAtomic((dir / "summary.json").string(), s.dump(2) + "\n");
-  if (!args.quiet) std::printf("%s", table.c_str());
+  if (!quiet) std::printf("%s", table.c_str());
   std::printf("fcvio bench: %zu tasks (%zu failed) in %.1f s; output %s\n", rows.size(), failed.size(), wall,
-              args.out_dir.c_str());
-  if (simulated) std::printf("fcvio bench: %s\n", soakLine(s["soak"]).c_str());
+              out_dir.c_str());
+  if (bench.simulated) std::printf("fcvio bench: %s\n", soakLine(s["soak"]).c_str());
   for (const auto& f : failed) {
     std::fprintf(stderr, "fcvio: error: %s %s run %d: %s\n", f["drive"].get<std::string>().c_str(),
                  f["method"].get<std::string>().c_str(), f["run"].get<int>(), f["error"].get<std::string>().c_str());
   }
   std::fflush(stdout);
   return failed.empty() ? 0 : 1;
+}
+
+int benchCommand(const BenchArgs& args) {
+  if (!args.merge.empty()) return mergeBenchShards(args);
+  const bool simulated = args.dataset == "sim";
+  if (!simulated && args.dataset != "kitti") throw Error("--dataset '" + args.dataset + "': known: kitti, sim");
+  if (!simulated && args.path.empty()) throw Error("bench needs --path (KITTI raw root)");
+  if (!simulated && args.hard_conditions) throw Error("--hard-conditions needs --dataset sim");
+  if (args.out_dir.empty()) throw Error("bench needs --out DIR");
+  const std::vector<std::string> drives =
+      simulated ? std::vector<std::string>{"sim"} : resolveDrives(args.path, args.drives);
+  const std::vector<std::string> methods = splitList(args.methods);
+  if (methods.empty()) throw Error("--methods: empty list");
+  if (!args.shard.empty()) parseBenchShard(args.shard);  // a bad --shard fails before any work
+  runner::prepareOutputDirectory(args.out_dir);
+  removeFinalOutputs(args.out_dir);
+  const Clock::time_point start = Clock::now();
+  const std::vector<BenchRow> rows = runBench(args, drives, methods);
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const BenchDescription bench{drives,        methods,   args.runs,
+                               args.features, args.jobs, benchInitialization(args),
+                               simulated,     args.seed, args.hard_conditions};
+  if (!args.shard.empty()) {
+    return writeBenchShard(args.out_dir, parseBenchShard(args.shard), bench, rows,
+                           benchTaskFingerprints(args, drives, methods), wall);
+  }
+  return writeBenchOutputs(args.out_dir, rows, bench, wall, args.quiet);
+}
+
+std::string benchReportDirectory(const BenchArgs& args) {
+  if (!args.merge.empty()) return args.merge.front();
+  return args.shard.empty() ? args.out_dir : std::string();
 }
 
 CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
@@ -351,7 +372,7 @@ CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   b->add_option("--config", a.config_path, "YAML config applied before each method");
-  b->add_option("--out", a.out_dir, "Output directory")->required();
+  CLI::Option* out = b->add_option("--out", a.out_dir, "Output directory (needed unless --merge)");
   b->add_flag("--quiet,-q", a.quiet, "No progress display and no table on stdout");
   b->add_option("--seed", a.seed, "sim: seed of the runs (run r uses a seed derived from it and r)")
       ->capture_default_str();
@@ -359,9 +380,20 @@ CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& a) {
   b->add_flag("--hard-conditions", a.hard_conditions,
               "sim: draw per run (from the seed) outliers up to 30 %, moving cars, a standstill, a "
               "feature dropout and an IMU noise scale; writes conditions.csv");
-  b->add_flag("--resume", a.resume,
-              "Reuse the finished tasks of an interrupted bench into the same --out (OUT/runs/) whose "
-              "parameters match; run the others");
+  CLI::Option* resume = b->add_flag("--resume", a.resume,
+                                    "Reuse the finished tasks of an interrupted bench into the same --out (OUT/runs/) "
+                                    "whose parameters match; run the others");
+  CLI::Option* shard = b->add_option("--shard", a.shard,
+                                     "K/N: run shard K (1..N) of N, the tasks whose index i in (drive, method, run) "
+                                     "order has i mod N = K - 1, with the seeds of the whole bench; --out gets "
+                                     "shard.json for --merge instead of the tables");
+  b->add_option("--merge", a.merge,
+                "OUT DIR...: join the shard directories DIR of one bench (every shard of it, once) into OUT's "
+                "results.csv, table.md and summary.json, as the unsharded bench writes them; runs nothing")
+      ->expected(2, CLI::detail::expected_max_vector_size)
+      ->excludes(out)
+      ->excludes(shard)
+      ->excludes(resume);
   return b;
 }
 

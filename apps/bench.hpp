@@ -11,10 +11,13 @@
 // "failed" and its error; the bench goes on and exits 1 at the end.
 // --dataset sim runs the simulator instead of recorded drives (bench_sim.hpp);
 // every finished task is persisted in OUT/runs/ and --resume picks an
-// interrupted bench up where it stopped (bench_resume.hpp).
+// interrupted bench up where it stopped (bench_resume.hpp). --shard K/N runs
+// a deterministic 1/N of the tasks and --merge joins the shards into the
+// files of the whole bench (bench_shard.hpp).
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -33,11 +36,13 @@ struct BenchArgs {
   std::string config_path;  ///< optional YAML config
   std::string out_dir;
   bool quiet = false;
-  std::string dataset = "kitti";  ///< kitti (drives under --path) | sim (the simulator)
-  std::uint64_t seed = 1;         ///< sim: seed of every run (simRunSeed)
-  bool hard_conditions = false;   ///< sim: randomised hard conditions per run
-  bool resume = false;            ///< load the persisted tasks of an interrupted bench
-  std::string init;               ///< --init self | groundtruth ("" = the config's filter.init.mode)
+  std::string dataset = "kitti";   ///< kitti (drives under --path) | sim (the simulator)
+  std::uint64_t seed = 1;          ///< sim: seed of every run (simRunSeed)
+  bool hard_conditions = false;    ///< sim: randomised hard conditions per run
+  bool resume = false;             ///< load the persisted tasks of an interrupted bench
+  std::string init;                ///< --init self | groundtruth ("" = the config's filter.init.mode)
+  std::string shard;               ///< --shard K/N: run only shard K of N ("" = every task)
+  std::vector<std::string> merge;  ///< --merge OUT DIR...: join shard directories instead of running
 };
 
 /// The paper's 16 residential drives (Table I), without the _sync suffix.
@@ -73,16 +78,45 @@ std::string benchTable(const std::vector<BenchRow>& rows, const std::vector<std:
 /// How the bench's runs start, in words, from --init and the --config file.
 std::string benchInitialization(const BenchArgs& args);
 
-/// Runs every task; returns the rows in (drive, method, run) order. With
-/// args.out_dir set, each finished task is persisted in OUT/runs/ and, with
-/// args.resume, the matching persisted ones are loaded instead of run.
+/// Runs every task (with args.shard, those of the shard only); returns the
+/// rows in (drive, method, run) order. With args.out_dir set, each finished
+/// task is persisted in OUT/runs/ and, with args.resume, the matching
+/// persisted ones are loaded instead of run.
 std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::string>& drives,
                                const std::vector<std::string>& methods);
+
+/// The fingerprint of every task of the bench (sharding aside), in task
+/// order: what determines its row (bench_resume.hpp).
+std::vector<std::string> benchTaskFingerprints(const BenchArgs& args, const std::vector<std::string>& drives,
+                                               const std::vector<std::string>& methods);
+
+/// What the output files of a bench say about it besides its rows.
+struct BenchDescription {
+  std::vector<std::string> drives, methods;
+  int runs = 1;
+  std::string features;
+  int jobs = 0;
+  std::string initialization;  ///< benchInitialization
+  bool simulated = false;
+  std::uint64_t seed = 1;  ///< simulated only
+  bool hard_conditions = false;
+};
+
+/// Writes results.csv, table.md, summary.json (and conditions.csv for
+/// simulated hard conditions) of `rows` into `dir` and prints the table
+/// (unless `quiet`) and the summary lines; `extra` entries are added to
+/// summary.json. Returns 0, or 1 when any row failed.
+int writeBenchOutputs(const std::string& dir, const std::vector<BenchRow>& rows, const BenchDescription& bench,
+                      double wall_time_s, bool quiet, const nlohmann::json& extra = nlohmann::json::object());
 
 /// The whole command: returns 0, or 1 when any task failed.
 int benchCommand(const BenchArgs& args);
 
 /// Adds the `bench` subcommand with its options bound to `args`.
 CLI::App* registerBenchCommand(CLI::App& app, BenchArgs& args);
+
+/// The directory the app's report is drawn from after the command: the
+/// bench's --out, the merged OUT, or "" for a shard (it has no tables yet).
+std::string benchReportDirectory(const BenchArgs& args);
 
 }  // namespace fcvio::app

@@ -11,9 +11,11 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <utility>
 
 #include "bench.hpp"
 #include "bench_resume.hpp"
+#include "bench_shard.hpp"
 #include "bench_sim.hpp"
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
@@ -70,21 +72,45 @@ std::string taskFingerprint(const BenchArgs& args, const BenchRow& row, const st
   return f;
 }
 
+/// The config each method runs with, and its hash for the fingerprints.
+struct MethodConfigs {
+  RecordingConfig given;
+  std::vector<config::Config> configs;
+  std::vector<std::string> hashes;
+};
+
+MethodConfigs methodConfigs(const BenchArgs& args, const std::vector<std::string>& methods) {
+  MethodConfigs c{loadRecordingConfig(args.config_path), {}, {}};
+  for (const std::string& m : methods) {
+    c.configs.push_back(c.given.config);
+    runner::applyMethod(c.configs.back(), m);  // unknown names fail before any work
+    applyInitOption(c.configs.back(), args.init);
+    // An effective config runs without the recording adjustments: another result.
+    c.hashes.push_back(fnv1aHex(config::dumpConfig(c.configs.back())) + (c.given.is_effective ? "+effective" : ""));
+  }
+  return c;
+}
+
 }  // namespace
+
+std::vector<std::string> benchTaskFingerprints(const BenchArgs& args, const std::vector<std::string>& drives,
+                                               const std::vector<std::string>& methods) {
+  const MethodConfigs c = methodConfigs(args, methods);
+  std::vector<std::string> out;
+  for (const std::string& drive : drives)
+    for (std::size_t m = 0; m < methods.size(); ++m)
+      for (int r = 0; r < args.runs; ++r) {
+        out.push_back(taskFingerprint(args, BenchRow{drive, methods[m], r, false, "", {}, 0}, c.hashes[m]));
+      }
+  return out;
+}
 
 std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::string>& drives,
                                const std::vector<std::string>& methods) {
-  const RecordingConfig given = loadRecordingConfig(args.config_path);
-  const config::Config& base = given.config;
-  std::vector<config::Config> configs;
-  std::vector<std::string> config_hashes;
-  for (const std::string& m : methods) {
-    configs.push_back(base);
-    runner::applyMethod(configs.back(), m);  // unknown names fail before any work
-    applyInitOption(configs.back(), args.init);
-    // An effective config runs without the recording adjustments: another result.
-    config_hashes.push_back(fnv1aHex(config::dumpConfig(configs.back())) + (given.is_effective ? "+effective" : ""));
-  }
+  const MethodConfigs method_configs = methodConfigs(args, methods);
+  const RecordingConfig& given = method_configs.given;
+  const std::vector<config::Config>& configs = method_configs.configs;
+  const std::vector<std::string>& config_hashes = method_configs.hashes;
   if (args.features != "sim" && args.features != "images") {
     throw Error("unknown --features '" + args.features + "'; known: sim, images");
   }
@@ -108,6 +134,14 @@ std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::str
     for (std::size_t m = 0; m < methods.size(); ++m)
       for (int r = 0; r < args.runs; ++r) rows.push_back({drives[d], methods[m], r, false, "", {}, 0});
   const int per_drive = static_cast<int>(methods.size()) * args.runs;
+  // The tasks this process runs: all, or the shard's (bench_shard.hpp); a
+  // task's seed comes from its drive and run, whichever process runs it.
+  std::vector<int> tasks;
+  const std::optional<BenchShard> shard =
+      args.shard.empty() ? std::nullopt : std::optional<BenchShard>(parseBenchShard(args.shard));
+  for (int i = 0; i < static_cast<int>(rows.size()); ++i) {
+    if (!shard || shard->holds(static_cast<std::size_t>(i))) tasks.push_back(i);
+  }
 
   /// One task of a recorded drive.
   const auto runRecorded = [&](BenchRow& row, std::size_t d, std::size_t m) {
@@ -132,7 +166,8 @@ std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::str
 
   std::atomic<int> next{0}, done{0}, resumed{0};
   const auto worker = [&]() {
-    for (int i = next++; i < static_cast<int>(rows.size()); i = next++) {
+    for (int t = next++; t < static_cast<int>(tasks.size()); t = next++) {
+      const int i = tasks[static_cast<std::size_t>(t)];
       BenchRow& row = rows[static_cast<std::size_t>(i)];
       const std::size_t d = static_cast<std::size_t>(i / per_drive);
       const std::size_t m = static_cast<std::size_t>((i % per_drive) / args.runs);
@@ -154,12 +189,12 @@ std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::str
     }
   };
   unsigned jobs = args.jobs > 0 ? static_cast<unsigned>(args.jobs) : std::thread::hardware_concurrency();
-  jobs = std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(rows.size())));
+  jobs = std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(tasks.size())));
   const Clock::time_point start = Clock::now();
   std::vector<std::thread> threads;
   for (unsigned j = 0; j < jobs; ++j) threads.emplace_back(worker);
   TaskProgress progress(args.quiet);
-  const int total = static_cast<int>(rows.size());
+  const int total = static_cast<int>(tasks.size());
   while (done.load() < total) {
     progress.show(done.load(), total, std::chrono::duration<double>(Clock::now() - start).count(), false);
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -170,7 +205,10 @@ std::vector<BenchRow> runBench(const BenchArgs& args, const std::vector<std::str
     std::printf("fcvio bench: resumed %d of %d tasks from %s\n", resumed.load(), total,
                 store ? (std::filesystem::path(args.out_dir) / "runs").string().c_str() : "-");
   }
-  return rows;
+  if (!shard) return rows;
+  std::vector<BenchRow> mine;
+  for (const int i : tasks) mine.push_back(std::move(rows[static_cast<std::size_t>(i)]));
+  return mine;
 }
 
 }  // namespace fcvio::app

@@ -252,7 +252,8 @@ int main(int argc, char** argv) {
     if (run->parsed()) return runDataset(run_args, rec_args.method, progress);
     if (bench->parsed()) {
       const int status = fcvio::app::benchCommand(bench_args);
-      autoReport(bench_args.out_dir, bench_no_report);
+      const std::string report_dir = fcvio::app::benchReportDirectory(bench_args);
+      autoReport(report_dir, bench_no_report || report_dir.empty());
       return status;
     }
     if (report->parsed()) return fcvio::app::reportCommand(report_args);

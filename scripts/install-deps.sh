@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libcairo2-dev
   clang-format
+  parallel
 )
 fuzz_packages=(clang libclang-rt-14-dev)
 if [ "${1:-}" = "fuzz" ]; then

@@ -43,6 +43,7 @@ endfunction()
 # The app's bench harness, compiled into test_bench and test_bench_resume.
 set(FCVIO_APP_BENCH_SOURCES ${PROJECT_SOURCE_DIR}/apps/bench.cpp ${PROJECT_SOURCE_DIR}/apps/bench_tasks.cpp
   ${PROJECT_SOURCE_DIR}/apps/bench_resume.cpp ${PROJECT_SOURCE_DIR}/apps/bench_sim.cpp
+  ${PROJECT_SOURCE_DIR}/apps/bench_shard.cpp
   ${PROJECT_SOURCE_DIR}/apps/run_dataset.cpp ${PROJECT_SOURCE_DIR}/apps/progress.cpp)
 set(FCVIO_APP_BENCH_LIBS fcvio::runner fcvio::config fcvio::datasets fcvio::io fcvio::sim
   nlohmann_json::nlohmann_json CLI11::CLI11)

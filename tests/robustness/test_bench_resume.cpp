@@ -15,6 +15,7 @@
 #include "bench.hpp"
 #include "bench_resume.hpp"
 #include "bench_sim.hpp"
+#include "short_sim_drive.hpp"
 #include "test_support.hpp"
 
 namespace fcvio::app {
@@ -22,19 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A 13 s drive with a standstill, so that a run takes a fraction of a second.
-constexpr const char* kShortDrive =
-    "sim:\n"
-    "  trajectory:\n"
-    "    segments:\n"
-    "      - {kind: straight, duration_s: 3}\n"
-    "      - {kind: speed_change, duration_s: 3, target_speed_mps: 0}\n"
-    "      - {kind: stop, duration_s: 2}\n"
-    "      - {kind: speed_change, duration_s: 3, target_speed_mps: 8}\n"
-    "      - {kind: straight, duration_s: 2}\n";
-
 BenchArgs simBench(const test::TempDir& tmp, const std::string& out, int runs) {
-  std::ofstream(tmp.str("short.yaml")) << kShortDrive;
+  std::ofstream(tmp.str("short.yaml")) << test::kShortSimDrive;
   BenchArgs a;
   a.dataset = "sim";
   a.config_path = tmp.str("short.yaml");
