@@ -74,9 +74,14 @@ std::vector<BenchRow> taskKeys(const BenchDescription& b) {
 std::string taskName(const BenchRow& key) { return key.drive + " " + key.method + " run " + std::to_string(key.run); }
 
 nlohmann::json describe(const BenchDescription& b) {
-  return {{"drives", b.drives},         {"methods", b.methods},   {"runs", b.runs},
-          {"features", b.features},     {"initialization", b.initialization},
-          {"simulated", b.simulated},   {"seed", b.seed},         {"hard_conditions", b.hard_conditions}};
+  return {{"drives", b.drives},
+          {"methods", b.methods},
+          {"runs", b.runs},
+          {"features", b.features},
+          {"initialization", b.initialization},
+          {"simulated", b.simulated},
+          {"seed", b.seed},
+          {"hard_conditions", b.hard_conditions}};
 }
 
 BenchDescription describedBench(const nlohmann::json& j, int jobs) {
@@ -114,7 +119,8 @@ BenchDescription describedBench(const nlohmann::json& j, int jobs) {
 }  // namespace
 
 BenchShard parseBenchShard(const std::string& spec) {
-  const std::string usage = "--shard '" + spec + "': expected K/N, whole numbers with N >= 1 and 1 <= K <= N (e.g. 2/4)";
+  const std::string usage =
+      "--shard '" + spec + "': expected K/N, whole numbers with N >= 1 and 1 <= K <= N (e.g. 2/4)";
   const std::size_t slash = spec.find('/');
   if (slash == std::string::npos) throw Error(usage);
   const std::optional<int> k = wholeNumber(spec.substr(0, slash)), n = wholeNumber(spec.substr(slash + 1));
@@ -157,9 +163,10 @@ int writeBenchShard(const std::string& out_dir, const BenchShard& shard, const B
     out.push_back(nlohmann::json::parse(benchRowJson(row, task_fingerprints[i])));
   }
   io::writeTextAtomic((fs::path(out_dir) / kShardFile).string(), j.dump(2) + "\n");
-  std::printf("fcvio bench: shard %s: %zu of %zu tasks (%zu failed) in %.1f s; output %s (join the shards with "
-              "fcvio bench --merge OUT DIR...)\n",
-              shard.str().c_str(), rows.size(), task_fingerprints.size(), failed, wall_time_s, out_dir.c_str());
+  std::printf(
+      "fcvio bench: shard %s: %zu of %zu tasks (%zu failed) in %.1f s; output %s (join the shards with "
+      "fcvio bench --merge OUT DIR...)\n",
+      shard.str().c_str(), rows.size(), task_fingerprints.size(), failed, wall_time_s, out_dir.c_str());
   std::fflush(stdout);
   return failed == 0 ? 0 : 1;
 }
@@ -226,8 +233,8 @@ int mergeBenchShards(const BenchArgs& args) {
     if (next != stored.size()) throw Error(file + ": more rows than the shard's tasks");
     const double shard_wall = s->j.value("wall_time_s", 0.0);
     wall += shard_wall;
-    per_shard.push_back({{"shard", s->shard.str()}, {"dir", s->dir}, {"wall_time_s", shard_wall},
-                         {"jobs", s->j.value("jobs", 0)}});
+    per_shard.push_back(
+        {{"shard", s->shard.str()}, {"dir", s->dir}, {"wall_time_s", shard_wall}, {"jobs", s->j.value("jobs", 0)}});
   }
   if (benchFingerprint(fingerprints) != first.j["bench_fingerprint"].get<std::string>()) {
     throw Error("--merge: the shards' rows do not hash to their bench fingerprint (a shard.json was edited)");

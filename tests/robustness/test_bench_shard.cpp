@@ -112,7 +112,8 @@ TEST(BenchShard, ShardsMergeToTheUnshardedBenchAndMergeRefusesWhatIsNotOneBench)
   BenchArgs other = simBench(tmp, "seed2", "2/3");
   other.seed = 2;
   ASSERT_EQ(benchCommand(other), 0);
-  expectMergeError({tmp.str("m"), tmp.str("1"), tmp.str("seed2"), tmp.str("3")}, {"seed2 (shard 2/3)", "another bench"});
+  expectMergeError({tmp.str("m"), tmp.str("1"), tmp.str("seed2"), tmp.str("3")},
+                   {"seed2 (shard 2/3)", "another bench"});
   ASSERT_EQ(benchCommand(simBench(tmp, "halves", "2/2")), 0);
   expectMergeError({tmp.str("m"), tmp.str("1"), tmp.str("halves")}, {"shard 2/2", "split one way"});
   // A row relabelled by hand no longer hashes to the bench.
@@ -134,7 +135,8 @@ TEST(BenchShard, GnuParallelShardsMergeToTheUnshardedBench) {
   const std::string bench = app + " bench --dataset sim --config '" + tmp.str("short.yaml") +
                             "' --runs 2 --methods fcvio,baseline --jobs 1 -q --no-report";
   const std::string log = " >>'" + tmp.str("log.txt") + "' 2>&1";
-  ASSERT_EQ(std::system((bench + " --out '" + tmp.str("whole") + "'" + log).c_str()), 0) << test::readFile(tmp.path() / "log.txt");
+  ASSERT_EQ(std::system((bench + " --out '" + tmp.str("whole") + "'" + log).c_str()), 0)
+      << test::readFile(tmp.path() / "log.txt");
   const std::string shards = "parallel --will-cite --halt now,fail=1 -j 3 " + bench + " --shard {}/3 --out '" +
                              tmp.str("shards") + "/{}' ::: 1 2 3";
   ASSERT_EQ(std::system((shards + log).c_str()), 0) << test::readFile(tmp.path() / "log.txt");
