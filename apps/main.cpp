@@ -249,6 +249,9 @@ int main(int argc, char** argv) {
       autoReport(rec_args.out_dir, run_args.no_report);
       return status;
     }
+    if (run->parsed() && (!rec_args.calib.empty() || !rec_args.imu_calib.empty())) {
+      throw UsageError("--calib and --imu-calib need a recorded dataset (--dataset euroc; --imu-calib also kitti)");
+    }
     if (run->parsed()) return runDataset(run_args, rec_args.method, progress);
     if (bench->parsed()) {
       const int status = fcvio::app::benchCommand(bench_args);

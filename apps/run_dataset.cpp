@@ -2,6 +2,7 @@
 
 #include "run_dataset.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,7 @@
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
 #include "fcvio/datasets/euroc.hpp"
+#include "fcvio/datasets/kalibr.hpp"
 #include "fcvio/datasets/kitti_raw.hpp"
 #include "fcvio/io/text_file.hpp"
 #include "fcvio/runner/outputs.hpp"
@@ -16,6 +18,31 @@
 #include "progress.hpp"
 
 namespace fcvio::app {
+
+namespace {
+
+/// What the user's calibration files changed, on stdout; an IMU rate unlike
+/// the file's update_rate (for which its densities were measured) warns.
+void reportCalibration(const RunRecordingArgs& args, const datasets::Recording& rec) {
+  if (!args.calib.empty()) {
+    std::printf(
+        "fcvio run: camera calibration from %s (Kalibr); camera time shift %+.9f s added to the frame "
+        "times (t_imu = t_cam + shift)\n",
+        args.calib.c_str(), rec.camera_time_shift_s);
+  }
+  if (args.imu_calib.empty()) return;
+  const datasets::KalibrImu k = datasets::readKalibrImu(args.imu_calib);
+  std::vector<TimestampNs> times;
+  for (const ImuSample& s : rec.imu) times.push_back(s.t_ns);
+  const double period = datasets::medianSpacingSeconds(times);
+  std::printf("fcvio run: IMU noise from %s (Kalibr)\n", args.imu_calib.c_str());
+  if (period > 0.0 && std::abs(1.0 / (period * k.update_rate_hz) - 1.0) > 0.1) {
+    std::fprintf(stderr, "fcvio: warning: %s: update_rate %.1f Hz, but the recorded IMU runs at %.1f Hz\n",
+                 args.imu_calib.c_str(), k.update_rate_hz, 1.0 / period);
+  }
+}
+
+}  // namespace
 
 bool isRecordedDataset(const std::string& dataset) { return dataset == "kitti" || dataset == "euroc"; }
 
@@ -66,11 +93,36 @@ void addRunRecordingOptions(CLI::App* cmd, RunRecordingArgs& args) {
   cmd->add_option("--runs", args.runs, "Monte Carlo runs (seeds derived from drive and run)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--calib", args.calib,
+                  "EuRoC: Kalibr camchain-imucam.yaml (cam0: pinhole, radtan, intrinsics, distortion_coeffs, "
+                  "resolution, T_cam_imu, timeshift_cam_imu) replacing the sequence's sensor.yaml calibration; the "
+                  "time shift is added to the camera times (t_imu = t_cam + shift)");
+  cmd->add_option("--imu-calib", args.imu_calib,
+                  "Kalibr imu.yaml (accelerometer/gyroscope noise densities and random walks, update_rate): the "
+                  "filter's IMU noise (filter.imu), over the --config file's");
+}
+
+void applyImuCalibration(config::Config& config, const std::string& imu_calib, bool config_is_effective) {
+  if (imu_calib.empty()) return;
+  if (config_is_effective) {
+    throw Error(
+        "--imu-calib with an effective config.yaml (--config): its filter.imu already holds a run's "
+        "adjusted noise; use the config the run started from");
+  }
+  const datasets::KalibrImu k = datasets::readKalibrImu(imu_calib);
+  imu::ImuNoiseParams& n = config.filter.imu;
+  n.accel_noise_density = k.accelerometer_noise_density;
+  n.accel_bias_random_walk = k.accelerometer_random_walk;
+  n.gyro_noise_density = k.gyroscope_noise_density;
+  n.gyro_bias_random_walk = k.gyroscope_random_walk;
 }
 
 datasets::Recording loadRecording(const std::string& dataset, const std::string& path, const std::string& drive,
-                                  int camera, const std::string& groundtruth) {
+                                  int camera, const std::string& groundtruth, const std::string& calib) {
   if (path.empty()) throw Error("--dataset " + dataset + " needs --path");
+  if (!calib.empty() && dataset != "euroc") {
+    throw Error("--calib needs --dataset euroc (a KITTI drive's images are rectified with its own calib_*.txt)");
+  }
   if (dataset == "kitti") {
     if (drive.empty()) throw Error("--dataset kitti needs --drive (e.g. 2011_09_26_drive_0005)");
     datasets::KittiRawOptions o;
@@ -83,6 +135,7 @@ datasets::Recording loadRecording(const std::string& dataset, const std::string&
     datasets::EurocOptions o;
     o.path = path;
     o.groundtruth = groundtruth;
+    if (!calib.empty()) o.calibration = datasets::readKalibrCamchain(calib, o.camera).rig;
     return datasets::loadEuroc(o);
   }
   throw Error("--dataset '" + dataset + "' is not supported; supported datasets: sim, kitti, euroc");
@@ -91,6 +144,7 @@ datasets::Recording loadRecording(const std::string& dataset, const std::string&
 int runRecordingCommand(const RunRecordingArgs& args) {
   const RecordingConfig loaded = loadRecordingConfig(args.config_path);
   config::Config base = loaded.config;
+  applyImuCalibration(base, args.imu_calib, loaded.is_effective);
   runner::applyMethod(base, args.method);
   applyInitOption(base, args.init);
   if (args.features != "sim" && args.features != "images") {
@@ -102,8 +156,10 @@ int runRecordingCommand(const RunRecordingArgs& args) {
   }
   if (args.runs < 1) throw Error("--runs must be >= 1");
   runner::prepareOutputDirectory(args.out_dir);  // fail before loading
-  const datasets::Recording rec = loadRecording(args.dataset, args.path, args.drive, args.camera, args.groundtruth);
+  const datasets::Recording rec =
+      loadRecording(args.dataset, args.path, args.drive, args.camera, args.groundtruth, args.calib);
   for (const std::string& w : rec.warnings) std::fprintf(stderr, "fcvio: warning: %s\n", w.c_str());
+  reportCalibration(args, rec);
 
   nlohmann::json runs = nlohmann::json::array();
   for (int k = 0; k < args.runs; ++k) {

@@ -25,7 +25,9 @@ struct RunRecordingArgs {
   std::string config_path;  ///< optional YAML config ("" = defaults)
   std::string out_dir;
   bool quiet = false;
-  std::string init;  ///< --init self | groundtruth ("" = the config's filter.init.mode)
+  std::string init;       ///< --init self | groundtruth ("" = the config's filter.init.mode)
+  std::string calib;      ///< --calib: Kalibr camchain-imucam.yaml replacing the dataset's (euroc)
+  std::string imu_calib;  ///< --imu-calib: Kalibr imu.yaml, the filter's IMU noise (kitti, euroc)
 };
 
 /// `--init self|groundtruth`: how the filter starts (filter.init.mode).
@@ -45,14 +47,20 @@ struct RecordingConfig {
 };
 RecordingConfig loadRecordingConfig(const std::string& path);
 
-/// Adds --path, --drive, --camera, --groundtruth, --features, --frontend, --method and
-/// --runs to `run_cmd` (dataset, config, out and quiet are the caller's).
+/// Adds --path, --drive, --camera, --groundtruth, --features, --frontend, --method,
+/// --runs, --calib and --imu-calib to `run_cmd` (dataset, config, out and quiet are the caller's).
 void addRunRecordingOptions(CLI::App* run_cmd, RunRecordingArgs& args);
 
 /// Loads a KITTI raw drive (root, drive, camera) or an EuRoC sequence (path,
-/// groundtruth). Throws fcvio::Error for an unknown dataset or a bad folder.
+/// groundtruth; `calib`, a Kalibr camchain, replacing its calibration when
+/// set). Throws fcvio::Error for an unknown dataset or a bad folder.
 datasets::Recording loadRecording(const std::string& dataset, const std::string& path, const std::string& drive,
-                                  int camera, const std::string& groundtruth);
+                                  int camera, const std::string& groundtruth, const std::string& calib = "");
+
+/// Sets config.filter.imu's noise densities and random walks from a Kalibr
+/// imu.yaml (--imu-calib). Throws for an effective config.yaml, whose
+/// densities already hold a recording's adjustments.
+void applyImuCalibration(config::Config& config, const std::string& imu_calib, bool config_is_effective);
 
 /// The whole command; returns the exit status (0).
 int runRecordingCommand(const RunRecordingArgs& args);

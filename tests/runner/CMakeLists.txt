@@ -2,7 +2,8 @@ fcvio_test(test_runner SOURCES test_run.cpp test_metrics_records.cpp test_self_i
   LIBS fcvio::runner fcvio::config fcvio::sim nlohmann_json::nlohmann_json)
 
 # The command-line app, run as a child process.
-fcvio_test(test_cli SOURCES test_cli.cpp LIBS fcvio::config nlohmann_json::nlohmann_json APP SHARED_DATA
+fcvio_test(test_cli SOURCES test_cli.cpp test_cli_calibration.cpp LIBS fcvio::config fcvio::datasets
+  nlohmann_json::nlohmann_json APP SHARED_DATA
   TIMEOUT ${FCVIO_TIMEOUT_300})
 
 # Runs on recorded drives (real data under ../shared/data, skipped when absent).

@@ -306,9 +306,20 @@ Recording loadEuroc(const EurocOptions& options) {
 
   // 2. Camera: frames, images, calibration.
   const std::string cam_csv = (cam_dir / "data.csv").string();
-  const std::vector<EurocFrame> frames = readEurocCameraCsv(cam_csv);
+  std::vector<EurocFrame> frames = readEurocCameraCsv(cam_csv);
   if (frames.empty()) throw Error(cam_csv + ": no camera frames");
-  const EurocCameraCalib calib = readEurocCameraYaml((cam_dir / "sensor.yaml").string());
+  const std::optional<RigCalibration>& user = options.calibration;
+  const std::string calib_source = user ? user->source : (cam_dir / "sensor.yaml").string();
+  EurocCameraCalib calib;  // the dataset's sensor.yaml, unless the user's replaces it
+  if (user) {
+    calib.camera = user->camera;
+    calib.distortion = user->distortion;
+    const auto shift_ns = static_cast<TimestampNs>(std::llround(user->camera_time_shift_s * 1e9));
+    for (EurocFrame& f : frames) f.t_ns += shift_ns;  // into the IMU's clock: t_imu = t_cam + shift
+    rec.camera_time_shift_s = 1e-9 * static_cast<double>(shift_ns);
+  } else {
+    calib = readEurocCameraYaml(calib_source);
+  }
   rec.camera = calib.camera;
   rec.distortion = calib.distortion;
 
@@ -317,7 +328,7 @@ Recording loadEuroc(const EurocOptions& options) {
   rec.imu = readEurocImuCsv(imu_csv);
   if (rec.imu.empty()) throw Error(imu_csv + ": no IMU samples");
   const Pose T_B_imu = readEurocSensorExtrinsics((mav0 / "imu0" / "sensor.yaml").string());
-  rec.T_i_c = T_B_imu.inverse() * calib.T_B_S;
+  rec.T_i_c = user ? user->T_i_c : T_B_imu.inverse() * calib.T_B_S;
 
   // 4. Ground truth as body poses T_w_B, then IMU poses T_w_i = T_w_B T_B_imu.
   std::vector<StampedImuState> gt;
@@ -360,8 +371,7 @@ Recording loadEuroc(const EurocOptions& options) {
     const fs::path image = cam_dir / "data" / f.filename;
     if (!fs::exists(image)) throw Error(cam_csv + ": image '" + image.string() + "' does not exist");
     checkReadableImage(image.string(), cam_csv);
-    checkImageSize(image.string(), calib.camera.width, calib.camera.height,
-                   (cam_dir / "sensor.yaml").string() + " (resolution)");
+    checkImageSize(image.string(), calib.camera.width, calib.camera.height, calib_source + " (resolution)");
     rec.frame_times.push_back(f.t_ns);
     rec.image_paths.push_back(image.string());
     if (!gt.empty()) {

@@ -20,6 +20,7 @@
 // timestamps must strictly increase; anything else throws fcvio::Error
 // "path:line: what". Missing files throw an Error naming the path.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,11 @@ struct EurocOptions {
   std::string groundtruth;      ///< optional TUM file (t x y z qx qy qz qw of the body in the
                                 ///< world); when set it replaces state_groundtruth_estimate0/data.csv
   std::string camera = "cam0";  ///< camera folder under mav0/
+  /// The user's calibration instead of <camera>/sensor.yaml and the T_BS of
+  /// both sensor.yaml files (intrinsics, distortion, T_i_c), its time shift
+  /// added to every frame time of <camera>/data.csv before ground truth is
+  /// looked up at them. Unset: the dataset's own, no shift.
+  std::optional<RigCalibration> calibration{};
 };
 
 /// Reads a sequence. Frames outside the ground-truth time range are dropped

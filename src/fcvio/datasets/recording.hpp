@@ -19,6 +19,19 @@ struct RadTanDistortion {
   bool isZero() const { return k1 == 0.0 && k2 == 0.0 && p1 == 0.0 && p2 == 0.0; }
 };
 
+/// A camera-IMU calibration that replaces a recording's own (the user's, e.g.
+/// from Kalibr: datasets/kalibr.hpp).
+struct RigCalibration {
+  geometry::PinholeCamera camera;  ///< intrinsics and resolution of the raw images
+  RadTanDistortion distortion;
+  Pose T_i_c;  ///< camera in the IMU frame: x_i = T_i_c * x_c
+  /// The camera's clock offset: t_imu = t_cam + camera_time_shift_s (Kalibr's
+  /// timeshift_cam_imu). A reader applies it to every camera timestamp before
+  /// anything else uses them; a streaming consumer adds it to each image stamp.
+  double camera_time_shift_s = 0.0;
+  std::string source;  ///< the file it came from, for messages
+};
+
 struct Recording {
   std::string name;                      ///< e.g. "2011_09_26_drive_0005_sync"
   std::vector<ImuSample> imu;            ///< strictly increasing time, IMU frame
@@ -35,6 +48,8 @@ struct Recording {
   /// measurements (KITTI: leading OXTS packets with modes -1 are skipped).
   std::size_t first_valid_frame = 0;
   std::vector<std::string> warnings;  ///< repairs and oddities, one line each, naming file and line
+  /// The camera time shift already added to frame_times (RigCalibration), s.
+  double camera_time_shift_s = 0.0;
   /// What the IMU's class says about its initial biases (1-sigma; 0 = no
   /// hint): a filter prior must not be tighter. KITTI's OXTS: none (the
   /// defaults fit it); EuRoC's MEMS ADIS16448: degrees per second.
