@@ -32,7 +32,10 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-demo: build
+# Only the app and the modules it links, not the test suite: the same build
+# tree as `make test`, which builds the rest.
+demo: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target fcvio
 	./$(BUILD_DIR)/apps/fcvio demo --out fcvio-demo
 
 # The CI suite: everything except the `slow` label, then the estimator's

@@ -57,14 +57,6 @@ void addCommonOptions(CLI::App* cmd, RunArgs& args) {
   fcvio::app::addInitOption(cmd, args.init);
 }
 
-/// The report at the end of demo / run / bench, unless --no-report.
-void autoReport(const std::string& dir, bool no_report) {
-  if (no_report) return;
-  fcvio::app::ReportArgs report;
-  report.dir = dir;
-  fcvio::app::reportCommand(report);
-}
-
 /// Single-line message: line breaks become spaces.
 std::string oneLine(std::string s) {
   for (char& c : s) {
@@ -110,7 +102,7 @@ int runPipeline(const std::string& title, fcvio::config::Config config, const Ru
   progress.finish();
   fcvio::runner::writeRunOutputs(args.out_dir, result);
   printSummary(title, result, args.out_dir);
-  autoReport(args.out_dir, args.no_report);
+  fcvio::app::autoReport(args.out_dir, args.no_report);
   return 0;
 }
 
@@ -246,13 +238,13 @@ int main(int argc, char** argv) {
       rec_args.quiet = run_args.quiet;
       rec_args.init = run_args.init;
       const int status = fcvio::app::runRecordingCommand(rec_args);
-      autoReport(rec_args.out_dir, run_args.no_report);
+      fcvio::app::autoReport(rec_args.out_dir, run_args.no_report);
       return status;
     }
     if (run->parsed()) return runDataset(run_args, rec_args.method, progress);
     if (bench->parsed()) {
       const int status = fcvio::app::benchCommand(bench_args);
-      autoReport(bench_args.out_dir, bench_no_report);
+      fcvio::app::autoReport(bench_args.out_dir, bench_no_report);
       return status;
     }
     if (report->parsed()) return fcvio::app::reportCommand(report_args);

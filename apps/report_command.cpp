@@ -5,7 +5,10 @@
 #include <chrono>
 #include <cstdio>
 
+#include "fcvio/core/error.hpp"
+#if FCVIO_WITH_REPORT
 #include "fcvio/report/report.hpp"
+#endif
 
 namespace fcvio::app {
 
@@ -22,6 +25,8 @@ CLI::App* registerReportCommand(CLI::App& app, ReportArgs& args) {
   return r;
 }
 
+#if FCVIO_WITH_REPORT
+
 int reportCommand(const ReportArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   report::ReportOptions options;
@@ -35,6 +40,31 @@ int reportCommand(const ReportArgs& args) {
   }
   return 0;
 }
+
+void autoReport(const std::string& dir, bool no_report) {
+  if (no_report) return;
+  ReportArgs report;
+  report.dir = dir;
+  reportCommand(report);
+}
+
+#else  // built with FCVIO_BUILD_REPORT=OFF: the command stays, so that scripts get a clear error
+
+namespace {
+constexpr const char* kNoReport =
+    "this fcvio was built without the report module (FCVIO_BUILD_REPORT=OFF): no figures or report.html";
+}
+
+int reportCommand(const ReportArgs& /*args*/) { throw Error(std::string("report: ") + kNoReport); }
+
+// On stdout, where a report's "fcvio report: N figures" line would be.
+void autoReport(const std::string& /*dir*/, bool no_report) {
+  if (no_report) return;
+  std::printf("fcvio report: none, %s\n", kNoReport);
+  std::fflush(stdout);
+}
+
+#endif
 
 void addNoReportFlag(CLI::App* cmd, bool& no_report) {
   cmd->add_flag("--no-report", no_report, "Do not write figures and report.html at the end (see `fcvio report`)");

@@ -17,8 +17,12 @@ struct ReportArgs {
 CLI::App* registerReportCommand(CLI::App& app, ReportArgs& args);
 
 /// Writes the report; prints its path and figure count (unless quiet) on stdout.
-/// Returns the exit status (0); errors throw fcvio::Error.
+/// Returns the exit status (0); errors throw fcvio::Error, as does an app
+/// built without the report module.
 int reportCommand(const ReportArgs& args);
+
+/// The report at the end of demo / run / bench, unless no_report.
+void autoReport(const std::string& dir, bool no_report);
 
 /// Adds --no-report to a command that writes a report at its end.
 void addNoReportFlag(CLI::App* cmd, bool& no_report);

@@ -1,7 +1,8 @@
 include(GoogleTest)
 # One folder per module; each registers its GoogleTest executable(s).
 # FCVIO_TEST_MODULES restricts the set (developer convenience; default: all).
-set(FCVIO_TEST_MODULES "geometry;imu;filter;sim;io;eval;runner;e2e;datasets;frontend;report;robustness" CACHE STRING "test folders to build")
+set(FCVIO_TEST_MODULES "geometry;imu;filter;sim;io;eval;runner;e2e;datasets;frontend;report;robustness;install"
+  CACHE STRING "test folders to build")
 # Per-test time limits, scaled for slow builds (make test-sanitize: 10).
 set(FCVIO_TEST_TIMEOUT_SCALE 1 CACHE STRING "multiplier of every test's TIMEOUT")
 foreach(seconds 120 300 600)
@@ -12,9 +13,21 @@ endforeach()
 # a GoogleTest executable and its tests. SHARED_DATA: FCVIO_SHARED_DATA, the
 # shared data next to the checkout (tests skip when it is absent). SOURCE_DIR:
 # FCVIO_SOURCE_DIR, the checkout. APP: FCVIO_APP_PATH, the fcvio app, built first.
+# A test whose module, package or app this configuration does not build
+# (FCVIO_WITH_OPENCV=OFF, FCVIO_BUILD_APPS=OFF, ...) is left out, with a note.
 function(fcvio_test name)
   cmake_parse_arguments(T "SHARED_DATA;SOURCE_DIR;APP" "TIMEOUT;DISCOVERY_TIMEOUT" "SOURCES;LIBS;INCLUDES;DEFINES"
     ${ARGN})
+  set(needs ${T_LIBS})
+  if(T_APP)
+    list(APPEND needs fcvio)
+  endif()
+  foreach(target ${needs})
+    if((target MATCHES "::|^opencv_|^fcvio$") AND NOT TARGET ${target})
+      message(STATUS "${name}: not built (this configuration has no ${target})")
+      return()
+    endif()
+  endforeach()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${T_INCLUDES})

@@ -3,10 +3,16 @@
 # fcvio::core, whose types are Eigen types.
 #   core -> geometry -> imu -> filter; sim; eval; frontend (OpenCV); io (YAML, text files)
 #   -> datasets; config (every module's parameters) -> runner -> report (cairo)
+# Packages each module needs (with its own and those of the modules it links):
+#   core, geometry, imu, filter, sim, eval   Eigen only
+#   io, config                               + yaml-cpp
+#   frontend                                 + OpenCV (FCVIO_WITH_OPENCV)
+#   datasets                                 + OpenCV imgcodecs, to check images (FCVIO_WITH_OPENCV)
+#   runner                                   + OpenCV, nlohmann_json (FCVIO_WITH_OPENCV)
+#   report                                   + cairo, nlohmann_json, OpenCV (FCVIO_BUILD_REPORT)
 add_library(fcvio_core INTERFACE)
-add_library(fcvio::core ALIAS fcvio_core)
-target_include_directories(fcvio_core INTERFACE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(fcvio_core INTERFACE Eigen3::Eigen)
+fcvio_export(core)
 
 fcvio_module(geometry SOURCES geometry/so3.cpp geometry/camera.cpp geometry/trifocal.cpp
   PUBLIC Eigen3::Eigen)
@@ -24,34 +30,38 @@ fcvio_module(eval SOURCES eval/alignment.cpp eval/metrics.cpp eval/kitti_odometr
 # The front-end's parameter structs (one header, no OpenCV), for config, which
 # sets them without running a tracker.
 add_library(fcvio_frontend_params INTERFACE)
-add_library(fcvio::frontend_params ALIAS fcvio_frontend_params)
-target_include_directories(fcvio_frontend_params INTERFACE ${PROJECT_SOURCE_DIR}/src)
-fcvio_module(frontend SOURCES frontend/bucketing.cpp frontend/undistort.cpp frontend/tracker_base.cpp
-  frontend/lk_flow.cpp frontend/sift_tracker.cpp frontend/klt_tracker.cpp frontend/tracker.cpp
-  PUBLIC fcvio::core fcvio::geometry fcvio::frontend_params opencv_core opencv_features2d
-  PRIVATE opencv_imgproc opencv_video opencv_calib3d)
+fcvio_export(frontend_params)
 fcvio_module(io SOURCES io/yaml_reader.cpp io/format.cpp io/config_visitors.cpp io/text_file.cpp
   io/trajectory_io.cpp PUBLIC fcvio::core yaml-cpp)
-# datasets: several readers developed side by side, one file set each.
-file(GLOB FCVIO_DATASETS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/datasets/*.cpp)
-if(FCVIO_DATASETS_SOURCES)
-  fcvio_module(datasets SOURCES ${FCVIO_DATASETS_SOURCES} PUBLIC fcvio::core fcvio::geometry
-    PRIVATE fcvio::io opencv_imgcodecs)
-endif()
 # config: the top-level Config over every module's parameter structs.
 fcvio_module(config SOURCES config/config.cpp
   PUBLIC fcvio::core fcvio::geometry fcvio::imu fcvio::filter fcvio::frontend_params fcvio::sim
   PRIVATE fcvio::io)
-fcvio_module(runner SOURCES runner/run.cpp runner/run_recording.cpp runner/image_frames.cpp runner/methods.cpp
-  runner/outputs.cpp
-  PUBLIC fcvio::core fcvio::config fcvio::datasets fcvio::filter fcvio::frontend
-  PRIVATE fcvio::eval fcvio::geometry fcvio::imu fcvio::io fcvio::sim nlohmann_json::nlohmann_json opencv_imgcodecs)
-# The version header is generated from the project version, so the two cannot disagree.
-configure_file(runner/version.hpp.in ${PROJECT_BINARY_DIR}/generated/fcvio/runner/version.hpp @ONLY)
-target_include_directories(fcvio_runner PUBLIC ${PROJECT_BINARY_DIR}/generated)
-# report: figures (cairo) and the HTML page of `fcvio report`.
-fcvio_module(report SOURCES report/figure.cpp report/figure_draw.cpp report/figure_panel.cpp report/run_data.cpp
-  report/run_figures.cpp report/bench_figures.cpp report/confidence_figure.cpp report/html_report.cpp
-  report/report.cpp
-  PUBLIC fcvio::core fcvio::config nlohmann_json::nlohmann_json PkgConfig::CAIRO
-  PRIVATE fcvio::eval fcvio::filter fcvio::io opencv_imgcodecs opencv_imgproc)
+# The modules on OpenCV, and those that link them.
+if(FCVIO_WITH_OPENCV)
+  fcvio_module(frontend SOURCES frontend/bucketing.cpp frontend/undistort.cpp frontend/tracker_base.cpp
+    frontend/lk_flow.cpp frontend/sift_tracker.cpp frontend/klt_tracker.cpp frontend/tracker.cpp
+    PUBLIC fcvio::core fcvio::geometry fcvio::frontend_params opencv_core opencv_features2d
+    PRIVATE opencv_imgproc opencv_video opencv_calib3d)
+  # datasets: several readers developed side by side, one file set each.
+  file(GLOB FCVIO_DATASETS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/datasets/*.cpp)
+  if(FCVIO_DATASETS_SOURCES)
+    fcvio_module(datasets SOURCES ${FCVIO_DATASETS_SOURCES} PUBLIC fcvio::core fcvio::geometry
+      PRIVATE fcvio::io opencv_imgcodecs)
+  endif()
+  fcvio_module(runner SOURCES runner/run.cpp runner/run_recording.cpp runner/image_frames.cpp runner/methods.cpp
+    runner/outputs.cpp
+    PUBLIC fcvio::core fcvio::config fcvio::datasets fcvio::filter fcvio::frontend
+    PRIVATE fcvio::eval fcvio::geometry fcvio::imu fcvio::io fcvio::sim nlohmann_json::nlohmann_json opencv_imgcodecs)
+  # The version header is generated from the project version, so the two cannot disagree.
+  configure_file(runner/version.hpp.in ${PROJECT_BINARY_DIR}/generated/fcvio/runner/version.hpp @ONLY)
+  target_include_directories(fcvio_runner PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+endif()
+if(FCVIO_BUILD_REPORT)
+  # report: figures (cairo) and the HTML page of `fcvio report`.
+  fcvio_module(report SOURCES report/figure.cpp report/figure_draw.cpp report/figure_panel.cpp report/run_data.cpp
+    report/run_figures.cpp report/bench_figures.cpp report/confidence_figure.cpp report/html_report.cpp
+    report/report.cpp
+    PUBLIC fcvio::core fcvio::config nlohmann_json::nlohmann_json PkgConfig::CAIRO
+    PRIVATE fcvio::eval fcvio::filter fcvio::io opencv_imgcodecs opencv_imgproc)
+endif()

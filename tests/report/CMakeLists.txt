@@ -2,7 +2,8 @@
 fcvio_test(test_report SOURCES test_report.cpp test_confidence_figure.cpp
   LIBS fcvio::report fcvio::config fcvio::io opencv_imgcodecs INCLUDES ${PROJECT_SOURCE_DIR}/tests/runner)
 
-fcvio_test(test_report_cli SOURCES test_report_cli.cpp LIBS fcvio::config fcvio::io opencv_imgcodecs
+# Needs an app with the report module; fcvio::report in LIBS says so to fcvio_test.
+fcvio_test(test_report_cli SOURCES test_report_cli.cpp LIBS fcvio::config fcvio::io fcvio::report opencv_imgcodecs
   INCLUDES ${PROJECT_SOURCE_DIR}/tests/runner APP TIMEOUT ${FCVIO_TIMEOUT_300})
 
 # The app's progress display.
