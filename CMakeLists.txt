@@ -70,8 +70,8 @@ function(fcvio_module name)
 endfunction()
 
 # fcvio_export(NAME): the alias fcvio::NAME, the include root (src/ here,
-# include/ once installed) and a place in the installed package
-# (cmake/FcvioInstall.cmake) for the target fcvio_NAME.
+# include/ once installed), C++20 for its users (the headers need it) and a
+# place in the installed package (cmake/FcvioInstall.cmake) for the target fcvio_NAME.
 function(fcvio_export name)
   add_library(fcvio::${name} ALIAS fcvio_${name})
   get_target_property(type fcvio_${name} TYPE)
@@ -81,6 +81,7 @@ function(fcvio_export name)
   endif()
   target_include_directories(fcvio_${name} ${scope} $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(fcvio_${name} ${scope} cxx_std_20)
   set_target_properties(fcvio_${name} PROPERTIES EXPORT_NAME ${name})
   set_property(GLOBAL APPEND PROPERTY FCVIO_EXPORTED_MODULES ${name})
 endfunction()
