@@ -22,6 +22,9 @@ camera:
               0.008416901828,  -0.004250821136, -0.9999555697,  0.7194520356,
               0.9999640487,    0.001034553284,  0.008412575209, -1.08908294,
               0,               0,               0,              1]
+  # camera-IMU clock offset, s: t_imu = t_cam + time_offset_s (applied to every frame time); range
+  # [-10, 10]
+  time_offset_s: 0
 
 # the vehicle the camera rides on
 vehicle:
@@ -666,3 +669,16 @@ semi_synthetic:
   path: velocity
   # velocity path: time constant of its pull towards the recorded positions, s; range [0.1, 1e+06]
   position_time_constant_s: 20
+
+# streaming facade (fcvio::odometry::Odometry): waiting for the IMU, gaps, refused times
+stream:
+  # a frame waits at most this long (in stream time) for an IMU sample at or after it, s; range [0,
+  # 3600]
+  max_latency_s: 1
+  # a frame whose IMU interval has a gap longer than this coasts (no vision update), s; range
+  # [1e-04, 3600]
+  max_imu_gap_s: 0.25
+  # a timestamp this far ahead of the newest one seen is an error, s; range [0.001, 1e+09]
+  max_time_jump_s: 60
+  # status lost after this long without a vision or standstill update, s; range [0, 3600]
+  lost_after_s: 2

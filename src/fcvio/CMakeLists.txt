@@ -2,7 +2,7 @@
 # PRIVATE what only its .cpp files include (see fcvio_module). Eigen comes with
 # fcvio::core, whose types are Eigen types.
 #   core -> geometry -> imu -> filter; sim; eval; frontend (OpenCV); io (YAML, text files)
-#   -> datasets; config (every module's parameters) -> runner -> report (cairo)
+#   -> datasets; config (every module's parameters) -> odometry (streaming facade) -> runner -> report (cairo)
 add_library(fcvio_core INTERFACE)
 add_library(fcvio::core ALIAS fcvio_core)
 target_include_directories(fcvio_core INTERFACE ${PROJECT_SOURCE_DIR}/src)
@@ -42,9 +42,14 @@ endif()
 fcvio_module(config SOURCES config/config.cpp
   PUBLIC fcvio::core fcvio::geometry fcvio::imu fcvio::filter fcvio::frontend_params fcvio::sim
   PRIVATE fcvio::io)
-fcvio_module(runner SOURCES runner/run.cpp runner/run_recording.cpp runner/image_frames.cpp runner/methods.cpp
+# odometry: the streaming facade (IMU and frames in, one result a frame out),
+# the one path of library users and of the runner.
+fcvio_module(odometry SOURCES odometry/imu_buffer.cpp odometry/frame_step.cpp odometry/odometry.cpp
+  PUBLIC fcvio::core fcvio::config fcvio::filter fcvio::frontend opencv_core
+  PRIVATE fcvio::geometry fcvio::io)
+fcvio_module(runner SOURCES runner/run.cpp runner/run_odometry.cpp runner/run_recording.cpp runner/image_frames.cpp runner/methods.cpp
   runner/outputs.cpp
-  PUBLIC fcvio::core fcvio::config fcvio::datasets fcvio::filter fcvio::frontend
+  PUBLIC fcvio::core fcvio::config fcvio::datasets fcvio::filter fcvio::frontend fcvio::odometry
   PRIVATE fcvio::eval fcvio::geometry fcvio::imu fcvio::io fcvio::sim nlohmann_json::nlohmann_json opencv_imgcodecs)
 # The version header is generated from the project version, so the two cannot disagree.
 configure_file(runner/version.hpp.in ${PROJECT_BINARY_DIR}/generated/fcvio/runner/version.hpp @ONLY)

@@ -5,7 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "fcvio/core/error.hpp"
-#include "fcvio/geometry/so3.hpp"
+#include "fcvio/odometry/imu_buffer.hpp"
 
 namespace fcvio::runner {
 namespace {
@@ -17,18 +17,19 @@ double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(
 }  // namespace
 
 FrontendSummary summarize(const std::string& type, const ImageFrames& f) {
+  // From the stats alone: a streamed run keeps no frames here.
   FrontendSummary s;
   s.type = type;
-  s.frames = static_cast<int>(f.frames.size());
-  if (f.frames.empty()) return s;
+  s.frames = static_cast<int>(f.stats.size());
+  if (f.stats.empty()) return s;
   double reported = 0, three_view = 0;
   for (std::size_t k = 0; k < f.stats.size(); ++k) {
     reported += f.stats[k].reported;
     if (k >= 2) three_view += f.stats[k].reported_three_view;
   }
-  const double n = static_cast<double>(f.frames.size());
+  const double n = static_cast<double>(f.stats.size());
   s.mean_reported = reported / n;
-  s.mean_three_view = f.frames.size() > 2 ? three_view / (n - 2.0) : 0.0;
+  s.mean_three_view = f.stats.size() > 2 ? three_view / (n - 2.0) : 0.0;
   s.decode_ms_per_frame = 1000.0 * f.decode_s / n;
   s.track_ms_per_frame = 1000.0 * f.track_s / n;
   return s;
@@ -42,21 +43,7 @@ frontend::CameraModel frontendCamera(const datasets::Recording& rec) {
 }
 
 Eigen::Matrix3d integrateGyro(const std::vector<ImuSample>& imu, TimestampNs t0, TimestampNs t1) {
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  if (imu.empty() || t1 <= t0) return R;
-  // The sample at or before t0 holds from t0 on (the first one if none is).
-  auto it = std::upper_bound(imu.begin(), imu.end(), t0, [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
-  if (it != imu.begin()) --it;
-  TimestampNs t = t0;
-  while (t < t1) {
-    const auto next = it + 1;
-    const TimestampNs t_end = next == imu.end() ? t1 : std::clamp(next->t_ns, t, t1);
-    R = R * geometry::expSO3(it->gyro_i * nsToSeconds(t_end - t));
-    t = t_end;
-    if (next == imu.end()) break;
-    if (next->t_ns <= t1) it = next;
-  }
-  return R;
+  return odometry::integrateGyro(imu, t0, t1);
 }
 
 ImageFrames trackRecordingImages(const frontend::FrontendParams& params, const datasets::Recording& rec,

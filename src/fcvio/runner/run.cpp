@@ -40,17 +40,6 @@ std::vector<StampedImuState> groundTruthSeries(const sim::SimulatedDataset& d) {
   return series;
 }
 
-/// Covariance of [dp1; dth1] from the 27x27 error covariance.
-Eigen::Matrix<double, 6, 6> poseCovariance(const filter::ErrorCovariance& P) {
-  constexpr int p = filter::idx::kP1, th = filter::idx::kTh1;
-  Eigen::Matrix<double, 6, 6> C;
-  C.topLeftCorner<3, 3>() = P.block<3, 3>(p, p);
-  C.topRightCorner<3, 3>() = P.block<3, 3>(p, th);
-  C.bottomLeftCorner<3, 3>() = P.block<3, 3>(th, p);
-  C.bottomRightCorner<3, 3>() = P.block<3, 3>(th, th);
-  return C;
-}
-
 std::vector<StampedPose> inFirstGtCameraFrame(const RunResult& r, Pose FrameRecord::*camera_pose) {
   std::vector<StampedPose> out;
   if (r.frames.empty()) return out;
@@ -118,20 +107,6 @@ std::vector<ImuState> simulatedFrameTruth(const sim::SimulatedDataset& data) {
 
 namespace {
 
-/// The filter's first frame with self-initialisation: the first frame at least
-/// window_s after frame 0, at least frame 1 (the window needs two frames) and
-/// at most the last but one (the filter must process a frame).
-std::size_t selfInitFrame(const std::vector<FrameObservations>& frames, double window_s) {
-  if (frames.size() < 3) {
-    throw Error("self-initialisation needs at least 3 camera frames, the run has " + std::to_string(frames.size()) +
-                " (use --init groundtruth)");
-  }
-  const TimestampNs t_end = frames.front().t_ns + secondsToNs(window_s);
-  std::size_t k = 1;
-  while (k + 2 < frames.size() && frames[k].t_ns < t_end) ++k;
-  return k;
-}
-
 /// Metrics of a run without ground truth: counts, times, path length of the
 /// estimate; every error is NaN.
 RunMetrics metricsWithoutGroundTruth(std::span<const FrameRecord> frames, RunMetrics m) {
@@ -161,161 +136,7 @@ RunMetrics metricsWithoutGroundTruth(std::span<const FrameRecord> frames, RunMet
   return m;
 }
 
-/// [dp1; dth1] covariance of a trajectory moved by a rotation about world z
-/// (the first-pose alignment): dp rotates, dth (body frame) does not.
-Eigen::Matrix<double, 6, 6> rotatedPoseCovariance(const Eigen::Matrix<double, 6, 6>& C, const Eigen::Matrix3d& R) {
-  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
-  J.topLeftCorner<3, 3>() = R;
-  return J * C * J.transpose();
-}
-
 }  // namespace
-
-void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservations>& frames,
-                         const std::vector<ImuSample>& imu, const std::vector<ImuState>& truth,
-                         const std::function<void(const Progress&)>& progress, RunResult& result) {
-  const config::Config& config = result.config;
-  result.T_i_c = rig.T_i_c;
-  if (frames.size() < 2) {
-    throw Error("the run has " + std::to_string(frames.size()) + " camera frames; at least 2 are needed");
-  }
-  const std::string& mode = config.filter.init.mode;
-  if (mode != "self" && mode != "groundtruth") {
-    throw Error("filter.init.mode '" + mode + "' is not known; known: self, groundtruth");
-  }
-  const bool self_init = mode == "self";
-  const bool has_gt = !truth.empty();
-  if (!self_init && truth.size() != frames.size()) {
-    throw Error("runFilterOverFrames: one ground truth per frame needed (init mode groundtruth)");
-  }
-  if (has_gt && truth.size() != frames.size()) {
-    throw Error("runFilterOverFrames: one ground truth per frame needed (or none, init mode self)");
-  }
-  result.has_ground_truth = has_gt;
-  const TimestampNs t0 = frames.front().t_ns;
-  // The sample at or before t0 drives the first interval.
-  auto next =
-      std::upper_bound(imu.begin(), imu.end(), t0, [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
-  if (next == imu.begin()) { throw Error("the IMU starts after the first camera frame; no sample at or before t0"); }
-  ImuSample held = *(next - 1);
-
-  // 2. The initial state: from the sensors of a short window (self), or from
-  // the ground truth of the first frame. The IMU-only reference starts there too.
-  std::size_t first = 0;  // the filter's first frame
-  filter::InitialState init;
-  result.self_init.reset();
-  if (self_init) {
-    first = selfInitFrame(frames, config.filter.init.window_s);
-    const auto window_end = std::upper_bound(next, imu.end(), frames[first].t_ns,
-                                             [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
-    const filter::InitWindow window{std::span<const FrameObservations>(frames.data(), first + 1), held,
-                                    std::span<const ImuSample>(next, window_end)};
-    result.self_init = filter::selfInitialize(config.filter, rig, window);
-    init = result.self_init->state;
-    if (window_end != next) held = *(window_end - 1);
-    next = window_end;
-  } else {
-    init = truth.front();
-  }
-  result.first_filter_frame = static_cast<int>(first);
-  imu::KinematicState dead_reckoning{init.T_w_i.p, init.v_w, init.T_w_i.q};
-  const Eigen::Vector3d g_w = imu::gravityWorld(config.filter.imu);
-  // Evaluation only: a self-initialised world is put on the ground truth's by
-  // its first pose (position and yaw); the filter never sees this.
-  const bool align = self_init && has_gt;
-  const Pose A = align ? eval::firstPoseAlignment(init.T_w_i, truth[first].T_w_i) : Pose{};
-  const auto aligned = [&](const Pose& T) { return align ? A * T : T; };
-
-  const int total = static_cast<int>(frames.size());
-  result.frames.clear();
-  result.frames.reserve(frames.size());
-  const Clock::time_point t_start = Clock::now();
-  double filter_s = 0;
-  filter::VioFilter vio(config.filter, rig);
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-  TimestampNs t_prev = frames[first].t_ns;
-  for (int k = 0; k < total; ++k) {
-    const std::size_t uk = static_cast<std::size_t>(k);
-    const FrameObservations& frame = frames[uk];
-    FrameRecord rec;
-    rec.t_ns = frame.t_ns;
-    // 3. Filter step, timed alone.
-    const Clock::time_point t_step = Clock::now();
-    if (uk < first) {
-      rec.report.t_ns = frame.t_ns;
-      rec.report.kind = filter::UpdateKind::kInitialising;
-      rec.report.features_in_frame = static_cast<int>(frame.features.size());
-      rec.report.note = "initialising: sensor data for the start at frame " + std::to_string(first) +
-                        " (pose and velocity here: that start's)";
-    } else if (uk == first) {
-      if (self_init) {
-        vio.initialize(init, result.self_init->covariance, frame, held);
-        rec.report.note = result.self_init->summary;
-      } else {
-        vio.initialize(init, frame, held);
-      }
-      rec.report.t_ns = frame.t_ns;
-      rec.report.kind = filter::UpdateKind::kInitialized;
-      rec.report.features_in_frame = static_cast<int>(frame.features.size());
-    } else {
-      // Samples in (t_prev, t_k].
-      const auto from = next;
-      next =
-          std::upper_bound(from, imu.end(), frame.t_ns, [](TimestampNs t, const ImuSample& s) { return t < s.t_ns; });
-      const std::span<const ImuSample> samples(from, next);
-      rec.report = vio.processFrame(frame, samples);
-      // The same integrator and sample convention as the filter's prediction.
-      dead_reckoning = imu::propagate(dead_reckoning, init.ba, init.bg, held, samples, t_prev, frame.t_ns, g_w,
-                                      config.filter.imu.zero_order_hold);
-      if (!samples.empty()) held = samples.back();
-    }
-    filter_s += std::chrono::duration<double>(Clock::now() - t_step).count();
-    if (uk >= first) t_prev = frame.t_ns;
-
-    // 4. Record against the ground truth.
-    const bool started = uk >= first;
-    const filter::WindowState& x = vio.state();
-    rec.T_w_i_est = aligned(started ? x.pose1() : init.T_w_i);
-    rec.T_w_c_est = aligned(started ? vio.cameraPose() : init.T_w_i * rig.T_i_c);
-    rec.T_w_i_imu_only = aligned(Pose{dead_reckoning.q_w_i, dead_reckoning.p_w});
-    rec.T_w_c_imu_only = rec.T_w_i_imu_only * rig.T_i_c;
-    rec.v_w_est = started ? x.v_w : init.v_w;
-    if (align) rec.v_w_est = A.q * rec.v_w_est;
-    rec.speed_est_mps = rec.v_w_est.norm();
-    rec.ba_est = started ? x.ba : init.ba;
-    rec.bg_est = started ? x.bg : init.bg;
-    rec.camera_height_est_m = started ? x.camera_height_m : config.filter.vehicle.camera_height_m;
-    rec.camera_height_sigma_m = started ? std::sqrt(vio.covariance()(filter::idx::kH, filter::idx::kH))
-                                        : config.filter.vehicle.camera_height_sigma_m;
-    if (has_gt) {
-      const ImuState& gt = truth[uk];
-      rec.T_w_i_gt = gt.T_w_i;
-      rec.T_w_c_gt = gt.T_w_i * rig.T_i_c;
-      rec.v_w_gt = gt.v_w;
-      rec.speed_gt_mps = gt.v_w.norm();
-      rec.speed_err_mps = rec.speed_est_mps - rec.speed_gt_mps;
-      rec.pos_err_m = (rec.T_w_i_est.p - rec.T_w_i_gt.p).norm();
-      const Eigen::Matrix<double, 6, 6> C = poseCovariance(vio.covariance());
-      rec.nees_pose = !started ? nan
-                               : eval::poseNees(rec.T_w_i_est, rec.T_w_i_gt,
-                                                align ? rotatedPoseCovariance(C, A.q.toRotationMatrix()) : C);
-    } else {
-      rec.T_w_i_gt = rec.T_w_i_est;  // no ground truth: the columns are empty, the poses unused
-      rec.T_w_c_gt = rec.T_w_c_est;
-      rec.speed_gt_mps = rec.speed_err_mps = rec.pos_err_m = rec.nees_pose = nan;
-    }
-    result.frames.push_back(std::move(rec));
-    if (progress) progress({k + 1, total, secondsSince(t_start)});
-  }
-
-  // 5. Metrics and timing.
-  result.metrics = computeMetrics(result.frames, has_gt);
-  result.wall_time_s = filter_s;
-  result.ms_per_frame = 1000.0 * filter_s / total;
-  result.realtime_factor =
-      filter_s > 0 ? result.metrics.duration_s / filter_s : std::numeric_limits<double>::infinity();
-}
 
 RunMetrics computeMetrics(const std::vector<FrameRecord>& all_frames, bool has_ground_truth) {
   if (all_frames.size() < 2) throw Error("computeMetrics: needs at least 2 frames");

@@ -14,6 +14,8 @@
 #include "fcvio/core/types.hpp"
 #include "fcvio/filter/initializer.hpp"
 #include "fcvio/filter/vio_filter.hpp"
+#include "fcvio/frontend/camera_model.hpp"
+#include "fcvio/odometry/odometry.hpp"
 #include "fcvio/runner/run_metrics.hpp"
 
 namespace fcvio::sim {
@@ -137,18 +139,34 @@ RunResult runSimulated(const config::Config& config, const RunOptions& options =
 /// The simulator's ground truth at each of its frames.
 std::vector<ImuState> simulatedFrameTruth(const sim::SimulatedDataset& data);
 
-/// The core shared by runSimulated and runRecording: initialises the filter
-/// (config.filter.init.mode "groundtruth": from truth[0]; "self": from the
-/// sensors of the first window_s, filter/initializer.hpp, the frames before
-/// the filter's first reported as kInitialising) and feeds every
-/// frame with the IMU samples in (t_prev, t_k], records and evaluates into
-/// `result` (whose config is used; frames, metrics, T_i_c and timing are
-/// set). truth: the ground-truth state of each frame, for evaluation only in
-/// self mode, where it may be empty (no ground truth). A self-initialised
-/// estimate is recorded after aligning its first pose to the ground truth's in
-/// position and yaw (eval/first_pose.hpp). Throws fcvio::Error (fewer than 2
-/// frames, 3 for self, no IMU sample at or before the first frame, filter
-/// input errors, groundtruth mode without ground truth).
+/// The frames a run gives the streaming facade: their times (camera clock)
+/// and how frame k goes in (addFeatures, or addImage of its decoded image).
+struct FrameFeed {
+  std::vector<TimestampNs> times;
+  std::function<void(odometry::Odometry&, std::size_t)> add;
+  frontend::RadTan distortion;  ///< of the images `add` gives
+};
+
+/// The core shared by runSimulated and runRecording, through the streaming
+/// facade (odometry/odometry.hpp, the library user's path): feeds every frame
+/// after the IMU samples up to the first at or after it, then the rest of the
+/// IMU, and flushes. The filter starts as config.filter.init.mode says
+/// ("groundtruth": from truth at the first frame, Odometry::setInitialState;
+/// "self": from the sensors of the first window_s, the frames before the
+/// filter's first reported as kInitialising). Records every frame the facade
+/// did not drop (a dropped one becomes a warning of result.recording) and
+/// evaluates into `result` (whose config is used; frames, metrics, T_i_c and
+/// timing are set). truth: the ground-truth state of each frame, for
+/// evaluation only in self mode, where it may be empty (no ground truth). A
+/// self-initialised estimate is recorded after aligning its first pose to the
+/// ground truth's in position and yaw (eval/first_pose.hpp). Returns the
+/// facade's results. Throws fcvio::Error (fewer than 2 frames, 3 for self, no
+/// IMU, filter input errors, groundtruth mode without ground truth).
+std::vector<odometry::Result> runOdometry(const filter::Rig& rig, const FrameFeed& feed,
+                                          const std::vector<ImuSample>& imu, const std::vector<ImuState>& truth,
+                                          const std::function<void(const Progress&)>& progress, RunResult& result);
+
+/// runOdometry over features (Odometry::addFeatures).
 void runFilterOverFrames(const filter::Rig& rig, const std::vector<FrameObservations>& frames,
                          const std::vector<ImuSample>& imu, const std::vector<ImuState>& truth,
                          const std::function<void(const Progress&)>& progress, RunResult& result);

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <opencv2/imgcodecs.hpp>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/io/format.hpp"
@@ -172,15 +173,7 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
 
   std::vector<FrameObservations> frames;
   std::vector<StampedPose> feature_path;  // sim: the ground truth
-  if (options.features == "sim") {
-    frames = simulatedFeatures(rec, first, rig, result, feature_path);
-  } else {
-    // The same noisy gyroscope the filter integrates gives the front-end's rotation hints.
-    ImageFrames tracked = trackRecordingImages(config.frontend, rec, first, imu);
-    result.sim_wall_time_s = tracked.decode_s + tracked.track_s;
-    if (options.frontend_summary != nullptr) { *options.frontend_summary = summarize(config.frontend.type, tracked); }
-    frames = std::move(tracked.frames);
-  }
+  if (options.features == "sim") { frames = simulatedFeatures(rec, first, rig, result, feature_path); }
 
   // Real ground truth (zero biases: the recording has none).
   std::vector<ImuState> truth;
@@ -218,7 +211,35 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
   result.recording->filter_accel_bias_prior_mps2 = config.filter.prior.accel_bias_sigma_mps2;
   result.recording->filter_accel_noise_density = config.filter.imu.accel_noise_density;
   result.recording->filter_gyro_noise_density = config.filter.imu.gyro_noise_density;
-  runFilterOverFrames(rig, frames, imu, truth, options.progress, result);
+  if (options.features == "sim") {
+    runFilterOverFrames(rig, frames, imu, truth, options.progress, result);
+    return result;
+  }
+  // Images: decoded here, tracked by the facade's front-end as they stream in,
+  // with the same noisy gyroscope the filter integrates as the rotation hint.
+  FrameFeed feed;
+  feed.times.assign(rec.frame_times.begin() + static_cast<std::ptrdiff_t>(first), rec.frame_times.end());
+  feed.distortion = frontendCamera(rec).distortion;
+  double decode_s = 0;
+  feed.add = [&](odometry::Odometry& odo, std::size_t k) {
+    const std::string& path = rec.image_paths[first + k];
+    const auto t_read = std::chrono::steady_clock::now();
+    // Grey for every camera: the trackers work on intensity (colour KITTI camera 2 too).
+    const cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    decode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
+    if (image.empty()) throw Error(path + ": cannot read or decode the image");
+    odo.addImage(feed.times[k], image);
+  };
+  const std::vector<odometry::Result> results = runOdometry(rig, feed, imu, truth, options.progress, result);
+  ImageFrames tracked;  // the front-end's counts, for the summary
+  tracked.decode_s = decode_s;
+  for (const odometry::Result& r : results) {
+    if (!r.tracker) continue;
+    tracked.stats.push_back(*r.tracker);
+    tracked.track_s += r.frontend_s;
+  }
+  result.sim_wall_time_s = tracked.decode_s + tracked.track_s;
+  if (options.frontend_summary != nullptr) *options.frontend_summary = summarize(config.frontend.type, tracked);
   return result;
 }
 

@@ -1,0 +1,216 @@
+// Faults of a live stream fed to the facade on the simulated drive (features
+// through addFeatures): each gives its documented status and reason, a result
+// for every frame given, no NaN, and a trajectory error within a measured
+// bound of the clean stream's (RMS position error after first-pose alignment;
+// the measured values are in each test's comment, the bounds hold them with a
+// margin).
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "fcvio/core/error.hpp"
+#include "stream_harness.hpp"
+
+namespace fcvio::odometry::test {
+namespace {
+
+double cleanError() {
+  static const double e = [] {
+    const Stream s = cleanStream();
+    return trajectoryError(runStream(s), s);
+  }();
+  return e;
+}
+
+void expectSamePoses(const std::vector<Result>& a, const std::vector<Result>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].status, b[k].status) << k;
+    EXPECT_EQ(a[k].T_w_i.p, b[k].T_w_i.p) << k;
+    EXPECT_EQ(a[k].T_w_i.q.coeffs(), b[k].T_w_i.q.coeffs()) << k;
+    EXPECT_EQ(a[k].pose_covariance, b[k].pose_covariance) << k;
+  }
+}
+
+TimestampNs frameTime(std::size_t k) { return drive().data.frames[k].t_ns; }
+
+TEST(StreamFaults, CleanStreamTracks) {
+  const Stream s = cleanStream();
+  const std::vector<Result> r = runStream(s);
+  expectEveryFrame(r, s.frames.size());
+  EXPECT_EQ(countStatus(r, Status::kInitialising), 3);  // 0.3 s at 10 Hz
+  EXPECT_EQ(countStatus(r, Status::kDropped), 0);
+  EXPECT_EQ(countStatus(r, Status::kLost), 0);
+  std::printf("clean: RMS position error %.3f m over %zu frames\n", cleanError(), r.size());
+  EXPECT_LT(cleanError(), 5.0);
+}
+
+// Frames arriving up to 0.5 s before the IMU at their time wait for it
+// (stream.max_latency_s 1 s): the results are those of the clean stream, bit for bit.
+TEST(StreamFaults, FramesBeforeTheirImuWait) {
+  Stream s = cleanStream();
+  s.frame_lead_ns = secondsToNs(0.5);
+  const std::vector<Result> r = runStream(s);
+  expectEveryFrame(r, s.frames.size());
+  expectSamePoses(r, runStream(cleanStream()));
+}
+
+// Duplicated IMU samples are dropped and counted: the clean results exactly.
+TEST(StreamFaults, DuplicatedImuSamplesAreDropped) {
+  Stream s = cleanStream();
+  std::vector<ImuSample> imu;
+  int duplicates = 0;
+  for (std::size_t i = 0; i < s.imu.size(); ++i) {
+    imu.push_back(s.imu[i]);
+    if (i % 7 == 3) {
+      imu.push_back(s.imu[i]);
+      ++duplicates;
+    }
+  }
+  s.imu = imu;
+  Odometry odo(drive().config);
+  for (const ImuSample& x : s.imu) odo.addImu(x);
+  EXPECT_EQ(odo.stats().imu_duplicate, static_cast<std::uint64_t>(duplicates));
+  const std::vector<Result> r = runStream(s);
+  expectEveryFrame(r, s.frames.size());
+  expectSamePoses(r, runStream(cleanStream()));
+}
+
+// Swapped neighbours: the later-stamped one comes first, the other is out of
+// order and dropped (counted). Measured: error 0.000 m above the clean run.
+TEST(StreamFaults, SwappedImuSamplesAreDropped) {
+  Stream s = cleanStream();
+  int swaps = 0;
+  for (std::size_t i = 10; i + 1 < s.imu.size(); i += 50, ++swaps) std::swap(s.imu[i], s.imu[i + 1]);
+  Odometry odo(drive().config);
+  for (const ImuSample& x : s.imu) odo.addImu(x);
+  EXPECT_EQ(odo.stats().imu_out_of_order, static_cast<std::uint64_t>(swaps));
+  const std::vector<Result> r = runStream(s);
+  expectEveryFrame(r, s.frames.size());
+  const double e = trajectoryError(r, s);
+  std::printf("swapped IMU: %.3f m (clean %.3f m)\n", e, cleanError());
+  EXPECT_LT(e, cleanError() + 0.5);
+}
+
+// A 0.5 s IMU gap at 20 s (over stream.max_imu_gap_s 0.25 s): the frames over
+// it coast with the reason. Measured: 6 frames, error +0.0 m.
+TEST(StreamFaults, ImuGapCoasts) {
+  Stream s = cleanStream();
+  const TimestampNs a = frameTime(0) + secondsToNs(20.05), b = a + secondsToNs(0.5);
+  std::erase_if(s.imu, [&](const ImuSample& x) { return x.t_ns > a && x.t_ns <= b; });
+  const std::vector<Result> r = runStream(s);
+  expectEveryFrame(r, s.frames.size());
+  int gap_frames = 0;
+  for (const Result& x : r) {
+    if (x.reason.find("IMU gap") == std::string::npos) continue;
+    ++gap_frames;
+    EXPECT_EQ(x.status, Status::kCoasting);
+    EXPECT_GT(x.t_imu_ns, a);
+    EXPECT_LE(x.t_imu_ns, b + secondsToNs(0.1));
+  }
+  EXPECT_GE(gap_frames, 5);
+  EXPECT_LE(gap_frames, 6);
+  const double e = trajectoryError(r, s);
+  std::printf("IMU gap: %d frames coasted, %.3f m (clean %.3f m)\n", gap_frames, e, cleanError());
+  EXPECT_LT(e, cleanError() + 1.0);
+}
+
+// Camera frames lost before they reach the facade: every fifth, or ten in a
+// row. Measured: +0.0 m and +0.0 m.
+TEST(StreamFaults, DroppedCameraFrames) {
+  for (const bool run_of_ten : {false, true}) {
+    const Stream clean = cleanStream();
+    Stream s;
+    s.imu = clean.imu;
+    for (std::size_t k = 0; k < clean.frames.size(); ++k) {
+      const bool lost = run_of_ten ? (k >= 200 && k < 210) : (k % 5 == 4);
+      if (lost) continue;
+      s.frames.push_back(clean.frames[k]);
+      s.drive_frame.push_back(k);
+    }
+    const std::vector<Result> r = runStream(s);
+    expectEveryFrame(r, s.frames.size());
+    EXPECT_EQ(countStatus(r, Status::kDropped), 0);
+    const double e = trajectoryError(r, s);
+    std::printf("%s: %.3f m (clean %.3f m)\n", run_of_ten ? "ten frames lost" : "every fifth frame lost", e,
+                cleanError());
+    EXPECT_LT(e, cleanError() + 1.0);
+  }
+}
+
+// A frame without features coasts (the filter's reason); the next ones recover.
+TEST(StreamFaults, FrameWithoutFeaturesCoasts) {
+  Stream s = cleanStream();
+  s.frames[100].features.clear();
+  const std::vector<Result> r = runStream(s);
+  expectEveryFrame(r, s.frames.size());
+  EXPECT_EQ(r[100].status, Status::kCoasting);
+  EXPECT_FALSE(r[100].reason.empty());
+  EXPECT_EQ(r[105].status, Status::kTracking) << r[105].reason;
+  EXPECT_LT(trajectoryError(r, s), cleanError() + 0.1);
+}
+
+// Camera stamps 20 ms early: camera.time_offset_s = 0.02 puts them back, and
+// the run is the clean one exactly; without it the error grows. Measured: +0.0 m.
+TEST(StreamFaults, TimeOffsetFromTheConfig) {
+  Stream s = cleanStream();
+  for (FrameObservations& f : s.frames) f.t_ns -= secondsToNs(0.02);
+  config::Config c = drive().config;
+  c.camera.time_offset_s = 0.02;
+  const std::vector<Result> r = runStream(s, c);
+  expectEveryFrame(r, s.frames.size());
+  expectSamePoses(r, runStream(cleanStream()));
+  EXPECT_EQ(r[10].t_ns, frameTime(10) - secondsToNs(0.02));
+  EXPECT_EQ(r[10].t_imu_ns, frameTime(10));
+  const double e_uncorrected = trajectoryError(runStream(s), s);
+  std::printf("20 ms offset not corrected: %.3f m (clean %.3f m)\n", e_uncorrected, cleanError());
+  EXPECT_NE(e_uncorrected, cleanError());
+}
+
+// The IMU starts after the first frame: that frame is dropped with the reason
+// and the stream goes on (a KITTI camera-2 drive starts 2.7 ms before its OXTS).
+TEST(StreamFaults, FrameBeforeTheFirstImuIsDropped) {
+  Stream s = cleanStream();
+  const TimestampNs t0 = frameTime(0);
+  std::erase_if(s.imu, [&](const ImuSample& x) { return x.t_ns < t0 + secondsToNs(0.003); });
+  const std::vector<Result> r = runStream(s);
+  expectEveryFrame(r, s.frames.size());
+  EXPECT_EQ(r[0].status, Status::kDropped);
+  EXPECT_NE(r[0].reason.find("IMU starts after"), std::string::npos) << r[0].reason;
+  EXPECT_EQ(countStatus(r, Status::kDropped), 1);
+  EXPECT_LT(trajectoryError(r, s), cleanError() + 0.5);
+}
+
+// A frame stamped absurdly far ahead is refused with an error naming its time;
+// nothing changes, the stream goes on as if it never came.
+TEST(StreamFaults, FrameFarAheadIsAnError) {
+  const Stream s = cleanStream();
+  Odometry odo(drive().config);
+  std::vector<Result> r;
+  odo.setCallback([&r](const Result& x) { r.push_back(x); });
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < s.frames.size(); ++k) {
+    while (i < s.imu.size() && s.imu[i].t_ns <= s.frames[k].t_ns) odo.addImu(s.imu[i++]);
+    odo.addFeatures(s.frames[k]);
+    if (k == 200) {
+      FrameObservations bad = s.frames[k];
+      bad.t_ns += secondsToNs(1e6);
+      try {
+        odo.addFeatures(bad);
+        ADD_FAILURE() << "no error";
+      } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(std::to_string(bad.t_ns)), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("stream.max_time_jump_s"), std::string::npos) << e.what();
+      }
+    }
+  }
+  while (i < s.imu.size()) odo.addImu(s.imu[i++]);
+  odo.flush();
+  expectEveryFrame(r, s.frames.size());
+  expectSamePoses(r, runStream(cleanStream()));
+}
+
+}  // namespace
+}  // namespace fcvio::odometry::test
