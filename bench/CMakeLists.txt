@@ -17,3 +17,11 @@ add_executable(road_tracks road_tracks.cpp)
 target_link_libraries(road_tracks PRIVATE fcvio::runner fcvio::datasets fcvio::sim fcvio::config)
 target_compile_definitions(road_tracks PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 fcvio_warnings(road_tracks)
+
+# The streaming facade on a KITTI drive's images: frames/s and addImage-to-result
+# latency p50/p99, KLT and SIFT, beside the front-end alone (README "Streaming API").
+add_executable(bench_stream bench_stream.cpp)
+target_link_libraries(bench_stream PRIVATE fcvio::odometry fcvio::runner fcvio::datasets fcvio::config
+  opencv_imgcodecs)
+target_compile_definitions(bench_stream PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+fcvio_warnings(bench_stream)

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "fcvio/config/config.hpp"
@@ -44,10 +45,14 @@ struct Stream {
   std::vector<std::size_t> drive_frame;  ///< parallel to frames
   std::vector<ImuSample> imu;
   TimestampNs frame_lead_ns = 0;
+  /// Start from the ground truth (Odometry::setInitialState), so that the
+  /// error measures the faults and not the self-initialisation's speed guess
+  /// (3 m/s off on this drive: 16 m RMS from it alone).
+  bool groundtruth_start = true;
 };
 inline Stream cleanStream() {
   const Drive& d = drive();
-  Stream s{d.data.frames, {}, d.data.imu, 0};
+  Stream s{d.data.frames, {}, d.data.imu, 0, true};
   for (std::size_t k = 0; k < s.frames.size(); ++k) s.drive_frame.push_back(k);
   return s;
 }
@@ -56,6 +61,9 @@ inline Stream cleanStream() {
 /// t_k + time_offset - lead, IMU first on ties), then flushes.
 inline std::vector<Result> runStream(const Stream& s, const config::Config& config = drive().config) {
   Odometry odo(config);
+  if (s.groundtruth_start) {
+    odo.setInitialState([&s](std::uint64_t k, TimestampNs) { return drive().truth[s.drive_frame[k]]; });
+  }
   std::vector<Result> out;
   odo.setCallback([&out](const Result& r) { out.push_back(r); });
   const TimestampNs offset = secondsToNs(config.camera.time_offset_s);
@@ -77,7 +85,7 @@ inline void expectEveryFrame(const std::vector<Result>& results, std::size_t giv
   for (std::size_t k = 0; k < results.size(); ++k) {
     const Result& r = results[k];
     EXPECT_EQ(r.index, k);
-    if (k > 0) EXPECT_GT(r.t_imu_ns, results[k - 1].t_imu_ns);
+    if (k > 0) { EXPECT_GT(r.t_imu_ns, results[k - 1].t_imu_ns); }
     EXPECT_TRUE(r.T_w_i.p.allFinite() && r.T_w_i.q.coeffs().allFinite() && r.v_w.allFinite()) << k;
     EXPECT_TRUE(r.pose_covariance.allFinite() && r.T_w_c.p.allFinite()) << k;
     if (r.status != Status::kTracking && r.status != Status::kStandstill) {
@@ -91,10 +99,9 @@ inline void expectEveryFrame(const std::vector<Result>& results, std::size_t giv
 /// gauges a self-initialised filter sets freely).
 inline double trajectoryError(const std::vector<Result>& results, const Stream& s) {
   const Drive& d = drive();
-  const auto start = std::find_if(results.begin(), results.end(), [](const Result& r) {
-    return r.report.kind == filter::UpdateKind::kInitialized;
-  });
-  if (start == results.end()) return INFINITY;
+  const auto start = std::find_if(results.begin(), results.end(),
+                                  [](const Result& r) { return r.report.kind == filter::UpdateKind::kInitialized; });
+  if (start == results.end()) return std::numeric_limits<double>::infinity();
   const Pose A = eval::firstPoseAlignment(start->T_w_i, d.truth[s.drive_frame[start->index]].T_w_i);
   double sum = 0;
   int n = 0;
@@ -103,13 +110,26 @@ inline double trajectoryError(const std::vector<Result>& results, const Stream& 
     sum += ((A * r.T_w_i).p - d.truth[s.drive_frame[r.index]].T_w_i.p).squaredNorm();
     ++n;
   }
-  return n > 0 ? std::sqrt(sum / n) : INFINITY;
+  return n > 0 ? std::sqrt(sum / n) : std::numeric_limits<double>::infinity();
+}
+
+/// RMS speed error, m/s, of the estimated frames: how well the scale is held,
+/// which the faults act on; less chaotic over a long drive than the position.
+inline double speedError(const std::vector<Result>& results, const Stream& s) {
+  double sum = 0;
+  int n = 0;
+  for (const Result& r : results) {
+    if (!r.estimated) continue;
+    const double e = r.v_w.norm() - drive().truth[s.drive_frame[r.index]].v_w.norm();
+    sum += e * e;
+    ++n;
+  }
+  return n > 0 ? std::sqrt(sum / n) : std::numeric_limits<double>::infinity();
 }
 
 inline int countStatus(const std::vector<Result>& results, Status status) {
-  return static_cast<int>(std::count_if(results.begin(), results.end(), [&](const Result& r) {
-    return r.status == status;
-  }));
+  return static_cast<int>(
+      std::count_if(results.begin(), results.end(), [&](const Result& r) { return r.status == status; }));
 }
 
 }  // namespace fcvio::odometry::test

@@ -2,8 +2,7 @@
 
 #include <chrono>
 #include <cmath>
-
-#include "fcvio/io/format.hpp"
+#include <cstdio>
 
 namespace fcvio::odometry {
 namespace {
@@ -25,6 +24,12 @@ Status statusOf(filter::UpdateKind kind) {
 }
 
 }  // namespace
+
+std::string durationText(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", seconds);
+  return text;
+}
 
 Eigen::Matrix<double, 6, 6> newestPoseCovariance(const filter::ErrorCovariance& P) {
   constexpr int p = filter::idx::kP1, th = filter::idx::kTh1;
@@ -86,8 +91,8 @@ void FrameStep::run(const FrameObservations& frame, std::span<const ImuSample> i
 }
 
 void FrameStep::checkLost(double lost_after_s, Result& r) const {
-  const bool finite = r.T_w_i.p.allFinite() && r.T_w_i.q.coeffs().allFinite() && r.v_w.allFinite() &&
-                      r.pose_covariance.allFinite();
+  const bool finite =
+      r.T_w_i.p.allFinite() && r.T_w_i.q.coeffs().allFinite() && r.v_w.allFinite() && r.pose_covariance.allFinite();
   if (!finite) {
     r.status = Status::kLost;
     r.reason = "the filter's estimate is not finite";
@@ -96,7 +101,7 @@ void FrameStep::checkLost(double lost_after_s, Result& r) const {
   const double since_s = nsToSeconds(r.t_imu_ns - last_update_t_);
   if (r.status == Status::kCoasting && since_s > lost_after_s) {
     r.status = Status::kLost;
-    r.reason = "no vision or standstill update for " + io::formatDouble(since_s) +
+    r.reason = "no vision or standstill update for " + durationText(since_s) +
                " s (stream.lost_after_s): IMU dead reckoning; " + r.reason;
   }
 }

@@ -5,12 +5,16 @@
 
 #include <optional>
 #include <span>
+#include <string>
 
 #include "fcvio/config/config.hpp"
 #include "fcvio/filter/vio_filter.hpp"
 #include "fcvio/odometry/odometry.hpp"
 
 namespace fcvio::odometry {
+
+/// A duration for a reason text: seconds to the millisecond ("2.100").
+std::string durationText(double seconds);
 
 /// Covariance of [dp1; dth1] (newest pose) from the window's error covariance.
 Eigen::Matrix<double, 6, 6> newestPoseCovariance(const filter::ErrorCovariance& P);

@@ -98,6 +98,9 @@ class Odometry::Impl {
   void addFrame(Pending p) {
     p.t = p.t_cam + offset_ns_;
     checkJump(p.t, "camera frame");
+    if (!self_mode_ && !initial_state_) {
+      throw Error("filter.init.mode groundtruth: call Odometry::setInitialState before the first frame");
+    }
     p.index = stats_.frames_given++;
     seen(p.t);
     if (last_frame_t_ && p.t <= *last_frame_t_) {
@@ -261,8 +264,7 @@ class Odometry::Impl {
       return;
     }
     if (!self_mode_ || initial_state_) {
-      const ImuState state = initial_state_ ? initial_state_(r.index, r.t_ns) : ImuState{};
-      if (!initial_state_) throw Error("filter.init.mode groundtruth: call Odometry::setInitialState first");
+      const ImuState state = initial_state_(r.index, r.t_ns);
       step_.start(state, std::nullopt, frame, *imu_.atOrBefore(p.t), r);
       emit(std::move(r));
       imu_.dropBefore(p.t);
@@ -315,8 +317,9 @@ class Odometry::Impl {
     std::string imu_note;
     if (hold_s > stream_.max_imu_gap_s) {
       ++stats_.frames_imu_gap;
-      imu_note = "IMU gap: one reading held " + io::formatDouble(hold_s) + " s > stream.max_imu_gap_s = " +
-                 io::formatDouble(stream_.max_imu_gap_s) + " s, the features are not used";
+      imu_note = "IMU gap: one reading held " + durationText(hold_s) +
+                 " s > stream.max_imu_gap_s = " + io::formatDouble(stream_.max_imu_gap_s) +
+                 " s, the features are not used";
     }
     if (!imu_note.empty()) {
       FrameObservations no_features{frame.t_ns, {}};

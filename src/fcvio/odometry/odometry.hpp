@@ -1,7 +1,9 @@
 #pragma once
 // fcvio::odometry::Odometry: the streaming facade over the window filter.
 // IMU samples and camera frames (images or a tracker's features) go in as
-// they arrive; one Result per frame comes out, in time order. This is the path
+// they arrive; one Result per frame comes out, in time order (a frame dropped
+// on arrival, being at or before one already processed, gets its Result at
+// once, so only such a frame can come out of time order). This is the path
 // `fcvio run` takes too (runner/run.cpp), so a library user gets what the CLI
 // gets.
 //
@@ -63,8 +65,8 @@ const char* toString(Status status);
 
 /// The filter's output at one camera frame.
 struct Result {
-  std::uint64_t index = 0;  ///< the frame's position in the order frames were given, from 0
-  TimestampNs t_ns = 0;     ///< the frame's time as given (camera clock)
+  std::uint64_t index = 0;   ///< the frame's position in the order frames were given, from 0
+  TimestampNs t_ns = 0;      ///< the frame's time as given (camera clock)
   TimestampNs t_imu_ns = 0;  ///< t_ns + camera.time_offset_s: the filter's time
   Status status = Status::kDropped;
   std::string reason;  ///< why this status, in words (empty while tracking normally)
@@ -73,16 +75,16 @@ struct Result {
   /// when the stream ended before the filter started).
   bool estimated = false;
   Pose T_w_i, T_w_c;  ///< newest IMU and camera poses, world z up, yaw and position 0 at the start
-  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();  ///< IMU velocity, m/s
+  Eigen::Vector3d v_w = Eigen::Vector3d::Zero();                               ///< IMU velocity, m/s
   Eigen::Vector3d ba = Eigen::Vector3d::Zero(), bg = Eigen::Vector3d::Zero();  ///< the filter's biases
-  double camera_height_m = 0, camera_height_sigma_m = 0;                         ///< the road-height state
+  double camera_height_m = 0, camera_height_sigma_m = 0;                       ///< the road-height state
   /// Covariance of [dp; dth] of the newest IMU pose (dth the right
   /// perturbation, body frame); zero without an estimate.
   Eigen::Matrix<double, 6, 6> pose_covariance = Eigen::Matrix<double, 6, 6>::Zero();
-  filter::FrameReport report;  ///< what the filter did (kind kInitialising before the start)
+  filter::FrameReport report;                     ///< what the filter did (kind kInitialising before the start)
   std::optional<frontend::TrackerStats> tracker;  ///< addImage: the front-end's counts
-  double frontend_s = 0;  ///< time in the front-end for this frame, s (addImage)
-  double filter_s = 0;    ///< time in the filter for this frame, s
+  double frontend_s = 0;                          ///< time in the front-end for this frame, s (addImage)
+  double filter_s = 0;                            ///< time in the filter for this frame, s
 };
 
 /// Counts of what the stream did with its input.
@@ -118,10 +120,16 @@ class Odometry {
 
   /// Results go to `callback` as they are made instead of the poll() queue.
   void setCallback(Callback callback);
-  /// Starts the filter from `source`'s state at its first frame instead of
-  /// self-initialisation; call before the first frame. Comparisons only.
+  /// Starts the filter from `source`'s state at its first frame (the first
+  /// one not dropped) instead of self-initialising; call before the first
+  /// frame. For comparisons with ground truth only (`fcvio run --init
+  /// groundtruth`); required with filter.init.mode groundtruth.
   void setInitialState(InitialStateSource source);
 
+  /// Every add* call: a time more than stream.max_time_jump_s ahead of the
+  /// newest one throws fcvio::Error and changes nothing (a frame so refused
+  /// is not counted as given and gets no Result). Front-end errors (an image
+  /// of the wrong size or type) throw fcvio::Error too.
   void addImu(const ImuSample& sample);
   /// A camera image (8-bit grey or BGR, the camera's size), tracked by the
   /// configured front-end (config.frontend) with the gyroscope's rotation
