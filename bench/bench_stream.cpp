@@ -5,13 +5,15 @@
 // decoded before timing; the IMU is interleaved as it would arrive, so every
 // frame runs inside its addImage call, except the self-initialisation window,
 // whose frames come out when the filter starts (their latency is reported
-// apart). Not a Google Benchmark: percentiles of single frames are the point.
-// Usage: bench_stream [DRIVE=2011_09_26_drive_0005] [REPEATS=3]; camera 0
-// (1242x375), skips when the drive is missing.
+// apart). fps and latency are wall clock; cpu ms is the process's CPU time
+// a frame (all threads), steadier on a shared machine. Not a Google Benchmark: percentiles of single frames are the
+// point. Usage: bench_stream [DRIVE=2011_09_26_drive_0005] [REPEATS=3]; camera 0 (1242x375), skips when the drive is
+// missing.
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
@@ -30,6 +32,14 @@ namespace fs = std::filesystem;
 
 double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
+/// CPU time of the process (every thread), ms: on a shared machine the wall
+/// clock counts the other users' work too.
+double cpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -39,6 +49,7 @@ double percentile(std::vector<double> v, double q) {
 
 struct Timing {
   double fps = 0;
+  double cpu_ms_per_frame = 0;
   std::vector<double> latency_ms;         ///< frames run inside their addImage
   std::vector<double> window_latency_ms;  ///< initialisation window frames
 };
@@ -49,11 +60,13 @@ Timing frontendAlone(const fcvio::config::Config& config, const fcvio::datasets:
   const auto tracker = fcvio::frontend::makeTracker(config.frontend, fcvio::runner::frontendCamera(rec));
   Timing t;
   const Clock::time_point t0 = Clock::now();
+  const double c0 = cpuMs();
   for (std::size_t k = 0; k < images.size(); ++k) {
     const Clock::time_point a = Clock::now();
     tracker->track(rec.frame_times[k], images[k]);
     t.latency_ms.push_back(ms(Clock::now() - a));
   }
+  t.cpu_ms_per_frame = (cpuMs() - c0) / static_cast<double>(images.size());
   t.fps = static_cast<double>(images.size()) / (ms(Clock::now() - t0) / 1000.0);
   return t;
 }
@@ -69,12 +82,14 @@ Timing facade(const fcvio::config::Config& config, const fcvio::datasets::Record
   });
   std::size_t i = 0;
   const Clock::time_point t0 = Clock::now();
+  const double c0 = cpuMs();
   for (std::size_t k = 0; k < images.size(); ++k) {
     while (i < rec.imu.size() && (i == 0 || rec.imu[i - 1].t_ns < rec.frame_times[k])) odo.addImu(rec.imu[i++]);
     given[k] = Clock::now();
     odo.addImage(rec.frame_times[k], images[k]);
   }
   odo.flush();
+  t.cpu_ms_per_frame = (cpuMs() - c0) / static_cast<double>(images.size());
   t.fps = static_cast<double>(images.size()) / (ms(Clock::now() - t0) / 1000.0);
   return t;
 }
@@ -100,7 +115,7 @@ int main(int argc, char** argv) {
   for (const std::string& p : rec.image_paths) images.push_back(cv::imread(p, cv::IMREAD_GRAYSCALE));
   std::printf("%s camera 0: %zu frames %dx%d, %zu IMU samples, %d repeats\n", drive.c_str(), images.size(),
               images.front().cols, images.front().rows, rec.imu.size(), repeats);
-  std::printf("%-6s %-14s %8s %9s %9s %9s\n", "front", "what", "fps", "p50 ms", "p99 ms", "window ms");
+  std::printf("%-6s %-10s %8s %8s %9s %9s %9s\n", "front", "what", "fps", "cpu ms", "p50 ms", "p99 ms", "window ms");
   for (const std::string type : {"klt", "sift"}) {
     fcvio::config::Config c = fcvio::config::defaultConfig();
     c.frontend.type = type;
@@ -109,15 +124,17 @@ int main(int argc, char** argv) {
       const Timing a = frontendAlone(c, rec, images), s = facade(c, rec, images);
       alone.fps += a.fps / repeats;
       stream.fps += s.fps / repeats;
+      alone.cpu_ms_per_frame += a.cpu_ms_per_frame / repeats;
+      stream.cpu_ms_per_frame += s.cpu_ms_per_frame / repeats;
       alone.latency_ms.insert(alone.latency_ms.end(), a.latency_ms.begin(), a.latency_ms.end());
       stream.latency_ms.insert(stream.latency_ms.end(), s.latency_ms.begin(), s.latency_ms.end());
       stream.window_latency_ms.insert(stream.window_latency_ms.end(), s.window_latency_ms.begin(),
                                       s.window_latency_ms.end());
     }
-    std::printf("%-6s %-14s %8.1f %9.2f %9.2f %9s\n", type.c_str(), "front-end", alone.fps,
-                percentile(alone.latency_ms, 0.5), percentile(alone.latency_ms, 0.99), "-");
-    std::printf("%-6s %-14s %8.1f %9.2f %9.2f %9.2f\n", type.c_str(), "facade", stream.fps,
-                percentile(stream.latency_ms, 0.5), percentile(stream.latency_ms, 0.99),
+    std::printf("%-6s %-10s %8.1f %8.2f %9.2f %9.2f %9s\n", type.c_str(), "front-end", alone.fps,
+                alone.cpu_ms_per_frame, percentile(alone.latency_ms, 0.5), percentile(alone.latency_ms, 0.99), "-");
+    std::printf("%-6s %-10s %8.1f %8.2f %9.2f %9.2f %9.2f\n", type.c_str(), "facade", stream.fps,
+                stream.cpu_ms_per_frame, percentile(stream.latency_ms, 0.5), percentile(stream.latency_ms, 0.99),
                 percentile(stream.window_latency_ms, 0.5));
   }
   return 0;

@@ -31,9 +31,9 @@ const datasets::Recording& euroc() {
 }
 
 struct Feed {
-  TimestampNs frame_lead_ns = 0;  ///< a frame arrives this long before the IMU at its time
-  bool colour = false;            ///< images as BGR
-  bool duplicate_imu = false;     ///< every sample given twice
+  TimestampNs frame_lead_ns = 0;               ///< a frame arrives this long before the IMU at its time
+  bool colour = false;                         ///< images as BGR
+  bool duplicate_imu = false;                  ///< every sample given twice
   TimestampNs gap_from_ns = 0, gap_to_ns = 0;  ///< IMU samples in (from, to] never arrive
 };
 

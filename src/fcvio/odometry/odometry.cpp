@@ -7,6 +7,7 @@
 #include <deque>
 #include <opencv2/core.hpp>
 
+#include "fcvio/config/config.hpp"
 #include "fcvio/core/error.hpp"
 #include "fcvio/io/format.hpp"
 #include "fcvio/odometry/frame_step.hpp"

@@ -31,7 +31,12 @@
 // every method (or serialise the calls). Results are values owned by the
 // caller; the callback runs inside the add*/flush call that completed the
 // frame and must not call back into this object. Images are copied when a
-// frame has to wait, so the caller may reuse its buffer after addImage.
+// frame has to wait, so the caller may reuse its buffer after addImage. The
+// config is copied at construction.
+//
+// Headers: this one includes only the library's own installed headers (core,
+// filter, frontend; OpenCV core and Eigen through them); the facade needs no
+// runner, dataset reader or simulator.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -40,16 +45,15 @@
 #include <optional>
 #include <string>
 
-#include "fcvio/config/config.hpp"
 #include "fcvio/core/types.hpp"
 #include "fcvio/filter/initializer.hpp"
 #include "fcvio/filter/vio_filter.hpp"
 #include "fcvio/frontend/camera_model.hpp"
 #include "fcvio/frontend/tracker.hpp"
 
-namespace cv {
-class Mat;
-}  // namespace cv
+namespace fcvio::config {
+struct Config;  // config/config.hpp: include it to make one
+}  // namespace fcvio::config
 
 namespace fcvio::odometry {
 
