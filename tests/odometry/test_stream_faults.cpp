@@ -257,5 +257,79 @@ TEST(StreamFaults, LongBlackoutIsLostThenRecovers) {
   EXPECT_TRUE(withinBound(r, s));
 }
 
+// A frame given again after a later one was processed is dropped with the
+// reason, and still gets its result (the one result that comes out of time order).
+TEST(StreamFaults, RepeatedFrameIsDropped) {
+  const Stream s = cleanStream();
+  Odometry odo(drive().config);
+  odo.setInitialState([](std::uint64_t k, TimestampNs) { return drive().truth[k]; });
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < 60; ++k) {
+    while (i < s.imu.size() && s.imu[i].t_ns <= s.frames[k].t_ns) odo.addImu(s.imu[i++]);
+    odo.addFeatures(s.frames[k]);
+    if (k == 51) odo.addFeatures(s.frames[50]);
+  }
+  odo.flush();
+  std::vector<Result> r;
+  while (std::optional<Result> x = odo.poll()) r.push_back(*x);
+  ASSERT_EQ(r.size(), 61u);
+  EXPECT_EQ(r[52].index, 52u);
+  EXPECT_EQ(r[52].status, Status::kDropped);
+  EXPECT_EQ(r[52].t_ns, s.frames[50].t_ns);
+  EXPECT_NE(r[52].reason.find("at or before the last processed frame"), std::string::npos) << r[52].reason;
+  EXPECT_EQ(odo.stats().frames_dropped, 1u);
+  EXPECT_EQ(countStatus(r, Status::kDropped), 1);
+}
+
+// The IMU stops at 30 s while the frames go on: each frame waits
+// stream.max_latency_s (1 s) of frame time, then runs on the IMU so far: it
+// coasts for the gap, lost after 2 s; a result for every frame, all finite.
+TEST(StreamFaults, ImuStopsFramesGoOn) {
+  Stream s = cleanStream();
+  const TimestampNs stop = frameTime(0) + secondsToNs(30.0);
+  std::erase_if(s.imu, [&](const ImuSample& x) { return x.t_ns > stop; });
+  Odometry odo(drive().config);
+  odo.setInitialState([](std::uint64_t k, TimestampNs) { return drive().truth[k]; });
+  std::vector<Result> r;
+  odo.setCallback([&r](const Result& x) { r.push_back(x); });
+  std::size_t i = 0;
+  for (const FrameObservations& f : s.frames) {
+    while (i < s.imu.size() && s.imu[i].t_ns <= f.t_ns) odo.addImu(s.imu[i++]);
+    odo.addFeatures(f);
+    // Frames over 1 s older than the newest have run (one exactly 1 s old
+    // still waits): a bounded wait, at most 1.1 s at 10 Hz.
+    if (!r.empty()) { EXPECT_LE(nsToSeconds(f.t_ns - r.back().t_imu_ns), 1.1 + 1e-9); }
+  }
+  odo.flush();
+  expectEveryFrame(r, s.frames.size());
+  EXPECT_GT(odo.stats().frames_not_covered, 300u);
+  EXPECT_EQ(r.back().status, Status::kLost);
+  EXPECT_NE(r[320].reason.find("IMU gap"), std::string::npos) << r[320].reason;
+}
+
+// A stream too short to start: flush reports every frame, initialising,
+// with the reason and no estimate.
+TEST(StreamFaults, StreamEndingBeforeTheStartIsReported) {
+  const Stream s = cleanStream();
+  Odometry odo(drive().config);
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < 2; ++k) {
+    while (i < s.imu.size() && s.imu[i].t_ns <= s.frames[k].t_ns + secondsToNs(0.05)) odo.addImu(s.imu[i++]);
+    odo.addFeatures(s.frames[k]);
+  }
+  EXPECT_FALSE(odo.poll().has_value());  // the window waits for the start
+  odo.flush();
+  for (std::uint64_t k = 0; k < 2; ++k) {
+    const std::optional<Result> r = odo.poll();
+    ASSERT_TRUE(r.has_value());
+    EXPECT_EQ(r->index, k);
+    EXPECT_EQ(r->status, Status::kInitialising);
+    EXPECT_FALSE(r->estimated);
+    EXPECT_NE(r->reason.find("ended before the filter started"), std::string::npos) << r->reason;
+  }
+  EXPECT_FALSE(odo.poll().has_value());
+  EXPECT_FALSE(odo.started());
+}
+
 }  // namespace
 }  // namespace fcvio::odometry::test
