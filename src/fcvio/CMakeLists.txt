@@ -2,7 +2,7 @@
 # PRIVATE what only its .cpp files include (see fcvio_module). Eigen comes with
 # fcvio::core, whose types are Eigen types.
 #   core -> geometry -> imu -> filter; sim; eval; frontend (OpenCV); io (YAML, text files)
-#   -> datasets; config (every module's parameters) -> runner -> report (cairo)
+#   -> datasets; config (every module's parameters) -> odometry (streaming facade) -> runner -> report (cairo)
 # Packages each module needs (with its own and those of the modules it links):
 #   core, geometry, imu, filter, sim, eval   Eigen only
 #   io, config                               + yaml-cpp
@@ -10,6 +10,7 @@
 #   datasets                                 + OpenCV imgcodecs, to check images (FCVIO_WITH_OPENCV)
 #   runner                                   + OpenCV, nlohmann_json (FCVIO_WITH_OPENCV)
 #   report                                   + cairo, nlohmann_json, OpenCV (FCVIO_BUILD_REPORT)
+#   odometry                                 + OpenCV (FCVIO_WITH_OPENCV)
 add_library(fcvio_core INTERFACE)
 target_link_libraries(fcvio_core INTERFACE Eigen3::Eigen)
 fcvio_export(core)
@@ -49,9 +50,14 @@ if(FCVIO_WITH_OPENCV)
     fcvio_module(datasets SOURCES ${FCVIO_DATASETS_SOURCES} PUBLIC fcvio::core fcvio::geometry
       PRIVATE fcvio::io opencv_imgcodecs)
   endif()
-  fcvio_module(runner SOURCES runner/run.cpp runner/run_recording.cpp runner/image_frames.cpp runner/methods.cpp
-    runner/outputs.cpp
-    PUBLIC fcvio::core fcvio::config fcvio::datasets fcvio::filter fcvio::frontend
+  # odometry: the streaming facade (IMU and frames in, one result a frame out),
+  # the one path of library users and of the runner.
+  fcvio_module(odometry SOURCES odometry/imu_buffer.cpp odometry/frame_step.cpp odometry/odometry.cpp
+    PUBLIC fcvio::core fcvio::config fcvio::filter fcvio::frontend opencv_core
+    PRIVATE fcvio::geometry fcvio::io)
+  fcvio_module(runner SOURCES runner/run.cpp runner/run_odometry.cpp runner/run_recording.cpp runner/image_frames.cpp
+    runner/methods.cpp runner/outputs.cpp
+    PUBLIC fcvio::core fcvio::config fcvio::datasets fcvio::filter fcvio::frontend fcvio::odometry
     PRIVATE fcvio::eval fcvio::geometry fcvio::imu fcvio::io fcvio::sim nlohmann_json::nlohmann_json opencv_imgcodecs)
   # The version header is generated from the project version, so the two cannot disagree.
   configure_file(runner/version.hpp.in ${PROJECT_BINARY_DIR}/generated/fcvio/runner/version.hpp @ONLY)
