@@ -84,8 +84,7 @@ TEST(Kalibr, CamchainRoundTripsIntoTheCameraAndTheRig) {
   // EuRoC's cam0 sensor.yaml gives the camera in the body (= IMU) frame: the same rig.
   Eigen::Matrix4d T_B_cam;
   T_B_cam << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975, 0.999557249008, 0.0149672133247,
-      0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0, 0, 0,
-      1;
+      0.025715529948, -0.064676986768, -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949, 0, 0, 0, 1;
   EXPECT_LT((c.rig.T_i_c.matrix() - T_B_cam).cwiseAbs().maxCoeff(), 1e-9);
   // Another camera of the chain.
   EXPECT_THROW(parseKalibrCamchain(kCamchain, "camchain.yaml", "cam1"), Error);  // omni
@@ -121,8 +120,7 @@ TEST(Kalibr, ImuYamlInBothFormsRoundTrips) {
   expectError(imuYaml, flat + "time_offset: 0.002\n", 7, "key 'time_offset': not supported");
   expectError(imuYaml, flat + "gyro_noise: 1\n", 7, "unknown key 'gyro_noise'");
   expectError(imuYaml, "accelerometer_noise_density: -1\n", 1, "outside");
-  expectError(imuYaml, flat.substr(0, flat.find("gyroscope_random_walk")), 1,
-              "key 'gyroscope_random_walk': missing");
+  expectError(imuYaml, flat.substr(0, flat.find("gyroscope_random_walk")), 1, "key 'gyroscope_random_walk': missing");
   expectError(imuYaml, nested + "extra: 1\n", 16, "unknown key 'extra'");
 }
 
@@ -142,8 +140,8 @@ TEST(Kalibr, MalformedCamchainsAreClearErrors) {
   expectError(camchain, edited("timeshift_cam_imu: 0.0125", "timeshift_cam_imu: soon"), 14,
               "key 'cam0.timeshift_cam_imu': expected a number");
   expectError(camchain, edited("cam0:", "camA:"), 1, "key 'cam0': missing");
-  expectError(camchain, edited("  distortion_coeffs: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]\n", ""),
-              2, "key 'cam0.distortion_coeffs': missing");
+  expectError(camchain, edited("  distortion_coeffs: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]\n", ""), 2,
+              "key 'cam0.distortion_coeffs': missing");
 }
 
 TEST_F(EurocTest, CalibrationEquivalentToSensorYamlReadsTheSameRecording) {
@@ -154,8 +152,8 @@ TEST_F(EurocTest, CalibrationEquivalentToSensorYamlReadsTheSameRecording) {
   yaml << std::setprecision(17) << "cam0:\n  T_cam_imu:\n";
   const Eigen::Matrix4d T_cam_imu = (T_B_imu_.inverse() * T_B_cam_).inverse().matrix();
   for (int r = 0; r < 4; ++r) {
-    yaml << "  - [" << T_cam_imu(r, 0) << ", " << T_cam_imu(r, 1) << ", " << T_cam_imu(r, 2) << ", "
-         << T_cam_imu(r, 3) << "]\n";
+    yaml << "  - [" << T_cam_imu(r, 0) << ", " << T_cam_imu(r, 1) << ", " << T_cam_imu(r, 2) << ", " << T_cam_imu(r, 3)
+         << "]\n";
   }
   yaml << "  camera_model: pinhole\n  distortion_model: radtan\n"
           "  distortion_coeffs: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]\n"

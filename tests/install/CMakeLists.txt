@@ -27,3 +27,16 @@ endfunction()
 # once the window is full (frame 2 on), within 1 cm of the truth.
 fcvio_example_test(core_only RUN core_only
   EXPECT "core_only: 29 vision updates in 30 frames, travelled (29\\.99|30\\.00)[0-9] m, position error 0\\.00[0-9]+ m")
+
+# The streaming facade from a program of its own (fcvio::odometry, datasets,
+# config): the EuRoC excerpt fed sample by sample and image by image, one TUM
+# line per frame; skipped without the shared data.
+set(FCVIO_EUROC_EXCERPT ${PROJECT_SOURCE_DIR}/../shared/data/euroc/V1_01_easy_excerpt)
+if(EXISTS ${FCVIO_EUROC_EXCERPT}/mav0)
+  fcvio_example_test(stream_euroc RUN stream_euroc ARGS "${FCVIO_EUROC_EXCERPT}"
+    EXPECT "stream_euroc: [0-9]+ frames given, [1-9][0-9]+ estimated, 0 IMU samples dropped")
+else()
+  add_test(NAME Install.Example.stream_euroc
+    COMMAND ${CMAKE_COMMAND} -E echo "skipped: no ${FCVIO_EUROC_EXCERPT} (the shared data is absent)")
+  set_tests_properties(Install.Example.stream_euroc PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:" LABELS install)
+endif()

@@ -46,8 +46,8 @@ std::string camchainOfTheExcerpt() {
   const auto& K = cam.camera.K;
   const auto& d = cam.distortion;
   y << "  camera_model: pinhole\n  distortion_model: radtan\n  distortion_coeffs: [" << d.k1 << ", " << d.k2 << ", "
-    << d.p1 << ", " << d.p2 << "]\n  intrinsics: [" << K(0, 0) << ", " << K(1, 1) << ", " << K(0, 2) << ", "
-    << K(1, 2) << "]\n  resolution: [" << cam.camera.width << ", " << cam.camera.height
+    << d.p1 << ", " << d.p2 << "]\n  intrinsics: [" << K(0, 0) << ", " << K(1, 1) << ", " << K(0, 2) << ", " << K(1, 2)
+    << "]\n  resolution: [" << cam.camera.width << ", " << cam.camera.height
     << "]\n  rostopic: /cam0/image_raw\n  timeshift_cam_imu: 0.0\n";
   return y.str();
 }
@@ -92,10 +92,9 @@ void expectSameNumbers(const std::string& a, const std::string& b, const std::st
   }
 }
 
-#define SKIP_WITHOUT_EUROC()                                  \
-  if (!fs::is_directory(kEuroc / "mav0"))                     \
-  GTEST_SKIP() << "no EuRoC excerpt under " << kEuroc.string() \
-               << " (shared data absent)"
+#define SKIP_WITHOUT_EUROC()              \
+  if (!fs::is_directory(kEuroc / "mav0")) \
+  GTEST_SKIP() << "no EuRoC excerpt under " << kEuroc.string() << " (shared data absent)"
 
 std::string eurocRun() {
   return "run --dataset euroc --path '" + kEuroc.string() + "' --groundtruth '" +
@@ -131,7 +130,8 @@ TEST(CliCalibration, ImuCalibrationReachesTheFilterAndMisuseIsAnError) {
   adis.gyro_noise_density = 1.6968e-04;
   adis.gyro_bias_random_walk = 1.9393e-05;
   std::ofstream(tmp.str("imu.yaml")) << imuYaml(adis);
-  const Outcome o = runApp(tmp, eurocRun() + " --imu-calib '" + tmp.str("imu.yaml") + "' --out '" + tmp.str("out") + "'");
+  const Outcome o =
+      runApp(tmp, eurocRun() + " --imu-calib '" + tmp.str("imu.yaml") + "' --out '" + tmp.str("out") + "'");
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const fcvio::config::Config used = fcvio::config::loadConfig(tmp.str("out/config.yaml"));
   // The random walks as given; the white densities with the injected noise on top (adjustFilterToRecording).

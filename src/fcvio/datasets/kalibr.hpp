@@ -36,8 +36,8 @@ namespace fcvio::datasets {
 
 /// One camera of a Kalibr camchain, in fcvio's terms.
 struct KalibrCamera {
-  RigCalibration rig;          ///< camera, distortion, T_i_c = T_cam_imu^-1, the time shift
-  Eigen::Matrix4d T_cam_imu;   ///< as in the file
+  RigCalibration rig;         ///< camera, distortion, T_i_c = T_cam_imu^-1, the time shift
+  Eigen::Matrix4d T_cam_imu;  ///< as in the file
 };
 
 /// The IMU noise of a Kalibr imu.yaml.
