@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
       ++estimated;
       const auto& p = r.T_w_c.p;
       const auto& q = r.T_w_c.q;
-      std::printf("%.9f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", 1e-9 * static_cast<double>(r.t_ns), p.x(), p.y(),
-                  p.z(), q.x(), q.y(), q.z(), q.w());
+      std::printf("%.9f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", 1e-9 * static_cast<double>(r.t_ns), p.x(), p.y(), p.z(),
+                  q.x(), q.y(), q.z(), q.w());
     });
     // Merge the two streams by time, IMU first on a tie.
     std::size_t i = 0, k = 0;
@@ -55,7 +55,8 @@ int main(int argc, char** argv) {
       ++given;
     }
     odometry.flush();
-    const auto dropped = static_cast<unsigned long long>(odometry.stats().imu_duplicate + odometry.stats().imu_out_of_order);
+    const auto dropped =
+        static_cast<unsigned long long>(odometry.stats().imu_duplicate + odometry.stats().imu_out_of_order);
     std::fprintf(stderr, "stream_euroc: %d frames given, %d estimated, %llu IMU samples dropped\n", given, estimated,
                  dropped);
     return 0;
