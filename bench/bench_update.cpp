@@ -38,13 +38,19 @@ struct FrameFixture {
   }
 
   /// `outlier_fraction` of the features get a gross mismatch (uniform pixel).
-  FrameFixture(int max_features, const filter::FilterParams& p, double outlier_fraction) {
+  /// `road_features`: that many more a frame from points on the road (0.93 m
+  /// below the IMU, the rig's camera 1.66 m above it), marked road_only as
+  /// the front-end's road quota marks them.
+  FrameFixture(int max_features, const filter::FilterParams& p, double outlier_fraction, int road_features = 0) {
     testing::SyntheticDrive d;
     d.s0 = 10.0;
     d.yaw_rate = 0.05;
     std::mt19937_64 rng(3);
     const filter::Rig rig = testing::kittiLikeRig();
     const auto points = testing::corridorPoints(d, 4.0, rng);
+    std::vector<Eigen::Vector3d> road;
+    std::uniform_real_distribution<double> along(0.0, 60.0), across(-3.5, 3.5);
+    for (int i = 0; i < 400; ++i) road.emplace_back(along(rng), across(rng), -0.93);
     std::normal_distribution<double> n(0.0, 1.0);
     std::bernoulli_distribution outlier(outlier_fraction);
     std::uniform_real_distribution<double> u(0.0, 1242.0), v(0.0, 375.0);
@@ -58,6 +64,14 @@ struct FrameFixture {
         const Eigen::Vector2d pixel =
             outlier(rng) ? Eigen::Vector2d(u(rng), v(rng)) : *px + Eigen::Vector2d(n(rng), n(rng));
         f.features.push_back({i, pixel});
+      }
+      int on_road = 0;
+      for (std::size_t i = 0; i < road.size() && on_road < road_features; ++i) {
+        const Eigen::Vector3d X_c = T_c_w * road[i];
+        const auto px = rig.camera.project(X_c, 0.5);
+        if (!px || !rig.camera.inside(*px) || X_c.z() > 20) continue;
+        f.features.push_back({points.size() + i, *px + Eigen::Vector2d(n(rng), n(rng)), true});
+        ++on_road;
       }
       return f;
     };
@@ -81,18 +95,22 @@ struct FrameFixture {
 /// Times processFrame on the fixture's next frame, from a fresh copy of its
 /// filter each iteration (the copy is not timed).
 void timeNextFrame(benchmark::State& state, const FrameFixture& fx) {
-  int inliers = 0;
+  int inliers = 0, road_row = 0, road_candidates = 0;
   for (auto _ : state) {
     state.PauseTiming();
     filter::VioFilter f = fx.filter;
     state.ResumeTiming();
     const filter::FrameReport r = f.processFrame(fx.next, fx.imu);
     inliers = r.inliers;
+    road_row = r.road_applied ? 1 : 0;
+    road_candidates = r.road_candidates;
     if (r.kind != filter::UpdateKind::kVision) state.SkipWithError(r.note.c_str());
     benchmark::DoNotOptimize(r);
   }
   state.counters["features"] = fx.features;
   state.counters["inliers"] = inliers;
+  state.counters["road_row"] = road_row;  // 1: the road-plane row was applied (fcvio+road)
+  state.counters["road_candidates"] = road_candidates;
 }
 
 void BM_FullFrame(benchmark::State& state) {
@@ -117,6 +135,18 @@ void BM_Method(benchmark::State& state, const std::string& method) {
   FrameFixture fx(100, c.filter, 0.1);
   timeNextFrame(state, fx);
 }
+
+/// One frame with the road quota's 40 road features beside the 100: the
+/// default (road rows off: the quota is only carried) and fcvio+road (the
+/// road-plane row, triangulated at every sigma point).
+void BM_RoadFrame(benchmark::State& state, const std::string& method) {
+  config::Config c = config::defaultConfig();
+  runner::applyMethod(c, method);
+  FrameFixture fx(100, c.filter, 0.1, 40);
+  timeNextFrame(state, fx);
+}
+BENCHMARK_CAPTURE(BM_RoadFrame, fcvio, std::string("fcvio"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_RoadFrame, fcvio_road, std::string("fcvio+road"))->Unit(benchmark::kMicrosecond);
 
 /// Reference: a 200x200 Cholesky solve (the size of Pyy with 100 features),
 /// to quote the frame time as a ratio that carries across machines.
