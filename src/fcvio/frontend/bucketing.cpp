@@ -1,11 +1,11 @@
 #include "fcvio/frontend/bucketing.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <string>
 #include <tuple>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/geometry/camera.hpp"
 
 namespace fcvio::frontend {
 namespace {
@@ -78,12 +78,7 @@ std::vector<std::size_t> selectBucketed(const std::vector<BucketCandidate>& cand
 }
 
 bool inRoadBand(const Eigen::Vector2d& pixel, const Eigen::Matrix3d& K, const RoadQuotaParams& params) {
-  // Normalised coordinates: y below the axis, x to the side. A level road's
-  // point seen there lies x / y camera heights to the side.
-  const double x = (pixel.x() - K(0, 2)) / K(0, 0);
-  const double y = (pixel.y() - K(1, 2)) / K(1, 1);
-  if (y < std::tan(params.min_below_axis_deg * 3.14159265358979323846 / 180.0) || y <= 0.0) return false;
-  return std::abs(x) <= params.max_lateral_ratio * y;
+  return geometry::inRoadBand(pixel, K, params.min_below_axis_deg, params.max_lateral_ratio);
 }
 
 std::vector<std::size_t> selectRoadQuota(const std::vector<BucketCandidate>& candidates, const std::vector<bool>& taken,

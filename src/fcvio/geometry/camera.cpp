@@ -37,4 +37,14 @@ bool PinholeCamera::inside(const Eigen::Vector2d& pixel, double margin) const {
          pixel.y() <= height - 1 - margin;
 }
 
+bool inRoadBand(const Eigen::Vector2d& pixel, const Eigen::Matrix3d& K, double min_below_axis_deg,
+                double max_lateral_ratio) {
+  // Normalised coordinates: y below the axis, x to the side. A level road's
+  // point seen there lies x / y camera heights to the side.
+  const double x = (pixel.x() - K(0, 2)) / K(0, 0);
+  const double y = (pixel.y() - K(1, 2)) / K(1, 1);
+  if (y < std::tan(min_below_axis_deg * 3.14159265358979323846 / 180.0) || y <= 0.0) return false;
+  return std::abs(x) <= max_lateral_ratio * y;
+}
+
 }  // namespace fcvio::geometry

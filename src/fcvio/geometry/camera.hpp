@@ -31,4 +31,12 @@ struct PinholeCamera {
   bool inside(const Eigen::Vector2d& pixel, double margin = 0.0) const;
 };
 
+/// Whether an undistorted pixel of intrinsics K looks at least
+/// min_below_axis_deg below the optical axis and at most max_lateral_ratio
+/// times as far to the side as below: where a roughly level camera sees the
+/// road within max_lateral_ratio camera heights of its path (the road quota
+/// of the front-end and of the simulated front-end).
+bool inRoadBand(const Eigen::Vector2d& pixel, const Eigen::Matrix3d& K, double min_below_axis_deg,
+                double max_lateral_ratio);
+
 }  // namespace fcvio::geometry

@@ -29,14 +29,6 @@ void validate(const SimParams& p, const geometry::PinholeCamera& camera) {
 constexpr std::uint64_t kRoadQuotaIdOffset = std::uint64_t{1} << 40;
 constexpr std::uint64_t kRoadQuotaSeedOffset = 0x5eed0ad;
 
-/// The road band of frontend.road_quota (frontend/bucketing.cpp: inRoadBand), on the true pixel.
-bool inRoadBand(const Eigen::Vector2d& pixel, const Eigen::Matrix3d& K, const SimRoadQuotaParams& q) {
-  const double x = (pixel.x() - K(0, 2)) / K(0, 0);
-  const double y = (pixel.y() - K(1, 2)) / K(1, 1);
-  if (y <= 0.0 || y < std::tan(q.min_below_axis_deg * std::numbers::pi / 180.0)) return false;
-  return std::abs(x) <= q.max_lateral_ratio * y;
-}
-
 /// Linear interpolation of a per-sample quantity at time t (periodic samples from t0).
 Eigen::Vector3d atTime(const std::vector<Eigen::Vector3d>& values, TimestampNs t0, TimestampNs dt, TimestampNs t) {
   const TimestampNs k = (t - t0) / dt;
@@ -161,7 +153,10 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
       std::vector<BucketCandidate> band;
       std::vector<std::size_t> band_index;
       for (std::size_t i = 0; i < visible.size(); ++i) {
-        if (taken[i] || !inRoadBand(visible[i].pixel, camera.K, quota)) continue;
+        if (taken[i] ||
+            !geometry::inRoadBand(visible[i].pixel, camera.K, quota.min_below_axis_deg, quota.max_lateral_ratio)) {
+          continue;
+        }
         band.push_back({visible[i].pixel, road_tracks.age(visible[i].source, k)});
         band_index.push_back(i);
       }
