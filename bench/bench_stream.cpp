@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "fcvio/config/config.hpp"
+#include "fcvio/core/allocator.hpp"
 #include "fcvio/datasets/kitti_raw.hpp"
 #include "fcvio/odometry/odometry.hpp"
 #include "fcvio/runner/image_frames.hpp"
@@ -97,6 +98,7 @@ Timing facade(const fcvio::config::Config& config, const fcvio::datasets::Record
 }  // namespace
 
 int main(int argc, char** argv) {
+  fcvio::keepLargeBuffersInTheHeap();
   const std::string drive = argc > 1 ? argv[1] : "2011_09_26_drive_0005";
   const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
   const fs::path root = fs::path(FCVIO_SHARED_DATA) / "kitti_raw";

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/frontend/descriptor_matching.hpp"
 #include "fcvio/frontend/lk_flow.hpp"
 
 namespace fcvio::frontend {
@@ -21,18 +22,6 @@ void checkParams(const SiftParams& p) {
   if (!(p.ratio > 0.0 && p.ratio <= 1.0)) bad("ratio", "must be in (0, 1]");
   if (!(p.search_radius_px > 0.0)) bad("search_radius_px", "must be > 0");
   if (p.lk_bridge_frames < 0) bad("lk_bridge_frames", "must be >= 0");
-}
-
-/// Best match per query row that passes the ratio test (-1: none). A query
-/// with a single candidate in the search radius has no second best: kept.
-std::vector<int> bestPassingRatio(const std::vector<std::vector<cv::DMatch>>& knn, std::size_t rows, double ratio) {
-  std::vector<int> best(rows, -1);
-  for (const auto& m : knn) {
-    if (m.empty()) continue;
-    if (m.size() >= 2 && !(static_cast<double>(m[0].distance) < ratio * static_cast<double>(m[1].distance))) continue;
-    best[static_cast<std::size_t>(m[0].queryIdx)] = m[0].trainIdx;
-  }
-  return best;
 }
 
 }  // namespace
@@ -74,24 +63,8 @@ std::vector<int> SiftTracker::match(const std::vector<Eigen::Vector2d>& current,
   if (n_prev == 0 || n_cur == 0) return prev_index;
 
   const std::vector<Eigen::Vector2d> predicted = predict(undistorted_, R_cur_prev);
-  const double r2 = params_.sift.search_radius_px * params_.sift.search_radius_px;
-  cv::Mat mask(static_cast<int>(n_prev), static_cast<int>(n_cur), CV_8U);
-  for (std::size_t i = 0; i < n_prev; ++i) {
-    uchar* row = mask.ptr<uchar>(static_cast<int>(i));
-    for (std::size_t j = 0; j < n_cur; ++j) { row[j] = (current[j] - predicted[i]).squaredNorm() < r2 ? 255 : 0; }
-  }
-  const cv::Mat mask_t = mask.t();
-  cv::BFMatcher matcher(cv::NORM_L2);
-  std::vector<std::vector<cv::DMatch>> forward, backward;
-  matcher.knnMatch(descriptors_, descriptors, forward, 2, mask, true);
-  matcher.knnMatch(descriptors, descriptors_, backward, 2, mask_t, true);
-  const std::vector<int> prev_to_cur = bestPassingRatio(forward, n_prev, params_.sift.ratio);
-  const std::vector<int> cur_to_prev = bestPassingRatio(backward, n_cur, params_.sift.ratio);
-  for (std::size_t j = 0; j < n_cur; ++j) {
-    const int i = cur_to_prev[j];
-    if (i >= 0 && prev_to_cur[static_cast<std::size_t>(i)] == static_cast<int>(j)) prev_index[j] = i;
-  }
-  return prev_index;
+  return matchMutualRatio(descriptors_, descriptors,
+                          pairsWithinRadius(predicted, current, params_.sift.search_radius_px), params_.sift.ratio);
 }
 
 void SiftTracker::bridge(const std::vector<cv::Mat>& pyramid, const std::optional<Eigen::Matrix3d>& R_cur_prev,
