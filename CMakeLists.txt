@@ -27,6 +27,7 @@ cmake_dependent_option(FCVIO_BUILD_BENCH "Build the benchmarks (Google Benchmark
 # Each package only for what uses it (the module table in src/fcvio/CMakeLists.txt).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
 if(FCVIO_WITH_OPENCV)
   find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc features2d video calib3d)
   find_package(nlohmann_json 3 REQUIRED)

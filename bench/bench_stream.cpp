@@ -6,9 +6,13 @@
 // frame runs inside its addImage call, except the self-initialisation window,
 // whose frames come out when the filter starts (their latency is reported
 // apart). fps and latency are wall clock; cpu ms is the process's CPU time
-// a frame (all threads), steadier on a shared machine. Not a Google Benchmark: percentiles of single frames are the
-// point. Usage: bench_stream [DRIVE=2011_09_26_drive_0005] [REPEATS=3]; camera 0 (1242x375), skips when the drive is
-// missing.
+// a frame (all threads), steadier on a shared machine. Rows: the front-end
+// alone; the facade with stream.frontend_workers 0 (every stage in the
+// calling thread) and 1 (the image stage of each frame on a worker while the
+// caller tracks and filters the one before: its latency includes waiting for
+// the next call). Not a Google Benchmark: percentiles of single frames are the
+// point. Usage: bench_stream [DRIVE=2011_09_26_drive_0005] [REPEATS=3]
+// [default-malloc]; camera 0 (1242x375), skips when the drive is missing.
 
 #include <algorithm>
 #include <chrono>
@@ -72,8 +76,9 @@ Timing frontendAlone(const fcvio::config::Config& config, const fcvio::datasets:
   return t;
 }
 
-Timing facade(const fcvio::config::Config& config, const fcvio::datasets::Recording& rec,
-              const std::vector<cv::Mat>& images) {
+Timing facade(fcvio::config::Config config, const fcvio::datasets::Recording& rec, const std::vector<cv::Mat>& images,
+              int workers) {
+  config.stream.frontend_workers = workers;
   fcvio::odometry::Odometry odo(config, {rec.camera, rec.T_i_c}, fcvio::runner::frontendCamera(rec).distortion);
   std::vector<Clock::time_point> given(images.size());
   Timing t;
@@ -98,9 +103,11 @@ Timing facade(const fcvio::config::Config& config, const fcvio::datasets::Record
 }  // namespace
 
 int main(int argc, char** argv) {
-  fcvio::keepLargeBuffersInTheHeap();
   const std::string drive = argc > 1 ? argv[1] : "2011_09_26_drive_0005";
   const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
+  // As the fcvio app does (core/allocator.hpp); "default-malloc" measures glibc's defaults.
+  const bool default_malloc = argc > 3 && std::string(argv[3]) == "default-malloc";
+  if (!default_malloc) fcvio::keepLargeBuffersInTheHeap();
   const fs::path root = fs::path(FCVIO_SHARED_DATA) / "kitti_raw";
   fcvio::datasets::KittiRawOptions o;
   o.root = root.string();
@@ -118,26 +125,31 @@ int main(int argc, char** argv) {
   std::printf("%s camera 0: %zu frames %dx%d, %zu IMU samples, %d repeats\n", drive.c_str(), images.size(),
               images.front().cols, images.front().rows, rec.imu.size(), repeats);
   std::printf("%-6s %-10s %8s %8s %9s %9s %9s\n", "front", "what", "fps", "cpu ms", "p50 ms", "p99 ms", "window ms");
+  std::printf("allocator: %s\n", default_malloc ? "glibc defaults" : "fcvio::keepLargeBuffersInTheHeap()");
+  const auto row = [](const std::string& type, const std::string& what, const Timing& t, bool window) {
+    std::printf("%-6s %-10s %8.1f %8.2f %9.2f %9.2f %9s\n", type.c_str(), what.c_str(), t.fps, t.cpu_ms_per_frame,
+                percentile(t.latency_ms, 0.5), percentile(t.latency_ms, 0.99),
+                window ? std::to_string(percentile(t.window_latency_ms, 0.5)).substr(0, 6).c_str() : "-");
+  };
+  const auto add = [repeats](Timing& sum, const Timing& t) {
+    sum.fps += t.fps / repeats;
+    sum.cpu_ms_per_frame += t.cpu_ms_per_frame / repeats;
+    sum.latency_ms.insert(sum.latency_ms.end(), t.latency_ms.begin(), t.latency_ms.end());
+    sum.window_latency_ms.insert(sum.window_latency_ms.end(), t.window_latency_ms.begin(), t.window_latency_ms.end());
+  };
   for (const std::string type : {"klt", "sift"}) {
     fcvio::config::Config c = fcvio::config::defaultConfig();
     c.frontend.type = type;
-    Timing alone, stream;
+    // Interleaved repeats: a slow spell of the machine hits every row alike.
+    Timing alone, serial, pipelined;
     for (int r = 0; r < repeats; ++r) {
-      const Timing a = frontendAlone(c, rec, images), s = facade(c, rec, images);
-      alone.fps += a.fps / repeats;
-      stream.fps += s.fps / repeats;
-      alone.cpu_ms_per_frame += a.cpu_ms_per_frame / repeats;
-      stream.cpu_ms_per_frame += s.cpu_ms_per_frame / repeats;
-      alone.latency_ms.insert(alone.latency_ms.end(), a.latency_ms.begin(), a.latency_ms.end());
-      stream.latency_ms.insert(stream.latency_ms.end(), s.latency_ms.begin(), s.latency_ms.end());
-      stream.window_latency_ms.insert(stream.window_latency_ms.end(), s.window_latency_ms.begin(),
-                                      s.window_latency_ms.end());
+      add(alone, frontendAlone(c, rec, images));
+      add(serial, facade(c, rec, images, 0));
+      add(pipelined, facade(c, rec, images, 1));
     }
-    std::printf("%-6s %-10s %8.1f %8.2f %9.2f %9.2f %9s\n", type.c_str(), "front-end", alone.fps,
-                alone.cpu_ms_per_frame, percentile(alone.latency_ms, 0.5), percentile(alone.latency_ms, 0.99), "-");
-    std::printf("%-6s %-10s %8.1f %8.2f %9.2f %9.2f %9.2f\n", type.c_str(), "facade", stream.fps,
-                stream.cpu_ms_per_frame, percentile(stream.latency_ms, 0.5), percentile(stream.latency_ms, 0.99),
-                percentile(stream.window_latency_ms, 0.5));
+    row(type, "front-end", alone, false);
+    row(type, "facade w0", serial, true);
+    row(type, "facade w1", pipelined, true);
   }
   return 0;
 }

@@ -734,3 +734,7 @@ stream:
   max_time_jump_s: 60
   # status lost after this long without a vision or standstill update, s; range [0, 3600]
   lost_after_s: 2
+  # addImage: frames whose image-only front-end stage (detection, pyramids) runs on worker threads
+  # ahead of the calling thread, which tracks and filters the frames before them (same results; a
+  # frame's result comes in a later call); 0 = all in the calling thread; integer [0, 8]
+  frontend_workers: 1

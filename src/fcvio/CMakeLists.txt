@@ -52,9 +52,9 @@ if(FCVIO_WITH_OPENCV)
   endif()
   # odometry: the streaming facade (IMU and frames in, one result a frame out),
   # the one path of library users and of the runner.
-  fcvio_module(odometry SOURCES odometry/imu_buffer.cpp odometry/frame_step.cpp odometry/odometry.cpp
+  fcvio_module(odometry SOURCES odometry/imu_buffer.cpp odometry/frame_step.cpp odometry/worker_pool.cpp odometry/odometry.cpp
     PUBLIC fcvio::core fcvio::config fcvio::filter fcvio::frontend opencv_core
-    PRIVATE fcvio::geometry fcvio::io)
+    PRIVATE fcvio::geometry fcvio::io Threads::Threads)
   fcvio_module(runner SOURCES runner/run.cpp runner/run_odometry.cpp runner/run_recording.cpp runner/image_frames.cpp
     runner/methods.cpp runner/outputs.cpp
     PUBLIC fcvio::core fcvio::config fcvio::datasets fcvio::filter fcvio::frontend fcvio::odometry

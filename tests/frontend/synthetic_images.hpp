@@ -3,6 +3,7 @@
 // the same scene moved by a known homography.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 

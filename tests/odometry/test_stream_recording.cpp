@@ -35,6 +35,7 @@ struct Feed {
   bool colour = false;                         ///< images as BGR
   bool duplicate_imu = false;                  ///< every sample given twice
   TimestampNs gap_from_ns = 0, gap_to_ns = 0;  ///< IMU samples in (from, to] never arrive
+  int frontend_workers = 1;                    ///< stream.frontend_workers (the default)
 };
 
 /// Every image of the excerpt through addImage, the recording's IMU interleaved as `feed` says.
@@ -43,6 +44,7 @@ std::vector<Result> runEuroc(const Feed& feed) {
   config::Config c = config::defaultConfig();
   c.frontend.type = "klt";
   c.filter.road.enabled = false;  // a drone: no road (as the runner sets for it)
+  c.stream.frontend_workers = feed.frontend_workers;
   Odometry odo(c, filter::Rig{rec.camera, rec.T_i_c}, runner::frontendCamera(rec).distortion);
   std::vector<Result> out;
   odo.setCallback([&out](const Result& r) { out.push_back(r); });
@@ -99,6 +101,9 @@ TEST(StreamRecording, EurocImagesLateImuDuplicatesAndColourGiveTheSameRun) {
   const std::vector<Result> faulty = runEuroc(f);
   expectEveryFrameFinite(faulty);
   expectSame(faulty, clean);
+  // The image stage in the calling thread: the same run.
+  f.frontend_workers = 0;
+  expectSame(runEuroc(f), clean);
 }
 
 // A 0.5 s IMU gap in the middle of the excerpt (200 Hz IMU, 20 Hz camera):

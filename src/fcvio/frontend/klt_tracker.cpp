@@ -1,5 +1,6 @@
 #include "fcvio/frontend/klt_tracker.hpp"
 
+#include <chrono>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
@@ -41,11 +42,23 @@ void KltTracker::trackPrevious(const std::vector<cv::Mat>& pyramid, const std::o
   }
 }
 
-FrameObservations KltTracker::track(TimestampNs t_ns, const cv::Mat& image,
-                                    const std::optional<Eigen::Matrix3d>& R_cur_prev, const std::string& source) {
-  const cv::Mat grey = greyImage(image, source);
+PreparedImage KltTracker::prepare(const cv::Mat& image, const std::string& source) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  PreparedImage prepared;
+  prepared.grey = greyImage(image, source);
+  prepared.pyramid = lkPyramid(prepared.grey, params_.klt);
+  prepared.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return prepared;
+}
+
+FrameObservations KltTracker::trackPrepared(TimestampNs t_ns, PreparedImage prepared,
+                                            const std::optional<Eigen::Matrix3d>& R_cur_prev) {
+  if (prepared.grey.empty() || prepared.pyramid.empty()) {
+    throw Error("KltTracker::trackPrepared: the image was not prepared");
+  }
+  const cv::Mat& grey = prepared.grey;
   const KltParams& p = params_.klt;
-  std::vector<cv::Mat> pyramid = lkPyramid(grey, p);
+  std::vector<cv::Mat> pyramid = std::move(prepared.pyramid);
 
   std::vector<cv::Point2f> raw;
   std::vector<int> prev_index;

@@ -17,9 +17,9 @@ class KltTracker final : public TrackerBase {
   /// Throws fcvio::Error for bad frontend.klt.* parameters.
   KltTracker(const FrontendParams& params, const CameraModel& camera);
 
-  FrameObservations track(TimestampNs t_ns, const cv::Mat& image,
-                          const std::optional<Eigen::Matrix3d>& R_cur_prev = std::nullopt,
-                          const std::string& source = "image") override;
+  PreparedImage prepare(const cv::Mat& image, const std::string& source = "image") const override;
+  FrameObservations trackPrepared(TimestampNs t_ns, PreparedImage prepared,
+                                  const std::optional<Eigen::Matrix3d>& R_cur_prev = std::nullopt) override;
   std::string name() const override { return "klt"; }
 
  private:

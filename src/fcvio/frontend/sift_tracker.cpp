@@ -1,5 +1,6 @@
 #include "fcvio/frontend/sift_tracker.hpp"
 
+#include <chrono>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
@@ -28,8 +29,6 @@ void checkParams(const SiftParams& p) {
 
 SiftTracker::SiftTracker(const FrontendParams& params, const CameraModel& camera) : TrackerBase(params, camera) {
   checkParams(params.sift);
-  const SiftParams& p = params.sift;
-  sift_ = cv::SIFT::create(p.max_keypoints, p.octave_layers, p.contrast_threshold, p.edge_threshold, p.sigma);
 }
 
 void SiftTracker::detect(const cv::Mat& grey, std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) const {
@@ -37,8 +36,12 @@ void SiftTracker::detect(const cv::Mat& grey, std::vector<cv::KeyPoint>& keypoin
   // cv::SIFT (4.6) doubles its input with INTER_LINEAR and reports pixel j of
   // the doubled image at j / 2, though it samples the input at j / 2 - 0.25:
   // its keypoints sit 0.25 input pixel off.
+  // One cv::SIFT a call: prepare() may run on several threads at once.
+  const SiftParams& p = params_.sift;
+  const cv::Ptr<cv::SIFT> sift =
+      cv::SIFT::create(p.max_keypoints, p.octave_layers, p.contrast_threshold, p.edge_threshold, p.sigma);
   if (!params_.sift.skip_upsampled_octave) {
-    sift_->detectAndCompute(grey, cv::noArray(), keypoints, descriptors);
+    sift->detectAndCompute(grey, cv::noArray(), keypoints, descriptors);
     for (cv::KeyPoint& k : keypoints) k.pt -= cv::Point2f(0.25f, 0.25f);
     return;
   }
@@ -46,7 +49,7 @@ void SiftTracker::detect(const cv::Mat& grey, std::vector<cv::KeyPoint>& keypoin
   // Doubling the half-size image gives a full-size first octave instead.
   cv::Mat half;
   cv::resize(grey, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-  sift_->detectAndCompute(half, cv::noArray(), keypoints, descriptors);
+  sift->detectAndCompute(half, cv::noArray(), keypoints, descriptors);
   for (cv::KeyPoint& k : keypoints) {
     // Half-image coordinate h is full-image 2 h + 0.5 (INTER_AREA), and the
     // true h is the reported one - 0.25 (above): full = 2 * reported.
@@ -100,12 +103,22 @@ void SiftTracker::bridge(const std::vector<cv::Mat>& pyramid, const std::optiona
   }
 }
 
-FrameObservations SiftTracker::track(TimestampNs t_ns, const cv::Mat& image,
-                                     const std::optional<Eigen::Matrix3d>& R_cur_prev, const std::string& source) {
-  const cv::Mat grey = greyImage(image, source);
-  std::vector<cv::KeyPoint> keypoints;
+PreparedImage SiftTracker::prepare(const cv::Mat& image, const std::string& source) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  PreparedImage prepared;
+  prepared.grey = greyImage(image, source);
+  detect(prepared.grey, prepared.keypoints, prepared.descriptors);
+  if (params_.sift.lk_bridge_frames > 0) prepared.pyramid = lkPyramid(prepared.grey, params_.klt);
+  prepared.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return prepared;
+}
+
+FrameObservations SiftTracker::trackPrepared(TimestampNs t_ns, PreparedImage prepared,
+                                             const std::optional<Eigen::Matrix3d>& R_cur_prev) {
+  if (prepared.grey.empty()) throw Error("SiftTracker::trackPrepared: the image was not prepared");
+  const std::vector<cv::KeyPoint>& keypoints = prepared.keypoints;
   FramePoints points;
-  detect(grey, keypoints, points.descriptors);
+  points.descriptors = prepared.descriptors;
   for (const cv::KeyPoint& k : keypoints) {
     points.raw.push_back(k.pt);
     points.strength.push_back(k.response);
@@ -115,9 +128,8 @@ FrameObservations SiftTracker::track(TimestampNs t_ns, const cv::Mat& image,
   points.prev_index =
       has_previous_ ? match(current, points.descriptors, R_cur_prev) : std::vector<int>(current.size(), -1);
   const std::size_t detected = points.raw.size();
-  std::vector<cv::Mat> pyramid;
+  std::vector<cv::Mat> pyramid = std::move(prepared.pyramid);
   if (params_.sift.lk_bridge_frames > 0) {
-    pyramid = lkPyramid(grey, params_.klt);
     if (has_previous_) bridge(pyramid, R_cur_prev, points);
     if (points.raw.size() > detected) current = undistorter_.undistort(points.raw);
   }

@@ -17,16 +17,16 @@ class SiftTracker final : public TrackerBase {
   /// Throws fcvio::Error for bad frontend.sift.* parameters.
   SiftTracker(const FrontendParams& params, const CameraModel& camera);
 
-  FrameObservations track(TimestampNs t_ns, const cv::Mat& image,
-                          const std::optional<Eigen::Matrix3d>& R_cur_prev = std::nullopt,
-                          const std::string& source = "image") override;
+  PreparedImage prepare(const cv::Mat& image, const std::string& source = "image") const override;
+  FrameObservations trackPrepared(TimestampNs t_ns, PreparedImage prepared,
+                                  const std::optional<Eigen::Matrix3d>& R_cur_prev = std::nullopt) override;
   std::string name() const override { return "sift"; }
 
-  /// Keypoints (full-resolution raw pixels) and descriptors of a grey image.
+  /// Keypoints (full-resolution raw pixels) and descriptors of a grey image;
+  /// thread-safe.
   void detect(const cv::Mat& grey, std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) const;
 
  private:
-  cv::Ptr<cv::SIFT> sift_;
   // Of the previous frame's points, parallel to tracks_:
   cv::Mat descriptors_;           ///< last SIFT descriptor (rows)
   std::vector<cv::Point2f> raw_;  ///< raw pixels

@@ -19,6 +19,7 @@
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fcvio/core/types.hpp"
 #include "fcvio/frontend/camera_model.hpp"
@@ -36,19 +37,46 @@ struct TrackerStats {
   int road_reported = 0;        ///< features of the road quota in the output (beyond `reported`)
 };
 
+/// What a tracker computes from one image alone, before it needs the earlier
+/// frames (FeatureTracker::prepare): the grey image, its Lucas-Kanade
+/// pyramid, SIFT keypoints and descriptors. Fill it with prepare() only.
+struct PreparedImage {
+  cv::Mat grey;                         ///< 8-bit grey, the camera's size
+  std::vector<cv::Mat> pyramid;         ///< Lucas-Kanade pyramid (KLT; SIFT when bridging)
+  std::vector<cv::KeyPoint> keypoints;  ///< SIFT: full-resolution raw pixels
+  cv::Mat descriptors;                  ///< SIFT: one row per keypoint
+  double seconds = 0;                   ///< time prepare() took
+};
+
 class FeatureTracker {
  public:
   virtual ~FeatureTracker() = default;
 
-  /// Tracks one frame. `image`: 8-bit grey, or 8-bit BGR (made grey), of the
+  /// 8-bit grey view (or BGR converted) of `image`. Throws fcvio::Error naming
+  /// `source` for an empty image, a wrong size or pixel type: the checks of
+  /// track(), without its work.
+  virtual cv::Mat greyImage(const cv::Mat& image, const std::string& source) const = 0;
+  /// The image-only stage of track(). It reads no tracker state and changes
+  /// none, so it may run on any thread, several frames at once, while
+  /// trackPrepared() runs earlier frames. Throws as greyImage(). The grey
+  /// image kept may be a view of `image`: keep that alive and unchanged.
+  virtual PreparedImage prepare(const cv::Mat& image, const std::string& source = "image") const = 0;
+  /// The rest of track() on a prepared image, in frame order: the same result
+  /// as track() on the image it was prepared from.
+  virtual FrameObservations trackPrepared(TimestampNs t_ns, PreparedImage prepared,
+                                          const std::optional<Eigen::Matrix3d>& R_cur_prev = std::nullopt) = 0;
+
+  /// Tracks one frame: trackPrepared(prepare(image)). `image`: 8-bit grey, or 8-bit BGR (made grey), of the
   /// camera's size. `R_cur_prev` (optional): rotation of the current camera
   /// from the previous one (x_cur = R_cur_prev x_prev), e.g. integrated from
   /// the gyroscope; it centres the search on where a far point moved. `source`
   /// names the image in error messages. Throws fcvio::Error for an empty
   /// image, a wrong size or pixel type.
-  virtual FrameObservations track(TimestampNs t_ns, const cv::Mat& image,
-                                  const std::optional<Eigen::Matrix3d>& R_cur_prev = std::nullopt,
-                                  const std::string& source = "image") = 0;
+  FrameObservations track(TimestampNs t_ns, const cv::Mat& image,
+                          const std::optional<Eigen::Matrix3d>& R_cur_prev = std::nullopt,
+                          const std::string& source = "image") {
+    return trackPrepared(t_ns, prepare(image, source), R_cur_prev);
+  }
 
   virtual const TrackerStats& lastStats() const = 0;
   virtual std::string name() const = 0;

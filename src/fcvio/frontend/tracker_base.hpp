@@ -16,6 +16,7 @@ class TrackerBase : public FeatureTracker {
  public:
   TrackerBase(const FrontendParams& params, const CameraModel& camera);
   const TrackerStats& lastStats() const override { return stats_; }
+  cv::Mat greyImage(const cv::Mat& image, const std::string& source) const override;
 
  protected:
   struct Track {
@@ -24,9 +25,6 @@ class TrackerBase : public FeatureTracker {
     int reported_age = 0;  ///< consecutive frames reported, this one included (0: not reported)
     int road_age = 0;      ///< consecutive frames reported in the road quota (0: not)
   };
-
-  /// 8-bit grey view or copy of `image`; throws fcvio::Error naming `source`.
-  cv::Mat greyImage(const cv::Mat& image, const std::string& source) const;
 
   /// Undistorted pixels where a far point seen at `undistorted` in the
   /// previous frame appears after the rotation (the same pixels without one).

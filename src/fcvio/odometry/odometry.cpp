@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <future>
 #include <opencv2/core.hpp>
 
 #include "fcvio/config/config.hpp"
@@ -12,6 +13,7 @@
 #include "fcvio/io/format.hpp"
 #include "fcvio/odometry/frame_step.hpp"
 #include "fcvio/odometry/imu_buffer.hpp"
+#include "fcvio/odometry/worker_pool.hpp"
 
 namespace fcvio::odometry {
 namespace {
@@ -29,8 +31,9 @@ struct Pending {
   std::uint64_t index = 0;
   TimestampNs t_cam = 0, t = 0;  ///< as given; on the IMU clock
   FrameObservations features;    ///< addFeatures
-  cv::Mat image;                 ///< addImage (a copy once it waits)
+  cv::Mat image;                 ///< addImage: grey (a copy once it waits or is prepared ahead)
   bool is_image = false;
+  std::future<frontend::PreparedImage> prepared;  ///< the front-end's image stage on a worker
 };
 
 }  // namespace
@@ -62,6 +65,10 @@ class Odometry::Impl {
     }
     self_mode_ = mode == "self";
   }
+
+  ~Impl() = default;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 
   void setCallback(Callback cb) { callback_ = std::move(cb); }
   void setInitialState(InitialStateSource source) {
@@ -102,6 +109,8 @@ class Odometry::Impl {
     if (!self_mode_ && !initial_state_) {
       throw Error("filter.init.mode groundtruth: call Odometry::setInitialState before the first frame");
     }
+    // A bad image throws here, before it counts as given.
+    if (p.is_image) p.image = tracker().greyImage(p.image, imageName(p));
     p.index = stats_.frames_given++;
     seen(p.t);
     if (last_frame_t_ && p.t <= *last_frame_t_) {
@@ -114,9 +123,18 @@ class Odometry::Impl {
       drop(p, "another frame waiting has the same time");
       return;
     }
-    // Copy an image only when it waits: the caller may reuse its buffer.
-    const bool ready = imu_.newest() && *imu_.newest() >= p.t && at == pending_.begin();
-    if (p.is_image && !ready) p.image = p.image.clone();
+    if (p.is_image && stream_.frontend_workers > 0) {
+      // The caller may reuse its buffer once addImage returns: the worker gets a copy.
+      p.image = p.image.clone();
+      if (!workers_) workers_ = std::make_unique<WorkerPool>(stream_.frontend_workers);
+      p.prepared = workers_->submit<frontend::PreparedImage>(
+          [tracker = tracker_.get(), image = p.image, name = imageName(p)] { return tracker->prepare(image, name); });
+      ++preparing_;
+    } else if (p.is_image) {
+      // Copy an image only when it waits: the caller may reuse its buffer.
+      const bool ready = imu_.newest() && *imu_.newest() >= p.t && at == pending_.begin();
+      if (!ready) p.image = p.image.clone();
+    }
     pending_.insert(at, std::move(p));
     pump(false);
   }
@@ -164,6 +182,9 @@ class Odometry::Impl {
   std::deque<Pending> pending_;  ///< in time order
   std::optional<TimestampNs> newest_t_, first_imu_t_, last_frame_t_, last_image_t_;
   std::unique_ptr<frontend::FeatureTracker> tracker_;
+  int preparing_ = 0;  ///< waiting frames whose image stage was given to a worker
+  // Declared after tracker_: destroyed first, so its threads end before the tracker they use.
+  std::unique_ptr<WorkerPool> workers_;
   // Self-initialisation window: its frames and their results, held until the start.
   std::vector<FrameObservations> window_;
   std::vector<Result> window_results_;
@@ -179,6 +200,28 @@ class Odometry::Impl {
     }
   }
   void seen(TimestampNs t) { newest_t_ = newest_t_ ? std::max(*newest_t_, t) : t; }
+
+  frontend::FeatureTracker& tracker() {
+    if (!tracker_) tracker_ = frontend::makeTracker(config_.frontend, {rig_.camera, distortion_});
+    return *tracker_;
+  }
+  static std::string imageName(const Pending& p) { return "image at t = " + std::to_string(p.t_cam) + " ns"; }
+
+  /// Takes the oldest waiting frame out (its worker, if any, done or waited for).
+  Pending popFront() {
+    Pending p = std::move(pending_.front());
+    pending_.pop_front();
+    if (p.prepared.valid()) --preparing_;
+    return p;
+  }
+
+  /// Whether the oldest frame's image stage keeps it waiting: it runs on a
+  /// worker, is not done, and fewer than stream.frontend_workers frames are
+  /// being prepared (with more, or when flushing, the call waits for it).
+  bool stillPreparing(const Pending& p, bool flushing) const {
+    if (flushing || !p.prepared.valid() || preparing_ > stream_.frontend_workers) return false;
+    return p.prepared.wait_for(std::chrono::seconds(0)) != std::future_status::ready;
+  }
 
   void emit(Result r) {
     if (callback_) {
@@ -209,21 +252,20 @@ class Odometry::Impl {
         if (!flushing && !waited_too_long) return;
         drop(p, flushing ? "no IMU sample arrived before the end of the stream"
                          : "no IMU sample arrived within stream.max_latency_s");
-        pending_.pop_front();
+        popFront();
         continue;
       }
       if (!last_frame_t_ && *first_imu_t_ > p.t) {
         drop(p, "the IMU starts after this frame (first sample at " + std::to_string(*first_imu_t_) +
                     " ns): no IMU state at its time");
-        pending_.pop_front();
+        popFront();
         continue;
       }
       const bool covered = *imu_.newest() >= p.t;
       if (!covered && !flushing && !waited_too_long) return;
+      if (stillPreparing(p, flushing)) return;
       if (!covered) ++stats_.frames_not_covered;
-      Pending next = std::move(p);
-      pending_.pop_front();
-      process(std::move(next));
+      process(popFront());
     }
   }
 
@@ -240,7 +282,6 @@ class Odometry::Impl {
       p.features.t_ns = p.t;
       return std::move(p.features);
     }
-    if (!tracker_) tracker_ = frontend::makeTracker(config_.frontend, {rig_.camera, distortion_});
     std::optional<Eigen::Matrix3d> hint;
     if (last_image_t_) {
       // Camera rotation from the IMU's: R_c0_c1 = R_c_i R_i0_i1 R_i_c; x_c1 = R_c0_c1^T x_c0.
@@ -248,9 +289,12 @@ class Odometry::Impl {
       const Eigen::Matrix3d R_i0_i1 = integrateGyro(imu_.all(), *last_image_t_, p.t);
       hint = (R_i_c.transpose() * R_i0_i1 * R_i_c).transpose();
     }
+    // Worker or not, the same two stages on the same grey image.
+    frontend::PreparedImage prepared = p.prepared.valid() ? p.prepared.get() : tracker().prepare(p.image, imageName(p));
     const Clock::time_point t0 = Clock::now();
-    FrameObservations f = tracker_->track(p.t, p.image, hint, "image at t = " + std::to_string(p.t_cam) + " ns");
-    r.frontend_s = secondsSince(t0);
+    const double prepare_s = prepared.seconds;
+    FrameObservations f = tracker().trackPrepared(p.t, std::move(prepared), hint);
+    r.frontend_s = prepare_s + secondsSince(t0);
     r.tracker = tracker_->lastStats();
     last_image_t_ = p.t;
     return f;

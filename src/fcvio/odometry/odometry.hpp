@@ -27,12 +27,23 @@
 // when it starts, or at flush(). setInitialState() starts from a given state
 // instead, for comparisons with ground truth only.
 //
+// Threads: with stream.frontend_workers > 0 (default 1) the image-only stage
+// of the front-end (SIFT detection, image pyramids) of each image runs on a
+// worker thread started by addImage, while the calling thread tracks and
+// filters the frames before it; the results are the same bit for bit as with
+// 0, but an image's result comes in a later call: the first addImu, addImage
+// or flush that finds its stage done (addImage waits for the oldest when more
+// than stream.frontend_workers are under way). With 0 an image whose IMU has
+// arrived gets its result inside its own addImage.
+//
 // Thread safety and ownership: not thread-safe; one producer thread calls
-// every method (or serialise the calls). Results are values owned by the
-// caller; the callback runs inside the add*/flush call that completed the
-// frame and must not call back into this object. Images are copied when a
-// frame has to wait, so the caller may reuse its buffer after addImage. The
-// config is copied at construction.
+// every method (or serialise the calls); the workers touch no state of this
+// object but their own image. Results are values owned by the caller; the
+// callback runs on the calling thread, inside the add*/flush call that
+// completed the frame, and must not call back into this object. Images are
+// copied when a frame waits or goes to a worker, so the caller may reuse its
+// buffer after addImage. The config is copied at construction. Destruction
+// waits for the workers.
 //
 // Headers: this one includes only the library's own installed headers (core,
 // filter, frontend; OpenCV core and Eigen through them); the facade needs no
@@ -137,7 +148,8 @@ class Odometry {
   void addImu(const ImuSample& sample);
   /// A camera image (8-bit grey or BGR, the camera's size), tracked by the
   /// configured front-end (config.frontend) with the gyroscope's rotation
-  /// since the previous image as its search hint.
+  /// since the previous image as its search hint. An empty image, a wrong
+  /// size or type throws fcvio::Error here (the frame is not counted as given).
   void addImage(TimestampNs t_ns, const cv::Mat& image);
   /// Features from the caller's own tracker (undistorted pixels, track ids as in
   /// core/types.hpp). Do not mix with addImage in one stream.

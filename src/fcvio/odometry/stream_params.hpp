@@ -21,6 +21,14 @@ struct StreamParams {
   /// Without a vision or standstill update for this long the status is lost:
   /// the estimate is IMU dead reckoning (the filter goes on and recovers).
   double lost_after_s = 2.0;
+  /// addImage: the image-only stage of the front-end (SIFT detection, image
+  /// pyramids; frontend::FeatureTracker::prepare) of up to this many frames
+  /// runs on worker threads while the calling thread tracks and filters the
+  /// frames before them. The results are the same bit for bit; a frame's
+  /// result comes in a later call (the first addImu, addImage or flush after
+  /// its stage is done). 0: every stage in the calling thread, each frame's
+  /// result inside its own addImage.
+  int frontend_workers = 1;
 };
 
 template <class V>
@@ -33,6 +41,10 @@ void describe(V& v, StreamParams& p) {
           "a timestamp this far ahead of the newest one seen is an error, s");
   v.field("lost_after_s", p.lost_after_s, 0.0, 3600.0,
           "status lost after this long without a vision or standstill update, s");
+  v.field("frontend_workers", p.frontend_workers, 0, 8,
+          "addImage: frames whose image-only front-end stage (detection, pyramids) runs on worker threads ahead of the "
+          "calling thread, which tracks and filters the frames before them (same results; a frame's result comes in a "
+          "later call); 0 = all in the calling thread");
 }
 
 }  // namespace fcvio::odometry
