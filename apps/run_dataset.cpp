@@ -199,9 +199,9 @@ int runRecordingCommand(const RunRecordingArgs& args) {
     if (args.features == "images") {
       std::printf(
           "  front-end %-9s %.1f features, %.1f three-view tracks a frame; %.1f ms/frame "
-          "tracking + %.1f decoding (%.0f fps end to end with the filter)\n",
+          "tracking + %.1f decoding; %.0f fps end to end (decoding, front-end and filter on their threads)\n",
           frontend.type.c_str(), frontend.mean_reported, frontend.mean_three_view, frontend.track_ms_per_frame,
-          frontend.decode_ms_per_frame, m.frames / (r.sim_wall_time_s + r.wall_time_s));
+          frontend.decode_ms_per_frame, m.frames / r.stream_wall_time_s);
     }
     std::printf("  end point error     %.3f m (%.2f %% of %.1f m), IMU only %.3f m; rotation at the end %.3f deg\n",
                 m.end_error_m, m.final_drift_pct, m.path_length_m, m.imu_only_end_error_m, m.rotation_error_end_deg);

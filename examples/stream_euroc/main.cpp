@@ -11,6 +11,7 @@
 #include <string>
 
 #include "fcvio/config/config.hpp"
+#include "fcvio/core/allocator.hpp"
 #include "fcvio/datasets/euroc.hpp"
 #include "fcvio/odometry/odometry.hpp"
 
@@ -19,6 +20,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s EUROC_DIR [CONFIG.yaml]\n", argv[0]);
     return 2;
   }
+  // The front-end's per-frame image buffers stay in the heap instead of
+  // being mapped and faulted in again each frame: 2-4x faster (allocator.hpp).
+  fcvio::keepLargeBuffersInTheHeap();
   try {
     fcvio::datasets::EurocOptions options;
     options.path = argv[1];

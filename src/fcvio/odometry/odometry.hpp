@@ -45,6 +45,12 @@
 // buffer after addImage. The config is copied at construction. Destruction
 // waits for the workers.
 //
+// Speed: call fcvio::keepLargeBuffersInTheHeap() (core/allocator.hpp) once at
+// program start, as the fcvio app does. glibc otherwise maps and unmaps every
+// image-sized buffer of the front-end, each frame, and the page faults make
+// the front-end 2-4x slower (bench_stream). The library never changes such
+// process-wide state itself.
+//
 // Headers: this one includes only the library's own installed headers (core,
 // filter, frontend; OpenCV core and Eigen through them); the facade needs no
 // runner, dataset reader or simulator.

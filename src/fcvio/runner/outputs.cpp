@@ -221,6 +221,7 @@ std::string metricsJson(const RunResult& result) {
   j["init"] = init;
   j["wall_time_s"] = jsonNumber(result.wall_time_s);
   j["sim_wall_time_s"] = jsonNumber(result.sim_wall_time_s);
+  if (result.stream_wall_time_s > 0) j["stream_wall_time_s"] = jsonNumber(result.stream_wall_time_s);
   j["ms_per_frame"] = jsonNumber(result.ms_per_frame);
   j["realtime_factor"] = jsonNumber(result.realtime_factor);
   if (result.recording) {

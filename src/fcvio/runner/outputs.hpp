@@ -80,7 +80,8 @@ std::string framesCsv(const RunResult& result);
 /// metrics.json content (pretty-printed, keys sorted). Keys: fcvio_version,
 /// seed (the override or null), seeds (every stream), trajectory_frame, every
 /// RunMetrics field under its forEachMetric key (runner/run_metrics.hpp),
-/// wall_time_s, sim_wall_time_s, ms_per_frame, realtime_factor; for a
+/// wall_time_s, sim_wall_time_s, stream_wall_time_s (images), ms_per_frame,
+/// realtime_factor; for a
 /// recorded dataset (result.recording) also dataset, recording, method,
 /// features, run, run_seed, first_frame, initialization, imu_noise,
 /// filter_imu_noise_density, filter_bias_prior_sigma, warnings.

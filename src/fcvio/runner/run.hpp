@@ -116,8 +116,11 @@ struct RunResult {
   Pose T_i_c;                         ///< camera in IMU used for the camera poses
   std::vector<FrameRecord> frames;
   RunMetrics metrics;
-  double sim_wall_time_s = 0;              ///< time to simulate the dataset
-  double wall_time_s = 0;                  ///< time in the filter (initialize + processFrame)
+  double sim_wall_time_s = 0;  ///< time to simulate the dataset
+  double wall_time_s = 0;      ///< time in the filter (initialize + processFrame)
+  /// Images: wall time of the whole stream, first image to last result
+  /// (decoding, front-end and filter, on every thread; 0 otherwise).
+  double stream_wall_time_s = 0;
   double ms_per_frame = 0;                 ///< 1000 wall_time_s / frames
   double realtime_factor = 0;              ///< duration_s / wall_time_s (> 1: faster than real time)
   std::optional<RecordingInfo> recording;  ///< set by runRecording

@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/io/format.hpp"
+#include "fcvio/odometry/worker_pool.hpp"
 #include "fcvio/runner/image_frames.hpp"
 #include "fcvio/sim/imu_synth.hpp"
 #include "fcvio/sim/pose_spline.hpp"
@@ -220,17 +222,36 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
   FrameFeed feed;
   feed.times.assign(rec.frame_times.begin() + static_cast<std::ptrdiff_t>(first), rec.frame_times.end());
   feed.distortion = frontendCamera(rec).distortion;
-  double decode_s = 0;
-  feed.add = [&](odometry::Odometry& odo, std::size_t k) {
-    const std::string& path = rec.image_paths[first + k];
+  // The next image is decoded on a worker while the facade runs this one (a
+  // colour KITTI PNG takes ~10 ms); frames are given in order, as before.
+  struct Decoded {
+    cv::Mat image;
+    double seconds = 0;
+  };
+  const auto decode = [&rec, first](std::size_t k) {
     const auto t_read = std::chrono::steady_clock::now();
     // Grey for every camera: the trackers work on intensity (colour KITTI camera 2 too).
-    const cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    decode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
-    if (image.empty()) throw Error(path + ": cannot read or decode the image");
-    odo.addImage(feed.times[k], image);
+    Decoded d{cv::imread(rec.image_paths[first + k], cv::IMREAD_GRAYSCALE), 0.0};
+    d.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_read).count();
+    return d;
   };
+  odometry::WorkerPool decoder(1);
+  std::future<Decoded> next;
+  std::size_t next_k = 0;
+  double decode_s = 0;
+  feed.add = [&](odometry::Odometry& odo, std::size_t k) {
+    Decoded d = next.valid() && next_k == k ? next.get() : decode(k);
+    if (k + 1 < feed.times.size()) {
+      next_k = k + 1;
+      next = decoder.submit<Decoded>([&decode, k] { return decode(k + 1); });
+    }
+    decode_s += d.seconds;
+    if (d.image.empty()) throw Error(rec.image_paths[first + k] + ": cannot read or decode the image");
+    odo.addImage(feed.times[k], d.image);
+  };
+  const auto t_stream = std::chrono::steady_clock::now();
   const std::vector<odometry::Result> results = runOdometry(rig, feed, imu, truth, options.progress, result);
+  result.stream_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_stream).count();
   ImageFrames tracked;  // the front-end's counts, for the summary
   tracked.decode_s = decode_s;
   for (const odometry::Result& r : results) {
