@@ -25,3 +25,9 @@ target_link_libraries(bench_stream PRIVATE fcvio::odometry fcvio::runner fcvio::
   opencv_imgcodecs)
 target_compile_definitions(bench_stream PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 fcvio_warnings(bench_stream)
+
+# The road plane's distance at the true state on the simulator, against the
+# true distance: bias, scatter, the row's std, NIS (docs/results/road-scale.md).
+add_executable(road_truth road_truth.cpp)
+target_link_libraries(road_truth PRIVATE fcvio::filter fcvio::runner fcvio::sim fcvio::config)
+fcvio_warnings(road_truth)

@@ -203,6 +203,9 @@ filter:
     min_depth_m: 3
     # road candidates: depth at most this, m; range [0.1, 1000]
     max_depth_m: 35
+    # road candidates: at most this far left or right of the path ahead (the travel direction bent
+    # by the window's turn), m; 0 = anywhere; range [0, 1000]
+    max_lateral_m: 0
     # road candidates lie within this fraction of the camera height of the expected road; range [0,
     # 1]
     height_band: 0.5
@@ -231,9 +234,10 @@ filter:
     # no road rows while the window's camera baseline (oldest to newest) is shorter, m; range [0,
     # 100]
     min_baseline_m: 0.3
-    # std of the height residual beyond the plane fit's own (camber, crests, suspension motion), m;
-    # range [0, 10]
-    model_sigma_m: 0.04
+    # std of the height residual beyond the plane fit's own (camber, crests, suspension motion, the
+    # sidewalk, kerb and parked-car points the plane takes in; 0.22 measured at the true state on
+    # the simulator), m; range [0, 10]
+    model_sigma_m: 0.22
     # the road row is not applied when its NIS (1 dof) exceeds this; range [0, 1e+12]
     max_nis: 25
     # seed of the plane-fit sampler; integer >= 0

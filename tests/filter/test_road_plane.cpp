@@ -155,6 +155,54 @@ TEST(RoadPlane, KeepsACarAheadAndARaisedSidewalkOut) {
   EXPECT_NEAR(fit.plane.distance(), h, 1e-9);
 }
 
+// road.max_lateral_m: in a left turn (radius 50 m) the corridor follows the
+// path ahead, bent by the window's turn: points on the road the car will
+// drive on stay candidates beyond 12 m (where the arc is 1.4 m left of the
+// straight line, a road 2 m either side), points 5-7 m beside the path at road height (a driveway,
+// a car park) do not.
+TEST(RoadPlane, CorridorFollowsThePathInATurn) {
+  const SyntheticDrive d{10.0, 0.0, 0.2};
+  const Rig rig = kittiLikeRig();
+  std::mt19937_64 rng(5);
+  std::vector<ScenePoint> pts = roadPoints(d, 2.0, 1500, 2.0, rng);
+  std::uniform_real_distribution<double> along(2.3, 5.5), side(5.0, 7.0), sign(-1.0, 1.0);
+  for (int i = 0; i < 400; ++i) {
+    Eigen::Vector3d X = d.T_w_i(along(rng)) * Eigen::Vector3d(0.0, (sign(rng) < 0 ? -1 : 1) * side(rng), 0.0);
+    X.z() = -kImuAboveRoad;
+    pts.push_back({X, {0, 0, 0}, 2});
+  }
+  std::vector<int> kinds;
+  const auto tracks = observe(d, rig, 2.0, pts, 0.0, rng, &kinds);
+  const double h = trueCameraHeight(rig);
+  const WindowState x = trueWindow(d, 2.0, h);
+  RoadParams params = testRoadParams();
+  const auto candidates = [&](double max_lateral_m, int* path, int* path_far, int* beside) {
+    params.max_lateral_m = max_lateral_m;
+    std::mt19937_64 plane_rng(6);
+    const RoadFit fit = findRoad(x, rig.camera, rig.T_i_c, tracks, {}, 1.0, params, plane_rng);
+    *path = *path_far = *beside = 0;
+    const CamerasInNewest cams = camerasInNewest(x, rig.T_i_c);
+    for (const std::size_t i : fit.candidates) {
+      Eigen::Vector3d X;
+      ASSERT_TRUE(triangulateMidpoint(cams, trackBearings(rig.camera.K.inverse(), tracks[i]), &X));
+      *path += kinds[i] == 0;
+      *path_far += kinds[i] == 0 && X.z() > 12.0;
+      *beside += kinds[i] == 2;
+    }
+  };
+  int path = 0, path_far = 0, beside = 0;
+  candidates(0.0, &path, &path_far, &beside);
+  ASSERT_GT(beside, 30);  // without the corridor, the points beside the path are candidates
+  const int all_path = path, all_path_far = path_far, all_beside = beside;
+  candidates(3.0, &path, &path_far, &beside);
+  EXPECT_EQ(beside, 0);
+  EXPECT_EQ(path, all_path);
+  EXPECT_EQ(path_far, all_path_far);
+  EXPECT_GT(path_far, 10);
+  std::printf("corridor 3 m: %d path candidates (%d beyond 12 m), 0 of the %d beside the path\n", path, path_far,
+              all_beside);
+}
+
 TEST(RoadPlane, NoRoadNoRowsAndANote) {
   const SyntheticDrive d{10.0, 0.0, 0.0};
   const Rig rig = kittiLikeRig();
@@ -209,6 +257,9 @@ SpeedHold holdSpeed(bool road, double duration, RoadPoints road_points = RoadPoi
   }
   FilterParams params;
   params.road.enabled = params.road.rows = road;
+  // An ideal flat road with nothing else on it: the plane misses little
+  // (the default's 0.22 m is what sidewalks and kerbs in the plane cost).
+  params.road.model_sigma_m = 0.04;
   params.vehicle.camera_height_m = trueCameraHeight(rig);
   params.prior.velocity_sigma_mps = 1.0;
   const double px_sigma = 1.0;

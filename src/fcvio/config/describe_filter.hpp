@@ -161,6 +161,9 @@ void describe(V& v, RoadParams& p) {
           "road candidates: bearings at least this far below the horizon (from the filter's gravity), deg");
   v.field("min_depth_m", p.min_depth_m, 0.1, 1000.0, "road candidates: depth along the camera axis at least this, m");
   v.field("max_depth_m", p.max_depth_m, 0.1, 1000.0, "road candidates: depth at most this, m");
+  v.field("max_lateral_m", p.max_lateral_m, 0.0, 1000.0,
+          "road candidates: at most this far left or right of the path ahead (the travel direction bent by the "
+          "window's turn), m; 0 = anywhere");
   v.field("height_band", p.height_band, 0.0, 1.0,
           "road candidates lie within this fraction of the camera height of the expected road");
   v.field("max_range_sigma_ratio", p.max_range_sigma_ratio, 1e-4, 10.0,
@@ -181,7 +184,8 @@ void describe(V& v, RoadParams& p) {
   v.field("min_baseline_m", p.min_baseline_m, 0.0, 100.0,
           "no road rows while the window's camera baseline (oldest to newest) is shorter, m");
   v.field("model_sigma_m", p.model_sigma_m, 0.0, 10.0,
-          "std of the height residual beyond the plane fit's own (camber, crests, suspension motion), m");
+          "std of the height residual beyond the plane fit's own (camber, crests, suspension motion, the sidewalk, "
+          "kerb and parked-car points the plane takes in; 0.22 measured at the true state on the simulator), m");
   v.field("max_nis", p.max_nis, 0.0, 1e12, "the road row is not applied when its NIS (1 dof) exceeds this");
   v.field("seed", p.seed, "seed of the plane-fit sampler");
   v.field("use_unmeasured_tracks", p.use_unmeasured_tracks,

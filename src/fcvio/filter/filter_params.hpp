@@ -137,6 +137,11 @@ struct RoadParams {
   double min_below_horizon_deg = 2.0;  ///< candidates: bearings at least this far below the horizon, deg
   double min_depth_m = 3.0;            ///< candidates: depth along the camera axis at least this, m
   double max_depth_m = 35.0;           ///< ...and at most this, m
+  /// Candidates lie within this distance of the path ahead (the travel
+  /// direction, bent by the window's turn), m; 0: anywhere. The road is what
+  /// the car drives on: sidewalks, kerbs, driveways and parked cars lie to
+  /// the side.
+  double max_lateral_m = 0.0;
   /// Candidates lie this fraction of the camera height around the expected
   /// road (0.5: between 0.5 h and 1.5 h below the camera).
   double height_band = 0.5;
@@ -159,8 +164,14 @@ struct RoadParams {
   double min_spread_m = 1.0;
   double min_baseline_m = 0.3;  ///< no road rows while the window's camera baseline is shorter, m
   /// Std of the height residual beyond the fit's own: what a plane through
-  /// the road ahead misses (camber, crests, suspension motion), m.
-  double model_sigma_m = 0.04;
+  /// the candidates misses (camber, crests, suspension motion, and above all
+  /// the sidewalk, kerb and parked-car points the plane takes in), m.
+  /// Measured at the TRUE state on the simulator (bench/road_truth, seeds
+  /// 1-5): the fitted distance scatters by 0.225 m against a fit std of
+  /// 0.05 m, 88 % of the plane's inliers being sidewalk, kerb, parked cars
+  /// and facades; on KITTI 0027 the residual scatters by 0.22 m. With 0.04
+  /// the row's NIS was 11.6 (docs/results/road-scale.md).
+  double model_sigma_m = 0.22;
   /// Gate: the road row is not applied when its NIS exceeds this (chi-square, 1 dof).
   double max_nis = 25.0;
   std::uint64_t seed = 11;  ///< seed of the plane-fit sampler

@@ -181,6 +181,16 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
   const double sigma_rad = pixel_sigma / camera.K(0, 0);
   const double sin_below = std::sin(params.min_below_horizon_deg * kDegToRad);
 
+  // The path ahead, for the corridor test: the travel direction (camera 3 is
+  // behind) made level, and the curvature of the window's turn, continued.
+  const Eigen::Vector3d back = cams.p_c1_c3 - f.up.dot(cams.p_c1_c3) * f.up;
+  const double travelled = back.norm();
+  const Eigen::Vector3d heading = travelled > 1e-9 ? Eigen::Vector3d(-back / travelled) : f.forward;
+  const Eigen::Vector3d heading_left = f.up.cross(heading);
+  const Eigen::Vector3d old_forward = cams.R_c1_c3 * f.forward;  // camera 3's level axis, in camera 1
+  const double turn_left = -std::atan2(f.forward.cross(old_forward).dot(f.up), f.forward.dot(old_forward));
+  const double curvature = travelled > 1e-9 ? turn_left / travelled : 0.0;
+
   // 1. Candidates.
   std::vector<Eigen::Vector3d> points;
   std::vector<double> sigmas, fit_sigmas;  // gates' std, and the refit's (variance scaled)
@@ -193,6 +203,10 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
     if (X.z() < params.min_depth_m || X.z() > params.max_depth_m) continue;
     const double below = -f.up.dot(X);
     if (std::abs(below - h) > params.height_band * h) continue;
+    if (params.max_lateral_m > 0.0) {
+      const double along = heading.dot(X);
+      if (std::abs(heading_left.dot(X) - 0.5 * curvature * along * along) > params.max_lateral_m) continue;
+    }
     const PointSigma ps = pointSigma(f, cams, X, sigma_rad);
     if (ps.range_ratio > params.max_range_sigma_ratio || ps.vertical_m > params.max_point_sigma_m) continue;
     fit.candidates.push_back(i);
