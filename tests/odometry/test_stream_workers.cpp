@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
+#include <thread>
 
 #include "../frontend/synthetic_images.hpp"
 #include "fcvio/config/config.hpp"
@@ -132,6 +134,28 @@ TEST(StreamWorkers, BadImageIsRefusedInAddImageAndNotCounted) {
     int results = 0;
     while (odo.poll()) ++results;
     EXPECT_EQ(results, 2);
+  }
+}
+
+// A caller that polls between frames gets each result once its worker is done,
+// without giving anything more (a live stream whose IMU comes slowly).
+TEST(StreamWorkers, PollGivesTheResultOnceTheImageStageIsDone) {
+  config::Config c = configFor("sift", 1);
+  c.filter.init.mode = "groundtruth";
+  Odometry odo(c);
+  odo.setInitialState([](std::uint64_t, TimestampNs) { return ImuState{}; });
+  for (int k = 0; k < 3; ++k) {
+    const TimestampNs t = k * kFrameNs + 5'000'000;
+    for (TimestampNs s = k * kFrameNs; s <= t + kImuNs; s += kImuNs) odo.addImu(levelImu(s));
+    odo.addImage(t, images()[static_cast<std::size_t>(k)]);
+    std::optional<Result> r;
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!(r = odo.poll()) && std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ASSERT_TRUE(r.has_value()) << "frame " << k << ": no result from poll()";
+    EXPECT_EQ(r->index, static_cast<std::uint64_t>(k));
+    EXPECT_NE(r->status, Status::kDropped) << r->reason;
   }
 }
 

@@ -140,6 +140,9 @@ class Odometry::Impl {
   }
 
   std::optional<Result> poll() {
+    // Frames whose image stage a worker has finished since the last call run
+    // now, without waiting for one still under way.
+    if (out_.empty()) pump(false);
     if (out_.empty()) return std::nullopt;
     Result r = std::move(out_.front());
     out_.pop_front();

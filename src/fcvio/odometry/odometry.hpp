@@ -31,8 +31,8 @@
 // of the front-end (SIFT detection, image pyramids) of each image runs on a
 // worker thread started by addImage, while the calling thread tracks and
 // filters the frames before it; the results are the same bit for bit as with
-// 0, but an image's result comes in a later call: the first addImu, addImage
-// or flush that finds its stage done (addImage waits for the oldest when more
+// 0, but an image's result comes in a later call: the first addImu, addImage,
+// poll or flush that finds its stage done (addImage waits for the oldest when more
 // than stream.frontend_workers are under way). With 0 an image whose IMU has
 // arrived gets its result inside its own addImage.
 //
@@ -161,7 +161,11 @@ class Odometry {
   /// core/types.hpp). Do not mix with addImage in one stream.
   void addFeatures(FrameObservations frame);
 
-  /// The oldest result not yet taken (none with a callback set).
+  /// The oldest result not yet taken (none with a callback set). With
+  /// stream.frontend_workers > 0 it first runs the waiting frames whose image
+  /// stage is done (never waiting for one), so that a caller polling between
+  /// frames gets each result as soon as its worker finishes; with a callback
+  /// set, the callback gets them, inside this call.
   std::optional<Result> poll();
   /// End of stream: every waiting frame runs on the IMU there is; then every
   /// frame given has its result.

@@ -25,8 +25,8 @@ struct StreamParams {
   /// pyramids; frontend::FeatureTracker::prepare) of up to this many frames
   /// runs on worker threads while the calling thread tracks and filters the
   /// frames before them. The results are the same bit for bit; a frame's
-  /// result comes in a later call (the first addImu, addImage or flush after
-  /// its stage is done). 0: every stage in the calling thread, each frame's
+  /// result comes in a later call (the first addImu, addImage, poll or flush
+  /// after its stage is done). 0: every stage in the calling thread, each frame's
   /// result inside its own addImage.
   int frontend_workers = 1;
 };
