@@ -31,15 +31,15 @@
 // of the front-end (SIFT detection, image pyramids) of each image runs on a
 // worker thread started by addImage, while the calling thread tracks and
 // filters the frames before it; the results are the same bit for bit as with
-// 0, but an image's result comes in a later call: the first addImu, addImage,
-// poll or flush that finds its stage done (addImage waits for the oldest when more
-// than stream.frontend_workers are under way). With 0 an image whose IMU has
+// 0, but an image's result comes in a later call: the first addImu,
+// addImage, poll or flush that finds its stage done (addImage waits for the
+// oldest when more than stream.frontend_workers are under way). With 0 an image whose IMU has
 // arrived gets its result inside its own addImage.
 //
 // Thread safety and ownership: not thread-safe; one producer thread calls
 // every method (or serialise the calls); the workers touch no state of this
 // object but their own image. Results are values owned by the caller; the
-// callback runs on the calling thread, inside the add*/flush call that
+// callback runs on the calling thread, inside the add*/poll/flush call that
 // completed the frame, and must not call back into this object. Images are
 // copied when a frame waits or goes to a worker, so the caller may reuse its
 // buffer after addImage. The config is copied at construction. Destruction
