@@ -127,9 +127,13 @@ int main(int argc, char** argv) {
   std::printf("%-6s %-10s %8s %8s %9s %9s %9s\n", "front", "what", "fps", "cpu ms", "p50 ms", "p99 ms", "window ms");
   std::printf("allocator: %s\n", default_malloc ? "glibc defaults" : "fcvio::keepLargeBuffersInTheHeap()");
   const auto row = [](const std::string& type, const std::string& what, const Timing& t, bool window) {
-    std::printf("%-6s %-10s %8.1f %8.2f %9.2f %9.2f %9s\n", type.c_str(), what.c_str(), t.fps, t.cpu_ms_per_frame,
-                percentile(t.latency_ms, 0.5), percentile(t.latency_ms, 0.99),
-                window ? std::to_string(percentile(t.window_latency_ms, 0.5)).substr(0, 6).c_str() : "-");
+    std::printf("%-6s %-10s %8.1f %8.2f %9.2f %9.2f ", type.c_str(), what.c_str(), t.fps, t.cpu_ms_per_frame,
+                percentile(t.latency_ms, 0.5), percentile(t.latency_ms, 0.99));
+    if (window) {
+      std::printf("%9.2f\n", percentile(t.window_latency_ms, 0.5));
+    } else {
+      std::printf("%9s\n", "-");
+    }
   };
   const auto add = [repeats](Timing& sum, const Timing& t) {
     sum.fps += t.fps / repeats;

@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "fcvio/config/config.hpp"
@@ -120,20 +121,18 @@ int main(int argc, char** argv) {
         x.camera_height_m = c.filter.vehicle.camera_height_m;
         fcvio::filter::ThreeViewTracks tracks =
             fcvio::filter::gatherThreeViewTracks(frame, obs2, obs3, 1, static_cast<int>(k) + 1);
+        // The truth of each track of this frame, by track id.
+        std::unordered_map<std::uint64_t, const fcvio::sim::FeatureTruth*> truth_of;
+        for (std::size_t j = 0; j < frame.features.size(); ++j)
+          truth_of[frame.features[j].track_id] = &d.frame_truth[k][j];
+        const auto isRoadSurface = [](const fcvio::sim::FeatureTruth& t) {
+          return t.point_kind == static_cast<int>(fcvio::sim::PointKind::kGround) && !t.is_outlier;
+        };
         if (oracle) {
           // Only the true road-surface tracks: what the fit gives when nothing else enters.
-          std::vector<fcvio::filter::ThreeViewFeature> ground;
-          for (const auto& t : tracks.all) {
-            for (std::size_t j = 0; j < frame.features.size(); ++j) {
-              if (frame.features[j].track_id != t.track_id) continue;
-              const fcvio::sim::FeatureTruth& truth = d.frame_truth[k][j];
-              if (truth.point_kind == static_cast<int>(fcvio::sim::PointKind::kGround) && !truth.is_outlier) {
-                ground.push_back(t);
-              }
-              break;
-            }
-          }
-          tracks.all = std::move(ground);
+          std::erase_if(tracks.all, [&](const fcvio::filter::ThreeViewFeature& t) {
+            return !isRoadSurface(*truth_of.at(t.track_id));
+          });
         }
         const fcvio::filter::RoadFit fit = fcvio::filter::findRoad(x, rig.camera, rig.T_i_c, tracks.all, {},
                                                                    c.filter.measurement.pixel_sigma, road, rng);
@@ -146,14 +145,9 @@ int main(int argc, char** argv) {
           s.inliers = static_cast<int>(fit.inliers.size());
           int ground = 0;
           for (const std::size_t i : fit.inliers) {
-            const std::uint64_t id = tracks.all[i].track_id;
-            for (std::size_t j = 0; j < frame.features.size(); ++j) {
-              if (frame.features[j].track_id != id) continue;
-              const fcvio::sim::FeatureTruth& t = d.frame_truth[k][j];
-              ground += t.point_kind == static_cast<int>(fcvio::sim::PointKind::kGround) && !t.is_outlier;
-              ++kinds[t.is_outlier ? 9 : t.point_kind];
-              break;
-            }
+            const fcvio::sim::FeatureTruth& t = *truth_of.at(tracks.all[i].track_id);
+            ground += isRoadSurface(t);
+            ++kinds[t.is_outlier ? 9 : t.point_kind];
           }
           s.ground_fraction = static_cast<double>(ground) / static_cast<double>(fit.inliers.size());
           samples.push_back(s);

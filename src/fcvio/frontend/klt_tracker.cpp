@@ -1,6 +1,5 @@
 #include "fcvio/frontend/klt_tracker.hpp"
 
-#include <chrono>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
@@ -43,11 +42,9 @@ void KltTracker::trackPrevious(const std::vector<cv::Mat>& pyramid, const std::o
 }
 
 PreparedImage KltTracker::prepare(const cv::Mat& image, const std::string& source) const {
-  const auto t0 = std::chrono::steady_clock::now();
   PreparedImage prepared;
   prepared.grey = greyImage(image, source);
   prepared.pyramid = lkPyramid(prepared.grey, params_.klt);
-  prepared.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return prepared;
 }
 

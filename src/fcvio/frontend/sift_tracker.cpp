@@ -1,6 +1,5 @@
 #include "fcvio/frontend/sift_tracker.hpp"
 
-#include <chrono>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
@@ -104,12 +103,10 @@ void SiftTracker::bridge(const std::vector<cv::Mat>& pyramid, const std::optiona
 }
 
 PreparedImage SiftTracker::prepare(const cv::Mat& image, const std::string& source) const {
-  const auto t0 = std::chrono::steady_clock::now();
   PreparedImage prepared;
   prepared.grey = greyImage(image, source);
   detect(prepared.grey, prepared.keypoints, prepared.descriptors);
   if (params_.sift.lk_bridge_frames > 0) prepared.pyramid = lkPyramid(prepared.grey, params_.klt);
-  prepared.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return prepared;
 }
 

@@ -45,7 +45,7 @@ struct PreparedImage {
   std::vector<cv::Mat> pyramid;         ///< Lucas-Kanade pyramid (KLT; SIFT when bridging)
   std::vector<cv::KeyPoint> keypoints;  ///< SIFT: full-resolution raw pixels
   cv::Mat descriptors;                  ///< SIFT: one row per keypoint
-  double seconds = 0;                   ///< time prepare() took
+  double seconds = 0;                   ///< time prepare() took, where the caller measured it (0: not)
 };
 
 class FeatureTracker {

@@ -22,6 +22,15 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+/// The front-end's image stage, with the time it took (on whichever thread runs it).
+frontend::PreparedImage timedPrepare(const frontend::FeatureTracker& tracker, const cv::Mat& image,
+                                     const std::string& name) {
+  const Clock::time_point t0 = Clock::now();
+  frontend::PreparedImage prepared = tracker.prepare(image, name);
+  prepared.seconds = secondsSince(t0);
+  return prepared;
+}
+
 std::string seconds(TimestampNs t_ns) { return io::formatDouble(nsToSeconds(t_ns)) + " s"; }
 
 bool finite(const ImuSample& s) { return s.accel_i.allFinite() && s.gyro_i.allFinite(); }
@@ -109,8 +118,11 @@ class Odometry::Impl {
     if (!self_mode_ && !initial_state_) {
       throw Error("filter.init.mode groundtruth: call Odometry::setInitialState before the first frame");
     }
-    // A bad image throws here, before it counts as given.
+    // A bad image throws here, before it counts as given. A BGR image is made
+    // grey into a buffer of our own; a grey one is still the caller's.
+    const uchar* caller_pixels = p.image.data;
     if (p.is_image) p.image = tracker().greyImage(p.image, imageName(p));
+    const bool callers_buffer = p.is_image && p.image.data == caller_pixels;
     p.index = stats_.frames_given++;
     seen(p.t);
     if (last_frame_t_ && p.t <= *last_frame_t_) {
@@ -125,15 +137,17 @@ class Odometry::Impl {
     }
     if (p.is_image && stream_.frontend_workers > 0) {
       // The caller may reuse its buffer once addImage returns: the worker gets a copy.
-      p.image = p.image.clone();
+      if (callers_buffer) p.image = p.image.clone();
       if (!workers_) workers_ = std::make_unique<WorkerPool>(stream_.frontend_workers);
-      p.prepared = workers_->submit<frontend::PreparedImage>(
-          [tracker = tracker_.get(), image = p.image, name = imageName(p)] { return tracker->prepare(image, name); });
+      p.prepared =
+          workers_->submit<frontend::PreparedImage>([tracker = tracker_.get(), image = p.image, name = imageName(p)] {
+            return timedPrepare(*tracker, image, name);
+          });
       ++preparing_;
     } else if (p.is_image) {
       // Copy an image only when it waits: the caller may reuse its buffer.
       const bool ready = imu_.newest() && *imu_.newest() >= p.t && at == pending_.begin();
-      if (!ready) p.image = p.image.clone();
+      if (!ready && callers_buffer) p.image = p.image.clone();
     }
     pending_.insert(at, std::move(p));
     pump(false);
@@ -293,7 +307,8 @@ class Odometry::Impl {
       hint = (R_i_c.transpose() * R_i0_i1 * R_i_c).transpose();
     }
     // Worker or not, the same two stages on the same grey image.
-    frontend::PreparedImage prepared = p.prepared.valid() ? p.prepared.get() : tracker().prepare(p.image, imageName(p));
+    frontend::PreparedImage prepared =
+        p.prepared.valid() ? p.prepared.get() : timedPrepare(tracker(), p.image, imageName(p));
     const Clock::time_point t0 = Clock::now();
     const double prepare_s = prepared.seconds;
     FrameObservations f = tracker().trackPrepared(p.t, std::move(prepared), hint);
