@@ -20,6 +20,10 @@
 //   road_tracks                       every recording with images under the shared data, both front-ends, and the sim
 //   road_tracks --only sim            just the simulator (default config, seeds 1..3)
 //   road_tracks --data DIR            another kitti_raw root
+//   road_tracks --config FILE         the front-end (and simulator) settings of FILE
+//   road_tracks --features WHICH      count only: all (default), report (the bucketed report),
+//                                     road (FeatureObservation::road_only: the quota and the corridor),
+//                                     corridor (frontend.road_corridor's corners)
 // Prints one Markdown table row per recording and front-end.
 
 #include <algorithm>
@@ -35,6 +39,7 @@
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/allocator.hpp"
 #include "fcvio/datasets/kitti_raw.hpp"
+#include "fcvio/frontend/road_corridor.hpp"
 #include "fcvio/runner/image_frames.hpp"
 #include "fcvio/runner/run.hpp"
 #include "fcvio/sim/simulator.hpp"
@@ -53,7 +58,36 @@ struct Options {
   bool histogram = false;
   double height_min_m = 1.45, height_max_m = 1.80;  // band searched for the road's mode (KITTI nominal 1.65 m)
   double max_depth_m = 40.0;
+  std::string config_path;  // "": the defaults
+  std::string features = "all";
 };
+
+config::Config configFor(const Options& opt) {
+  return opt.config_path.empty() ? config::defaultConfig() : config::loadConfig(opt.config_path);
+}
+
+/// Keeps the features of `opt.features` (see the usage above), and their
+/// entries of `kinds` where it is given (the simulator's truth, feature by feature).
+void keepSelected(std::vector<FrameObservations>& frames, const Options& opt,
+                  std::vector<std::vector<int>>* kinds = nullptr) {
+  if (opt.features == "all") return;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    FrameObservations& f = frames[k];
+    std::vector<FeatureObservation> kept;
+    std::vector<int> kept_kinds;
+    for (std::size_t i = 0; i < f.features.size(); ++i) {
+      const FeatureObservation& o = f.features[i];
+      const bool corridor = o.track_id >= frontend::kRoadCorridorIdOffset;
+      if ((opt.features == "report" && !o.road_only) || (opt.features == "road" && o.road_only) ||
+          (opt.features == "corridor" && corridor)) {
+        kept.push_back(o);
+        if (kinds != nullptr) kept_kinds.push_back((*kinds)[k][i]);
+      }
+    }
+    f.features = std::move(kept);
+    if (kinds != nullptr) (*kinds)[k] = std::move(kept_kinds);
+  }
+}
 
 /// One recording's input to the count: features and ground-truth camera poses per frame.
 struct Sequence {
@@ -245,13 +279,14 @@ Sequence kittiSequence(const Options& opt, const std::string& drive, int camera,
   o.camera = camera;
   o.require_images = true;
   const datasets::Recording rec = datasets::loadKittiRaw(o);
-  config::Config cfg = config::defaultConfig();
+  config::Config cfg = configFor(opt);
   cfg.frontend.type = frontend_type;
   const runner::ImageFrames img = runner::trackRecordingImages(cfg.frontend, rec, 0, rec.imu);
   Sequence seq;
   seq.name = drive;
   seq.frontend = frontend_type;
   seq.frames = img.frames;
+  keepSelected(seq.frames, opt);
   seq.K = rec.camera.K;
   for (std::size_t k = 0; k < rec.frame_times.size(); ++k) {
     const Pose& T_w_i = rec.gt_T_w_i[k].pose;
@@ -261,8 +296,8 @@ Sequence kittiSequence(const Options& opt, const std::string& drive, int camera,
   return seq;
 }
 
-Sequence simSequence(std::uint64_t seed) {
-  config::Config cfg = config::defaultConfig();
+Sequence simSequence(std::uint64_t seed, const Options& opt) {
+  config::Config cfg = configFor(opt);
   runner::applySeed(cfg, seed);
   const filter::Rig rig = cfg.camera.toRig();
   const sim::SimulatedDataset data = sim::simulate(cfg.sim, rig.camera, rig.T_i_c);
@@ -271,6 +306,7 @@ Sequence simSequence(std::uint64_t seed) {
   seq.frontend = "sim";
   seq.frames = data.frames;
   seq.K = rig.camera.K;
+
   for (std::size_t k = 0; k < data.frames.size(); ++k) {
     const Pose& T_w_i = data.gt_T_w_i[k].pose;
     seq.T_w_c.push_back(T_w_i * rig.T_i_c);
@@ -280,6 +316,7 @@ Sequence simSequence(std::uint64_t seed) {
     for (const sim::FeatureTruth& t : data.frame_truth[k]) kinds.push_back(t.point_kind);
     seq.kind.push_back(std::move(kinds));
   }
+  keepSelected(seq.frames, opt, &seq.kind);
   return seq;
 }
 
@@ -316,10 +353,19 @@ int main(int argc, char** argv) {
       opt.histogram = true;
     } else if (a == "--sim-runs") {
       opt.sim_runs = std::stoi(next());
+    } else if (a == "--config") {
+      opt.config_path = next();
+    } else if (a == "--features") {
+      opt.features = next();
+      if (opt.features != "all" && opt.features != "report" && opt.features != "road" && opt.features != "corridor") {
+        std::fprintf(stderr, "road_tracks: --features must be all, report, road or corridor\n");
+        return 2;
+      }
     } else {
       std::fprintf(stderr,
                    "usage: road_tracks [--only sim|kitti] [--data KITTI_RAW_ROOT] [--tol M] [--max-reproj PX] "
-                   "[--min-parallax DEG] [--sim-runs N] [--band MIN MAX] [--max-depth M] [--histogram]\n");
+                   "[--min-parallax DEG] [--sim-runs N] [--band MIN MAX] [--max-depth M] [--histogram] [--config FILE] "
+                   "[--features all|report|road|corridor]\n");
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
@@ -341,7 +387,7 @@ int main(int argc, char** argv) {
       }
     }
     if (opt.only != "kitti")
-      for (int s = 1; s <= opt.sim_runs; ++s) printRow(count(simSequence(static_cast<std::uint64_t>(s)), opt));
+      for (int s = 1; s <= opt.sim_runs; ++s) printRow(count(simSequence(static_cast<std::uint64_t>(s), opt), opt));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "road_tracks: %s\n", e.what());
     return 1;

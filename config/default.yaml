@@ -228,6 +228,10 @@ filter:
     plane_hypotheses: 60
     # fewer plane inliers than this: no road rows this frame; integer [3, 100000]
     min_inliers: 8
+    # std of the road's normal about the vehicle's up axis (the IMU's z), deg: the plane fit's prior
+    # on its slopes, since a free plane's tilt over road points 5-25 m ahead moves its distance
+    # under the camera; 0 = a free plane; range [0, 45]
+    normal_prior_deg: 0
     # the plane inliers must span this much both across and along the road, m (a line fixes no
     # plane); range [0, 1000]
     min_spread_m: 1
@@ -632,6 +636,20 @@ sim:
       # most road-quota features per cell of a grid twice as fine; integer [1, 100000]
       max_per_cell: 4
 
+    # road-surface tracks straight ahead for the road measurement (frontend.road_corridor)
+    road_corridor:
+      # road-corridor tracks a frame, for the road measurement only; 0 = off; integer [0, 100000]
+      features: 0
+      # corridor: at least this far below the axis, deg; range [0, 89]
+      min_below_axis_deg: 4
+      # corridor: a level road's point within this many camera heights left or right; range [0, 100]
+      max_lateral_ratio: 1
+      # asphalt corners per m^2 of roadway that only the corridor sees (its detector's threshold is
+      # the road's own texture); range [0, 100]
+      texture_density_per_m2: 0
+      # most corridor tracks per cell of a grid twice as fine; integer [1, 100000]
+      max_per_cell: 4
+
 # image front-end for --features images (fcvio::frontend)
 frontend:
   # image front-end of --features images: sift = SIFT descriptors matched frame to frame (the
@@ -667,6 +685,28 @@ frontend:
     grid_cols: 8
     # at most this many road-quota features in one cell; integer [1, 100000]
     max_per_cell: 4
+
+  # corners on the road surface ahead, detected and followed apart from the report, for the road
+  # measurement
+  road_corridor:
+    # corners on the road surface followed in a corridor ahead of the car (Lucas-Kanade, apart from
+    # the report), for the road measurement only; new ones top up to this; 0 = off; integer [0,
+    # 100000]
+    corners: 0
+    # corridor: pixels at least this far below the optical axis, deg (4 at 1.65 m: the road within
+    # 23.6 m); range [0, 89]
+    min_below_axis_deg: 4
+    # corridor: a level road's point at most this many camera heights left or right of the camera;
+    # range [0, 100]
+    max_lateral_ratio: 1
+    # cv::goodFeaturesToTrack qualityLevel relative to the corridor's strongest corner (asphalt is
+    # weak texture: an image-wide threshold finds almost none on it); range [1e-06, 0.999]
+    quality_level: 0.01
+    # minimum distance between corridor corners, px; range [0, 1000]
+    min_distance_px: 8
+    # detect new corridor corners only when fewer than this fraction of `corners` are still
+    # followed; range [0, 1]
+    redetect_fraction: 0.8
 
   # SIFT front-end
   sift:

@@ -41,7 +41,7 @@ fcvio_module(config SOURCES config/config.cpp
 # The modules on OpenCV, and those that link them.
 if(FCVIO_WITH_OPENCV)
   fcvio_module(frontend SOURCES frontend/bucketing.cpp frontend/undistort.cpp frontend/tracker_base.cpp
-    frontend/lk_flow.cpp frontend/descriptor_matching.cpp frontend/sift_tracker.cpp frontend/klt_tracker.cpp frontend/tracker.cpp
+    frontend/lk_flow.cpp frontend/road_corridor.cpp frontend/descriptor_matching.cpp frontend/sift_tracker.cpp frontend/klt_tracker.cpp frontend/tracker.cpp
     PUBLIC fcvio::core fcvio::geometry fcvio::frontend_params opencv_core opencv_features2d
     PRIVATE opencv_imgproc opencv_video opencv_calib3d)
   # datasets: several readers developed side by side, one file set each.

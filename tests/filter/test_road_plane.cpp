@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -119,6 +120,68 @@ TEST(RoadPlane, ExactAtTheTrueStateOnANoiseFreeScene) {
   scaled.p_w_i3 = scaleCentre(x.p_w_i3, x.q_w_i3);
   ASSERT_TRUE(roadDistanceAt(scaled, rig.T_i_c, fit, &distance));
   EXPECT_NEAR(distance, 1.1 * h, 1e-9);
+}
+
+// The slope prior (road.normal_prior_deg) pulls the plane's normal toward the
+// vehicle's up axis, not gravity's: on a 3 deg hill, the car on the road,
+// the noise-free fit stays exact. With pixel noise the prior takes the
+// tilt's lever arm out of the distance under the camera.
+TEST(RoadPlane, SlopePriorFollowsTheBodyAndTightensTheDistance) {
+  const SyntheticDrive d{10.0, 0.0, 0.0};
+  const Rig rig = kittiLikeRig();
+  const double h = trueCameraHeight(rig);
+  RoadParams with_prior = testRoadParams();
+  with_prior.normal_prior_deg = 0.5;
+  // A hill: the world (poses and points) pitched by 3 deg against gravity;
+  // the pixels do not change.
+  const Eigen::Quaterniond hill(Eigen::AngleAxisd(3.0 * std::numbers::pi / 180.0, Eigen::Vector3d::UnitY()));
+  const auto onHill = [&](WindowState x) {
+    x.p_w_i1 = hill * x.p_w_i1;
+    x.p_w_i2 = hill * x.p_w_i2;
+    x.p_w_i3 = hill * x.p_w_i3;
+    x.q_w_i1 = hill * x.q_w_i1;
+    x.q_w_i2 = hill * x.q_w_i2;
+    x.q_w_i3 = hill * x.q_w_i3;
+    x.v_w = hill * x.v_w;
+    return x;
+  };
+  {
+    std::mt19937_64 rng(3);
+    const auto tracks = observe(d, rig, 2.0, roadPoints(d, 2.0, 1500, 5.0, rng), 0.0, rng);
+    const WindowState x = onHill(trueWindow(d, 2.0, h));
+    std::mt19937_64 plane_rng(4);
+    const RoadFit fit = findRoad(x, rig.camera, rig.T_i_c, tracks, {}, 1.0, with_prior, plane_rng);
+    ASSERT_TRUE(fit.found) << fit.note;
+    EXPECT_NEAR(fit.plane.distance(), h, 1e-9);
+    double distance = 0.0;
+    ASSERT_TRUE(roadDistanceAt(x, rig.T_i_c, fit, &distance));
+    EXPECT_NEAR(distance, h, 1e-9);
+  }
+  // Noisy windows of about 20 road points each: the distance's error with and
+  // without the prior, at the true state.
+  double sq_free = 0.0, sq_prior = 0.0;
+  int n = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::mt19937_64 rng(100 + static_cast<std::uint64_t>(trial));
+    const double t = 2.0 + 0.1 * trial;
+    const auto tracks = observe(d, rig, t, roadPoints(d, t, 200, 1.6, rng), 0.7, rng);
+    const WindowState x = onHill(trueWindow(d, t, h));
+    std::mt19937_64 rng_a(7), rng_b(7);
+    const RoadFit free = findRoad(x, rig.camera, rig.T_i_c, tracks, {}, 0.7, testRoadParams(), rng_a);
+    const RoadFit prior = findRoad(x, rig.camera, rig.T_i_c, tracks, {}, 0.7, with_prior, rng_b);
+    if (!free.found || !prior.found) continue;
+    double d_free = 0.0, d_prior = 0.0;
+    ASSERT_TRUE(roadDistanceAt(x, rig.T_i_c, free, &d_free));
+    ASSERT_TRUE(roadDistanceAt(x, rig.T_i_c, prior, &d_prior));
+    sq_free += (d_free - h) * (d_free - h);
+    sq_prior += (d_prior - h) * (d_prior - h);
+    ++n;
+  }
+  ASSERT_GT(n, 30);
+  const double rms_free = std::sqrt(sq_free / n), rms_prior = std::sqrt(sq_prior / n);
+  std::printf("road distance error RMS over %d windows: free plane %.3f m, slope prior 0.5 deg %.3f m\n", n, rms_free,
+              rms_prior);
+  EXPECT_LT(rms_prior, 0.7 * rms_free);
 }
 
 TEST(RoadPlane, KeepsACarAheadAndARaisedSidewalkOut) {

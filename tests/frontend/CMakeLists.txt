@@ -1,6 +1,7 @@
 # Front-end tests: synthetic images (always) and real recordings (skipped when
 # ../shared/data is absent).
 fcvio_test(test_frontend SOURCES test_bucketing.cpp test_trackers.cpp test_descriptor_matching.cpp
+  test_road_corridor.cpp
   LIBS fcvio::frontend opencv_imgproc opencv_calib3d TIMEOUT ${FCVIO_TIMEOUT_300})
 
 # Real recordings (../shared/data): front-end quality, and runs end to end.

@@ -329,7 +329,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
     bool a, a2;
     double b, c, b2, d, e, f, g, h, i, j;
     int k, l;
-    double m, n, o, p;
+    double m0, m, n, o, p;
     std::uint64_t q;
     bool r, s;
     double t;
@@ -356,7 +356,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::RoadParams), sizeof(Road)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
   // filter.* (the vehicle is the top-level section "vehicle").
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 22u + 17u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 23u + 17u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.
@@ -382,10 +382,15 @@ TEST(Config, FrontendStructsAreFullyDescribed) {
     double b, c;
     int d, e, f;
   };
+  struct RoadCorridor {
+    int a;
+    double b, c, d, e, f;
+  };
   struct Frontend {
     std::string a;
     Bucketing b;
     RoadQuota r;
+    RoadCorridor rc;
     Sift c;
     Klt d;
     double e;
@@ -393,10 +398,11 @@ TEST(Config, FrontendStructsAreFullyDescribed) {
   const char* msg = "a field was added: describe it in src/fcvio/config/describe_frontend.hpp";
   EXPECT_EQ(sizeof(fcvio::frontend::BucketingParams), sizeof(Bucketing)) << msg;
   EXPECT_EQ(sizeof(fcvio::frontend::RoadQuotaParams), sizeof(RoadQuota)) << msg;
+  EXPECT_EQ(sizeof(fcvio::frontend::RoadCorridorParams), sizeof(RoadCorridor)) << msg;
   EXPECT_EQ(sizeof(fcvio::frontend::SiftParams), sizeof(Sift)) << msg;
   EXPECT_EQ(sizeof(fcvio::frontend::KltParams), sizeof(Klt)) << msg;
   EXPECT_EQ(sizeof(fcvio::frontend::FrontendParams), sizeof(Frontend)) << msg;
-  EXPECT_EQ(leafCount(fcvio::frontend::FrontendParams{}), 1u + 4u + 6u + 9u + 7u + 1u);
+  EXPECT_EQ(leafCount(fcvio::frontend::FrontendParams{}), 1u + 4u + 6u + 6u + 9u + 7u + 1u);
   // Keys as documented, and strict reading.
   const Config c = parseConfig("frontend: {type: klt, bucketing: {max_features: 50}}", "t");
   EXPECT_EQ(c.frontend.type, "klt");

@@ -8,7 +8,9 @@
 #include <set>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/geometry/camera.hpp"
 #include "fcvio/sim/bucketing.hpp"
+#include "fcvio/sim/scene.hpp"
 #include "fcvio/sim/simulator.hpp"
 #include "sim_test_helpers.hpp"
 
@@ -192,6 +194,62 @@ TEST(Simulator, BucketingCapsAndThreeViewTracks) {
       if (!o.road_only) ++per_cell[static_cast<std::size_t>(bucketCell(o.pixel, bp, cam.width, cam.height))];
     for (const int n : per_cell) EXPECT_LE(n, bp.max_per_cell);
   }
+}
+
+// The simulated road corridor: tracks of the asphalt texture (and whatever
+// else is in the corridor) on top, road_only, with ids of their own; the
+// report and the road quota stay bit for bit what they are without it.
+TEST(Simulator, RoadCorridorSeesTheRoadAndLeavesTheRestAlone) {
+  SimParams off = demoSimParams();
+  off.bucketing.road_corridor.features = 0;
+  SimParams on = off;
+  on.bucketing.road_corridor.features = 60;
+  on.bucketing.road_corridor.texture_density_per_m2 = 1.0;
+  const geometry::PinholeCamera cam = kittiLikeCamera();
+  const SimulatedDataset a = simulate(off, cam, kittiTic());
+  const SimulatedDataset b = simulate(on, cam, kittiTic());
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  constexpr std::uint64_t kCorridorIds = std::uint64_t{1} << 41;
+  const SimRoadCorridorParams& c = on.bucketing.road_corridor;
+  int corridor = 0, ground = 0, inliers = 0, outside = 0, frames_with_three_view = 0;
+  for (std::size_t k = 0; k < a.frames.size(); ++k) {
+    std::vector<std::size_t> rest;
+    std::set<std::uint64_t> now;
+    for (std::size_t j = 0; j < b.frames[k].features.size(); ++j) {
+      const FeatureObservation& f = b.frames[k].features[j];
+      if (f.track_id < kCorridorIds) {
+        rest.push_back(j);
+        continue;
+      }
+      EXPECT_TRUE(f.road_only);
+      ++corridor;
+      now.insert(f.track_id);
+      const FeatureTruth& t = b.frame_truth[k][j];
+      if (t.is_outlier) continue;
+      ++inliers;
+      ground += t.point_kind == static_cast<int>(PointKind::kGround) ? 1 : 0;
+      // In the corridor up to the pixel noise (1 px: a few outside at its edges).
+      outside += geometry::inRoadBand(f.pixel, cam.K, c.min_below_axis_deg - 0.5, c.max_lateral_ratio + 0.05) ? 0 : 1;
+    }
+    EXPECT_LE(now.size(), static_cast<std::size_t>(c.features));
+    ASSERT_EQ(rest.size(), a.frames[k].features.size()) << "frame " << k;
+    for (std::size_t i = 0; i < rest.size(); ++i) {
+      ASSERT_EQ(b.frames[k].features[rest[i]].track_id, a.frames[k].features[i].track_id);
+      ASSERT_EQ(b.frames[k].features[rest[i]].pixel, a.frames[k].features[i].pixel);
+    }
+    if (k >= 2 && b.gt_v_w[k].norm() > 1.0) {
+      std::set<std::uint64_t> one, two;
+      for (const FeatureObservation& f : b.frames[k - 1].features) one.insert(f.track_id);
+      for (const FeatureObservation& f : b.frames[k - 2].features) two.insert(f.track_id);
+      int three = 0;
+      for (const std::uint64_t id : now) three += one.count(id) && two.count(id);
+      frames_with_three_view += three >= 10 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(corridor, 20 * static_cast<int>(a.frames.size()));
+  EXPECT_GT(ground, 0.8 * inliers) << "the corridor sees the road";
+  EXPECT_LT(outside, inliers / 100);
+  EXPECT_GT(frames_with_three_view, static_cast<int>(a.frames.size()) / 2);
 }
 
 void expectSameFeatures(const SimulatedDataset& a, const SimulatedDataset& b) {

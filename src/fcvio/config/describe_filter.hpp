@@ -179,6 +179,10 @@ void describe(V& v, RoadParams& p) {
           "...and this many pixel sigmas of the point's height at its depth and the window's baseline");
   v.field("plane_hypotheses", p.plane_hypotheses, 1, 100000, "RANSAC hypotheses of the plane fit, 3 points each");
   v.field("min_inliers", p.min_inliers, 3, 100000, "fewer plane inliers than this: no road rows this frame");
+  v.field("normal_prior_deg", p.normal_prior_deg, 0.0, 45.0,
+          "std of the road's normal about the vehicle's up axis (the IMU's z), deg: the plane fit's prior on its "
+          "slopes, since a free plane's tilt over road points 5-25 m ahead moves its distance under the camera; "
+          "0 = a free plane");
   v.field("min_spread_m", p.min_spread_m, 0.0, 1000.0,
           "the plane inliers must span this much both across and along the road, m (a line fixes no plane)");
   v.field("min_baseline_m", p.min_baseline_m, 0.0, 100.0,

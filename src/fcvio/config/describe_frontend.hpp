@@ -31,6 +31,23 @@ void describe(V& v, RoadQuotaParams& p) {
 }
 
 template <class V>
+void describe(V& v, RoadCorridorParams& p) {
+  v.field("corners", p.corners, 0, 100000,
+          "corners on the road surface followed in a corridor ahead of the car (Lucas-Kanade, apart from the "
+          "report), for the road measurement only; new ones top up to this; 0 = off");
+  v.field("min_below_axis_deg", p.min_below_axis_deg, 0.0, 89.0,
+          "corridor: pixels at least this far below the optical axis, deg (4 at 1.65 m: the road within 23.6 m)");
+  v.field("max_lateral_ratio", p.max_lateral_ratio, 0.0, 100.0,
+          "corridor: a level road's point at most this many camera heights left or right of the camera");
+  v.field("quality_level", p.quality_level, 1e-6, 0.999,
+          "cv::goodFeaturesToTrack qualityLevel relative to the corridor's strongest corner (asphalt is weak "
+          "texture: an image-wide threshold finds almost none on it)");
+  v.field("min_distance_px", p.min_distance_px, 0.0, 1000.0, "minimum distance between corridor corners, px");
+  v.field("redetect_fraction", p.redetect_fraction, 0.0, 1.0,
+          "detect new corridor corners only when fewer than this fraction of `corners` are still followed");
+}
+
+template <class V>
 void describe(V& v, SiftParams& p) {
   v.field("max_keypoints", p.max_keypoints, 1, 100000,
           "strongest SIFT keypoints kept a frame and matched (cv::SIFT nfeatures)");
@@ -71,6 +88,9 @@ void describe(V& v, FrontendParams& p) {
            "(the paper); klt = good-features-to-track corners with pyramidal Lucas-Kanade (faster)");
   v.section("bucketing", p.bucketing, "selection of the reported features over an image grid");
   v.section("road_quota", p.road_quota, "extra features in the road band for the road measurement");
+  v.section("road_corridor", p.road_corridor,
+            "corners on the road surface ahead, detected and followed apart from the report, for the road "
+            "measurement");
   v.section("sift", p.sift, "SIFT front-end");
   v.section("klt", p.klt, "corner + optical-flow front-end");
   v.field("epipolar_threshold_px", p.epipolar_threshold_px, 0.0, 100.0,

@@ -159,6 +159,14 @@ struct RoadParams {
   double inlier_pixel_sigmas = 2.0;  ///< ...and this many pixel sigmas of a point's height at its depth
   int plane_hypotheses = 60;         ///< RANSAC hypotheses of the plane fit (3 points each)
   int min_inliers = 8;               ///< fewer plane inliers: no road rows this frame
+  /// Std of the road's normal about the vehicle's up axis (the IMU's z), deg:
+  /// the plane fit's prior on its slopes (0: a free plane). Road points lie
+  /// 5-25 m ahead, so a free plane's tilt, fixed by a few metres of lever
+  /// across 10-20 noisy heights, moves its distance under the camera by
+  /// tenths of a metre; the car's floor is parallel to the road under it
+  /// to within its suspension pitch and roll, the camber and the change of
+  /// grade over 20 m.
+  double normal_prior_deg = 0.0;
   /// The inliers must span this much across (and along) the road, m: points
   /// on one line (a lane marking) do not fix a plane.
   double min_spread_m = 1.0;

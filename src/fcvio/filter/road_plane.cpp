@@ -21,6 +21,14 @@ struct PlaneNormalEquations {
     AtWA.noalias() += weight * row * row.transpose();
     AtWy += weight * row * (-f.up.dot(X));
   }
+  /// The prior that the road's slopes are the vehicle body's (LevelFrame).
+  void addSlopePrior(const LevelFrame& f) {
+    if (!(f.slope_prior_weight > 0.0)) return;
+    AtWA(1, 1) += f.slope_prior_weight;
+    AtWA(2, 2) += f.slope_prior_weight;
+    AtWy(1) += f.slope_prior_weight * f.body_slope_a;
+    AtWy(2) += f.slope_prior_weight * f.body_slope_b;
+  }
 };
 
 /// The plane of the normal equations; false when they are singular.
@@ -123,6 +131,13 @@ bool levelFrame(const WindowState& x, const Pose& T_i_c, LevelFrame* frame) {
   frame->up = up;
   frame->forward = forward.normalized();
   frame->left = up.cross(frame->forward);
+  // The plane -up.X = d + a fwd.X + b left.X has the normal up + a fwd + b left.
+  const Eigen::Vector3d body_up = T_i_c.q.conjugate() * Eigen::Vector3d::UnitZ();
+  const double along_up = body_up.dot(up);
+  if (along_up > 0.1) {
+    frame->body_slope_a = body_up.dot(frame->forward) / along_up;
+    frame->body_slope_b = body_up.dot(frame->left) / along_up;
+  }
   return true;
 }
 
@@ -141,6 +156,7 @@ bool fitRoadPlane(const LevelFrame& f, std::span<const Eigen::Vector3d> points, 
   if (points.size() != sigma_m.size() || points.size() < 3) return false;
   PlaneNormalEquations ne;
   for (std::size_t i = 0; i < points.size(); ++i) ne.add(f, points[i], 1.0 / (sigma_m[i] * sigma_m[i]));
+  ne.addSlopePrior(f);
   Eigen::Matrix3d cov;
   if (!solvePlane(ne, plane, &cov)) return false;
   if (distance_sigma_m) {
@@ -169,6 +185,10 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
   if (!levelFrame(x, T_i_c, &fit.frame)) {
     fit.note = "road: camera looks straight up or down";
     return fit;
+  }
+  if (params.normal_prior_deg > 0.0) {
+    const double t = std::tan(params.normal_prior_deg * kDegToRad);
+    fit.frame.slope_prior_weight = 1.0 / (t * t);
   }
   const LevelFrame& f = fit.frame;
   const CamerasInNewest cams = camerasInNewest(x, T_i_c);
@@ -303,6 +323,7 @@ bool roadDistanceAt(const WindowState& x, const Pose& T_i_c, const RoadFit& fit,
     const double s = fit.inlier_sigma_m[k];
     ne.add(fit.frame, X, 1.0 / (s * s));
   }
+  ne.addSlopePrior(fit.frame);
   RoadPlane p;
   if (!solvePlane(ne, &p, nullptr)) return false;
   *distance_m = p.distance();

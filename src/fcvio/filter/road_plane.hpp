@@ -59,6 +59,14 @@ bool triangulateMidpoint(const CamerasInNewest& cams, const TrackBearings& b, Ei
 /// `forward` (the optical axis made horizontal) and `left` = up x forward.
 struct LevelFrame {
   Eigen::Vector3d up, forward, left;
+  /// The slopes (a, b of RoadPlane) of a plane normal to the vehicle's own
+  /// up axis (the IMU's z): the road under a car is parallel to its floor up
+  /// to suspension pitch and roll, camber and changes of grade, where the
+  /// level frame's gravity-up is off by the whole grade of a hill.
+  double body_slope_a = 0.0, body_slope_b = 0.0;
+  /// Weight of the prior that the road's slopes are the body's
+  /// (1 / tan(road.normal_prior_deg)^2; 0: a free plane).
+  double slope_prior_weight = 0.0;
 };
 /// From the state's attitude of camera 1; false when the camera looks straight up or down.
 bool levelFrame(const WindowState& x, const Pose& T_i_c, LevelFrame* frame);

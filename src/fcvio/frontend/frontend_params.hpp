@@ -68,10 +68,35 @@ struct RoadQuotaParams {
   int max_per_cell = 4;
 };
 
+/// Corners on the road surface itself, for the road measurement (filter.road).
+/// Asphalt is weak texture: the detectors' image-wide thresholds find almost
+/// no corners on it (docs/results/road-scale.md), and the road quota can only
+/// pick among what they found, mostly kerbs, sidewalks and parked cars beside
+/// the road. These corners are detected in a corridor straight ahead of the
+/// car with a threshold relative to the corridor's own strongest corner,
+/// followed by Lucas-Kanade (klt.window_px, klt.pyramid_levels,
+/// klt.max_fb_error_px) apart from the report, and reported road_only, so
+/// the report and the vision update stay what they were. What is not road
+/// in the corridor (a car ahead, a shadow moving with it) is left to the
+/// filter's plane fit.
+struct RoadCorridorParams {
+  int corners = 0;  ///< corners followed in the corridor (new ones top up to this); 0 = off
+  /// Pixels at least this far below the optical axis (4 deg at 1.65 m: the road within 23.6 m).
+  double min_below_axis_deg = 4.0;
+  /// A level road's point at most this many camera heights to either side
+  /// (1.0 at 1.65 m: 1.65 m, within the car's own lane).
+  double max_lateral_ratio = 1.0;
+  double quality_level = 0.01;   ///< cv::goodFeaturesToTrack qualityLevel, relative to the corridor's strongest corner
+  double min_distance_px = 8.0;  ///< minimum distance between corridor corners, px
+  /// New corners are detected only when fewer than this fraction of `corners` are still followed.
+  double redetect_fraction = 0.8;
+};
+
 struct FrontendParams {
   std::string type = "sift";  ///< "sift" | "klt"
   BucketingParams bucketing;
   RoadQuotaParams road_quota;
+  RoadCorridorParams road_corridor;
   SiftParams sift;
   KltParams klt;
   /// Epipolar outlier check between consecutive frames (cv::findFundamentalMat,

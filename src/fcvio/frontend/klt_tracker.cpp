@@ -94,7 +94,9 @@ FrameObservations KltTracker::trackPrepared(TimestampNs t_ns, PreparedImage prep
   }
   raw_ = kept;
   pyramid_ = std::move(pyramid);
-  return finishFrame(t_ns, undistorter_.undistort(kept), kept_index, strength, rejected);
+  FrameObservations out = finishFrame(t_ns, undistorter_.undistort(kept), kept_index, strength, rejected);
+  addRoadCorridor(grey, pyramid_, R_cur_prev, out);
+  return out;
 }
 
 }  // namespace fcvio::frontend

@@ -38,4 +38,33 @@ std::vector<bool> lkTrack(const std::vector<cv::Mat>& prev, const std::vector<cv
   return ok;
 }
 
+std::vector<Eigen::Vector2d> predictAfterRotation(const std::vector<Eigen::Vector2d>& undistorted,
+                                                  const Eigen::Matrix3d& K,
+                                                  const std::optional<Eigen::Matrix3d>& R_cur_prev) {
+  if (!R_cur_prev) return undistorted;
+  // The infinite homography: exact for far points, and the rotation is most
+  // of the image motion between two frames in a turn.
+  const Eigen::Matrix3d H = K * *R_cur_prev * K.inverse();
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(undistorted.size());
+  for (const Eigen::Vector2d& p : undistorted) {
+    const Eigen::Vector3d q = H * p.homogeneous();
+    out.push_back(q.z() > 1e-9 ? Eigen::Vector2d(q.hnormalized()) : p);
+  }
+  return out;
+}
+
+std::vector<cv::Point2f> guessAfterRotation(const std::vector<cv::Point2f>& raw,
+                                            const std::vector<Eigen::Vector2d>& undistorted, const Eigen::Matrix3d& K,
+                                            const std::optional<Eigen::Matrix3d>& R_cur_prev) {
+  std::vector<cv::Point2f> guess = raw;
+  if (!R_cur_prev) return guess;
+  const std::vector<Eigen::Vector2d> predicted = predictAfterRotation(undistorted, K, R_cur_prev);
+  for (std::size_t i = 0; i < guess.size(); ++i) {
+    const Eigen::Vector2d d = predicted[i] - undistorted[i];
+    guess[i] += cv::Point2f(static_cast<float>(d.x()), static_cast<float>(d.y()));
+  }
+  return guess;
+}
+
 }  // namespace fcvio::frontend

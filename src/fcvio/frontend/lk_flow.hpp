@@ -2,7 +2,9 @@
 // Pyramidal Lucas-Kanade with a forward-backward check, shared by the KLT
 // tracker and the SIFT tracker's bridge over missed detections.
 
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "fcvio/frontend/frontend_params.hpp"
@@ -19,5 +21,19 @@ std::vector<cv::Mat> lkPyramid(const cv::Mat& grey, const KltParams& p);
 std::vector<bool> lkTrack(const std::vector<cv::Mat>& prev, const std::vector<cv::Mat>& cur,
                           const std::vector<cv::Point2f>& points, std::vector<cv::Point2f>& guess, const KltParams& p,
                           cv::Size image_size);
+
+/// Undistorted pixels where a far point seen at `undistorted` in the previous
+/// frame appears after the rotation R_cur_prev, through the infinite
+/// homography K R K^-1 (the same pixels without a rotation).
+std::vector<Eigen::Vector2d> predictAfterRotation(const std::vector<Eigen::Vector2d>& undistorted,
+                                                  const Eigen::Matrix3d& K,
+                                                  const std::optional<Eigen::Matrix3d>& R_cur_prev);
+
+/// Initial guesses for tracking `raw` into the current image: each raw pixel
+/// moved by the rotation-predicted motion of its undistorted pixel (exact
+/// without distortion, close enough with it); `raw` itself without a rotation.
+std::vector<cv::Point2f> guessAfterRotation(const std::vector<cv::Point2f>& raw,
+                                            const std::vector<Eigen::Vector2d>& undistorted, const Eigen::Matrix3d& K,
+                                            const std::optional<Eigen::Matrix3d>& R_cur_prev);
 
 }  // namespace fcvio::frontend

@@ -106,7 +106,9 @@ PreparedImage SiftTracker::prepare(const cv::Mat& image, const std::string& sour
   PreparedImage prepared;
   prepared.grey = greyImage(image, source);
   detect(prepared.grey, prepared.keypoints, prepared.descriptors);
-  if (params_.sift.lk_bridge_frames > 0) prepared.pyramid = lkPyramid(prepared.grey, params_.klt);
+  if (params_.sift.lk_bridge_frames > 0 || corridor_.enabled()) {
+    prepared.pyramid = lkPyramid(prepared.grey, params_.klt);
+  }
   return prepared;
 }
 
@@ -154,7 +156,9 @@ FrameObservations SiftTracker::trackPrepared(TimestampNs t_ns, PreparedImage pre
   descriptors_ = kept_descriptors;
   strength_ = kept_strength;
   pyramid_ = std::move(pyramid);
-  return finishFrame(t_ns, std::move(kept_undistorted), kept_prev, kept_strength, rejected);
+  FrameObservations out = finishFrame(t_ns, std::move(kept_undistorted), kept_prev, kept_strength, rejected);
+  addRoadCorridor(prepared.grey, pyramid_, R_cur_prev, out);
+  return out;
 }
 
 }  // namespace fcvio::frontend

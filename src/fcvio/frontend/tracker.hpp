@@ -35,6 +35,7 @@ struct TrackerStats {
   int reported = 0;             ///< features in the output
   int reported_three_view = 0;  ///< reported features also reported in the two previous frames
   int road_reported = 0;        ///< features of the road quota in the output (beyond `reported`)
+  int road_corridor = 0;        ///< corners of the road corridor in the output (frontend.road_corridor)
 };
 
 /// What a tracker computes from one image alone, before it needs the earlier
@@ -42,7 +43,7 @@ struct TrackerStats {
 /// pyramid, SIFT keypoints and descriptors. Fill it with prepare() only.
 struct PreparedImage {
   cv::Mat grey;                         ///< 8-bit grey, the camera's size
-  std::vector<cv::Mat> pyramid;         ///< Lucas-Kanade pyramid (KLT; SIFT when bridging)
+  std::vector<cv::Mat> pyramid;         ///< Lucas-Kanade pyramid (KLT; SIFT when bridging or with the road corridor)
   std::vector<cv::KeyPoint> keypoints;  ///< SIFT: full-resolution raw pixels
   cv::Mat descriptors;                  ///< SIFT: one row per keypoint
   double seconds = 0;                   ///< time prepare() took, where the caller measured it (0: not)

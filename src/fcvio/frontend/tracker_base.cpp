@@ -6,11 +6,12 @@
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/frontend/bucketing.hpp"
+#include "fcvio/frontend/lk_flow.hpp"
 
 namespace fcvio::frontend {
 
 TrackerBase::TrackerBase(const FrontendParams& params, const CameraModel& camera)
-    : params_(params), camera_(camera), undistorter_(camera) {
+    : params_(params), camera_(camera), undistorter_(camera), corridor_(params.road_corridor, params.klt, camera) {
   if (camera.pinhole.width < 1 || camera.pinhole.height < 1) {
     throw Error("frontend: camera size " + std::to_string(camera.pinhole.width) + "x" +
                 std::to_string(camera.pinhole.height) + " must be positive");
@@ -45,31 +46,13 @@ cv::Mat TrackerBase::greyImage(const cv::Mat& image, const std::string& source) 
 
 std::vector<Eigen::Vector2d> TrackerBase::predict(const std::vector<Eigen::Vector2d>& undistorted,
                                                   const std::optional<Eigen::Matrix3d>& R_cur_prev) const {
-  if (!R_cur_prev) return undistorted;
-  // The infinite homography K R K^-1: exact for far points, and the rotation
-  // is most of the image motion between two frames in a turn.
-  const Eigen::Matrix3d& K = camera_.pinhole.K;
-  const Eigen::Matrix3d H = K * *R_cur_prev * K.inverse();
-  std::vector<Eigen::Vector2d> out;
-  out.reserve(undistorted.size());
-  for (const Eigen::Vector2d& p : undistorted) {
-    const Eigen::Vector3d q = H * p.homogeneous();
-    out.push_back(q.z() > 1e-9 ? Eigen::Vector2d(q.hnormalized()) : p);
-  }
-  return out;
+  return predictAfterRotation(undistorted, camera_.pinhole.K, R_cur_prev);
 }
 
 std::vector<cv::Point2f> TrackerBase::guessAfterRotation(const std::vector<cv::Point2f>& raw,
                                                          const std::vector<Eigen::Vector2d>& undistorted,
                                                          const std::optional<Eigen::Matrix3d>& R_cur_prev) const {
-  std::vector<cv::Point2f> guess = raw;
-  if (!R_cur_prev) return guess;
-  const std::vector<Eigen::Vector2d> predicted = predict(undistorted, R_cur_prev);
-  for (std::size_t i = 0; i < guess.size(); ++i) {
-    const Eigen::Vector2d d = predicted[i] - undistorted[i];
-    guess[i] += cv::Point2f(static_cast<float>(d.x()), static_cast<float>(d.y()));
-  }
-  return guess;
+  return frontend::guessAfterRotation(raw, undistorted, camera_.pinhole.K, R_cur_prev);
 }
 
 int TrackerBase::rejectEpipolarOutliers(const std::vector<Eigen::Vector2d>& current,
@@ -152,6 +135,11 @@ FrameObservations TrackerBase::finishFrame(TimestampNs t_ns, std::vector<Eigen::
   undistorted_ = std::move(current);
   has_previous_ = true;
   return out;
+}
+
+void TrackerBase::addRoadCorridor(const cv::Mat& grey, const std::vector<cv::Mat>& pyramid,
+                                  const std::optional<Eigen::Matrix3d>& R_cur_prev, FrameObservations& out) {
+  stats_.road_corridor = corridor_.track(grey, pyramid, R_cur_prev, out.features);
 }
 
 }  // namespace fcvio::frontend

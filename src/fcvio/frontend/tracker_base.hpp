@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "fcvio/frontend/road_corridor.hpp"
 #include "fcvio/frontend/tracker.hpp"
 #include "fcvio/frontend/undistort.hpp"
 
@@ -49,6 +50,12 @@ class TrackerBase : public FeatureTracker {
                                 const std::vector<int>& prev_index, const std::vector<float>& strength,
                                 int epipolar_rejected);
 
+  /// Appends the road corridor's corners (frontend.road_corridor) to `out`
+  /// after finishFrame: `grey` and its Lucas-Kanade `pyramid` are this
+  /// frame's. Does nothing when the corridor is off.
+  void addRoadCorridor(const cv::Mat& grey, const std::vector<cv::Mat>& pyramid,
+                       const std::optional<Eigen::Matrix3d>& R_cur_prev, FrameObservations& out);
+
   FrontendParams params_;
   CameraModel camera_;
   PixelUndistorter undistorter_;
@@ -56,6 +63,7 @@ class TrackerBase : public FeatureTracker {
   std::vector<Eigen::Vector2d> undistorted_;  ///< of the previous frame's points
   bool has_previous_ = false;
   TrackerStats stats_;
+  RoadCorridorTracker corridor_;
 
  private:
   std::uint64_t next_id_ = 0;

@@ -367,6 +367,34 @@ void describe(V& v, SimRoadQuotaParams& p) {
   v.field("max_per_cell", p.max_per_cell, 1, 100000, "most road-quota features per cell of a grid twice as fine");
 }
 
+/// The simulated road corridor (as frontend.road_corridor): a detector tuned
+/// to the road's own weak texture, straight ahead of the car. It sees the
+/// asphalt texture below (points on the roadway that the ordinary features
+/// do not see) and every scene or traffic point in the corridor (a car ahead,
+/// a kerb in a bend), with its own track book, ids, tie-break, noise and
+/// outlier streams, marked road_only: the report stays what it is.
+struct SimRoadCorridorParams {
+  int features = 0;                 ///< corridor tracks a frame; 0 = off
+  double min_below_axis_deg = 4.0;  ///< corridor: at least this far below the optical axis
+  double max_lateral_ratio = 1.0;   ///< corridor: a level road's point within this many camera heights to the side
+  /// Asphalt corners per m^2 of roadway (between the kerbs) that only the
+  /// corridor sees; drawn from the scene seed's own sub-stream.
+  double texture_density_per_m2 = 0.0;
+  int max_per_cell = 4;  ///< on a grid twice as fine as the bucketing's
+};
+
+template <class V>
+void describe(V& v, SimRoadCorridorParams& p) {
+  v.field("features", p.features, 0, 100000, "road-corridor tracks a frame, for the road measurement only; 0 = off");
+  v.field("min_below_axis_deg", p.min_below_axis_deg, 0.0, 89.0, "corridor: at least this far below the axis, deg");
+  v.field("max_lateral_ratio", p.max_lateral_ratio, 0.0, 100.0,
+          "corridor: a level road's point within this many camera heights left or right");
+  v.field("texture_density_per_m2", p.texture_density_per_m2, 0.0, 100.0,
+          "asphalt corners per m^2 of roadway that only the corridor sees (its detector's threshold is the road's "
+          "own texture)");
+  v.field("max_per_cell", p.max_per_cell, 1, 100000, "most corridor tracks per cell of a grid twice as fine");
+}
+
 /// Feature selection over a grid; part of the dataset (the same for every method).
 struct SimBucketingParams {
   int max_features = 100;  ///< most features per frame
@@ -375,6 +403,7 @@ struct SimBucketingParams {
   int max_per_cell = 6;    ///< most features per cell
   std::uint64_t seed = 8;  ///< tie-breaking stream
   SimRoadQuotaParams road_quota;
+  SimRoadCorridorParams road_corridor;
 };
 
 template <class V>
@@ -385,6 +414,8 @@ void describe(V& v, SimBucketingParams& p) {
   v.field("max_per_cell", p.max_per_cell, 1, 100000, "most features per grid cell");
   v.field("seed", p.seed, "seed of the bucketing tie-break stream");
   v.section("road_quota", p.road_quota, "extra road-band tracks for the road measurement (frontend.road_quota)");
+  v.section("road_corridor", p.road_corridor,
+            "road-surface tracks straight ahead for the road measurement (frontend.road_corridor)");
 }
 
 // ---- Top level -----------------------------------------------------------------

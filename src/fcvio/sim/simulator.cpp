@@ -28,6 +28,30 @@ void validate(const SimParams& p, const geometry::PinholeCamera& camera) {
 /// Road-quota track ids start here, apart from the bucketed ones.
 constexpr std::uint64_t kRoadQuotaIdOffset = std::uint64_t{1} << 40;
 constexpr std::uint64_t kRoadQuotaSeedOffset = 0x5eed0ad;
+/// Road-corridor track ids (as the image front-end's, frontend/road_corridor.hpp) and seeds.
+constexpr std::uint64_t kRoadCorridorIdOffset = std::uint64_t{1} << 41;
+constexpr std::uint64_t kRoadCorridorSeedOffset = 0xc0aa1d0;
+
+/// Asphalt corners on the roadway (between the kerbs, or across the ground
+/// band without kerbs) that only the road corridor sees.
+std::vector<Eigen::Vector3d> asphaltTexture(const RoadSurface& surface, const RoadPath& road, const SimParams& p) {
+  const SimRoadCorridorParams& c = p.bucketing.road_corridor;
+  std::vector<Eigen::Vector3d> points;
+  if (c.features <= 0 || !(c.texture_density_per_m2 > 0.0)) return points;
+  const double half = p.scene.kerb_height_m > 0.0 && p.scene.kerb_offset_m > 0.0
+                          ? std::min(p.scene.kerb_offset_m, p.scene.ground_half_width_m)
+                          : p.scene.ground_half_width_m;
+  const double len = road.sMax() - road.sMin();
+  const auto n = static_cast<std::size_t>(std::llround(c.texture_density_per_m2 * len * 2.0 * half));
+  Rng rng(p.scene.seed + kRoadCorridorSeedOffset);
+  points.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = uniform(rng, road.sMin(), road.sMax());
+    const double lateral = uniform(rng, -half, half) * (1.0 - 1e-9);
+    points.push_back(surface.pointAt(s, lateral));
+  }
+  return points;
+}
 
 /// Linear interpolation of a per-sample quantity at time t (periodic samples from t0).
 Eigen::Vector3d atTime(const std::vector<Eigen::Vector3d>& values, TimestampNs t0, TimestampNs dt, TimestampNs t) {
@@ -74,7 +98,9 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
   const RoadSurface surface(road, p.scene);
   const Traffic traffic(surface, p.traffic, duration);
   const std::size_t n_static = static_w.size();
-  TrackBook tracks(n_static + traffic.pointCount());
+  const std::size_t n_moving = traffic.pointCount();
+  TrackBook tracks(n_static + n_moving);
+  const std::vector<Eigen::Vector3d> asphalt_w = asphaltTexture(surface, road, p);
 
   // 3. Frames (own streams: bucketing ties, pixel noise, outliers).
   Rng bucket_rng(p.bucketing.seed), noise_rng(p.camera.seed), outlier_rng(p.outliers.seed);
@@ -88,6 +114,16 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
   road_grid.rows = 2 * p.bucketing.rows;
   road_grid.cols = 2 * p.bucketing.cols;
   road_grid.max_per_cell = quota.max_per_cell;
+  // The road corridor's own book (scene, traffic and asphalt sources) and streams.
+  const SimRoadCorridorParams& corridor = p.bucketing.road_corridor;
+  TrackBook corridor_tracks(n_static + n_moving + asphalt_w.size());
+  Rng corridor_bucket_rng(p.bucketing.seed + kRoadCorridorSeedOffset),
+      corridor_noise_rng(p.camera.seed + kRoadCorridorSeedOffset),
+      corridor_outlier_rng(p.outliers.seed + kRoadCorridorSeedOffset);
+  SimBucketingParams corridor_grid = road_grid;
+  corridor_grid.max_features = corridor.features;
+  corridor_grid.max_per_cell = corridor.max_per_cell;
+  std::vector<VisiblePoint> corridor_visible;
   const TimestampNs cam_dt = periodNs(p.camera.rate_hz);
   const Eigen::Vector2d pixel_max(camera.width - 1.0, camera.height - 1.0);
   std::vector<Eigen::Vector3d> moving_w;
@@ -140,8 +176,11 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
       }
       px = px.cwiseMax(Eigen::Vector2d::Zero()).cwiseMin(pixel_max);
       frame.features.push_back({sel.track_id + id_offset, px, road_only});
-      const bool moving = v.source >= n_static;
-      const int kind = static_cast<int>(moving ? PointKind::kMovingCar : static_kind[v.source]);
+      const bool moving = v.source >= n_static && v.source < n_static + n_moving;
+      const bool asphalt = v.source >= n_static + n_moving;
+      const int kind = static_cast<int>(moving    ? PointKind::kMovingCar
+                                        : asphalt ? PointKind::kGround
+                                                  : static_kind[v.source]);
       truth.push_back({sel.track_id + id_offset, outlier, moving, v.depth_m, kind});
     };
     for (const std::size_t c : chosen) observe(visible[c], tracks, 0, false, noise_rng, outlier_rng);
@@ -162,6 +201,28 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
       }
       for (const std::size_t b : selectBucketed(band, road_grid, camera.width, camera.height, road_bucket_rng)) {
         observe(visible[band_index[b]], road_tracks, kRoadQuotaIdOffset, true, road_noise_rng, road_outlier_rng);
+      }
+    }
+
+    // 3c''. The road corridor: the asphalt texture and whatever else is seen there.
+    if (corridor.features > 0) {
+      corridor_visible.clear();
+      appendVisible(asphalt_w, n_static + n_moving, T_c_w, camera, p.camera, corridor_visible);
+      corridor_visible.insert(corridor_visible.end(), visible.begin(), visible.end());
+      std::vector<BucketCandidate> band;
+      std::vector<std::size_t> band_index;
+      for (std::size_t i = 0; i < corridor_visible.size(); ++i) {
+        const VisiblePoint& v = corridor_visible[i];
+        if (!geometry::inRoadBand(v.pixel, camera.K, corridor.min_below_axis_deg, corridor.max_lateral_ratio)) {
+          continue;
+        }
+        band.push_back({v.pixel, corridor_tracks.age(v.source, k)});
+        band_index.push_back(i);
+      }
+      for (const std::size_t b :
+           selectBucketed(band, corridor_grid, camera.width, camera.height, corridor_bucket_rng)) {
+        observe(corridor_visible[band_index[b]], corridor_tracks, kRoadCorridorIdOffset, true, corridor_noise_rng,
+                corridor_outlier_rng);
       }
     }
 
