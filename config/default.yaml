@@ -193,9 +193,10 @@ filter:
     # road; true or false
     enabled: true
     # road-plane rows in the filter update: the camera's distance to the plane of the road tracks,
-    # triangulated from the window, must equal the camera-height state; off by default (biased:
-    # worse drift on the simulator, docs/results/road-scale.md); true or false
-    rows: false
+    # triangulated from the window, must equal the camera-height state (fed by the road corridor,
+    # frontend.road_corridor; docs/results/road-scale.md); method modifier +no-road-rows turns them
+    # off; true or false
+    rows: true
     # road candidates: bearings at least this far below the horizon (from the filter's gravity),
     # deg; range [0, 89]
     min_below_horizon_deg: 2
@@ -205,7 +206,7 @@ filter:
     max_depth_m: 35
     # road candidates: at most this far left or right of the path ahead (the travel direction bent
     # by the window's turn), m; 0 = anywhere; range [0, 1000]
-    max_lateral_m: 0
+    max_lateral_m: 2.5
     # road candidates lie within this fraction of the camera height of the expected road; range [0,
     # 1]
     height_band: 0.5
@@ -639,14 +640,14 @@ sim:
     # road-surface tracks straight ahead for the road measurement (frontend.road_corridor)
     road_corridor:
       # road-corridor tracks a frame, for the road measurement only; 0 = off; integer [0, 100000]
-      features: 0
+      features: 60
       # corridor: at least this far below the axis, deg; range [0, 89]
       min_below_axis_deg: 4
       # corridor: a level road's point within this many camera heights left or right; range [0, 100]
       max_lateral_ratio: 1
       # asphalt corners per m^2 of roadway that only the corridor sees (its detector's threshold is
       # the road's own texture); range [0, 100]
-      texture_density_per_m2: 0
+      texture_density_per_m2: 1
       # most corridor tracks per cell of a grid twice as fine; integer [1, 100000]
       max_per_cell: 4
 
@@ -692,7 +693,7 @@ frontend:
     # corners on the road surface followed in a corridor ahead of the car (Lucas-Kanade, apart from
     # the report), for the road measurement only; new ones top up to this; 0 = off; integer [0,
     # 100000]
-    corners: 0
+    corners: 60
     # corridor: pixels at least this far below the optical axis, deg (4 at 1.65 m: the road within
     # 23.6 m); range [0, 89]
     min_below_axis_deg: 4

@@ -107,7 +107,8 @@ struct NeesSummary {
   double mean_final = 0.0, mean_time_avg = 0.0, mean_drift_pct = 0.0;
 };
 NeesSummary neesOverSeeds(const std::string& model, int decimation, int seeds, double pixel_sigma = 1.5,
-                          const std::string& confidence = "intent", bool anchor_window = false) {
+                          const std::string& confidence = "intent", bool anchor_window = false,
+                          bool road_rows = false) {
   NeesSummary s;
   for (int seed = 1; seed <= seeds; ++seed) {
     config::Config c = config::defaultConfig();
@@ -123,6 +124,9 @@ NeesSummary neesOverSeeds(const std::string& model, int decimation, int seeds, d
     c.filter.measurement.pixel_sigma = pixel_sigma;
     c.filter.confidence.mapping = confidence;
     c.filter.measurement.anchor_window = anchor_window;
+    // The visual-inertial filter as derived; the road rows (a model of the
+    // road, not of the sensors) are measured apart below.
+    c.filter.road.rows = road_rows;
     // The filter's model of the sensors equals the simulation's: no bias walk.
     c.filter.imu.accel_bias_random_walk = 1e-6;
     c.filter.imu.gyro_bias_random_walk = 1e-8;
@@ -139,8 +143,8 @@ TEST(EndToEnd, FilterIsConsistentOverTwentySeeds) {
   // IMU and pixel noise, no outliers or moving cars; the filter's noise model
   // equals the simulation's. The mean of 20 final-pose NEES (6 dof) must lie in
   // the 95 % interval of the mean of 20 chi-square(6), for the filter as
-  // derived (window not anchored). Measured: 6.18 (interval [4.58, 7.61]);
-  // the anchored default: 4.47, conservative (drift 1.60 % against 0.98 %:
+  // derived (window not anchored). Measured: 5.77 (interval [4.58, 7.61]);
+  // the anchored default: 3.87, conservative (drift 1.48 % against 0.94 %:
   // where the model is exact, the anchor gives up information). The paper's transfer model
   // gives 670 (overconfident by two orders of magnitude). Confidence off: the
   // intent mapping inflates the noise of features near the focus of expansion
@@ -158,4 +162,12 @@ TEST(EndToEnd, FilterIsConsistentOverTwentySeeds) {
   std::printf("anchored window: NEES %.2f, drift %.2f %%\n", a.mean_final, a.mean_drift_pct);
   EXPECT_GT(a.mean_final, 0.5 * lo);
   EXPECT_LT(a.mean_final, hi);
+  // With the road rows (the default): anchored 4.29; the unanchored filter 8.13,
+  // above the interval (the row's std is calibrated at the true state, not
+  // for the speed and height it correlates); the anchored default must stay
+  // consistent.
+  const NeesSummary r = neesOverSeeds("nullspace", 3, 20, 1.0, "none", true, true);
+  std::printf("anchored window with the road rows: NEES %.2f, drift %.2f %%\n", r.mean_final, r.mean_drift_pct);
+  EXPECT_GT(r.mean_final, 0.5 * lo);
+  EXPECT_LT(r.mean_final, hi);
 }

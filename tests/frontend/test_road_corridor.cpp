@@ -114,11 +114,11 @@ TEST_P(RoadCorridorTest, FollowsWeakRoadTextureAndLeavesTheReportAlone) {
   EXPECT_LT(errors[errors.size() * 9 / 10], 0.4);
 }
 
-// Off by default in the trackers' structs; its checks name the section.
+// On by default; its checks name the section.
 TEST(RoadCorridor, BadParametersAreErrors) {
   const frontend::CameraModel camera = synth::testCamera(kWidth, kHeight);
   frontend::RoadCorridorParams p;
-  EXPECT_EQ(p.corners, 0);
+  EXPECT_EQ(p.corners, 60);
   p.quality_level = 0.0;
   EXPECT_THROW(frontend::RoadCorridorTracker(p, frontend::KltParams{}, camera), Error);
   p = frontend::RoadCorridorParams{};

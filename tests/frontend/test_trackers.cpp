@@ -20,11 +20,13 @@ namespace {
 constexpr int kWidth = 752;
 constexpr int kHeight = 480;
 
-/// The report alone: the road quota is off (RoadQuotaAddsRoadBandFeatures... tests it).
+/// The report alone: the road quota and the road corridor are off
+/// (RoadQuotaAddsRoadBandFeatures... and test_road_corridor.cpp test them).
 frontend::FrontendParams paramsFor(const std::string& type) {
   frontend::FrontendParams p;
   p.type = type;
   p.road_quota.features = 0;
+  p.road_corridor.corners = 0;
   return p;
 }
 

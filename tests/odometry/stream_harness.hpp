@@ -29,6 +29,11 @@ inline const Drive& drive() {
   static const Drive d = [] {
     Drive x;
     x.config = config::defaultConfig();
+    // The bounds of test_stream_faults.cpp were measured without the road
+    // rows, and the faults are the facade's, not the rows': with them the
+    // clean run's error is 6.38 m (seed 3, true start) and a 20 ms offset
+    // left uncorrected stays within the bound.
+    x.config.filter.road.rows = false;
     runner::applySeed(x.config, 3);
     const filter::Rig rig = x.config.camera.toRig();
     x.data = sim::simulate(x.config.sim, rig.camera, rig.T_i_c);

@@ -28,7 +28,11 @@ runner::RunMetrics soakRun(int run, Tweak tweak) {
   // issue 14; in today's world run 237 no longer loses its stop (1.36 % drift
   // without the overrule), so they keep that world.
   config.sim = sim::legacyWorld(config.sim);
-  runner::applyMethod(config, "fcvio");
+  // The filter these lost runs were found with (before the road rows were on
+  // by default): the mechanisms they pin (standstill, outliers) are the
+  // filter's own; with the rows run 237's speed no longer runs ahead before
+  // its stop (0.85 % final drift without the overrule).
+  runner::applyMethod(config, "fcvio+no-road-rows");
   tweak(config);
   return runSimulatedBenchRun(config, kSoakSeed, run, true);
 }

@@ -161,17 +161,19 @@ TEST(Simulator, BucketingCapsAndThreeViewTracks) {
   const geometry::PinholeCamera cam = kittiLikeCamera();
   std::map<std::uint64_t, std::size_t> last_frame;  // ids live in one contiguous run of frames
   for (std::size_t k = 0; k < d.frames.size(); ++k) {
-    // The bucketed report; the road quota's features (road_only) come on top.
-    std::vector<FeatureObservation> feats, road;
+    // The bucketed report; the road quota's and the road corridor's features
+    // (road_only; the corridor's ids from 2^41) come on top.
+    std::vector<FeatureObservation> feats, road, corridor;
     for (std::size_t j = 0; j < d.frames[k].features.size(); ++j) {
       const FeatureObservation& f = d.frames[k].features[j];
-      (f.road_only ? road : feats).push_back(f);
+      (f.road_only ? (f.track_id >= (std::uint64_t{1} << 41) ? corridor : road) : feats).push_back(f);
       // The band is below the axis (on the true pixel: 1 px noise, outliers anywhere).
       if (f.road_only && !d.frame_truth[k][j].is_outlier) { EXPECT_GT(f.pixel.y(), cam.K(1, 2) + 20.0); }
     }
     EXPECT_LE(feats.size(), 100u);
     EXPECT_GE(feats.size(), 90u);
     EXPECT_LE(road.size(), static_cast<std::size_t>(bp.road_quota.features));
+    EXPECT_LE(corridor.size(), static_cast<std::size_t>(bp.road_corridor.features));
     std::set<std::uint64_t> ids;
     for (const FeatureObservation& f : feats) {
       EXPECT_TRUE(ids.insert(f.track_id).second);

@@ -155,8 +155,8 @@ void describe(V& v, RoadParams& p) {
           "(filter.init.road_speed) and, with `rows`, the road-plane rows; off for rigs not on a road");
   v.field("rows", p.rows,
           "road-plane rows in the filter update: the camera's distance to the plane of the road tracks, "
-          "triangulated from the window, must equal the camera-height state; off by default (biased: worse drift "
-          "on the simulator, docs/results/road-scale.md)");
+          "triangulated from the window, must equal the camera-height state (fed by the road corridor, "
+          "frontend.road_corridor; docs/results/road-scale.md); method modifier +no-road-rows turns them off");
   v.field("min_below_horizon_deg", p.min_below_horizon_deg, 0.0, 89.0,
           "road candidates: bearings at least this far below the horizon (from the filter's gravity), deg");
   v.field("min_depth_m", p.min_depth_m, 0.1, 1000.0, "road candidates: depth along the camera axis at least this, m");

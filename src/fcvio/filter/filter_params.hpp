@@ -127,13 +127,15 @@ struct VehicleParams {
 /// camera-height state must equal: metric scale from the road.
 struct RoadParams {
   bool enabled = true;  ///< the rig drives on a road of known camera height; off: EuRoC, or the height unknown
-  /// Apply the road-plane rows in the filter's update. Off by default: with
-  /// the road tracks of the front-end's quota they fire on most frames and
-  /// made the simulator's drift worse (10 runs from the true start: 1.50 % ->
-  /// 4.05 %, docs/results/road-scale.md), the road's distance from a window's
-  /// tracks being biased and over-confident. The start (init.road_speed) uses
-  /// the road whenever `enabled`.
-  bool rows = false;
+  /// Apply the road-plane rows in the filter's update. The start
+  /// (init.road_speed) uses the road whenever `enabled`. On since the road
+  /// corridor (frontend.road_corridor) and the corridor of max_lateral_m:
+  /// before them the rows' plane was mostly sidewalk, kerbs and parked cars
+  /// and cost the simulator's drift (1.50 % -> 2.33 % from the true start);
+  /// with them, 10 runs each, self-initialised: simulator 3.75 % -> 2.21 %,
+  /// KITTI 0027 14-38 % -> 7.5-24 %, and from the true start 0027 1.9-2.5 %
+  /// -> 1.3-1.6 % (docs/results/road-scale.md).
+  bool rows = true;
   double min_below_horizon_deg = 2.0;  ///< candidates: bearings at least this far below the horizon, deg
   double min_depth_m = 3.0;            ///< candidates: depth along the camera axis at least this, m
   double max_depth_m = 35.0;           ///< ...and at most this, m
@@ -141,7 +143,7 @@ struct RoadParams {
   /// direction, bent by the window's turn), m; 0: anywhere. The road is what
   /// the car drives on: sidewalks, kerbs, driveways and parked cars lie to
   /// the side.
-  double max_lateral_m = 0.0;
+  double max_lateral_m = 2.5;
   /// Candidates lie this fraction of the camera height around the expected
   /// road (0.5: between 0.5 h and 1.5 h below the camera).
   double height_band = 0.5;

@@ -80,7 +80,10 @@ struct RoadQuotaParams {
 /// in the corridor (a car ahead, a shadow moving with it) is left to the
 /// filter's plane fit.
 struct RoadCorridorParams {
-  int corners = 0;  ///< corners followed in the corridor (new ones top up to this); 0 = off
+  /// Corners followed in the corridor (new ones top up to this); 0 = off. With
+  /// 60 on KITTI: 21 road tracks a frame on 0027, 6 on 0005, 2.5 on 0052
+  /// (against 5.6, 3.3 and 1.1 from the quota; docs/results/road-scale.md).
+  int corners = 60;
   /// Pixels at least this far below the optical axis (4 deg at 1.65 m: the road within 23.6 m).
   double min_below_axis_deg = 4.0;
   /// A level road's point at most this many camera heights to either side

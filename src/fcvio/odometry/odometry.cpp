@@ -219,7 +219,12 @@ class Odometry::Impl {
   void seen(TimestampNs t) { newest_t_ = newest_t_ ? std::max(*newest_t_, t) : t; }
 
   frontend::FeatureTracker& tracker() {
-    if (!tracker_) tracker_ = frontend::makeTracker(config_.frontend, {rig_.camera, distortion_});
+    if (!tracker_) {
+      frontend::FrontendParams params = config_.frontend;
+      // The corridor's corners feed the road measurement only.
+      if (!config_.filter.road.enabled) params.road_corridor.corners = 0;
+      tracker_ = frontend::makeTracker(params, {rig_.camera, distortion_});
+    }
     return *tracker_;
   }
   static std::string imageName(const Pending& p) { return "image at t = " + std::to_string(p.t_cam) + " ns"; }

@@ -44,6 +44,7 @@ bool applyModifier(config::Config& config, const std::string& m) {
   else if (m == "no-anchor") f.measurement.anchor_window = false;
   else if (m == "road") f.road.enabled = f.road.rows = true;
   else if (m == "no-road") f.road.enabled = false;
+  else if (m == "no-road-rows") f.road.rows = false;
   else return false;
   return true;
 }
@@ -58,7 +59,7 @@ const std::vector<std::string>& knownMethods() {
 const std::vector<std::string>& knownMethodModifiers() {
   static const std::vector<std::string> names{"ransac1",   "ransac3",     "conf-none", "conf-intent", "conf-literal",
                                               "epipolar",  "no-epipolar", "nullspace", "transfer",    "anchor",
-                                              "no-anchor", "road",        "no-road"};
+                                              "no-anchor", "road",        "no-road",   "no-road-rows"};
   return names;
 }
 

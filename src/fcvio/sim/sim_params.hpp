@@ -374,12 +374,14 @@ void describe(V& v, SimRoadQuotaParams& p) {
 /// a kerb in a bend), with its own track book, ids, tie-break, noise and
 /// outlier streams, marked road_only: the report stays what it is.
 struct SimRoadCorridorParams {
-  int features = 0;                 ///< corridor tracks a frame; 0 = off
+  int features = 60;                ///< corridor tracks a frame; 0 = off
   double min_below_axis_deg = 4.0;  ///< corridor: at least this far below the optical axis
   double max_lateral_ratio = 1.0;   ///< corridor: a level road's point within this many camera heights to the side
   /// Asphalt corners per m^2 of roadway (between the kerbs) that only the
   /// corridor sees; drawn from the scene seed's own sub-stream.
-  double texture_density_per_m2 = 0.0;
+  /// 1.0: 9.3-9.5 road tracks a frame (bench/road_tracks), between KITTI
+  /// 0005's 6 and 0027's 21 with the image front-ends' corridor.
+  double texture_density_per_m2 = 1.0;
   int max_per_cell = 4;  ///< on a grid twice as fine as the bucketing's
 };
 
