@@ -10,7 +10,8 @@
 // alone; the facade with stream.frontend_workers 0 (every stage in the
 // calling thread) and 1 (the image stage of each frame on a worker while the
 // caller tracks and filters the one before: its latency includes waiting for
-// the next call). Not a Google Benchmark: percentiles of single frames are the
+// the next call); and w1 without the road corridor (frontend.road_corridor,
+// its cost). Not a Google Benchmark: percentiles of single frames are the
 // point. Usage: bench_stream [DRIVE=2011_09_26_drive_0005] [REPEATS=3]
 // [default-malloc]; camera 0 (1242x375), skips when the drive is missing.
 
@@ -145,15 +146,20 @@ int main(int argc, char** argv) {
     fcvio::config::Config c = fcvio::config::defaultConfig();
     c.frontend.type = type;
     // Interleaved repeats: a slow spell of the machine hits every row alike.
-    Timing alone, serial, pipelined;
+    // The road corridor's cost: the same facade without it.
+    fcvio::config::Config no_corridor = c;
+    no_corridor.frontend.road_corridor.corners = 0;
+    Timing alone, serial, pipelined, pipelined_no_corridor;
     for (int r = 0; r < repeats; ++r) {
       add(alone, frontendAlone(c, rec, images));
       add(serial, facade(c, rec, images, 0));
       add(pipelined, facade(c, rec, images, 1));
+      add(pipelined_no_corridor, facade(no_corridor, rec, images, 1));
     }
     row(type, "front-end", alone, false);
     row(type, "facade w0", serial, true);
     row(type, "facade w1", pipelined, true);
+    row(type, "w1 no corr", pipelined_no_corridor, true);
   }
   return 0;
 }

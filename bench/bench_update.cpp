@@ -49,8 +49,13 @@ struct FrameFixture {
     const filter::Rig rig = testing::kittiLikeRig();
     const auto points = testing::corridorPoints(d, 4.0, rng);
     std::vector<Eigen::Vector3d> road;
-    std::uniform_real_distribution<double> along(0.0, 60.0), across(-3.5, 3.5);
-    for (int i = 0; i < 400; ++i) road.emplace_back(along(rng), across(rng), -0.93);
+    // Along the path (it turns), within the road corridor's reach (frontend.road_corridor, road.max_lateral_m).
+    std::uniform_real_distribution<double> along(0.0, 60.0), across(-2.0, 2.0);
+    for (int i = 0; i < 400; ++i) {
+      Eigen::Vector3d X = d.T_w_i(along(rng) / d.s0) * Eigen::Vector3d(0.0, across(rng), 0.0);
+      X.z() = -0.93;
+      road.push_back(X);
+    }
     std::normal_distribution<double> n(0.0, 1.0);
     std::bernoulli_distribution outlier(outlier_fraction);
     std::uniform_real_distribution<double> u(0.0, 1242.0), v(0.0, 375.0);
@@ -109,7 +114,7 @@ void timeNextFrame(benchmark::State& state, const FrameFixture& fx) {
   }
   state.counters["features"] = fx.features;
   state.counters["inliers"] = inliers;
-  state.counters["road_row"] = road_row;  // 1: the road-plane row was applied (fcvio+road)
+  state.counters["road_row"] = road_row;  // 1: the road-plane row was applied
   state.counters["road_candidates"] = road_candidates;
 }
 
@@ -136,9 +141,9 @@ void BM_Method(benchmark::State& state, const std::string& method) {
   timeNextFrame(state, fx);
 }
 
-/// One frame with the road quota's 40 road features beside the 100: the
-/// default (road rows off: the quota is only carried) and fcvio+road (the
-/// road-plane row, triangulated at every sigma point).
+/// One frame with 40 road features (the road corridor's) beside the 100: the
+/// default (the road-plane row, triangulated at every sigma point) and
+/// fcvio+no-road-rows (the road features only carried).
 void BM_RoadFrame(benchmark::State& state, const std::string& method) {
   config::Config c = config::defaultConfig();
   runner::applyMethod(c, method);
@@ -146,7 +151,7 @@ void BM_RoadFrame(benchmark::State& state, const std::string& method) {
   timeNextFrame(state, fx);
 }
 BENCHMARK_CAPTURE(BM_RoadFrame, fcvio, std::string("fcvio"))->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_RoadFrame, fcvio_road, std::string("fcvio+road"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_RoadFrame, fcvio_no_road_rows, std::string("fcvio+no-road-rows"))->Unit(benchmark::kMicrosecond);
 
 /// Reference: a 200x200 Cholesky solve (the size of Pyy with 100 features),
 /// to quote the frame time as a ratio that carries across machines.
