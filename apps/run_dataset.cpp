@@ -85,10 +85,12 @@ void addRunRecordingOptions(CLI::App* cmd, RunRecordingArgs& args) {
                   "Image front-end for --features images: sift (SIFT matching, the paper) or klt "
                   "(corners + Lucas-Kanade); default: the config's frontend.type (sift)")
       ->check(CLI::IsMember({"sift", "klt"}));
-  cmd->add_option("--method", args.method,
-                  "Method: fcvio, baseline (Hu & Chen), proposed or proposed-literal (Lee & Yoon), each optionally "
-                  "with +MODIFIER for ablations (ransac1, ransac3, conf-none, conf-intent, conf-literal, epipolar, "
-                  "no-epipolar, nullspace, transfer, anchor, no-anchor)")
+  cmd->add_option(
+         "--method", args.method,
+         "Method: fcvio, baseline (Hu & Chen), proposed or proposed-literal (Lee & Yoon), each optionally "
+         "with +MODIFIER for ablations (ransac1, ransac3, conf-none, conf-intent, conf-literal, epipolar, "
+         "no-epipolar, nullspace, transfer, anchor, no-anchor, road (the road rows on), no-road (no road at all), "
+         "no-road-rows (the road only for the start's speed))")
       ->capture_default_str();
   cmd->add_option("--runs", args.runs, "Monte Carlo runs (seeds derived from drive and run)")
       ->check(CLI::PositiveNumber)
