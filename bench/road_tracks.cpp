@@ -39,7 +39,6 @@
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/allocator.hpp"
 #include "fcvio/datasets/kitti_raw.hpp"
-#include "fcvio/frontend/road_corridor.hpp"
 #include "fcvio/runner/image_frames.hpp"
 #include "fcvio/runner/run.hpp"
 #include "fcvio/sim/simulator.hpp"
@@ -77,7 +76,7 @@ void keepSelected(std::vector<FrameObservations>& frames, const Options& opt,
     std::vector<int> kept_kinds;
     for (std::size_t i = 0; i < f.features.size(); ++i) {
       const FeatureObservation& o = f.features[i];
-      const bool corridor = o.track_id >= frontend::kRoadCorridorIdOffset;
+      const bool corridor = o.track_id >= kRoadCorridorTrackIdOffset;
       if ((opt.features == "report" && !o.road_only) || (opt.features == "road" && o.road_only) ||
           (opt.features == "corridor" && corridor)) {
         kept.push_back(o);
@@ -306,7 +305,6 @@ Sequence simSequence(std::uint64_t seed, const Options& opt) {
   seq.frontend = "sim";
   seq.frames = data.frames;
   seq.K = rig.camera.K;
-
   for (std::size_t k = 0; k < data.frames.size(); ++k) {
     const Pose& T_w_i = data.gt_T_w_i[k].pose;
     seq.T_w_c.push_back(T_w_i * rig.T_i_c);

@@ -7,9 +7,22 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <string>
+
 #include "fcvio/frontend/camera_model.hpp"
+#include "fcvio/frontend/frontend_params.hpp"
 
 namespace fcvio::synth {
+
+/// Front-end parameters of `type` with the report alone: the road quota and
+/// the road corridor off (their own tests turn them on).
+inline frontend::FrontendParams reportOnlyParams(const std::string& type) {
+  frontend::FrontendParams p;
+  p.type = type;
+  p.road_quota.features = 0;
+  p.road_corridor.corners = 0;
+  return p;
+}
 
 /// Grey image of random ellipses and rectangles of random grey levels on a
 /// noisy background, blurred a little (sharp edges alias under warping).

@@ -20,14 +20,6 @@ namespace {
 constexpr int kWidth = 752;
 constexpr int kHeight = 480;
 
-frontend::FrontendParams withoutRoadFeatures(const std::string& type) {
-  frontend::FrontendParams p;
-  p.type = type;
-  p.road_quota.features = 0;
-  p.road_corridor.corners = 0;
-  return p;
-}
-
 /// A strongly textured scene whose road ahead (a band wider than the
 /// corridor, so that the frames' motion keeps the corridor on it) has the
 /// same texture at 4 % of the contrast: asphalt beside facades and cars.
@@ -58,7 +50,7 @@ class RoadCorridorTest : public ::testing::TestWithParam<std::string> {};
 // report exactly as it is without the corridor.
 TEST_P(RoadCorridorTest, FollowsWeakRoadTextureAndLeavesTheReportAlone) {
   const frontend::CameraModel camera = synth::testCamera(kWidth, kHeight);
-  frontend::FrontendParams off = withoutRoadFeatures(GetParam());
+  frontend::FrontendParams off = synth::reportOnlyParams(GetParam());
   off.road_quota.features = 30;  // the quota sees the corridor too, but only the detector's points
   frontend::FrontendParams on = off;
   on.road_corridor.corners = 60;
@@ -75,9 +67,7 @@ TEST_P(RoadCorridorTest, FollowsWeakRoadTextureAndLeavesTheReportAlone) {
     const FrameObservations f_off = t_off->track(k, img);
     const FrameObservations f_on = t_on->track(k, img);
     std::vector<FeatureObservation> others, corridor;
-    for (const auto& o : f_on.features) {
-      (o.track_id >= frontend::kRoadCorridorIdOffset ? corridor : others).push_back(o);
-    }
+    for (const auto& o : f_on.features) { (o.track_id >= kRoadCorridorTrackIdOffset ? corridor : others).push_back(o); }
     ASSERT_EQ(others.size(), f_off.features.size()) << k;
     for (std::size_t i = 0; i < others.size(); ++i) {
       EXPECT_EQ(others[i].track_id, f_off.features[i].track_id);
@@ -124,7 +114,7 @@ TEST(RoadCorridor, BadParametersAreErrors) {
   p = frontend::RoadCorridorParams{};
   p.corners = -1;
   EXPECT_THROW(frontend::RoadCorridorTracker(p, frontend::KltParams{}, camera), Error);
-  frontend::FrontendParams f = withoutRoadFeatures("klt");
+  frontend::FrontendParams f = synth::reportOnlyParams("klt");
   f.road_corridor.min_below_axis_deg = 95.0;
   EXPECT_THROW(frontend::makeTracker(f, camera), Error);
 }
@@ -133,7 +123,7 @@ TEST(RoadCorridor, BadParametersAreErrors) {
 // image shows) gives no corners and no error; an image without texture too.
 TEST(RoadCorridor, NoCorridorOrNoTextureGivesNoCorners) {
   const frontend::CameraModel camera = synth::testCamera(kWidth, kHeight);
-  frontend::FrontendParams f = withoutRoadFeatures("klt");
+  frontend::FrontendParams f = synth::reportOnlyParams("klt");
   f.road_corridor.corners = 50;
   f.road_corridor.min_below_axis_deg = 60.0;  // the image reaches 25.6 deg below the axis
   const auto outside = frontend::makeTracker(f, camera);

@@ -20,15 +20,8 @@ namespace {
 constexpr int kWidth = 752;
 constexpr int kHeight = 480;
 
-/// The report alone: the road quota and the road corridor are off
-/// (RoadQuotaAddsRoadBandFeatures... and test_road_corridor.cpp test them).
-frontend::FrontendParams paramsFor(const std::string& type) {
-  frontend::FrontendParams p;
-  p.type = type;
-  p.road_quota.features = 0;
-  p.road_corridor.corners = 0;
-  return p;
-}
+/// The report alone (RoadQuotaAddsRoadBandFeatures... and test_road_corridor.cpp test the rest).
+frontend::FrontendParams paramsFor(const std::string& type) { return synth::reportOnlyParams(type); }
 
 std::map<std::uint64_t, Eigen::Vector2d> byId(const FrameObservations& f) {
   std::map<std::uint64_t, Eigen::Vector2d> m;

@@ -166,7 +166,7 @@ TEST(Simulator, BucketingCapsAndThreeViewTracks) {
     std::vector<FeatureObservation> feats, road, corridor;
     for (std::size_t j = 0; j < d.frames[k].features.size(); ++j) {
       const FeatureObservation& f = d.frames[k].features[j];
-      (f.road_only ? (f.track_id >= (std::uint64_t{1} << 41) ? corridor : road) : feats).push_back(f);
+      (f.road_only ? (f.track_id >= kRoadCorridorTrackIdOffset ? corridor : road) : feats).push_back(f);
       // The band is below the axis (on the true pixel: 1 px noise, outliers anywhere).
       if (f.road_only && !d.frame_truth[k][j].is_outlier) { EXPECT_GT(f.pixel.y(), cam.K(1, 2) + 20.0); }
     }
@@ -211,7 +211,6 @@ TEST(Simulator, RoadCorridorSeesTheRoadAndLeavesTheRestAlone) {
   const SimulatedDataset a = simulate(off, cam, kittiTic());
   const SimulatedDataset b = simulate(on, cam, kittiTic());
   ASSERT_EQ(a.frames.size(), b.frames.size());
-  constexpr std::uint64_t kCorridorIds = std::uint64_t{1} << 41;
   const SimRoadCorridorParams& c = on.bucketing.road_corridor;
   int corridor = 0, ground = 0, inliers = 0, outside = 0, frames_with_three_view = 0;
   for (std::size_t k = 0; k < a.frames.size(); ++k) {
@@ -219,7 +218,7 @@ TEST(Simulator, RoadCorridorSeesTheRoadAndLeavesTheRestAlone) {
     std::set<std::uint64_t> now;
     for (std::size_t j = 0; j < b.frames[k].features.size(); ++j) {
       const FeatureObservation& f = b.frames[k].features[j];
-      if (f.track_id < kCorridorIds) {
+      if (f.track_id < kRoadCorridorTrackIdOffset) {
         rest.push_back(j);
         continue;
       }

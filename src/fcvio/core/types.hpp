@@ -33,6 +33,11 @@ struct FeatureObservation {
   bool road_only = false;
 };
 
+/// Track ids of the road corridor's features (frontend.road_corridor, and the
+/// simulator's sim.bucketing.road_corridor) start here, apart from the
+/// trackers' own ids (counted from 0) and the simulator's road quota (2^40).
+inline constexpr std::uint64_t kRoadCorridorTrackIdOffset = std::uint64_t{1} << 41;
+
 /// All features seen in one camera frame.
 struct FrameObservations {
   TimestampNs t_ns = 0;

@@ -76,16 +76,9 @@ FrameObservations KltTracker::trackPrepared(TimestampNs t_ns, PreparedImage prep
   const int wanted = p.max_corners - static_cast<int>(kept.size());
   const bool detect = static_cast<double>(kept.size()) < p.redetect_fraction * p.max_corners;
   if (wanted > 0 && (detect || kept.empty())) {
-    cv::Mat mask(grey.size(), CV_8U, cv::Scalar(255));
-    const int radius = std::max(1, static_cast<int>(p.min_distance_px));
-    for (const cv::Point2f& q : kept) cv::circle(mask, q, radius, cv::Scalar(0), cv::FILLED);
-    std::vector<cv::Point2f> corners;
-    cv::goodFeaturesToTrack(grey, corners, wanted, p.quality_level, p.min_distance_px, mask, 3);
-    if (!corners.empty()) {
-      cv::cornerSubPix(grey, corners, cv::Size(3, 3), cv::Size(-1, -1),
-                       cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 0.01));
-    }
-    // goodFeaturesToTrack returns the strongest first.
+    const std::vector<cv::Point2f> corners = detectCorners(grey, cv::Mat(grey.size(), CV_8U, cv::Scalar(255)), kept,
+                                                           wanted, p.quality_level, p.min_distance_px);
+    // Strongest first.
     for (std::size_t k = 0; k < corners.size(); ++k) {
       kept.push_back(corners[k]);
       kept_index.push_back(-1);

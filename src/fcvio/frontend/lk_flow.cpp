@@ -1,5 +1,7 @@
 #include "fcvio/frontend/lk_flow.hpp"
 
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
 namespace fcvio::frontend {
@@ -36,6 +38,20 @@ std::vector<bool> lkTrack(const std::vector<cv::Mat>& prev, const std::vector<cv
             static_cast<double>(d.dot(d)) <= max_fb2;
   }
   return ok;
+}
+
+std::vector<cv::Point2f> detectCorners(const cv::Mat& grey, cv::Mat mask, const std::vector<cv::Point2f>& taken,
+                                       int wanted, double quality_level, double min_distance_px, cv::Point2f origin) {
+  std::vector<cv::Point2f> corners;
+  if (wanted <= 0) return corners;
+  const int radius = std::max(1, static_cast<int>(min_distance_px));
+  for (const cv::Point2f& q : taken) cv::circle(mask, q - origin, radius, cv::Scalar(0), cv::FILLED);
+  cv::goodFeaturesToTrack(grey, corners, wanted, quality_level, min_distance_px, mask, 3);
+  if (corners.empty()) return corners;
+  cv::cornerSubPix(grey, corners, cv::Size(3, 3), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 0.01));
+  for (cv::Point2f& q : corners) q += origin;
+  return corners;
 }
 
 std::vector<Eigen::Vector2d> predictAfterRotation(const std::vector<Eigen::Vector2d>& undistorted,

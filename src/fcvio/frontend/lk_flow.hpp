@@ -22,6 +22,16 @@ std::vector<bool> lkTrack(const std::vector<cv::Mat>& prev, const std::vector<cv
                           const std::vector<cv::Point2f>& points, std::vector<cv::Point2f>& guess, const KltParams& p,
                           cv::Size image_size);
 
+/// New corners for Lucas-Kanade tracks, strongest first: cv::goodFeaturesToTrack
+/// on `grey` within `mask` (both the region of the image starting at
+/// `origin`), at least min_distance_px from each other and from every `taken`
+/// point, refined by cv::cornerSubPix. The quality threshold is relative to
+/// the strongest corner inside the mask. `taken` and the result are image
+/// pixels; `mask` is written (the taken points blocked).
+std::vector<cv::Point2f> detectCorners(const cv::Mat& grey, cv::Mat mask, const std::vector<cv::Point2f>& taken,
+                                       int wanted, double quality_level, double min_distance_px,
+                                       cv::Point2f origin = {0.0f, 0.0f});
+
 /// Undistorted pixels where a far point seen at `undistorted` in the previous
 /// frame appears after the rotation R_cur_prev, through the infinite
 /// homography K R K^-1 (the same pixels without a rotation).

@@ -50,24 +50,14 @@ const cv::Mat& RoadCorridorTracker::mask() {
 void RoadCorridorTracker::detect(const cv::Mat& grey, std::vector<cv::Point2f>& raw, std::vector<std::uint64_t>& ids) {
   mask();
   if (roi_.area() == 0) return;
-  cv::Mat free = detect_mask_(roi_).clone();
-  const int radius = std::max(1, static_cast<int>(params_.min_distance_px));
-  for (const cv::Point2f& q : raw) {
-    cv::circle(free, q - cv::Point2f(static_cast<float>(roi_.x), static_cast<float>(roi_.y)), radius, cv::Scalar(0),
-               cv::FILLED);
-  }
-  const int wanted = params_.corners - static_cast<int>(raw.size());
-  if (wanted <= 0 || cv::countNonZero(free) == 0) return;
   // Within the ROI and its mask the quality threshold is relative to the
   // corridor's strongest corner: asphalt's weak corners count, the scene's
   // strong ones elsewhere do not set the bar.
-  std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(grey(roi_), corners, wanted, params_.quality_level, params_.min_distance_px, free, 3);
-  if (corners.empty()) return;
-  cv::cornerSubPix(grey(roi_), corners, cv::Size(3, 3), cv::Size(-1, -1),
-                   cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 20, 0.01));
-  for (cv::Point2f q : corners) {
-    raw.push_back(q + cv::Point2f(static_cast<float>(roi_.x), static_cast<float>(roi_.y)));
+  const cv::Point2f origin(static_cast<float>(roi_.x), static_cast<float>(roi_.y));
+  for (const cv::Point2f& q :
+       detectCorners(grey(roi_), detect_mask_(roi_).clone(), raw, params_.corners - static_cast<int>(raw.size()),
+                     params_.quality_level, params_.min_distance_px, origin)) {
+    raw.push_back(q);
     ids.push_back(next_id_++);
   }
 }

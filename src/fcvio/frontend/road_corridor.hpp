@@ -4,7 +4,7 @@
 // threshold relative to the corridor's own strongest corner, followed frame
 // to frame by Lucas-Kanade apart from the trackers' own points, and reported
 // road_only. Nothing here touches the report: its ids come from their own
-// range (kRoadCorridorIdOffset), its points enter neither the epipolar check
+// range (kRoadCorridorTrackIdOffset, core/types.hpp), its points enter neither the epipolar check
 // nor the bucketing.
 
 #include <Eigen/Core>
@@ -19,10 +19,6 @@
 #include "fcvio/frontend/undistort.hpp"
 
 namespace fcvio::frontend {
-
-/// Corridor track ids start here (the trackers' own ids count up from 0, the
-/// simulator's road quota from 2^40).
-inline constexpr std::uint64_t kRoadCorridorIdOffset = std::uint64_t{1} << 41;
 
 class RoadCorridorTracker {
  public:
@@ -55,7 +51,7 @@ class RoadCorridorTracker {
   std::vector<cv::Point2f> raw_;  ///< the previous frame's corners
   std::vector<Eigen::Vector2d> undistorted_;
   std::vector<std::uint64_t> ids_;
-  std::uint64_t next_id_ = kRoadCorridorIdOffset;
+  std::uint64_t next_id_ = kRoadCorridorTrackIdOffset;
 };
 
 }  // namespace fcvio::frontend

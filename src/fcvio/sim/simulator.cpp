@@ -28,8 +28,7 @@ void validate(const SimParams& p, const geometry::PinholeCamera& camera) {
 /// Road-quota track ids start here, apart from the bucketed ones.
 constexpr std::uint64_t kRoadQuotaIdOffset = std::uint64_t{1} << 40;
 constexpr std::uint64_t kRoadQuotaSeedOffset = 0x5eed0ad;
-/// Road-corridor track ids (as the image front-end's, frontend/road_corridor.hpp) and seeds.
-constexpr std::uint64_t kRoadCorridorIdOffset = std::uint64_t{1} << 41;
+/// The road corridor's seeds (its ids: kRoadCorridorTrackIdOffset, core/types.hpp).
 constexpr std::uint64_t kRoadCorridorSeedOffset = 0xc0aa1d0;
 
 /// Asphalt corners on the roadway (between the kerbs, or across the ground
@@ -52,6 +51,27 @@ std::vector<Eigen::Vector3d> asphaltTexture(const RoadSurface& surface, const Ro
   }
   return points;
 }
+
+/// A road-band selection on top of the bucketed report (the road quota, the
+/// road corridor): its own track book, streams and grid, and its band.
+struct BandTracks {
+  TrackBook book;
+  Rng bucket_rng, noise_rng, outlier_rng;
+  SimBucketingParams grid;
+  double min_below_axis_deg = 0.0, max_lateral_ratio = 0.0;
+  std::uint64_t id_offset = 0;
+
+  BandTracks(std::size_t sources, const SimParams& p, std::uint64_t seed_offset, SimBucketingParams grid_in,
+             double min_below, double lateral, std::uint64_t ids)
+      : book(sources),
+        bucket_rng(p.bucketing.seed + seed_offset),
+        noise_rng(p.camera.seed + seed_offset),
+        outlier_rng(p.outliers.seed + seed_offset),
+        grid(grid_in),
+        min_below_axis_deg(min_below),
+        max_lateral_ratio(lateral),
+        id_offset(ids) {}
+};
 
 /// Linear interpolation of a per-sample quantity at time t (periodic samples from t0).
 Eigen::Vector3d atTime(const std::vector<Eigen::Vector3d>& values, TimestampNs t0, TimestampNs dt, TimestampNs t) {
@@ -106,23 +126,20 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
   Rng bucket_rng(p.bucketing.seed), noise_rng(p.camera.seed), outlier_rng(p.outliers.seed);
   // The road quota's own book and streams (seeds offset from the main ones).
   const SimRoadQuotaParams& quota = p.bucketing.road_quota;
-  TrackBook road_tracks(n_static + traffic.pointCount());
-  Rng road_bucket_rng(p.bucketing.seed + kRoadQuotaSeedOffset), road_noise_rng(p.camera.seed + kRoadQuotaSeedOffset),
-      road_outlier_rng(p.outliers.seed + kRoadQuotaSeedOffset);
   SimBucketingParams road_grid = p.bucketing;
   road_grid.max_features = quota.features;
   road_grid.rows = 2 * p.bucketing.rows;
   road_grid.cols = 2 * p.bucketing.cols;
   road_grid.max_per_cell = quota.max_per_cell;
+  BandTracks road_tracks(n_static + n_moving, p, kRoadQuotaSeedOffset, road_grid, quota.min_below_axis_deg,
+                         quota.max_lateral_ratio, kRoadQuotaIdOffset);
   // The road corridor's own book (scene, traffic and asphalt sources) and streams.
   const SimRoadCorridorParams& corridor = p.bucketing.road_corridor;
-  TrackBook corridor_tracks(n_static + n_moving + asphalt_w.size());
-  Rng corridor_bucket_rng(p.bucketing.seed + kRoadCorridorSeedOffset),
-      corridor_noise_rng(p.camera.seed + kRoadCorridorSeedOffset),
-      corridor_outlier_rng(p.outliers.seed + kRoadCorridorSeedOffset);
   SimBucketingParams corridor_grid = road_grid;
   corridor_grid.max_features = corridor.features;
   corridor_grid.max_per_cell = corridor.max_per_cell;
+  BandTracks corridor_tracks(n_static + n_moving + asphalt_w.size(), p, kRoadCorridorSeedOffset, corridor_grid,
+                             corridor.min_below_axis_deg, corridor.max_lateral_ratio, kRoadCorridorTrackIdOffset);
   std::vector<VisiblePoint> corridor_visible;
   const TimestampNs cam_dt = periodNs(p.camera.rate_hz);
   const Eigen::Vector2d pixel_max(camera.width - 1.0, camera.height - 1.0);
@@ -185,23 +202,29 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
     };
     for (const std::size_t c : chosen) observe(visible[c], tracks, 0, false, noise_rng, outlier_rng);
 
+    // The points of `points` in a band (not `taken`, when given), bucketed on its grid, observed road_only.
+    const auto observeBand = [&](BandTracks& b, const std::vector<VisiblePoint>& points,
+                                 const std::vector<bool>* taken) {
+      std::vector<BucketCandidate> band;
+      std::vector<std::size_t> band_index;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        if ((taken != nullptr && (*taken)[i]) ||
+            !geometry::inRoadBand(points[i].pixel, camera.K, b.min_below_axis_deg, b.max_lateral_ratio)) {
+          continue;
+        }
+        band.push_back({points[i].pixel, b.book.age(points[i].source, k)});
+        band_index.push_back(i);
+      }
+      for (const std::size_t i : selectBucketed(band, b.grid, camera.width, camera.height, b.bucket_rng)) {
+        observe(points[band_index[i]], b.book, b.id_offset, true, b.noise_rng, b.outlier_rng);
+      }
+    };
+
     // 3c'. The road quota: band candidates the bucketing left, on a finer grid.
     if (quota.features > 0) {
       std::vector<bool> taken(visible.size(), false);
       for (const std::size_t c : chosen) taken[c] = true;
-      std::vector<BucketCandidate> band;
-      std::vector<std::size_t> band_index;
-      for (std::size_t i = 0; i < visible.size(); ++i) {
-        if (taken[i] ||
-            !geometry::inRoadBand(visible[i].pixel, camera.K, quota.min_below_axis_deg, quota.max_lateral_ratio)) {
-          continue;
-        }
-        band.push_back({visible[i].pixel, road_tracks.age(visible[i].source, k)});
-        band_index.push_back(i);
-      }
-      for (const std::size_t b : selectBucketed(band, road_grid, camera.width, camera.height, road_bucket_rng)) {
-        observe(visible[band_index[b]], road_tracks, kRoadQuotaIdOffset, true, road_noise_rng, road_outlier_rng);
-      }
+      observeBand(road_tracks, visible, &taken);
     }
 
     // 3c''. The road corridor: the asphalt texture and whatever else is seen there.
@@ -209,21 +232,7 @@ SimulatedDataset simulate(const SimParams& params_in, const Trajectory& trajecto
       corridor_visible.clear();
       appendVisible(asphalt_w, n_static + n_moving, T_c_w, camera, p.camera, corridor_visible);
       corridor_visible.insert(corridor_visible.end(), visible.begin(), visible.end());
-      std::vector<BucketCandidate> band;
-      std::vector<std::size_t> band_index;
-      for (std::size_t i = 0; i < corridor_visible.size(); ++i) {
-        const VisiblePoint& v = corridor_visible[i];
-        if (!geometry::inRoadBand(v.pixel, camera.K, corridor.min_below_axis_deg, corridor.max_lateral_ratio)) {
-          continue;
-        }
-        band.push_back({v.pixel, corridor_tracks.age(v.source, k)});
-        band_index.push_back(i);
-      }
-      for (const std::size_t b :
-           selectBucketed(band, corridor_grid, camera.width, camera.height, corridor_bucket_rng)) {
-        observe(corridor_visible[band_index[b]], corridor_tracks, kRoadCorridorIdOffset, true, corridor_noise_rng,
-                corridor_outlier_rng);
-      }
+      observeBand(corridor_tracks, corridor_visible, nullptr);
     }
 
     // 3d. Deliver in increasing track id.
