@@ -31,3 +31,11 @@ fcvio_warnings(bench_stream)
 add_executable(road_truth road_truth.cpp)
 target_link_libraries(road_truth PRIVATE fcvio::filter fcvio::runner fcvio::sim fcvio::config)
 fcvio_warnings(road_truth)
+
+# The road's normal at the true state on real KITTI frames and the simulator,
+# against the IMU's z, and the distance under the slope prior centred on the
+# IMU's z or on the normal learned online (docs/results/road-scale.md).
+add_executable(road_normal road_normal.cpp)
+target_link_libraries(road_normal PRIVATE fcvio::filter fcvio::runner fcvio::datasets fcvio::sim fcvio::config)
+target_compile_definitions(road_normal PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+fcvio_warnings(road_normal)

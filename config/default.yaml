@@ -210,6 +210,18 @@ filter:
     # road candidates lie within this fraction of the camera height of the expected road; range [0,
     # 1]
     height_band: 0.5
+    # fit the road plane to the tracks' pixels (transfer error of the plane's homography into the
+    # older cameras) instead of their triangulated points: no range gate, no triangulation bias, the
+    # road at low speed too (max_range_sigma_ratio and max_point_sigma_m then unused); true or false
+    fit_in_pixels: true
+    # pixel fit, candidates: the track alone measures camera height / its road distance to this std
+    # at most; range [1e-04, 100]
+    max_rho_sigma: 0.5
+    # pixel fit: a plane inlier's transfer error (chi2 over its 4 coordinates) below this; range
+    # [0.1, 1e+06]
+    pixel_inlier_chi2: 13.3
+    # pixel fit: floor added to the transfer residual's std in the inlier test, px; range [0, 100]
+    pixel_inlier_floor_px: 0.5
     # road candidates: a point's range std (pixel noise over its parallax) at most this fraction of
     # its range (a triangulated range is biased long by about the square of that fraction); range
     # [1e-04, 10]
@@ -233,6 +245,18 @@ filter:
     # on its slopes, since a free plane's tilt over road points 5-25 m ahead moves its distance
     # under the camera; 0 = a free plane; range [0, 45]
     normal_prior_deg: 0
+    # centre that prior on the road normal learned online from the free plane fits instead of the
+    # IMU's z (a mount offset or a static pitch is then not a scale bias); true or false
+    normal_learn: false
+    # learned normal: std of its offset from the IMU's z before any fit, deg; range [0, 45]
+    normal_initial_deg: 2
+    # learned normal: random walk of that offset, deg/sqrt(s); range [0, 10]
+    normal_walk_deg: 0.02
+    # learned normal: std of one free fit's normal beyond its own (suspension pitch and roll,
+    # crests, camber), deg; range [0, 45]
+    normal_model_deg: 1
+    # learned normal: a fit this many stds off the learned normal is not used; range [0.1, 1000]
+    normal_gate_sigmas: 3
     # the plane inliers must span this much both across and along the road, m (a line fixes no
     # plane); range [0, 1000]
     min_spread_m: 1

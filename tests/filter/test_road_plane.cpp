@@ -15,6 +15,7 @@
 #include "fcvio/filter/road_plane.hpp"
 #include "fcvio/filter/road_update.hpp"
 #include "fcvio/filter/vio_filter.hpp"
+#include "road_scene.hpp"
 #include "synthetic_drive.hpp"
 
 namespace fcvio::filter {
@@ -23,75 +24,20 @@ namespace {
 using testing::kittiLikeRig;
 using testing::SyntheticDrive;
 
-constexpr double kImuAboveRoad = 0.93;  // the road is this far below the IMU (KITTI's OXTS)
+using namespace road_scene;
 
-/// True height of the rig's camera above the flat road z = -kImuAboveRoad.
-double trueCameraHeight(const Rig& rig) { return kImuAboveRoad + rig.T_i_c.p.z(); }
-
-/// The window of a drive at frames t - 0.2, t - 0.1, t (true state).
-WindowState trueWindow(const SyntheticDrive& d, double t, double camera_height) {
-  WindowState x;
-  const Pose T1 = d.T_w_i(t), T2 = d.T_w_i(t - 0.1), T3 = d.T_w_i(t - 0.2);
-  x.p_w_i1 = T1.p;
-  x.q_w_i1 = T1.q;
-  x.p_w_i2 = T2.p;
-  x.q_w_i2 = T2.q;
-  x.p_w_i3 = T3.p;
-  x.q_w_i3 = T3.q;
-  x.v_w = d.v_w(t);
-  x.camera_height_m = camera_height;
-  return x;
-}
-
-/// A world point seen at three times; `velocity` moves it (a car ahead).
-struct ScenePoint {
-  Eigen::Vector3d X_w;
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
-  int kind = 0;  // 0 road, 1 car, 2 sidewalk, 3 facade
+/// The plane-fit tests run with both fits: to the triangulated points and to
+/// the pixels (RoadParams::fit_in_pixels).
+class RoadPlaneFit : public ::testing::TestWithParam<bool> {
+ protected:
+  RoadParams testRoadParams() const {
+    RoadParams p;
+    p.fit_in_pixels = GetParam();
+    return p;
+  }
 };
 
-/// Three-view tracks of the points visible in all three frames (ids = index).
-std::vector<ThreeViewFeature> observe(const SyntheticDrive& d, const Rig& rig, double t,
-                                      const std::vector<ScenePoint>& pts, double pixel_sigma, std::mt19937_64& rng,
-                                      std::vector<int>* kinds = nullptr) {
-  std::normal_distribution<double> n01;
-  std::vector<ThreeViewFeature> out;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    ThreeViewFeature f;
-    f.track_id = i;
-    bool ok = true;
-    Eigen::Vector2d* px[3] = {&f.x1_px, &f.x2_px, &f.x3_px};
-    for (int k = 0; k < 3 && ok; ++k) {
-      const double tk = t - 0.1 * k;
-      const Eigen::Vector3d X = pts[i].X_w + pts[i].velocity * tk;
-      const Eigen::Vector3d X_c = (d.T_w_i(tk) * rig.T_i_c).inverse() * X;
-      const auto p = rig.camera.project(X_c, 0.5);
-      ok = p && rig.camera.inside(*p);
-      if (ok) *px[k] = *p + pixel_sigma * Eigen::Vector2d(n01(rng), n01(rng));
-    }
-    if (!ok) continue;
-    out.push_back(f);
-    if (kinds) kinds->push_back(pts[i].kind);
-  }
-  return out;
-}
-
-/// Road points ahead of the car at time t over [t - 1, t + 40] s of the drive.
-std::vector<ScenePoint> roadPoints(const SyntheticDrive& d, double t, int n, double half_width, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> along(t - 1.0, t + 4.0), across(-half_width, half_width);
-  std::vector<ScenePoint> pts;
-  for (int i = 0; i < n; ++i) {
-    const Pose T = d.T_w_i(along(rng));
-    Eigen::Vector3d X = T * Eigen::Vector3d(0.0, across(rng), 0.0);
-    X.z() = -kImuAboveRoad;
-    pts.push_back({X});
-  }
-  return pts;
-}
-
-RoadParams testRoadParams() { return RoadParams{}; }
-
-TEST(RoadPlane, ExactAtTheTrueStateOnANoiseFreeScene) {
+TEST_P(RoadPlaneFit, ExactAtTheTrueStateOnANoiseFreeScene) {
   const SyntheticDrive d{10.0, 0.0, 0.05};
   const Rig rig = kittiLikeRig();
   std::mt19937_64 rng(1);
@@ -126,7 +72,7 @@ TEST(RoadPlane, ExactAtTheTrueStateOnANoiseFreeScene) {
 // vehicle's up axis, not gravity's: on a 3 deg hill, the car on the road,
 // the noise-free fit stays exact. With pixel noise the prior takes the
 // tilt's lever arm out of the distance under the camera.
-TEST(RoadPlane, SlopePriorFollowsTheBodyAndTightensTheDistance) {
+TEST_P(RoadPlaneFit, SlopePriorFollowsTheBodyAndTightensTheDistance) {
   const SyntheticDrive d{10.0, 0.0, 0.0};
   const Rig rig = kittiLikeRig();
   const double h = trueCameraHeight(rig);
@@ -181,10 +127,12 @@ TEST(RoadPlane, SlopePriorFollowsTheBodyAndTightensTheDistance) {
   const double rms_free = std::sqrt(sq_free / n), rms_prior = std::sqrt(sq_prior / n);
   std::printf("road distance error RMS over %d windows: free plane %.3f m, slope prior 0.5 deg %.3f m\n", n, rms_free,
               rms_prior);
-  EXPECT_LT(rms_prior, 0.7 * rms_free);
+  // The pixel fit's free plane is already 3 times tighter (more tracks, no
+  // range gate): the prior gains less there.
+  EXPECT_LT(rms_prior, (GetParam() ? 1.0 : 0.7) * rms_free);
 }
 
-TEST(RoadPlane, KeepsACarAheadAndARaisedSidewalkOut) {
+TEST_P(RoadPlaneFit, KeepsACarAheadAndARaisedSidewalkOut) {
   const SyntheticDrive d{10.0, 0.0, 0.0};
   const Rig rig = kittiLikeRig();
   std::mt19937_64 rng(3);
@@ -212,10 +160,21 @@ TEST(RoadPlane, KeepsACarAheadAndARaisedSidewalkOut) {
     sidewalk += kinds[i] == 2;
     road += kinds[i] == 0;
   }
-  EXPECT_EQ(car, 0);
+  std::printf("%s fit: %d road, %d car, %d sidewalk inliers, distance error %.2e m\n", GetParam() ? "pixel" : "point",
+              road, car, sidewalk, fit.plane.distance() - h);
   EXPECT_EQ(sidewalk, 0);
   EXPECT_GT(road, 50);
-  EXPECT_NEAR(fit.plane.distance(), h, 1e-9);
+  if (!GetParam()) {
+    EXPECT_EQ(car, 0);
+    EXPECT_NEAR(fit.plane.distance(), h, 1e-9);
+  } else {
+    // The pixel fit has no range gate: the car's points 12 m ahead, closing
+    // at 4 m/s, move 3-5 px in 0.2 s, the flow of road 30 m ahead, and some
+    // of them cannot be told from it. They weigh as little as that road
+    // would: the distance moves by about 1 %, against the row's 0.22 m.
+    EXPECT_LT(car, road / 10);
+    EXPECT_LT(std::abs(fit.plane.distance() - h), 0.02 * h);
+  }
 }
 
 // road.max_lateral_m: in a left turn (radius 50 m) the corridor follows the
@@ -223,7 +182,7 @@ TEST(RoadPlane, KeepsACarAheadAndARaisedSidewalkOut) {
 // drive on stay candidates beyond 12 m (where the arc is 1.4 m left of the
 // straight line, a road 2 m either side), points 5-7 m beside the path at road height (a driveway,
 // a car park) do not.
-TEST(RoadPlane, CorridorFollowsThePathInATurn) {
+TEST_P(RoadPlaneFit, CorridorFollowsThePathInATurn) {
   const SyntheticDrive d{10.0, 0.0, 0.2};
   const Rig rig = kittiLikeRig();
   std::mt19937_64 rng(5);
@@ -266,7 +225,7 @@ TEST(RoadPlane, CorridorFollowsThePathInATurn) {
               all_beside);
 }
 
-TEST(RoadPlane, NoRoadNoRowsAndANote) {
+TEST_P(RoadPlaneFit, NoRoadNoRowsAndANote) {
   const SyntheticDrive d{10.0, 0.0, 0.0};
   const Rig rig = kittiLikeRig();
   std::mt19937_64 rng(5);
@@ -290,6 +249,9 @@ TEST(RoadPlane, NoRoadNoRowsAndANote) {
   EXPECT_FALSE(empty.applied);
   EXPECT_FALSE(empty.note.empty());
 }
+
+INSTANTIATE_TEST_SUITE_P(RoadPlane, RoadPlaneFit, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& param) { return param.param ? "Pixels" : "Points"; });
 
 /// A straight drive at constant speed over a road with facades: the filter
 /// starts 1 m/s off the true speed; the accelerometer reads gravity only.

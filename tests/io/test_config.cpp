@@ -327,9 +327,13 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   };
   struct Road {
     bool a, a2;
-    double b, c, b2, d, e, f, g, h, i, j;
+    double b, c, b2, d, e;
+    bool px;
+    double px1, px2, px3, f, g, h, i, j;
     int k, l;
-    double m0, m, n, o, p;
+    double m0;
+    bool nl;
+    double nl1, nl2, nl3, nl4, m, n, o, p;
     std::uint64_t q;
     bool r, s;
     double t;
@@ -356,7 +360,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::RoadParams), sizeof(Road)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
   // filter.* (the vehicle is the top-level section "vehicle").
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 23u + 17u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 32u + 17u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.

@@ -166,6 +166,16 @@ void describe(V& v, RoadParams& p) {
           "window's turn), m; 0 = anywhere");
   v.field("height_band", p.height_band, 0.0, 1.0,
           "road candidates lie within this fraction of the camera height of the expected road");
+  v.field("fit_in_pixels", p.fit_in_pixels,
+          "fit the road plane to the tracks' pixels (transfer error of the plane's homography into the older "
+          "cameras) instead of their triangulated points: no range gate, no triangulation bias, the road at low "
+          "speed too (max_range_sigma_ratio and max_point_sigma_m then unused)");
+  v.field("max_rho_sigma", p.max_rho_sigma, 1e-4, 100.0,
+          "pixel fit, candidates: the track alone measures camera height / its road distance to this std at most");
+  v.field("pixel_inlier_chi2", p.pixel_inlier_chi2, 0.1, 1e6,
+          "pixel fit: a plane inlier's transfer error (chi2 over its 4 coordinates) below this");
+  v.field("pixel_inlier_floor_px", p.pixel_inlier_floor_px, 0.0, 100.0,
+          "pixel fit: floor added to the transfer residual's std in the inlier test, px");
   v.field("max_range_sigma_ratio", p.max_range_sigma_ratio, 1e-4, 10.0,
           "road candidates: a point's range std (pixel noise over its parallax) at most this fraction of its range "
           "(a triangulated range is biased long by about the square of that fraction)");
@@ -183,6 +193,17 @@ void describe(V& v, RoadParams& p) {
           "std of the road's normal about the vehicle's up axis (the IMU's z), deg: the plane fit's prior on its "
           "slopes, since a free plane's tilt over road points 5-25 m ahead moves its distance under the camera; "
           "0 = a free plane");
+  v.field("normal_learn", p.normal_learn,
+          "centre that prior on the road normal learned online from the free plane fits instead of the IMU's z "
+          "(a mount offset or a static pitch is then not a scale bias)");
+  v.field("normal_initial_deg", p.normal_initial_deg, 0.0, 45.0,
+          "learned normal: std of its offset from the IMU's z before any fit, deg");
+  v.field("normal_walk_deg", p.normal_walk_deg, 0.0, 10.0, "learned normal: random walk of that offset, deg/sqrt(s)");
+  v.field("normal_model_deg", p.normal_model_deg, 0.0, 45.0,
+          "learned normal: std of one free fit's normal beyond its own (suspension pitch and roll, crests, camber), "
+          "deg");
+  v.field("normal_gate_sigmas", p.normal_gate_sigmas, 0.1, 1000.0,
+          "learned normal: a fit this many stds off the learned normal is not used");
   v.field("min_spread_m", p.min_spread_m, 0.0, 1000.0,
           "the plane inliers must span this much both across and along the road, m (a line fixes no plane)");
   v.field("min_baseline_m", p.min_baseline_m, 0.0, 100.0,

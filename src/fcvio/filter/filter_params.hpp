@@ -147,6 +147,27 @@ struct RoadParams {
   /// Candidates lie this fraction of the camera height around the expected
   /// road (0.5: between 0.5 h and 1.5 h below the camera).
   double height_band = 0.5;
+  /// Fit the plane to the road tracks' pixels (the transfer error of the
+  /// plane's homography into the two older cameras) rather than to their
+  /// triangulated points (road_pixel_fit.hpp): no range gate, so the road
+  /// counts at low speed too, and no triangulation bias. Then
+  /// max_range_sigma_ratio and max_point_sigma_m are not used. On since
+  /// session 11: at the true state on the simulator the plane is found in
+  /// 84 % of frames instead of 40 %, its distance scattering 0.16 m instead
+  /// of 0.26 m; self-initialised 10-run drift 2.21 -> 1.68 % there and on
+  /// KITTI 0027 21.4 -> 9.4 % (SIFT), 7.0 -> 5.0 % (KLT)
+  /// (docs/results/road-scale.md, "The road plane in pixels").
+  bool fit_in_pixels = true;
+  /// Pixel fit, candidates: the track alone measures h / d (its inverse
+  /// distance to the road relative to the expected one) to this std at most:
+  /// tracks without parallax (far, or near the focus of expansion) carry
+  /// nothing and only add outliers.
+  double max_rho_sigma = 0.5;
+  /// Pixel fit: a plane inlier's transfer error, chi2 over its four
+  /// coordinates, is below this (13.3: 99 % at 4 dof)...
+  double pixel_inlier_chi2 = 13.3;
+  /// ...with this floor added to the residual std, px (the prior state's own error).
+  double pixel_inlier_floor_px = 0.5;
   /// Candidates: a point's range std (pixel noise over its parallax) at most
   /// this fraction of its range. A triangulated range is biased long by about
   /// the square of its relative std (1/parallax is what the pixels measure),
@@ -169,6 +190,16 @@ struct RoadParams {
   /// to within its suspension pitch and roll, the camber and the change of
   /// grade over 20 m.
   double normal_prior_deg = 0.0;
+  /// Centre that prior on the road normal learned online from the free plane
+  /// fits (RoadNormalTracker, road_normal.hpp) instead of the IMU's z: a mount
+  /// offset or a car's static pitch is then not a scale bias.
+  bool normal_learn = false;
+  double normal_initial_deg = 2.0;  ///< learned normal: std of its offset from the IMU's z before any fit, deg
+  double normal_walk_deg = 0.02;    ///< learned normal: random walk of that offset, deg per sqrt(s)
+  /// Learned normal: std of one free fit's normal beyond its own (suspension
+  /// pitch and roll, crests, the road's camber), deg.
+  double normal_model_deg = 1.0;
+  double normal_gate_sigmas = 3.0;  ///< learned normal: a fit this many stds off is not used
   /// The inliers must span this much across (and along) the road, m: points
   /// on one line (a lane marking) do not fix a plane.
   double min_spread_m = 1.0;

@@ -1,5 +1,7 @@
 #include "fcvio/filter/road_plane.hpp"
 
+#include "fcvio/filter/road_pixel_fit.hpp"
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
@@ -76,7 +78,8 @@ double inlierThreshold(const RoadParams& params, double sigma_m) {
   return std::max(params.inlier_floor_m, params.inlier_pixel_sigmas * sigma_m);
 }
 
-/// Extent of the points along and across the road, m.
+}  // namespace
+
 bool spreadEnough(const LevelFrame& f, const std::vector<Eigen::Vector3d>& points, double min_spread_m) {
   double lo_f = std::numeric_limits<double>::infinity(), hi_f = -lo_f, lo_l = lo_f, hi_l = -lo_f;
   for (const Eigen::Vector3d& X : points) {
@@ -86,6 +89,30 @@ bool spreadEnough(const LevelFrame& f, const std::vector<Eigen::Vector3d>& point
     hi_l = std::max(hi_l, f.left.dot(X));
   }
   return hi_f - lo_f >= min_spread_m && hi_l - lo_l >= min_spread_m;
+}
+
+namespace {
+
+/// The plane through the inliers `best` without the slope prior: its normal in
+/// the IMU frame and the std of its slopes (RoadFit::free_*).
+void freePlaneNormal(const LevelFrame& f, const Pose& T_i_c, const std::vector<std::size_t>& best,
+                     const std::vector<Eigen::Vector3d>& points, const std::vector<double>& sigmas, RoadFit* fit) {
+  PlaneNormalEquations ne;
+  for (const std::size_t k : best) ne.add(f, points[k], 1.0 / (sigmas[k] * sigmas[k]));
+  RoadPlane p;
+  Eigen::Matrix3d cov;
+  if (!solvePlane(ne, &p, &cov)) return;
+  double chi2 = 0.0;
+  for (const std::size_t k : best) {
+    const double r = p.heightAbove(f, points[k]) / sigmas[k];
+    chi2 += r * r;
+  }
+  const int dof = static_cast<int>(best.size()) - 3;
+  const double scale = dof > 0 ? std::max(1.0, chi2 / dof) : 1.0;
+  const Eigen::Vector3d n_c = (f.up + p.a * f.forward + p.b * f.left).normalized();
+  fit->free_up_i = T_i_c.q * n_c;
+  fit->free_slope_sigma_rad = std::sqrt(scale * std::max(cov(1, 1), cov(2, 2)));
+  fit->free_found = fit->free_up_i.allFinite() && std::isfinite(fit->free_slope_sigma_rad);
 }
 
 }  // namespace
@@ -122,7 +149,7 @@ bool triangulateMidpoint(const CamerasInNewest& cams, const TrackBearings& b, Ei
   return X_c1->allFinite();
 }
 
-bool levelFrame(const WindowState& x, const Pose& T_i_c, LevelFrame* frame) {
+bool levelFrame(const WindowState& x, const Pose& T_i_c, LevelFrame* frame, const Eigen::Vector3d& road_up_i) {
   const Eigen::Quaterniond q_w_c1 = x.q_w_i1 * T_i_c.q;
   const Eigen::Vector3d up = q_w_c1.conjugate() * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
@@ -132,7 +159,7 @@ bool levelFrame(const WindowState& x, const Pose& T_i_c, LevelFrame* frame) {
   frame->forward = forward.normalized();
   frame->left = up.cross(frame->forward);
   // The plane -up.X = d + a fwd.X + b left.X has the normal up + a fwd + b left.
-  const Eigen::Vector3d body_up = T_i_c.q.conjugate() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d body_up = T_i_c.q.conjugate() * road_up_i.normalized();
   const double along_up = body_up.dot(up);
   if (along_up > 0.1) {
     frame->body_slope_a = body_up.dot(frame->forward) / along_up;
@@ -175,20 +202,20 @@ bool fitRoadPlane(const LevelFrame& f, std::span<const Eigen::Vector3d> points, 
 
 RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, const Pose& T_i_c,
                  std::span<const ThreeViewFeature> tracks, std::span<const double> variance_scale, double pixel_sigma,
-                 const RoadParams& params, std::mt19937_64& rng) {
+                 const RoadParams& params, std::mt19937_64& rng, const RoadNormalPrior& prior) {
   RoadFit fit;
   if (!variance_scale.empty() && variance_scale.size() != tracks.size()) {
     fit.note = "road: " + std::to_string(variance_scale.size()) + " variance scales for " +
                std::to_string(tracks.size()) + " tracks";
     return fit;
   }
-  if (!levelFrame(x, T_i_c, &fit.frame)) {
+  if (!levelFrame(x, T_i_c, &fit.frame, prior.up_i)) {
     fit.note = "road: camera looks straight up or down";
     return fit;
   }
   if (params.normal_prior_deg > 0.0) {
     const double t = std::tan(params.normal_prior_deg * kDegToRad);
-    fit.frame.slope_prior_weight = 1.0 / (t * t);
+    fit.frame.slope_prior_weight = 1.0 / (t * t + std::max(0.0, prior.extra_variance_rad2));
   }
   const LevelFrame& f = fit.frame;
   const CamerasInNewest cams = camerasInNewest(x, T_i_c);
@@ -200,16 +227,11 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
   const double h = x.camera_height_m;
   const double sigma_rad = pixel_sigma / camera.K(0, 0);
   const double sin_below = std::sin(params.min_below_horizon_deg * kDegToRad);
-
-  // The path ahead, for the corridor test: the travel direction (camera 3 is
-  // behind) made level, and the curvature of the window's turn, continued.
-  const Eigen::Vector3d back = cams.p_c1_c3 - f.up.dot(cams.p_c1_c3) * f.up;
-  const double travelled = back.norm();
-  const Eigen::Vector3d heading = travelled > 1e-9 ? Eigen::Vector3d(-back / travelled) : f.forward;
-  const Eigen::Vector3d heading_left = f.up.cross(heading);
-  const Eigen::Vector3d old_forward = cams.R_c1_c3 * f.forward;  // camera 3's level axis, in camera 1
-  const double turn_left = -std::atan2(f.forward.cross(old_forward).dot(f.up), f.forward.dot(old_forward));
-  const double curvature = travelled > 1e-9 ? turn_left / travelled : 0.0;
+  const PathAhead path(f, cams);
+  if (params.fit_in_pixels) {
+    return findRoadInPixels(cams, path, K_inv, T_i_c, h, sigma_rad, tracks, variance_scale, params, rng,
+                            std::move(fit));
+  }
 
   // 1. Candidates.
   std::vector<Eigen::Vector3d> points;
@@ -223,10 +245,7 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
     if (X.z() < params.min_depth_m || X.z() > params.max_depth_m) continue;
     const double below = -f.up.dot(X);
     if (std::abs(below - h) > params.height_band * h) continue;
-    if (params.max_lateral_m > 0.0) {
-      const double along = heading.dot(X);
-      if (std::abs(heading_left.dot(X) - 0.5 * curvature * along * along) > params.max_lateral_m) continue;
-    }
+    if (params.max_lateral_m > 0.0 && std::abs(path.lateralOffset(X)) > params.max_lateral_m) continue;
     const PointSigma ps = pointSigma(f, cams, X, sigma_rad);
     if (ps.range_ratio > params.max_range_sigma_ratio || ps.vertical_m > params.max_point_sigma_m) continue;
     fit.candidates.push_back(i);
@@ -311,11 +330,35 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
     fit.inlier_bearings.push_back(bearings[k]);
   }
   fit.found = true;
+  freePlaneNormal(f, T_i_c, best, points, fit_sigmas, &fit);
   return fit;
+}
+
+PathAhead::PathAhead(const LevelFrame& f, const CamerasInNewest& cams) {
+  // The travel direction (camera 3 is behind) made level, and the curvature
+  // of the window's turn, continued.
+  const Eigen::Vector3d back = cams.p_c1_c3 - f.up.dot(cams.p_c1_c3) * f.up;
+  const double travelled = back.norm();
+  heading = travelled > 1e-9 ? Eigen::Vector3d(-back / travelled) : f.forward;
+  heading_left = f.up.cross(heading);
+  const Eigen::Vector3d old_forward = cams.R_c1_c3 * f.forward;  // camera 3's level axis, in camera 1
+  const double turn_left = -std::atan2(f.forward.cross(old_forward).dot(f.up), f.forward.dot(old_forward));
+  curvature = travelled > 1e-9 ? turn_left / travelled : 0.0;
+}
+
+double PathAhead::lateralOffset(const Eigen::Vector3d& X) const {
+  const double along = heading.dot(X), left = heading_left.dot(X);
+  // Nearly straight: the parabola of the arc is exact to far beyond any road point.
+  if (!(std::abs(curvature) > 1e-4)) return left - 0.5 * curvature * along * along;
+  // The arc of radius 1 / curvature through the camera, its centre to the side of the turn.
+  const double radius = 1.0 / curvature;
+  const double from_centre = std::hypot(along, left - radius);
+  return radius > 0.0 ? radius - from_centre : from_centre + radius;
 }
 
 bool roadDistanceAt(const WindowState& x, const Pose& T_i_c, const RoadFit& fit, double* distance_m) {
   const CamerasInNewest cams = camerasInNewest(x, T_i_c);
+  if (fit.in_pixels) return roadDistanceInPixels(cams, fit, distance_m);
   PlaneNormalEquations ne;
   for (std::size_t k = 0; k < fit.inlier_bearings.size(); ++k) {
     Eigen::Vector3d X;

@@ -68,8 +68,12 @@ struct LevelFrame {
   /// (1 / tan(road.normal_prior_deg)^2; 0: a free plane).
   double slope_prior_weight = 0.0;
 };
-/// From the state's attitude of camera 1; false when the camera looks straight up or down.
-bool levelFrame(const WindowState& x, const Pose& T_i_c, LevelFrame* frame);
+/// From the state's attitude of camera 1; false when the camera looks straight
+/// up or down. `road_up_i`: the direction, in the IMU frame, the slope prior
+/// takes for the road's normal (the IMU's z, or the normal learned online:
+/// RoadNormalTracker, road_normal.hpp).
+bool levelFrame(const WindowState& x, const Pose& T_i_c, LevelFrame* frame,
+                const Eigen::Vector3d& road_up_i = Eigen::Vector3d::UnitZ());
 
 /// The plane -up.X = d + a (forward.X) + b (left.X) in a level frame: the road
 /// at height d below the camera, sloping by a along and b across.
@@ -81,6 +85,13 @@ struct RoadPlane {
   double heightAbove(const LevelFrame& f, const Eigen::Vector3d& X) const;
   /// Angle of the plane's normal to `up`, rad.
   double tilt() const;
+};
+
+/// Where the slope prior centres the road's normal: the IMU's z by default;
+/// a learned normal adds its own uncertainty to the prior's width.
+struct RoadNormalPrior {
+  Eigen::Vector3d up_i = Eigen::Vector3d::UnitZ();  ///< the road's normal, IMU frame
+  double extra_variance_rad2 = 0.0;                 ///< variance of that direction, rad^2 (added to the prior's)
 };
 
 /// Weighted least squares plane through `points` (weights 1/sigma^2), and the
@@ -100,6 +111,16 @@ struct RoadFit {
   RoadPlane plane;                             ///< through the inliers
   double distance_sigma_m = 0.0;               ///< std of plane.distance() from the fit
   LevelFrame frame;                            ///< the level frame the plane is written in
+  /// The plane through the same inliers without the slope prior (what the
+  /// road's normal is by the points alone), for learning the normal online.
+  bool free_found = false;
+  Eigen::Vector3d free_up_i = Eigen::Vector3d::UnitZ();  ///< its unit normal (towards the camera), IMU frame
+  double free_slope_sigma_rad = 0.0;                     ///< std of its slopes (the larger of the two), rad
+  /// Fitted to the tracks' pixels (RoadParams::fit_in_pixels) rather than
+  /// to their triangulated points; then inlier_pixel_sigma holds each
+  /// inlier's residual std in normalised image coordinates.
+  bool in_pixels = false;
+  std::vector<double> inlier_pixel_sigma;
 };
 
 /// Candidates, RANSAC plane and its refit at the state `x` (the update's
@@ -108,9 +129,10 @@ struct RoadFit {
 /// pixel noise std, px. `variance_scale` (empty, or one per track): the
 /// factor on a point's variance in the refit's weights and the distance's
 /// std (pixels another update uses too); the gates use the unscaled std.
+/// `prior`: the centre and extra width of the slope prior (params.normal_prior_deg).
 RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, const Pose& T_i_c,
                  std::span<const ThreeViewFeature> tracks, std::span<const double> variance_scale, double pixel_sigma,
-                 const RoadParams& params, std::mt19937_64& rng);
+                 const RoadParams& params, std::mt19937_64& rng, const RoadNormalPrior& prior = {});
 
 /// The camera's distance to the plane refitted through the inlier tracks of
 /// `fit` triangulated at the state `x` (a sigma point), in the fit's level

@@ -9,15 +9,19 @@ namespace fcvio::filter {
 RoadUpdateResult roadUpdate(const WindowState& x, const ErrorCovariance& P_in, const geometry::PinholeCamera& camera,
                             const Pose& T_i_c, std::span<const ThreeViewFeature> tracks,
                             std::span<const double> variance_scale, double pixel_sigma, const RoadParams& params,
-                            const SigmaWeights& weights, bool anchor_window, std::mt19937_64& rng) {
+                            const SigmaWeights& weights, bool anchor_window, std::mt19937_64& rng,
+                            const RoadNormalPrior& normal_prior) {
   const bool hold_camera_height = !params.estimate_camera_height;
   RoadUpdateResult out;
-  const RoadFit fit = findRoad(x, camera, T_i_c, tracks, variance_scale, pixel_sigma, params, rng);
+  const RoadFit fit = findRoad(x, camera, T_i_c, tracks, variance_scale, pixel_sigma, params, rng, normal_prior);
   out.candidates = static_cast<int>(fit.candidates.size());
   if (!fit.found) {
     out.note = fit.note;
     return out;
   }
+  out.free_found = fit.free_found;
+  out.free_up_i = fit.free_up_i;
+  out.free_slope_sigma_rad = fit.free_slope_sigma_rad;
   out.inliers = static_cast<int>(fit.inliers.size());
   out.fitted_distance_m = fit.plane.distance();
   out.residual_m = out.fitted_distance_m - x.camera_height_m;

@@ -37,15 +37,22 @@ struct RoadUpdateResult {
   double sigma_m = 0.0;            ///< std of the row, m
   double nis = 0.0;
   std::string note;  ///< why it was not applied
+  /// The plane through the inliers without the slope prior (RoadFit::free_*),
+  /// whether or not the row was applied: what RoadNormalTracker learns from.
+  bool free_found = false;
+  Eigen::Vector3d free_up_i = Eigen::Vector3d::UnitZ();
+  double free_slope_sigma_rad = 0.0;
 };
 
 /// The update of (x, P) from the three-view tracks `tracks` of the window.
 /// `variance_scale`: per track, the factor on its point's variance in the
 /// fit (findRoad); empty: 1 for every track.
 /// `anchor_window`: the oldest position stays (anchorOldestPosition).
+/// `normal_prior`: where the plane fit's slope prior centres the road's normal.
 RoadUpdateResult roadUpdate(const WindowState& x, const ErrorCovariance& P, const geometry::PinholeCamera& camera,
                             const Pose& T_i_c, std::span<const ThreeViewFeature> tracks,
                             std::span<const double> variance_scale, double pixel_sigma, const RoadParams& params,
-                            const SigmaWeights& weights, bool anchor_window, std::mt19937_64& rng);
+                            const SigmaWeights& weights, bool anchor_window, std::mt19937_64& rng,
+                            const RoadNormalPrior& normal_prior = {});
 
 }  // namespace fcvio::filter

@@ -53,6 +53,7 @@ VioFilter::VioFilter(const FilterParams& params, const Rig& rig)
       rig_(rig),
       rng_(params.ransac.seed),
       road_rng_(params.road.seed),
+      road_normal_(params.road),
       weights_(sigmaWeights(kErrorDim, params.ukf)) {
   if (!(kErrorDim + weights_.lambda > 0.0)) {
     throw Error("ukf: alpha^2 (L + kappa) must be positive (L = " + std::to_string(kErrorDim) + ")");
@@ -111,6 +112,7 @@ void VioFilter::initialize(const InitialState& init, const FrameObservations& fi
   rest_frames_ = 0;
   rng_.seed(params_.ransac.seed);
   road_rng_.seed(params_.road.seed);
+  road_normal_.reset();
   initialized_ = true;
 }
 
@@ -326,9 +328,10 @@ void VioFilter::applyRoad(const FrameObservations& frame, const ThreeViewTracks&
       variance_scale.push_back(1.0);
     }
   }
-  const RoadUpdateResult res =
-      roadUpdate(x_, P_, rig_.camera, rig_.T_i_c, usable, variance_scale, params_.measurement.pixel_sigma, road,
-                 weights_, params_.measurement.anchor_window, road_rng_);
+  const RoadUpdateResult res = roadUpdate(
+      x_, P_, rig_.camera, rig_.T_i_c, usable, variance_scale, params_.measurement.pixel_sigma, road, weights_,
+      params_.measurement.anchor_window, road_rng_, road.normal_learn ? road_normal_.prior() : RoadNormalPrior{});
+  if (road.normal_learn && res.free_found) road_normal_.addFit(frame.t_ns, res.free_up_i, res.free_slope_sigma_rad);
   report.road_candidates = res.candidates;
   report.road_inliers = res.inliers;
   report.road_distance_m = res.fitted_distance_m;

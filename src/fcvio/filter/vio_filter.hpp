@@ -14,6 +14,7 @@
 #include "fcvio/core/types.hpp"
 #include "fcvio/filter/feature_measurement.hpp"
 #include "fcvio/filter/filter_params.hpp"
+#include "fcvio/filter/road_normal.hpp"
 #include "fcvio/filter/three_view_tracks.hpp"
 #include "fcvio/filter/trifocal_measurement.hpp"
 #include "fcvio/filter/unscented.hpp"
@@ -76,7 +77,7 @@ struct FrameReport {
   double road_distance_m = 0.0;  ///< camera's distance to the fitted plane at the update's prior, m (0: none)
   double road_residual_m = 0.0;  ///< that distance - the camera-height state, m
   double road_sigma_m = 0.0;     ///< std of the road row, m
-  std::string note;              ///< why a frame coasted or was rejected
+  std::string note;  ///< why a frame coasted or was rejected
   // Motion cues of the confidence (predicted state, newest IMU sample):
   double tau = 0.0;                               ///< forward motion ratio
   double accel_norm_mps2 = 0.0;                   ///< |accelerometer| of the newest sample
@@ -141,6 +142,7 @@ class VioFilter {
   int rest_frames_ = 0;  ///< consecutive frames in which the image says 'at rest'
   std::mt19937_64 rng_;
   std::mt19937_64 road_rng_;  ///< the road plane's RANSAC: its own stream, so the road leaves the features' draws alone
+  RoadNormalTracker road_normal_;  ///< the road's normal learned online (road.normal_learn)
   SigmaWeights weights_;
   NoiseModel noise_model_;
 
