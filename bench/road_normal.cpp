@@ -55,8 +55,8 @@ struct Sequence {
   std::vector<Pose> T_w_i;
   geometry::PinholeCamera camera;
   Pose T_i_c;
-  std::vector<double> true_distance_m;        // sim only
-  std::vector<Eigen::Vector3d> true_up_i;     // sim only: the road's normal in the IMU frame
+  std::vector<double> true_distance_m;     // sim only
+  std::vector<Eigen::Vector3d> true_up_i;  // sim only: the road's normal in the IMU frame
 };
 
 struct Stats {
@@ -94,7 +94,8 @@ void analyse(const Sequence& seq, const config::Config& cfg, const Options& opt,
       x.p_w_i3 = seq.T_w_i[k - 2].p;
       x.q_w_i3 = seq.T_w_i[k - 2].q;
       x.camera_height_m = cfg.filter.vehicle.camera_height_m;
-      const filter::ThreeViewTracks tracks = filter::gatherThreeViewTracks(frame, obs2, obs3, 1, static_cast<int>(k) + 1);
+      const filter::ThreeViewTracks tracks =
+          filter::gatherThreeViewTracks(frame, obs2, obs3, 1, static_cast<int>(k) + 1);
       const double px = cfg.filter.measurement.pixel_sigma;
       const filter::RoadFit free =
           filter::findRoad(x, seq.camera, seq.T_i_c, tracks.all, {}, px, free_params, rng_free);
@@ -136,18 +137,18 @@ void analyse(const Sequence& seq, const config::Config& cfg, const Options& opt,
       "%.3f (%.3f) | %.3f (%.3f) | %s |\n",
       seq.name.c_str(), seq.frontend.c_str(), fitted, seq.frames.size() - 2, pitch.mean(), pitch.std(), roll.mean(),
       roll.std(),
-      true_pitch.n > 0 ? (std::to_string(true_pitch.mean()).substr(0, 5) + " / " +
-                          std::to_string(true_roll.mean()).substr(0, 5))
-                             .c_str()
-                       : "-",
+      true_pitch.n > 0
+          ? (std::to_string(true_pitch.mean()).substr(0, 5) + " / " + std::to_string(true_roll.mean()).substr(0, 5))
+                .c_str()
+          : "-",
       tracker.pitchOffsetDeg(), tracker.rollOffsetDeg(), tracker.sigmaDeg(), tracker.fitsUsed(), d_free.mean(),
       d_free.std(), d_imu.mean(), d_imu.std(), d_learned.mean(), d_learned.std(),
-      e_free.n > 0 ? (std::to_string(e_free.mean()).substr(0, 6) + " (" + std::to_string(e_free.std()).substr(0, 5) +
-                      ") / " + std::to_string(e_imu.mean()).substr(0, 6) + " (" +
-                      std::to_string(e_imu.std()).substr(0, 5) + ") / " + std::to_string(e_learned.mean()).substr(0, 6) +
-                      " (" + std::to_string(e_learned.std()).substr(0, 5) + ")")
-                         .c_str()
-                   : "-");
+      e_free.n > 0
+          ? (std::to_string(e_free.mean()).substr(0, 6) + " (" + std::to_string(e_free.std()).substr(0, 5) + ") / " +
+             std::to_string(e_imu.mean()).substr(0, 6) + " (" + std::to_string(e_imu.std()).substr(0, 5) + ") / " +
+             std::to_string(e_learned.mean()).substr(0, 6) + " (" + std::to_string(e_learned.std()).substr(0, 5) + ")")
+                .c_str()
+          : "-");
   std::fflush(stdout);
 }
 
@@ -252,7 +253,8 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "road_normal: %s not under %s, skipped\n", d.name, opt.data.c_str());
           continue;
         }
-        for (const std::string fe : {"sift", "klt"}) analyse(kittiSequence(opt, cfg, d.name, d.camera, fe), cfg, opt, csv);
+        for (const std::string fe : {"sift", "klt"})
+          analyse(kittiSequence(opt, cfg, d.name, d.camera, fe), cfg, opt, csv);
       }
     }
     if (opt.only != "kitti")

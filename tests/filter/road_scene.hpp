@@ -42,8 +42,8 @@ struct ScenePoint {
 
 /// Three-view tracks of the points visible in all three frames (ids = index).
 inline std::vector<ThreeViewFeature> observe(const SyntheticDrive& d, const Rig& rig, double t,
-                                      const std::vector<ScenePoint>& pts, double pixel_sigma, std::mt19937_64& rng,
-                                      std::vector<int>* kinds = nullptr) {
+                                             const std::vector<ScenePoint>& pts, double pixel_sigma,
+                                             std::mt19937_64& rng, std::vector<int>* kinds = nullptr) {
   std::normal_distribution<double> n01;
   std::vector<ThreeViewFeature> out;
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -67,7 +67,8 @@ inline std::vector<ThreeViewFeature> observe(const SyntheticDrive& d, const Rig&
 }
 
 /// Road points ahead of the car at time t over [t - 1, t + 40] s of the drive.
-inline std::vector<ScenePoint> roadPoints(const SyntheticDrive& d, double t, int n, double half_width, std::mt19937_64& rng) {
+inline std::vector<ScenePoint> roadPoints(const SyntheticDrive& d, double t, int n, double half_width,
+                                          std::mt19937_64& rng) {
   std::uniform_real_distribution<double> along(t - 1.0, t + 4.0), across(-half_width, half_width);
   std::vector<ScenePoint> pts;
   for (int i = 0; i < n; ++i) {

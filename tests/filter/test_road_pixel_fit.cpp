@@ -42,8 +42,8 @@ DistanceErrors distanceErrors(double speed, const RoadParams& params, int trials
     std::mt19937_64 rng(500 + static_cast<std::uint64_t>(trial));
     const double t = 2.0 + 0.1 * trial;
     // About 30 road points in view.
-    const auto tracks = observe(d, rig, t, roadPoints(d, t, 120 * static_cast<int>(10.0 / speed), 1.6, rng),
-                                pixel_sigma, rng);
+    const auto tracks =
+        observe(d, rig, t, roadPoints(d, t, 120 * static_cast<int>(10.0 / speed), 1.6, rng), pixel_sigma, rng);
     const WindowState x = trueWindow(d, t, h);
     std::mt19937_64 plane_rng(9);
     const RoadFit fit = findRoad(x, rig.camera, rig.T_i_c, tracks, {}, pixel_sigma, params, plane_rng);
@@ -137,8 +137,8 @@ TEST(RoadNormal, LearnsAMountOffsetAndThePriorAboutItHoldsTheDistance) {
   std::printf(
       "mount pitch 1.5 deg: learned %+.2f deg (std %.2f, %d fits); distance bias about the IMU's z %+.3f m (RMS "
       "%.3f), about the learned normal %+.3f m (RMS %.3f)\n",
-      tracker.pitchOffsetDeg(), tracker.sigmaDeg(), tracker.fitsUsed(), bias_imu, std::sqrt(sq_imu / n),
-      bias_learned, std::sqrt(sq_learned / n));
+      tracker.pitchOffsetDeg(), tracker.sigmaDeg(), tracker.fitsUsed(), bias_imu, std::sqrt(sq_imu / n), bias_learned,
+      std::sqrt(sq_learned / n));
   // The road's normal in IMU' is tipped by the mount's pitch, towards -x'.
   EXPECT_NEAR(tracker.pitchOffsetDeg(), -1.5, 0.3);
   EXPECT_NEAR(tracker.rollOffsetDeg(), 0.0, 0.3);

@@ -66,6 +66,19 @@ bool transfer(const LevelFrame& f, const std::array<ViewMotion, 2>& m, const Roa
 bool fitPlane(const LevelFrame& f, const std::array<ViewMotion, 2>& m, std::span<const PixelTrack> tracks,
               const RoadPlane& start, bool with_prior, int max_iterations, RoadPlane* out,
               Eigen::Matrix3d* covariance = nullptr) {
+  // What does not change over the iterations: each bearing rotated into the
+  // older cameras, and its components in the level frame. The residuals and
+  // Jacobian are transfer()'s, written out (this runs at every sigma point).
+  struct Prepared {
+    std::array<Eigen::Vector3d, 2> Rb;
+    double up, fwd, left;
+  };
+  thread_local std::vector<Prepared> prep;
+  prep.resize(tracks.size());
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const Eigen::Vector3d& b = tracks[i].b1;
+    prep[i] = {{m[0].R_k1 * b, m[1].R_k1 * b}, f.up.dot(b), f.forward.dot(b), f.left.dot(b)};
+  }
   RoadPlane p = start;
   const double prior = with_prior ? f.slope_prior_weight : 0.0;
   Eigen::Matrix3d A;
@@ -74,15 +87,31 @@ bool fitPlane(const LevelFrame& f, const std::array<ViewMotion, 2>& m, std::span
     A = Eigen::Matrix3d::Zero();
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     chi2 = 0.0;
-    for (const PixelTrack& t : tracks) {
-      Residual r;
-      Jacobian J;
-      if (!transfer(f, m, p, t, &r, &J)) return false;
-      const double w = 1.0 / (t.sigma * t.sigma);
-      A.noalias() += w * J.transpose() * J;
-      g.noalias() -= w * J.transpose() * r;
-      chi2 += w * r.squaredNorm();
+    if (!(p.d > 0.0)) return false;
+    const double inv_d = 1.0 / p.d;
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      const Prepared& q = prep[i];
+      const double nb = q.up + p.a * q.fwd + p.b * q.left;
+      if (!(nb < 0.0)) return false;
+      const double wb = nb * inv_d;
+      const Eigen::Vector3d dwb(-wb * inv_d, q.fwd * inv_d, q.left * inv_d);  // d(w.b1)/d(d, a, b)
+      const double w = 1.0 / (tracks[i].sigma * tracks[i].sigma);
+      for (std::size_t k = 0; k < 2; ++k) {
+        const Eigen::Vector3d& t = m[k].t_k1;
+        const Eigen::Vector3d u = q.Rb[k] - t * wb;
+        if (!(u.z() > 1e-9)) return false;
+        const double iz = 1.0 / u.z();
+        const Eigen::Vector2d proj(u.x() * iz, u.y() * iz);
+        const Eigen::Vector2d r = proj - tracks[i].seen[k];
+        // d(proj)/d(w.b1) = d(proj)/du (-t).
+        const Eigen::Vector2d dr((-t.x() + proj.x() * t.z()) * iz, (-t.y() + proj.y() * t.z()) * iz);
+        const double dr2 = dr.squaredNorm(), drr = dr.dot(r);
+        A.noalias() += (w * dr2) * dwb * dwb.transpose();
+        g -= (w * drr) * dwb;
+        chi2 += w * r.squaredNorm();
+      }
     }
+    if (!std::isfinite(chi2)) return false;
     if (prior > 0.0) {
       A(1, 1) += prior;
       A(2, 2) += prior;
@@ -99,7 +128,11 @@ bool fitPlane(const LevelFrame& f, const std::array<ViewMotion, 2>& m, std::span
     p.a += step(1);
     p.b += step(2);
     if (!(p.d > 0.0)) return false;
-    if (std::abs(step(0)) < 1e-13 * p.d && std::abs(step(1)) + std::abs(step(2)) < 1e-13) break;
+    // Converged far below what the pixels tell (1e-9 m is the noise-free tests' bound).
+    if (std::abs(step(0)) < 1e-11 * p.d && std::abs(step(1)) + std::abs(step(2)) < 1e-11) {
+      if (covariance == nullptr) break;
+      max_iterations = it + 1;  // one more pass for the covariance at the solution
+    }
   }
   if (covariance != nullptr) {
     const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);

@@ -41,9 +41,9 @@ bool spreadEnough(const LevelFrame& f, const std::vector<Eigen::Vector3d>& point
 
 /// findRoad's pixel fit: `fit` carries the level frame and the slope prior.
 RoadFit findRoadInPixels(const CamerasInNewest& cams, const PathAhead& path, const Eigen::Matrix3d& K_inv,
-                         const Pose& T_i_c, double expected_distance_m, double sigma_rad, std::span<const ThreeViewFeature> tracks,
-                         std::span<const double> variance_scale, const RoadParams& params, std::mt19937_64& rng,
-                         RoadFit fit);
+                         const Pose& T_i_c, double expected_distance_m, double sigma_rad,
+                         std::span<const ThreeViewFeature> tracks, std::span<const double> variance_scale,
+                         const RoadParams& params, std::mt19937_64& rng, RoadFit fit);
 
 /// The distance of the plane refitted to the inliers' pixels of `fit` with the cameras `cams`.
 bool roadDistanceInPixels(const CamerasInNewest& cams, const RoadFit& fit, double* distance_m);

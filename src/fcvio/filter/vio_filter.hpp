@@ -77,7 +77,7 @@ struct FrameReport {
   double road_distance_m = 0.0;  ///< camera's distance to the fitted plane at the update's prior, m (0: none)
   double road_residual_m = 0.0;  ///< that distance - the camera-height state, m
   double road_sigma_m = 0.0;     ///< std of the road row, m
-  std::string note;  ///< why a frame coasted or was rejected
+  std::string note;              ///< why a frame coasted or was rejected
   // Motion cues of the confidence (predicted state, newest IMU sample):
   double tau = 0.0;                               ///< forward motion ratio
   double accel_norm_mps2 = 0.0;                   ///< |accelerometer| of the newest sample
