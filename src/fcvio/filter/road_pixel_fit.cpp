@@ -197,16 +197,13 @@ RoadFit findRoadInPixels(const CamerasInNewest& cams, const PathAhead& path, con
   }
   const std::size_t n = cand.size();
   if (static_cast<int>(n) < params.min_inliers) {
-    fit.note = "road: " + std::to_string(n) + " candidates";
+    fit.note = tooFewCandidates(n);
     return fit;
   }
 
   // 2. RANSAC over planes through three tracks; inliers by their transfer
   // error (chi2 over the 4 coordinates, the floor for the state's own error).
-  const double max_tilt = params.max_tilt_deg * kDegToRad;
-  const auto plausible = [&](const RoadPlane& p) {
-    return p.tilt() <= max_tilt && std::abs(p.distance() - h) <= params.height_band * h;
-  };
+  const auto plausible = [&](const RoadPlane& p) { return plausibleRoad(p, h, params); };
   const double floor_n = params.pixel_inlier_floor_px * K_inv(0, 0);
   const double s2 = residual_sigma * residual_sigma + floor_n * floor_n;
   const auto inliersOf = [&](const RoadPlane& p, std::vector<std::size_t>* idx, double* cost) {

@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <random>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "fcvio/filter/road_plane.hpp"
@@ -38,6 +39,13 @@ struct PathAhead {
 
 /// The points span min_spread_m along and across the road (road_plane.cpp).
 bool spreadEnough(const LevelFrame& f, const std::vector<Eigen::Vector3d>& points, double min_spread_m);
+
+/// A plane a road can be: tilted at most max_tilt_deg from the level frame's
+/// up, its distance within height_band * h of the expected h (road_plane.cpp).
+bool plausibleRoad(const RoadPlane& p, double expected_distance_m, const RoadParams& params);
+
+/// The note of a fit with too few candidates: "road: N candidates".
+std::string tooFewCandidates(std::size_t n);
 
 /// findRoad's pixel fit: `fit` carries the level frame and the slope prior.
 RoadFit findRoadInPixels(const CamerasInNewest& cams, const PathAhead& path, const Eigen::Matrix3d& K_inv,

@@ -91,6 +91,12 @@ bool spreadEnough(const LevelFrame& f, const std::vector<Eigen::Vector3d>& point
   return hi_f - lo_f >= min_spread_m && hi_l - lo_l >= min_spread_m;
 }
 
+bool plausibleRoad(const RoadPlane& p, double h, const RoadParams& params) {
+  return p.tilt() <= params.max_tilt_deg * kDegToRad && std::abs(p.distance() - h) <= params.height_band * h;
+}
+
+std::string tooFewCandidates(std::size_t n) { return "road: " + std::to_string(n) + " candidates"; }
+
 namespace {
 
 /// The plane through the inliers `best` without the slope prior: its normal in
@@ -256,15 +262,12 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
   }
   const std::size_t n = points.size();
   if (static_cast<int>(n) < params.min_inliers) {
-    fit.note = "road: " + std::to_string(n) + " candidates";
+    fit.note = tooFewCandidates(n);
     return fit;
   }
 
   // 2. RANSAC: the plane with the most inliers among those a road can be.
-  const double max_tilt = params.max_tilt_deg * kDegToRad;
-  const auto plausible = [&](const RoadPlane& p) {
-    return p.tilt() <= max_tilt && std::abs(p.distance() - h) <= params.height_band * h;
-  };
+  const auto plausible = [&](const RoadPlane& p) { return plausibleRoad(p, h, params); };
   const auto inliersOf = [&](const RoadPlane& p, std::vector<std::size_t>* idx, double* cost) {
     idx->clear();
     *cost = 0.0;
