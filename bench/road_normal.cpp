@@ -18,7 +18,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <numbers>
 #include <random>
 #include <string>
@@ -26,13 +25,12 @@
 
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/allocator.hpp"
-#include "fcvio/datasets/kitti_raw.hpp"
 #include "fcvio/filter/road_normal.hpp"
 #include "fcvio/filter/road_plane.hpp"
 #include "fcvio/filter/three_view_tracks.hpp"
-#include "fcvio/runner/image_frames.hpp"
 #include "fcvio/runner/run.hpp"
 #include "fcvio/sim/simulator.hpp"
+#include "image_drives.hpp"
 
 namespace {
 
@@ -74,10 +72,13 @@ double pitchDeg(const Eigen::Vector3d& up_i) { return std::atan2(up_i.x(), up_i.
 double rollDeg(const Eigen::Vector3d& up_i) { return std::atan2(up_i.y(), up_i.z()) * kRadToDeg; }
 
 void analyse(const Sequence& seq, const config::Config& cfg, const Options& opt, std::FILE* csv) {
+  // normal_learn: the fits report their free planes (RoadFit::free_*).
   filter::RoadParams free_params = cfg.filter.road;
   free_params.normal_prior_deg = 0.0;
+  free_params.normal_learn = true;
   filter::RoadParams prior_params = cfg.filter.road;
   prior_params.normal_prior_deg = opt.prior_deg;
+  prior_params.normal_learn = true;
   filter::RoadNormalTracker tracker(prior_params);
   std::mt19937_64 rng_free(free_params.seed), rng_imu(free_params.seed), rng_learned(free_params.seed);
   filter::TrackPixels obs2, obs3;
@@ -87,12 +88,7 @@ void analyse(const Sequence& seq, const config::Config& cfg, const Options& opt,
     const FrameObservations& frame = seq.frames[k];
     if (k >= 2) {
       filter::WindowState x;
-      x.p_w_i1 = seq.T_w_i[k].p;
-      x.q_w_i1 = seq.T_w_i[k].q;
-      x.p_w_i2 = seq.T_w_i[k - 1].p;
-      x.q_w_i2 = seq.T_w_i[k - 1].q;
-      x.p_w_i3 = seq.T_w_i[k - 2].p;
-      x.q_w_i3 = seq.T_w_i[k - 2].q;
+      x.setPoses(seq.T_w_i[k], seq.T_w_i[k - 1], seq.T_w_i[k - 2]);
       x.camera_height_m = cfg.filter.vehicle.camera_height_m;
       const filter::ThreeViewTracks tracks =
           filter::gatherThreeViewTracks(frame, obs2, obs3, 1, static_cast<int>(k) + 1);
@@ -152,21 +148,16 @@ void analyse(const Sequence& seq, const config::Config& cfg, const Options& opt,
   std::fflush(stdout);
 }
 
-Sequence kittiSequence(const Options& opt, const config::Config& base, const std::string& drive, int camera,
+Sequence kittiSequence(const Options& opt, const config::Config& base, const bench::ImageDrive& drive,
                        const std::string& frontend) {
-  datasets::KittiRawOptions o;
-  o.root = opt.data;
-  o.drive = drive;
-  o.camera = camera;
-  o.require_images = true;
-  const datasets::Recording rec = datasets::loadKittiRaw(o);
-  config::Config cfg = base;
-  cfg.frontend.type = frontend;
-  const runner::ImageFrames img = runner::trackRecordingImages(cfg.frontend, rec, 0, rec.imu);
+  frontend::FrontendParams fe = base.frontend;
+  fe.type = frontend;
+  bench::TrackedDrive tracked = bench::trackDrive(opt.data, drive, fe);
+  const datasets::Recording& rec = tracked.recording;
   Sequence seq;
-  seq.name = drive;
+  seq.name = drive.name;
   seq.frontend = frontend;
-  seq.frames = img.frames;
+  seq.frames = std::move(tracked.frames);
   seq.camera = rec.camera;
   seq.T_i_c = rec.T_i_c;
   for (const StampedPose& p : rec.gt_T_w_i) seq.T_w_i.push_back(p.pose);
@@ -242,20 +233,8 @@ int main(int argc, char** argv) {
         "roll (std) | distance free | prior about IMU z | prior about learned | sim error free / IMU / learned, "
         "bias (scatter) m |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     if (opt.only != "sim") {
-      struct Drive {
-        const char* name;
-        int camera;
-      };
-      for (const Drive d :
-           {Drive{"2011_09_26_drive_0005", 0}, Drive{"2011_09_26_drive_0052", 2}, Drive{"2011_10_03_drive_0027", 0}}) {
-        const std::string date = std::string(d.name).substr(0, 10);
-        if (!std::filesystem::is_directory(opt.data + "/" + date + "/" + d.name + "_sync")) {
-          std::fprintf(stderr, "road_normal: %s not under %s, skipped\n", d.name, opt.data.c_str());
-          continue;
-        }
-        for (const std::string fe : {"sift", "klt"})
-          analyse(kittiSequence(opt, cfg, d.name, d.camera, fe), cfg, opt, csv);
-      }
+      for (const bench::ImageDrive& d : bench::availableImageDrives(opt.data, "road_normal"))
+        for (const std::string fe : {"sift", "klt"}) analyse(kittiSequence(opt, cfg, d, fe), cfg, opt, csv);
     }
     if (opt.only != "kitti")
       for (int s = 1; s <= opt.sim_runs; ++s) analyse(simSequence(cfg, static_cast<std::uint64_t>(s)), cfg, opt, csv);

@@ -30,7 +30,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <map>
 #include <numeric>
 #include <string>
@@ -38,10 +37,9 @@
 
 #include "fcvio/config/config.hpp"
 #include "fcvio/core/allocator.hpp"
-#include "fcvio/datasets/kitti_raw.hpp"
-#include "fcvio/runner/image_frames.hpp"
 #include "fcvio/runner/run.hpp"
 #include "fcvio/sim/simulator.hpp"
+#include "image_drives.hpp"
 
 namespace {
 
@@ -271,20 +269,15 @@ void printRow(const Row& r) {
   std::fflush(stdout);
 }
 
-Sequence kittiSequence(const Options& opt, const std::string& drive, int camera, const std::string& frontend_type) {
-  datasets::KittiRawOptions o;
-  o.root = opt.data;
-  o.drive = drive;
-  o.camera = camera;
-  o.require_images = true;
-  const datasets::Recording rec = datasets::loadKittiRaw(o);
-  config::Config cfg = configFor(opt);
-  cfg.frontend.type = frontend_type;
-  const runner::ImageFrames img = runner::trackRecordingImages(cfg.frontend, rec, 0, rec.imu);
+Sequence kittiSequence(const Options& opt, const bench::ImageDrive& drive, const std::string& frontend_type) {
+  frontend::FrontendParams fe = configFor(opt).frontend;
+  fe.type = frontend_type;
+  bench::TrackedDrive tracked = bench::trackDrive(opt.data, drive, fe);
+  const datasets::Recording& rec = tracked.recording;
   Sequence seq;
-  seq.name = drive;
+  seq.name = drive.name;
   seq.frontend = frontend_type;
-  seq.frames = img.frames;
+  seq.frames = std::move(tracked.frames);
   keepSelected(seq.frames, opt);
   seq.K = rec.camera.K;
   for (std::size_t k = 0; k < rec.frame_times.size(); ++k) {
@@ -370,19 +363,8 @@ int main(int argc, char** argv) {
   printHeader();
   try {
     if (opt.only != "sim") {
-      struct Drive {
-        const char* name;
-        int camera;
-      };
-      for (const Drive d :
-           {Drive{"2011_09_26_drive_0005", 0}, Drive{"2011_09_26_drive_0052", 2}, Drive{"2011_10_03_drive_0027", 0}}) {
-        const std::string date = std::string(d.name).substr(0, 10);
-        if (!std::filesystem::is_directory(opt.data + "/" + date + "/" + d.name + "_sync")) {
-          std::fprintf(stderr, "road_tracks: %s not under %s, skipped\n", d.name, opt.data.c_str());
-          continue;
-        }
-        for (const std::string fe : {"sift", "klt"}) printRow(count(kittiSequence(opt, d.name, d.camera, fe), opt));
-      }
+      for (const bench::ImageDrive& d : bench::availableImageDrives(opt.data, "road_tracks"))
+        for (const std::string fe : {"sift", "klt"}) printRow(count(kittiSequence(opt, d, fe), opt));
     }
     if (opt.only != "kitti")
       for (int s = 1; s <= opt.sim_runs; ++s) printRow(count(simSequence(static_cast<std::uint64_t>(s), opt), opt));

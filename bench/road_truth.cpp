@@ -111,12 +111,7 @@ int main(int argc, char** argv) {
       const fcvio::FrameObservations& frame = d.frames[k];
       if (k >= 2) {
         fcvio::filter::WindowState x;
-        x.p_w_i1 = d.gt_T_w_i[k].pose.p;
-        x.q_w_i1 = d.gt_T_w_i[k].pose.q;
-        x.p_w_i2 = d.gt_T_w_i[k - 1].pose.p;
-        x.q_w_i2 = d.gt_T_w_i[k - 1].pose.q;
-        x.p_w_i3 = d.gt_T_w_i[k - 2].pose.p;
-        x.q_w_i3 = d.gt_T_w_i[k - 2].pose.q;
+        x.setPoses(d.gt_T_w_i[k].pose, d.gt_T_w_i[k - 1].pose, d.gt_T_w_i[k - 2].pose);
         x.v_w = d.gt_v_w[k];
         x.camera_height_m = c.filter.vehicle.camera_height_m;
         fcvio::filter::ThreeViewTracks tracks =

@@ -21,13 +21,7 @@ inline double trueCameraHeight(const Rig& rig) { return kImuAboveRoad + rig.T_i_
 /// The window of a drive at frames t - 0.2, t - 0.1, t (true state).
 inline WindowState trueWindow(const SyntheticDrive& d, double t, double camera_height) {
   WindowState x;
-  const Pose T1 = d.T_w_i(t), T2 = d.T_w_i(t - 0.1), T3 = d.T_w_i(t - 0.2);
-  x.p_w_i1 = T1.p;
-  x.q_w_i1 = T1.q;
-  x.p_w_i2 = T2.p;
-  x.q_w_i2 = T2.q;
-  x.p_w_i3 = T3.p;
-  x.q_w_i3 = T3.q;
+  x.setPoses(d.T_w_i(t), d.T_w_i(t - 0.1), d.T_w_i(t - 0.2));
   x.v_w = d.v_w(t);
   x.camera_height_m = camera_height;
   return x;

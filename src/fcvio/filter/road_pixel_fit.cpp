@@ -279,10 +279,11 @@ RoadFit findRoadInPixels(const CamerasInNewest& cams, const PathAhead& path, con
     in.push_back(cand[k]);
   }
   fit.found = true;
-  // The same inliers without the slope prior: the road's normal by the pixels alone.
+  // The same inliers without the slope prior: the road's normal by the pixels
+  // alone, for the normal learned online only.
   RoadPlane free;
   Eigen::Matrix3d free_cov;
-  if (fitPlane(f, m, in, plane, false, 20, &free, &free_cov)) {
+  if (params.normal_learn && fitPlane(f, m, in, plane, false, 20, &free, &free_cov)) {
     const Eigen::Vector3d n_c = (f.up + free.a * f.forward + free.b * f.left).normalized();
     fit.free_up_i = T_i_c.q * n_c;
     fit.free_slope_sigma_rad = std::sqrt(std::max(free_cov(1, 1), free_cov(2, 2)));

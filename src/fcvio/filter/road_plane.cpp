@@ -333,7 +333,7 @@ RoadFit findRoad(const WindowState& x, const geometry::PinholeCamera& camera, co
     fit.inlier_bearings.push_back(bearings[k]);
   }
   fit.found = true;
-  freePlaneNormal(f, T_i_c, best, points, fit_sigmas, &fit);
+  if (params.normal_learn) freePlaneNormal(f, T_i_c, best, points, fit_sigmas, &fit);
   return fit;
 }
 

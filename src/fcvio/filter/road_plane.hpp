@@ -112,7 +112,8 @@ struct RoadFit {
   double distance_sigma_m = 0.0;               ///< std of plane.distance() from the fit
   LevelFrame frame;                            ///< the level frame the plane is written in
   /// The plane through the same inliers without the slope prior (what the
-  /// road's normal is by the points alone), for learning the normal online.
+  /// road's normal is by the points alone), for learning the normal online:
+  /// fitted only with RoadParams::normal_learn.
   bool free_found = false;
   Eigen::Vector3d free_up_i = Eigen::Vector3d::UnitZ();  ///< its unit normal (towards the camera), IMU frame
   double free_slope_sigma_rad = 0.0;                     ///< std of its slopes (the larger of the two), rad

@@ -43,6 +43,15 @@ struct WindowState {
   Pose pose1() const { return {q_w_i1, p_w_i1}; }  ///< T_w_i1
   Pose pose2() const { return {q_w_i2, p_w_i2}; }  ///< T_w_i2
   Pose pose3() const { return {q_w_i3, p_w_i3}; }  ///< T_w_i3
+  /// The window's three poses (newest first), e.g. the true ones of an evaluation.
+  void setPoses(const Pose& T_w_i1, const Pose& T_w_i2, const Pose& T_w_i3) {
+    p_w_i1 = T_w_i1.p;
+    q_w_i1 = T_w_i1.q;
+    p_w_i2 = T_w_i2.p;
+    q_w_i2 = T_w_i2.q;
+    p_w_i3 = T_w_i3.p;
+    q_w_i3 = T_w_i3.q;
+  }
   bool allFinite() const;
 };
 
