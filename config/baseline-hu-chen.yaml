@@ -15,3 +15,5 @@ filter:
     mapping: none       # uniform noise: no feature confidence
   road:
     enabled: false      # beyond the paper: no road-plane measurement
+  nhc:
+    enabled: false      # beyond the paper: no non-holonomic rows

@@ -283,6 +283,27 @@ filter:
     # true or false
     estimate_camera_height: false
 
+  # soft non-holonomic constraint of a road vehicle (no side slip, no vertical motion)
+  nhc:
+    # soft non-holonomic constraint: the vehicle's reference point moves neither sideways nor up in
+    # the vehicle frame (two rows every frame; docs/results/nhc.md); off for rigs that are not road
+    # vehicles; true or false
+    enabled: true
+    # std of the reference point's lateral velocity, m/s (side slip, mount yaw x speed); range
+    # [1e-04, 100]
+    lateral_sigma_mps: 0.2
+    # std of its vertical velocity, m/s (suspension, road unevenness, mount pitch x speed); range
+    # [1e-04, 100]
+    vertical_sigma_mps: 0.2
+    # the vehicle's forward axis in the IMU frame; 3 numbers
+    forward_i: [1, 0, 0]
+    # the vehicle's up axis in the IMU frame (made orthogonal to forward_i); 3 numbers
+    up_i: [0, 0, 1]
+    # the point without side slip (rear axle centre) from the IMU, in the IMU frame, m; 3 numbers
+    reference_point_i_m: [0, 0, 0]
+    # apply only if the rows' NIS (2 dof) is below this; range [0.1, 1e+09]
+    max_nis: 13.82
+
   # how the filter starts: self-initialisation or ground truth (filter/initializer.hpp)
   init:
     # how the filter starts: self = from its own IMU and images (never reads ground truth;

@@ -16,3 +16,5 @@ filter:
     mapping: intent
   road:
     enabled: false      # beyond the paper: no road-plane measurement
+  nhc:
+    enabled: false      # beyond the paper: no non-holonomic rows

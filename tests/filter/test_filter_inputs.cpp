@@ -27,8 +27,8 @@ Rig testRig() {
 
 ImuSample levelAtRest(TimestampNs t) { return {t, {0, 0, 9.81}, {0, 0, 0}}; }
 
-VioFilter initializedFilter(double speed = 10.0) {
-  VioFilter f(FilterParams{}, testRig());
+VioFilter initializedFilter(double speed = 10.0, const FilterParams& params = FilterParams{}) {
+  VioFilter f(params, testRig());
   InitialState init;
   init.v_w = {speed, 0, 0};
   f.initialize(init, FrameObservations{0, {}}, levelAtRest(0));
@@ -56,6 +56,21 @@ TEST(FilterInputs, UnknownMeasurementModelIsAnErrorWhenTheFilterIsBuilt) {
     EXPECT_NE(std::string(e.what()).find("filter.measurement.model"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("'null-space'"), std::string::npos) << e.what();
   }
+}
+
+TEST(FilterInputs, DegenerateVehicleAxesAreAnErrorWhenTheFilterIsBuilt) {
+  FilterParams p;
+  p.nhc.enabled = true;
+  EXPECT_NO_THROW(VioFilter(p, testRig()));
+  for (const Eigen::Vector3d& up : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(2, 0, 0.01)}) {
+    p.nhc.up_i = up;
+    try {
+      VioFilter f(p, testRig());
+      FAIL() << "no error for up_i " << up.transpose();
+    } catch (const Error& e) { EXPECT_NE(std::string(e.what()).find("filter.nhc"), std::string::npos) << e.what(); }
+  }
+  p.nhc.enabled = false;  // off: the axes are not read
+  EXPECT_NO_THROW(VioFilter(p, testRig()));
 }
 
 TEST(FilterInputs, FrameTimeGoingBackwardsIsAnError) {
@@ -88,6 +103,22 @@ TEST(FilterInputs, ImuOutOfOrderIsAnError) {
 }
 
 TEST(FilterInputs, FramesWithoutFeaturesCoastOnTheImu) {
+  // The non-holonomic rows (filter.nhc) are an update too, satisfied here: with
+  // them the mean moves only by the unscented transform's second-order terms
+  // of the changed covariance; without them not at all.
+  for (const bool nhc : {false, true}) {
+    FilterParams params;
+    params.nhc.enabled = nhc;
+    VioFilter g = initializedFilter(10.0, params);
+    for (int k = 1; k <= 20; ++k) {
+      const std::vector<ImuSample> imu{levelAtRest(k * 100'000'000LL)};
+      const FrameReport r = g.processFrame({k * 100'000'000LL, {}}, imu);
+      EXPECT_EQ(r.kind, UpdateKind::kCoasted);
+      EXPECT_EQ(r.nhc_applied, nhc);
+    }
+    EXPECT_NEAR(g.state().p_w_i1.x(), 20.0, nhc ? 1e-4 : 1e-9) << "nhc " << nhc;
+    EXPECT_NEAR(g.state().p_w_i1.y(), 0.0, nhc ? 1e-4 : 1e-9) << "nhc " << nhc;
+  }
   VioFilter f = initializedFilter(10.0);
   for (int k = 1; k <= 20; ++k) {
     const std::vector<ImuSample> imu{levelAtRest(k * 100'000'000LL)};
@@ -95,8 +126,8 @@ TEST(FilterInputs, FramesWithoutFeaturesCoastOnTheImu) {
     EXPECT_EQ(r.kind, UpdateKind::kCoasted);
     EXPECT_FALSE(r.note.empty());
   }
-  // Constant 10 m/s for 2 s, exactly as the IMU says; covariance grew but is finite.
-  EXPECT_NEAR(f.state().p_w_i1.x(), 20.0, 1e-9);
+  // Constant 10 m/s for 2 s as the IMU says; covariance grew but is finite.
+  EXPECT_NEAR(f.state().p_w_i1.x(), 20.0, 1e-4);
   EXPECT_TRUE(f.covariance().allFinite());
   EXPECT_GT(f.covariance()(idx::kP1, idx::kP1),
             FilterParams{}.prior.position_sigma_m * FilterParams{}.prior.position_sigma_m);

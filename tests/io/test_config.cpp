@@ -338,6 +338,12 @@ TEST(Config, FilterStructsAreFullyDescribed) {
     bool r, s;
     double t;
   };
+  struct Nhc {
+    bool a;
+    double b, c;
+    Eigen::Vector3d d, e, f;
+    double g;
+  };
   struct Init {
     std::string a;
     double b, c, d, e, f, g, h;
@@ -358,9 +364,10 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::ConfidenceParams), sizeof(Conf)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::VehicleParams), sizeof(Vehicle)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::RoadParams), sizeof(Road)) << msg;
+  EXPECT_EQ(sizeof(fcvio::filter::NhcParams), sizeof(Nhc)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
   // filter.* (the vehicle is the top-level section "vehicle").
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 32u + 17u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 32u + 7u + 17u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.

@@ -72,7 +72,8 @@ TEST(RunnerFormatting, CsvQuotesNotesAndJsonWritesNullForNan) {
   const std::string csv = framesCsv(r);
   EXPECT_NE(csv.find(",\"too few features, coasting \"\"IMU\"\"\","), std::string::npos);
   EXPECT_NE(
-      csv.find("\n0.400000000,vision,0,0,0,0,0,0,10,10,0,0,,,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n"),
+      csv.find(
+          "\n0.400000000,vision,0,0,0,0,0,0,10,10,0,0,,,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n"),
       std::string::npos)
       << csv;
   const auto j = nlohmann::json::parse(metricsJson(r));

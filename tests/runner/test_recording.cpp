@@ -99,6 +99,11 @@ TEST(Methods, ModifiersBuildTheAblationGrid) {
   EXPECT_EQ(c.filter.confidence.mapping, "literal");
   EXPECT_TRUE(c.filter.measurement.epipolar_rows);
   EXPECT_EQ(c.filter.measurement.model, "transfer");
+  EXPECT_FALSE(c.filter.nhc.enabled);  // beyond the paper
+  applyMethod(c, "baseline+nhc");
+  EXPECT_TRUE(c.filter.nhc.enabled);
+  applyMethod(c, "fcvio+no-nhc");
+  EXPECT_FALSE(c.filter.nhc.enabled);
   config::Config p = config::defaultConfig();
   applyMethod(p, "proposed+ransac1+conf-none");
   config::Config b = config::defaultConfig();
@@ -166,6 +171,22 @@ TEST(RunRecording, AdjustmentsAreListedAndMarkedInConfigYaml) {
   crlf.insert(crlf.find('\n'), "\r");
   EXPECT_TRUE(isEffectiveRecordingConfig("# my note\n" + crlf));
   EXPECT_FALSE(isEffectiveRecordingConfig("#" + yaml));
+}
+
+TEST(RunRecording, ARigNotOnARoadRunsWithoutRoadAndWheels) {
+  datasets::Recording rec;  // a drone (EuRoC): on_road false
+  rec.imu.resize(11);
+  for (std::size_t k = 0; k < rec.imu.size(); ++k) rec.imu[k].t_ns = static_cast<TimestampNs>(k) * 5'000'000;
+  config::Config config = config::defaultConfig();
+  config.filter.road.enabled = config.filter.nhc.enabled = true;
+  const std::vector<ConfigAdjustment> changed = adjustFilterToRecording(config, rec, datasets::ImuNoiseInjection{});
+  EXPECT_FALSE(config.filter.road.enabled);
+  EXPECT_FALSE(config.filter.nhc.enabled);
+  const auto listed = [&](const std::string& key) {
+    return std::any_of(changed.begin(), changed.end(), [&](const ConfigAdjustment& c) { return c.key == key; });
+  };
+  EXPECT_TRUE(listed("filter.road.enabled"));
+  EXPECT_TRUE(listed("filter.nhc.enabled"));
 }
 
 TEST(RunRecording, SeedsDependOnDriveAndRunOnly) {

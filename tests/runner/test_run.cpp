@@ -138,7 +138,8 @@ TEST(RunSimulated, WritesAllFilesWithValidMetrics) {
             "speed_est_mps,speed_gt_mps,speed_err_mps,pos_err_m,nees_pose,note,tau,accel_norm_mps2,"
             "gyro_norm_dps,v_cam_x_mps,v_cam_y_mps,v_cam_z_mps,nis,nis_rows,road_applied,road_candidates,"
             "road_inliers,road_distance_m,road_residual_m,road_sigma_m,camera_height_est_m,camera_height_sigma_m,"
-            "ba_x_mps2,ba_y_mps2,ba_z_mps2,bg_x_radps,bg_y_radps,bg_z_radps,verr_x_mps,verr_y_mps,verr_z_mps");
+            "ba_x_mps2,ba_y_mps2,ba_z_mps2,bg_x_radps,bg_y_radps,bg_z_radps,verr_x_mps,verr_y_mps,verr_z_mps,"
+            "nhc_applied,nhc_lateral_mps,nhc_vertical_mps");
   // features.csv: one row per feature per frame, every feature of every frame.
   const auto feats = lines(test::readFile(std::filesystem::path(dir) / "features.csv"));
   EXPECT_EQ(feats.front(), "frame,t_s,track_id,u_px,v_px,confidence,noise_scale,status");

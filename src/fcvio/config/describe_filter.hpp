@@ -149,6 +149,22 @@ void describe(V& v, VehicleParams& p) {
 }
 
 template <class V>
+void describe(V& v, NhcParams& p) {
+  v.field("enabled", p.enabled,
+          "soft non-holonomic constraint: the vehicle's reference point moves neither sideways nor up in the "
+          "vehicle frame (two rows every frame; docs/results/nhc.md); off for rigs that are not road vehicles");
+  v.field("lateral_sigma_mps", p.lateral_sigma_mps, 1e-4, 100.0,
+          "std of the reference point's lateral velocity, m/s (side slip, mount yaw x speed)");
+  v.field("vertical_sigma_mps", p.vertical_sigma_mps, 1e-4, 100.0,
+          "std of its vertical velocity, m/s (suspension, road unevenness, mount pitch x speed)");
+  v.field("forward_i", p.forward_i, "the vehicle's forward axis in the IMU frame");
+  v.field("up_i", p.up_i, "the vehicle's up axis in the IMU frame (made orthogonal to forward_i)");
+  v.field("reference_point_i_m", p.reference_point_i_m,
+          "the point without side slip (rear axle centre) from the IMU, in the IMU frame, m");
+  v.field("max_nis", p.max_nis, 0.1, 1e9, "apply only if the rows' NIS (2 dof) is below this");
+}
+
+template <class V>
 void describe(V& v, RoadParams& p) {
   v.field("enabled", p.enabled,
           "the rig drives on a road, its camera vehicle.camera_height_m above it: the start's speed from the road "
@@ -278,6 +294,7 @@ void describe(V& v, FilterParams& p) {
   v.section("confidence", p.confidence,
             "feature confidence (Lee & Yoon): noise of features near the focus of expansion");
   v.section("road", p.road, "road-plane measurement: metric scale from the camera's height above the road");
+  v.section("nhc", p.nhc, "soft non-holonomic constraint of a road vehicle (no side slip, no vertical motion)");
   // p.vehicle is the top-level section "vehicle" (config/config.hpp).
   v.section("init", p.init, "how the filter starts: self-initialisation or ground truth (filter/initializer.hpp)");
 }

@@ -2,6 +2,7 @@
 // Parameters of the window UKF. Plain structs with defaults; parsed from YAML in
 // config/describe_filter.hpp (key names = field names).
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 
@@ -97,6 +98,29 @@ struct StandstillParams {
   /// lift the median flow of a standing car towards max_median_flow_px) do not
   /// break a stop into pieces (each break a vision frame and a reset of the counts).
   double stay_factor = 2.0;
+};
+
+/// The soft non-holonomic constraint (nhc_update.hpp): the vehicle's
+/// reference point moves neither sideways nor up in the vehicle frame.
+struct NhcParams {
+  /// On for a road vehicle (runner: off where the recording is not one, EuRoC).
+  /// Table I, 10 runs, pooled: 4.91 -> 4.59 % from the true start, 6.75 ->
+  /// 5.13 % self-initialised; KITTI 0005 images 5.6/6.7 -> 3.9/5.0 % (SIFT/KLT,
+  /// true start); docs/results/nhc.md.
+  bool enabled = true;
+  /// Std of the lateral velocity of the reference point, m/s: side slip, the
+  /// reference point's error and the mount's yaw times the speed. The OXTS's
+  /// own lateral velocity on KITTI is 0.04-0.1 m/s RMS; 0.2 allows for its
+  /// correlation from frame to frame (0.1 and 0.5 measured worse on Table I).
+  double lateral_sigma_mps = 0.2;
+  /// Std of its vertical velocity, m/s: suspension, road unevenness and the
+  /// mount's pitch times the speed (KITTI OXTS: 0.01-0.13 m/s RMS, mean up to 0.1).
+  double vertical_sigma_mps = 0.2;
+  Eigen::Vector3d forward_i = Eigen::Vector3d::UnitX();  ///< the vehicle's forward axis in the IMU frame
+  Eigen::Vector3d up_i = Eigen::Vector3d::UnitZ();       ///< its up axis in the IMU frame
+  /// The point without side slip (the rear axle's centre), from the IMU in the IMU frame, m.
+  Eigen::Vector3d reference_point_i_m = Eigen::Vector3d::Zero();
+  double max_nis = 13.82;  ///< apply only if the NIS (2 dof) is below this (chi-square 99.9 %)
 };
 
 /// Standard deviations of the initial covariance (error state).
@@ -244,6 +268,7 @@ struct FilterParams {
   ConfidenceParams confidence;
   VehicleParams vehicle;
   RoadParams road;
+  NhcParams nhc;
   InitParams init;  ///< how the filter starts (filter/initializer.hpp)
 };
 

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/filter/nhc_update.hpp"
 #include "fcvio/filter/road_update.hpp"
 #include "fcvio/filter/standstill_update.hpp"
 #include "fcvio/filter/vision_update.hpp"
@@ -62,6 +63,11 @@ VioFilter::VioFilter(const FilterParams& params, const Rig& rig)
     validate(params.confidence);
   } catch (const std::invalid_argument& e) { throw Error(std::string("filter.") + e.what()); }
   model_ = parseMeasurementModel(params.measurement.model);
+  const NhcParams& nhc = params.nhc;
+  if (nhc.enabled && !(nhc.forward_i.allFinite() && nhc.up_i.allFinite() && nhc.reference_point_i_m.allFinite() &&
+                       nhc.forward_i.normalized().cross(nhc.up_i.normalized()).norm() > 0.1)) {
+    throw Error("filter.nhc: forward_i and up_i must be finite, non-zero and at least 6 deg apart");
+  }
 }
 
 Eigen::Vector3d VioFilter::cameraVelocity() const {
@@ -347,6 +353,20 @@ void VioFilter::applyRoad(const FrameObservations& frame, const ThreeViewTracks&
   if (report.kind != UpdateKind::kVision) addNote(report, "road row only");
 }
 
+void VioFilter::applyNhc(FrameReport& report) {
+  if (!params_.nhc.enabled || frames_seen_ < 2) return;
+  const NhcResult res = nhcUpdate(x_, P_, last_imu_.gyro_i, params_.nhc, params_.measurement.anchor_window);
+  report.nhc_lateral_mps = res.residual(0);
+  report.nhc_vertical_mps = res.residual(1);
+  if (!res.applied) {
+    addNote(report, res.note);
+    return;
+  }
+  x_ = res.posterior;
+  P_ = res.P_post;
+  report.nhc_applied = true;
+}
+
 void VioFilter::shiftObservations(const FrameObservations& frame, const FrameObservations& vision) {
   obs3_ = std::move(obs2_);
   obs2_.clear();
@@ -407,6 +427,7 @@ FrameReport VioFilter::processFrame(const FrameObservations& whole_frame, std::s
     // a baseline, and the road-plane update.
     applyVision(tracks, report);
     applyRoad(whole_frame, tracks, report);
+    applyNhc(report);
   }
 
   // 6. Report: this frame's observations become the window's frame 2.

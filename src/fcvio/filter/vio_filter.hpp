@@ -77,7 +77,11 @@ struct FrameReport {
   double road_distance_m = 0.0;  ///< camera's distance to the fitted plane at the update's prior, m (0: none)
   double road_residual_m = 0.0;  ///< that distance - the camera-height state, m
   double road_sigma_m = 0.0;     ///< std of the road row, m
-  std::string note;              ///< why a frame coasted or was rejected
+  // The non-holonomic rows (nhc_update.hpp), at the update's prior:
+  bool nhc_applied = false;
+  double nhc_lateral_mps = 0.0;   ///< lateral velocity of the vehicle's reference point, m/s
+  double nhc_vertical_mps = 0.0;  ///< its vertical velocity, m/s
+  std::string note;               ///< why a frame coasted or was rejected
   // Motion cues of the confidence (predicted state, newest IMU sample):
   double tau = 0.0;                               ///< forward motion ratio
   double accel_norm_mps2 = 0.0;                   ///< |accelerometer| of the newest sample
@@ -168,6 +172,8 @@ class VioFilter {
   /// the three-view tracks it does not measure, road quota included (`frame`
   /// is the whole frame, `tracks` the vision update's).
   void applyRoad(const FrameObservations& frame, const ThreeViewTracks& tracks, FrameReport& report);
+  /// The non-holonomic rows, when params.nhc is on (every frame that is not a standstill).
+  void applyNhc(FrameReport& report);
   bool roadEnabled() const {
     return params_.road.enabled && params_.road.rows && params_.vehicle.camera_height_m > 0.0;
   }

@@ -27,6 +27,7 @@ void setHuChen(config::Config& config) {
   config.filter.confidence.mapping = "none";
   config.filter.measurement.anchor_window = false;
   config.filter.road.enabled = false;  // beyond the paper
+  config.filter.nhc.enabled = false;   // beyond the paper
 }
 
 bool applyModifier(config::Config& config, const std::string& m) {
@@ -45,6 +46,8 @@ bool applyModifier(config::Config& config, const std::string& m) {
   else if (m == "road") f.road.enabled = f.road.rows = true;
   else if (m == "no-road") f.road.enabled = false;
   else if (m == "no-road-rows") f.road.rows = false;
+  else if (m == "nhc") f.nhc.enabled = true;
+  else if (m == "no-nhc") f.nhc.enabled = false;
   else return false;
   return true;
 }
@@ -57,9 +60,9 @@ const std::vector<std::string>& knownMethods() {
 }
 
 const std::vector<std::string>& knownMethodModifiers() {
-  static const std::vector<std::string> names{"ransac1",   "ransac3",     "conf-none", "conf-intent", "conf-literal",
-                                              "epipolar",  "no-epipolar", "nullspace", "transfer",    "anchor",
-                                              "no-anchor", "road",        "no-road",   "no-road-rows"};
+  static const std::vector<std::string> names{
+      "ransac1",  "ransac3", "conf-none", "conf-intent", "conf-literal", "epipolar",     "no-epipolar", "nullspace",
+      "transfer", "anchor",  "no-anchor", "road",        "no-road",      "no-road-rows", "nhc",         "no-nhc"};
   return names;
 }
 

@@ -88,7 +88,10 @@ const std::vector<std::string>& framesCsvColumns() {
                                                 "bg_z_radps",
                                                 "verr_x_mps",
                                                 "verr_y_mps",
-                                                "verr_z_mps"};
+                                                "verr_z_mps",
+                                                "nhc_applied",
+                                                "nhc_lateral_mps",
+                                                "nhc_vertical_mps"};
   return columns;
 }
 
@@ -154,6 +157,9 @@ std::string framesCsv(const RunResult& result) {
                                         ? Eigen::Vector3d(f.T_w_i_gt.q.conjugate() * (f.v_w_est - f.v_w_gt))
                                         : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
     for (int a = 0; a < 3; ++a) out += ',' + csvNumber(v_err_i(a));
+    out += ',' + std::to_string(r.nhc_applied ? 1 : 0);
+    out += ',' + csvNumber(r.nhc_lateral_mps);
+    out += ',' + csvNumber(r.nhc_vertical_mps);
     out += '\n';
   }
   return out;

@@ -58,6 +58,10 @@ namespace fcvio::runner {
 ///                   the filter's gyroscope bias, IMU frame, rad/s
 ///   verr_x_mps, verr_y_mps, verr_z_mps
 ///                   velocity error v_est - v_gt in the true IMU frame, m/s
+///   nhc_applied     1 when the non-holonomic rows were applied this frame (filter.nhc)
+///   nhc_lateral_mps, nhc_vertical_mps
+///                   the reference point's lateral and vertical velocity in the
+///                   vehicle frame before those rows, m/s (0 with filter.nhc off)
 const std::vector<std::string>& framesCsvColumns();
 
 /// The column names of features.csv, in order:

@@ -110,6 +110,10 @@ std::vector<ConfigAdjustment> adjustFilterToRecording(config::Config& config, co
     changed.push_back({"filter.road.enabled", 1.0, 0.0, "off: the recording's camera does not ride on a road vehicle"});
     config.filter.road.enabled = false;
   }
+  if (!rec.on_road && config.filter.nhc.enabled) {
+    changed.push_back({"filter.nhc.enabled", 1.0, 0.0, "off: the recording's IMU does not ride on a road vehicle"});
+    config.filter.nhc.enabled = false;
+  }
   auto& prior = config.filter.prior;
   set("filter.prior.gyro_bias_sigma_radps", prior.gyro_bias_sigma_radps,
       std::max(prior.gyro_bias_sigma_radps, rec.gyro_bias_hint_radps),
