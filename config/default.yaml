@@ -210,6 +210,9 @@ filter:
     # road candidates lie within this fraction of the camera height of the expected road; range [0,
     # 1]
     height_band: 0.5
+    # the band widens by this many times the filter's relative speed std (a guessed start speed
+    # leaves the expected road's distance as uncertain); 0 = a fixed band; range [0, 100]
+    height_band_speed_sigmas: 0
     # fit the road plane to the tracks' pixels (transfer error of the plane's homography into the
     # older cameras) instead of their triangulated points: no range gate, no triangulation bias, the
     # road at low speed too (max_range_sigma_ratio and max_point_sigma_m then unused); true or false

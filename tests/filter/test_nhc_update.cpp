@@ -35,7 +35,7 @@ NhcJacobian numericJacobian(const WindowState& x, const Eigen::Vector3d& gyro, c
 
 ErrorCovariance diagonalCovariance() {
   ErrorCovariance P = ErrorCovariance::Identity() * 1e-4;
-  P.block<3, 3>(idx::kV, idx::kV) = Eigen::Matrix3d::Identity() * 1.0;     // 1 m/s
+  P.block<3, 3>(idx::kV, idx::kV) = Eigen::Matrix3d::Identity() * 1.0;       // 1 m/s
   P.block<3, 3>(idx::kTh1, idx::kTh1) = Eigen::Matrix3d::Identity() * 1e-4;  // 0.6 deg
   return P;
 }
@@ -75,9 +75,7 @@ TEST(NhcUpdate, JacobianMatchesFiniteDifferences) {
   for (int j = 0; j < kErrorDim; ++j) {
     const bool enters = (j >= idx::kV && j < idx::kV + 3) || (j >= idx::kTh1 && j < idx::kTh1 + 3) ||
                         (j >= idx::kBg && j < idx::kBg + 3);
-    if (!enters) {
-      EXPECT_EQ(H.col(j).norm(), 0.0) << "column " << j;
-    }
+    if (!enters) { EXPECT_EQ(H.col(j).norm(), 0.0) << "column " << j; }
   }
 }
 

@@ -250,6 +250,54 @@ TEST_P(RoadPlaneFit, NoRoadNoRowsAndANote) {
   EXPECT_FALSE(empty.note.empty());
 }
 
+// road.height_band_speed_sigmas: a window whose scale is twice the true one
+// (a start that guessed its speed) sees the road at twice the camera height,
+// outside the fixed band. With the speed uncertain (std 40 % of it) the band
+// opens and the row pulls the scale back; with a speed the filter is sure
+// of, the band stays shut.
+TEST(RoadBand, OpensWithTheFiltersOwnSpeedUncertainty) {
+  const SyntheticDrive d{10.0, 0.0, 0.0};
+  const Rig rig = kittiLikeRig();
+  std::mt19937_64 rng(3);
+  const std::vector<ScenePoint> pts = roadPoints(d, 2.0, 800, 2.0, rng);
+  const auto tracks = observe(d, rig, 2.0, pts, 0.3, rng);
+  ASSERT_GT(tracks.size(), 50u);
+  WindowState x = trueWindow(d, 2.0, trueCameraHeight(rig));
+  const Eigen::Vector3d c1 = x.p_w_i1 + x.q_w_i1 * rig.T_i_c.p;
+  const auto doubled = [&](const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+    const Eigen::Vector3d c = p + q * rig.T_i_c.p;
+    return Eigen::Vector3d(c1 + 2.0 * (c - c1) - q * rig.T_i_c.p);
+  };
+  x.p_w_i2 = doubled(x.p_w_i2, x.q_w_i2);
+  x.p_w_i3 = doubled(x.p_w_i3, x.q_w_i3);
+  x.v_w *= 2.0;
+  RoadParams params;
+  params.height_band_speed_sigmas = 2.0;
+  const auto update = [&](double speed_sigma) {
+    // The window's scale uncertain too: the older positions by 5 % of their
+    // distance (2 and 4 m).
+    ErrorCovariance P = ErrorCovariance::Identity() * 1e-6;
+    const double fraction = 0.05;
+    P.block<3, 3>(idx::kV, idx::kV) = Eigen::Matrix3d::Identity() * speed_sigma * speed_sigma;
+    P.block<3, 3>(idx::kP2, idx::kP2) = Eigen::Matrix3d::Identity() * std::pow(2.0 * fraction, 2);
+    P.block<3, 3>(idx::kP3, idx::kP3) = Eigen::Matrix3d::Identity() * std::pow(4.0 * fraction, 2);
+    std::mt19937_64 plane_rng(4);
+    return roadUpdate(x, P, rig.camera, rig.T_i_c, tracks, {}, 0.3, params, sigmaWeights(kErrorDim, UkfParams{}), true,
+                      plane_rng);
+  };
+  const RoadUpdateResult sure = update(0.1);
+  EXPECT_FALSE(sure.applied);
+  EXPECT_EQ(sure.inliers, 0) << sure.note;
+  const RoadUpdateResult unsure = update(0.4 * x.v_w.norm());  // band 0.5 + 2 x 0.4
+  ASSERT_TRUE(unsure.applied) << unsure.note;
+  EXPECT_NEAR(unsure.fitted_distance_m, 2.0 * trueCameraHeight(rig), 0.1);
+  // The window shrinks towards its true 2 m baseline from 4 m (one row, 5 %
+  // position std: measured 4.00 -> 3.93 m).
+  EXPECT_LT((unsure.posterior.p_w_i1 - unsure.posterior.p_w_i3).norm(), 0.99 * (x.p_w_i1 - x.p_w_i3).norm());
+  params.height_band_speed_sigmas = 0.0;  // the fixed band: shut either way
+  EXPECT_FALSE(update(0.4 * x.v_w.norm()).applied);
+}
+
 INSTANTIATE_TEST_SUITE_P(RoadPlane, RoadPlaneFit, ::testing::Bool(),
                          [](const ::testing::TestParamInfo<bool>& param) { return param.param ? "Pixels" : "Points"; });
 

@@ -327,7 +327,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   };
   struct Road {
     bool a, a2;
-    double b, c, b2, d, e;
+    double b, c, b2, d, e, e2;
     bool px;
     double px1, px2, px3, f, g, h, i, j;
     int k, l;
@@ -367,7 +367,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::NhcParams), sizeof(Nhc)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
   // filter.* (the vehicle is the top-level section "vehicle").
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 32u + 7u + 17u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 33u + 7u + 17u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.

@@ -43,7 +43,8 @@ std::vector<Result> runEuroc(const Feed& feed) {
   const datasets::Recording& rec = euroc();
   config::Config c = config::defaultConfig();
   c.frontend.type = "klt";
-  c.filter.road.enabled = false;  // a drone: no road (as the runner sets for it)
+  c.filter.road.enabled = false;  // a drone: no road and no wheels (as the runner sets for it)
+  c.filter.nhc.enabled = false;
   c.stream.frontend_workers = feed.frontend_workers;
   Odometry odo(c, filter::Rig{rec.camera, rec.T_i_c}, runner::frontendCamera(rec).distortion);
   std::vector<Result> out;

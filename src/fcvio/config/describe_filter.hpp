@@ -182,6 +182,9 @@ void describe(V& v, RoadParams& p) {
           "window's turn), m; 0 = anywhere");
   v.field("height_band", p.height_band, 0.0, 1.0,
           "road candidates lie within this fraction of the camera height of the expected road");
+  v.field("height_band_speed_sigmas", p.height_band_speed_sigmas, 0.0, 100.0,
+          "the band widens by this many times the filter's relative speed std (a guessed start speed leaves "
+          "the expected road's distance as uncertain); 0 = a fixed band");
   v.field("fit_in_pixels", p.fit_in_pixels,
           "fit the road plane to the tracks' pixels (transfer error of the plane's homography into the older "
           "cameras) instead of their triangulated points: no range gate, no triangulation bias, the road at low "

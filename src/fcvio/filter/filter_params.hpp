@@ -171,6 +171,11 @@ struct RoadParams {
   /// Candidates lie this fraction of the camera height around the expected
   /// road (0.5: between 0.5 h and 1.5 h below the camera).
   double height_band = 0.5;
+  /// The band widens by this many times the filter's own relative speed std
+  /// (the window's scale is that uncertain, and so is the expected road's
+  /// distance): a start that had to guess its speed (5 +- 5 m/s) still sees
+  /// a road at twice the expected distance. 0 = a fixed band.
+  double height_band_speed_sigmas = 0.0;
   /// Fit the plane to the road tracks' pixels (the transfer error of the
   /// plane's homography into the two older cameras) rather than to their
   /// triangulated points (road_pixel_fit.hpp): no range gate, so the road

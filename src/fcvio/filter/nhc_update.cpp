@@ -59,8 +59,8 @@ NhcResult nhcUpdate(const WindowState& x, const ErrorCovariance& P, const Eigen:
   }
   out.nis = r.dot(llt.solve(r));
   if (!(out.nis <= params.max_nis)) {
-    out.note = "nhc: lateral " + std::to_string(out.residual(0)) + " m/s, vertical " +
-               std::to_string(out.residual(1)) + " m/s gated (NIS " + std::to_string(out.nis) + ")";
+    out.note = "nhc: lateral " + std::to_string(out.residual(0)) + " m/s, vertical " + std::to_string(out.residual(1)) +
+               " m/s gated (NIS " + std::to_string(out.nis) + ")";
     return out;
   }
   const Eigen::Matrix<double, kErrorDim, kNhcRows> K = llt.solve(H * P).transpose();

@@ -13,7 +13,16 @@ RoadUpdateResult roadUpdate(const WindowState& x, const ErrorCovariance& P_in, c
                             const RoadNormalPrior& normal_prior) {
   const bool hold_camera_height = !params.estimate_camera_height;
   RoadUpdateResult out;
-  const RoadFit fit = findRoad(x, camera, T_i_c, tracks, variance_scale, pixel_sigma, params, rng, normal_prior);
+  // The window's scale is as uncertain as the speed along the motion: so is
+  // where the road is expected.
+  RoadParams band = params;
+  const double speed = x.v_w.norm();
+  if (params.height_band_speed_sigmas > 0.0 && speed > 1e-3) {
+    const Eigen::Vector3d u = x.v_w / speed;
+    const double speed_var = u.dot(P_in.block<3, 3>(idx::kV, idx::kV) * u);
+    if (speed_var > 0.0) band.height_band += params.height_band_speed_sigmas * std::sqrt(speed_var) / speed;
+  }
+  const RoadFit fit = findRoad(x, camera, T_i_c, tracks, variance_scale, pixel_sigma, band, rng, normal_prior);
   out.candidates = static_cast<int>(fit.candidates.size());
   if (!fit.found) {
     out.note = fit.note;
