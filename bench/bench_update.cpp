@@ -142,8 +142,9 @@ void BM_Method(benchmark::State& state, const std::string& method) {
 }
 
 /// One frame with 40 road features (the road corridor's) beside the 100: the
-/// default (the road-plane row, triangulated at every sigma point) and
-/// fcvio+no-road-rows (the road features only carried).
+/// default (the road-plane row, refitted at every sigma point, and the
+/// non-holonomic rows), fcvio+no-road-rows (the road features only carried)
+/// and fcvio+no-nhc (the default without the non-holonomic rows).
 void BM_RoadFrame(benchmark::State& state, const std::string& method) {
   config::Config c = config::defaultConfig();
   runner::applyMethod(c, method);
@@ -152,6 +153,7 @@ void BM_RoadFrame(benchmark::State& state, const std::string& method) {
 }
 BENCHMARK_CAPTURE(BM_RoadFrame, fcvio, std::string("fcvio"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_RoadFrame, fcvio_no_road_rows, std::string("fcvio+no-road-rows"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_RoadFrame, fcvio_no_nhc, std::string("fcvio+no-nhc"))->Unit(benchmark::kMicrosecond);
 
 /// Reference: a 200x200 Cholesky solve (the size of Pyy with 100 features),
 /// to quote the frame time as a ratio that carries across machines.
