@@ -68,7 +68,7 @@ TEST(NhcUpdate, JacobianMatchesFiniteDifferences) {
   p.up_i = Eigen::Vector3d(-0.03, 0.01, 1.0);
   const Eigen::Vector3d gyro(0.02, -0.05, 0.3);
   const WindowState x = drivingState({0.3, -0.2, 0.1});
-  const NhcJacobian H = nhcJacobian(x, gyro, p);
+  const NhcJacobian H = nhcJacobian(x, p);
   const NhcJacobian Hn = numericJacobian(x, gyro, p, 1e-6);
   EXPECT_LT((H - Hn).norm(), 1e-7) << "analytic\n" << H << "\nnumeric\n" << Hn;
   // Only velocity, newest attitude and gyroscope bias enter.
@@ -94,7 +94,7 @@ TEST(NhcUpdate, CorrectsTheSidewaysVelocityAndLeavesTheForwardSpeed) {
   EXPECT_NEAR(v_after.x(), v_before.x(), 0.02);  // the rows do not see the forward speed
   // The variance of the body-frame lateral and vertical velocity (velocity and
   // attitude together, H P H^T) falls below the rows' own, the forward one stays.
-  const NhcJacobian H = nhcJacobian(x, gyro, p);
+  const NhcJacobian H = nhcJacobian(x, p);
   const Eigen::Matrix2d S_before = H * P * H.transpose(), S_after = H * res.P_post * H.transpose();
   EXPECT_GT(S_before(0, 0), 1.0);
   EXPECT_LT(S_after(0, 0), p.lateral_sigma_mps * p.lateral_sigma_mps);

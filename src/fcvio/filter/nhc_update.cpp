@@ -28,7 +28,7 @@ NhcVector nhcResidual(const WindowState& x, const Eigen::Vector3d& gyro_i, const
   return selection(params) * v_ref_i;
 }
 
-NhcJacobian nhcJacobian(const WindowState& x, const Eigen::Vector3d& /*gyro_i*/, const NhcParams& params) {
+NhcJacobian nhcJacobian(const WindowState& x, const NhcParams& params) {
   const Eigen::Matrix<double, kNhcRows, 3> S = selection(params);
   const Eigen::Matrix3d R_i_w = x.q_w_i1.conjugate().toRotationMatrix();
   const Eigen::Vector3d v_i = R_i_w * x.v_w;
@@ -45,7 +45,7 @@ NhcResult nhcUpdate(const WindowState& x, const ErrorCovariance& P, const Eigen:
                     const NhcParams& params, bool anchor_window) {
   using Matrix2 = Eigen::Matrix<double, kNhcRows, kNhcRows>;
   NhcResult out;
-  const NhcJacobian H = nhcJacobian(x, gyro_i, params);
+  const NhcJacobian H = nhcJacobian(x, params);
   out.residual = nhcResidual(x, gyro_i, params);
   const NhcVector r = -out.residual;
   Matrix2 R = Matrix2::Zero();

@@ -30,8 +30,9 @@ using NhcJacobian = Eigen::Matrix<double, kNhcRows, kErrorDim>;
 /// the newest gyroscope sample, rad/s.
 NhcVector nhcResidual(const WindowState& x, const Eigen::Vector3d& gyro_i, const NhcParams& params);
 
-/// d y(x (+) dx) / d dx at dx = 0.
-NhcJacobian nhcJacobian(const WindowState& x, const Eigen::Vector3d& gyro_i, const NhcParams& params);
+/// d y(x (+) dx) / d dx at dx = 0 (the gyroscope sample enters y only through
+/// the lever arm, and its derivative in bg does not depend on it).
+NhcJacobian nhcJacobian(const WindowState& x, const NhcParams& params);
 
 struct NhcResult {
   bool applied = false;
