@@ -344,6 +344,10 @@ filter:
     # self, road speed: relative std beyond the fit's own and the height prior's (slope, pitch,
     # points just off the road); range [0, 10]
     road_speed_sigma_floor: 0.15
+    # self, moving, road speed wanted: when the window finds none, the start waits for one this long
+    # at most (the window slides on frame by frame), then takes moving_speed_guess_mps; 0: no wait;
+    # range [0, 60]
+    road_speed_wait_s: 1.5
     # self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity
     # estimate by a/g and sets the tilt std; range [0, 20]
     moving_accel_sigma_mps2: 0.7

@@ -273,6 +273,9 @@ void describe(V& v, InitParams& p) {
   v.field("road_speed_sigma_floor", p.road_speed_sigma_floor, 0.0, 10.0,
           "self, road speed: relative std beyond the fit's own and the height prior's (slope, pitch, points just "
           "off the road)");
+  v.field("road_speed_wait_s", p.road_speed_wait_s, 0.0, 60.0,
+          "self, moving, road speed wanted: when the window finds none, the start waits for one this long at "
+          "most (the window slides on frame by frame), then takes moving_speed_guess_mps; 0: no wait");
   v.field("moving_accel_sigma_mps2", p.moving_accel_sigma_mps2, 0.0, 20.0,
           "self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity estimate by a/g "
           "and sets the tilt std");

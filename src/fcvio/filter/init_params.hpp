@@ -38,6 +38,13 @@ struct InitParams {
   /// prior's: slope and pitch under the car, points just off the road (one
   /// window's road distance scatters by 10-13 % on real KITTI frames).
   double road_speed_sigma_floor = 0.15;
+  /// A moving start whose window finds no road speed (too few road points, an
+  /// implausible plane) waits for one: the window slides on frame by frame
+  /// for at most this long past the first try, then the start takes the
+  /// guess. A guess that is off by a factor of two puts the road at twice its
+  /// height, where the road rows no longer look for it (0052, a car at 2.3
+  /// m/s, started at 5 m/s: 300-460 % end-point drift). 0: no wait.
+  double road_speed_wait_s = 1.5;
   /// Unknown vehicle acceleration over the window (braking, speeding up,
   /// bumps): it tilts the gravity estimate by about a / g.
   double moving_accel_sigma_mps2 = 0.7;

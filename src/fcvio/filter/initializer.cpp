@@ -249,7 +249,9 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
         ip.direction_hypotheses, ip.direction_min_tracks, params.ransac.seed);
     r.direction_inliers = dir.inliers;
     double s = ip.moving_speed_guess_mps, ss = ip.moving_speed_sigma_mps;
-    if (dir.found && ip.road_speed && params.road.enabled && params.vehicle.camera_height_m > 0.0) {
+    r.road_speed_wanted = ip.road_speed && params.road.enabled && params.vehicle.camera_height_m > 0.0;
+    if (r.road_speed_wanted && !dir.found) r.road_speed_note = "road baseline: no direction of travel";
+    if (dir.found && r.road_speed_wanted) {
       // Gravity from the raw mean specific force: its tilt error (the car's
       // acceleration over g) is what the plane's own tilt absorbs.
       const Eigen::Vector3d up_ca = R_i_c.transpose() * raw.mean_f_i0.normalized();
@@ -264,6 +266,8 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
         ss = s * std::sqrt(road.relative_sigma * road.relative_sigma + rel_h * rel_h +
                            ip.road_speed_sigma_floor * ip.road_speed_sigma_floor);
         r.speed_from_road = true;
+      } else {
+        r.road_speed_note = road.found ? "no window duration" : road.note;
       }
     }
     r.sigma_speed_mps = ss;
@@ -334,7 +338,8 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
                                  : "; no direction (too few tracks): velocity 0";
     s += r.speed_from_road ? "; speed " + fmt(r.state.v_w.norm()) + " m/s from the road (" +
                                  std::to_string(r.road_speed_inliers) + " plane inliers)"
-                           : "; speed guess " + fmt(ip.moving_speed_guess_mps) + " m/s";
+                           : "; speed guess " + fmt(ip.moving_speed_guess_mps) + " m/s" +
+                                 (r.road_speed_note.empty() ? "" : " (" + r.road_speed_note + ")");
   } else {
     s += "; gyro bias " + fmt(r.state.bg.x()) + " " + fmt(r.state.bg.y()) + " " + fmt(r.state.bg.z()) + " rad/s";
   }

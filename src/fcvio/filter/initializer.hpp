@@ -51,6 +51,14 @@ struct SelfInitResult {
   int direction_inliers = 0;     ///< moving: epipolar inliers (0: no direction found)
   bool speed_from_road = false;  ///< moving: the speed came from the road (else the guess)
   int road_speed_inliers = 0;    ///< moving: road-plane inliers of that estimate (0: none)
+  /// Moving with the road speed on (init.road_speed, filter.road, a camera
+  /// height): the speed was meant to come from the road.
+  bool road_speed_wanted = false;
+  std::string road_speed_note;  ///< why the road gave no speed (empty when it did or was not wanted)
+  /// Set by the caller that waited for a road speed (odometry.cpp): windows
+  /// tried and the time from the first try's start frame to this one's.
+  int start_attempts = 1;
+  double road_speed_wait_s = 0.0;
   // 1-sigma values of the prior, for the log.
   double sigma_tilt_rad = 0, sigma_yaw_rad = 0, sigma_position_m = 0;
   double sigma_speed_mps = 0, sigma_velocity_across_mps = 0;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <type_traits>
+#include <vector>
 
 #include "fcvio/io/format.hpp"
 
@@ -16,7 +17,15 @@ std::string lineSuffix(const YAML::Node& node) {
 
 YAML::Node parseYamlText(const std::string& text, const std::string& source) {
   try {
-    return YAML::Load(text);
+    // YAML::Load would read the first document only: "{}" followed by keys
+    // parses as two documents, and the keys, typos included, were ignored.
+    std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1) {
+      throw Error(source + lineSuffix(docs[1]) + ": a second YAML document starts here (the file holds " +
+                  std::to_string(docs.size()) +
+                  "); one is expected: a flow map such as '{}' ends the first, and nothing after it would be read");
+    }
+    return docs.empty() ? YAML::Node() : docs.front();
   } catch (const YAML::Exception& e) {
     const std::string line = e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : "";
     throw Error(source + line + ": YAML syntax error: " + e.msg);

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <future>
 #include <opencv2/core.hpp>
@@ -167,10 +168,21 @@ class Odometry::Impl {
     pump(true);
     if (step_.started() || !self_mode_) return;
     if (window_.size() >= 3) {
-      startSelf(window_.size() - 2);
+      startSelf(window_.size() - 2, false);
+      return;
+    }
+    // A start that was waiting for the road's speed has the frames of one
+    // window: it starts at the last.
+    if (!waited_results_.empty() && window_.size() >= 2) {
+      startSelf(window_.size() - 1, false);
       return;
     }
     // Too few frames to start: every one reported, without an estimate.
+    for (Result& r : waited_results_) {
+      r.reason = "the stream ended before the filter started (" + r.report.note + ")";
+      emit(std::move(r));
+    }
+    waited_results_.clear();
     for (Result& r : window_results_) {
       r.reason = "the stream ended before the filter started (self-initialisation needs 3 frames)";
       emit(std::move(r));
@@ -206,6 +218,11 @@ class Odometry::Impl {
   std::vector<FrameObservations> window_;
   std::vector<Result> window_results_;
   ImuSample window_held_;  ///< the sample at or before the window's first frame
+  // Waiting for the road's speed: the frames that left the window, the first
+  // try's start frame and the number of tries.
+  std::vector<Result> waited_results_;
+  std::optional<TimestampNs> first_attempt_t_;
+  int start_attempts_ = 0;
   std::optional<filter::SelfInitResult> self_init_;
   StreamStats stats_;
 
@@ -350,23 +367,52 @@ class Odometry::Impl {
     window_results_.push_back(std::move(r));
     const std::size_t n = window_.size();
     const TimestampNs t_end = window_.front().t_ns + secondsToNs(config_.filter.init.window_s);
-    if (n >= 3 && window_[n - 2].t_ns >= t_end) startSelf(n - 2);
+    if (n >= 3 && window_[n - 2].t_ns >= t_end) startSelf(n - 2, true);
   }
 
   /// Starts the filter at window frame k from the window's sensors, reports
-  /// frames 0..k and runs the frames after k.
-  void startSelf(std::size_t k) {
+  /// the frames up to k and runs the frames after k. With `may_wait`, a
+  /// moving start that wanted the road's speed and found none waits instead
+  /// (filter.init.road_speed_wait_s): the window slides on by one frame.
+  void startSelf(std::size_t k, bool may_wait) {
     const TimestampNs t0 = window_.front().t_ns, tk = window_[k].t_ns;
     const filter::InitWindow window{std::span<const FrameObservations>(window_.data(), k + 1), window_held_,
                                     imu_.slice(t0, tk)};
-    self_init_ = filter::selfInitialize(config_.filter, rig_, window);
+    filter::SelfInitResult init = filter::selfInitialize(config_.filter, rig_, window);
+    if (!first_attempt_t_) first_attempt_t_ = tk;
+    ++start_attempts_;
+    const double waited_s = nsToSeconds(tk - *first_attempt_t_);
+    const bool no_road_speed =
+        init.kind == filter::StartKind::kMoving && init.road_speed_wanted && !init.speed_from_road;
+    if (may_wait && no_road_speed && waited_s < config_.filter.init.road_speed_wait_s && k >= 2) {
+      slideWindow(init.road_speed_note);
+      return;
+    }
+    init.start_attempts = start_attempts_;
+    init.road_speed_wait_s = waited_s;
+    if (start_attempts_ > 1) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "; started after %d windows (waited %.2f s of filter.init.road_speed_wait_s = %g s)",
+                    start_attempts_, waited_s, config_.filter.init.road_speed_wait_s);
+      init.summary += buf;
+    }
+    self_init_ = std::move(init);
     Result& first = window_results_[k];
     step_.start(self_init_->state, self_init_->covariance, window_[k], *imu_.atOrBefore(tk), first);
     first.report.note = self_init_->summary;
+    const std::string start_note =
+        "sensor data for the start at frame " + std::to_string(first.index) + " (pose and velocity here: that start's)";
+    for (Result& r : waited_results_) {
+      r.report.note = "initialising: " + r.report.note + "; " + start_note;
+      r.reason = r.report.note;
+      step_.fillStart(self_init_->state, r);
+      emit(std::move(r));
+    }
+    waited_results_.clear();
     for (std::size_t j = 0; j < k; ++j) {
       Result& r = window_results_[j];
-      r.report.note = "initialising: sensor data for the start at frame " + std::to_string(first.index) +
-                      " (pose and velocity here: that start's)";
+      r.report.note = "initialising: " + start_note;
       r.reason = r.report.note;
       step_.fillStart(self_init_->state, r);
       emit(std::move(r));
@@ -376,6 +422,19 @@ class Odometry::Impl {
     window_.clear();
     window_results_.clear();
     imu_.dropBefore(tk);
+  }
+
+  /// The start waits for a road speed: the window's oldest frame leaves it
+  /// (reported at the start, with the start's state) and the next frame's
+  /// arrival tries again over the same length of window.
+  void slideWindow(const std::string& why) {
+    Result r = std::move(window_results_.front());
+    r.report.note = "no road speed in the window ending at the next frames (" + why + "), the start waited";
+    waited_results_.push_back(std::move(r));
+    window_.erase(window_.begin());
+    window_results_.erase(window_results_.begin());
+    imu_.dropBefore(window_.front().t_ns);
+    window_held_ = *imu_.atOrBefore(window_.front().t_ns);
   }
 
   /// One frame of the started filter: its IMU interval, the gap test, the step.

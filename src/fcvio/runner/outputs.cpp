@@ -216,6 +216,9 @@ std::string metricsJson(const RunResult& result) {
     init["direction_inliers"] = si.direction_inliers;
     init["speed_from_road"] = si.speed_from_road;
     init["road_speed_inliers"] = si.road_speed_inliers;
+    init["road_speed_note"] = si.road_speed_note;
+    init["start_attempts"] = si.start_attempts;
+    init["road_speed_wait_s"] = si.road_speed_wait_s;
     init["sigma"] = {{"tilt_rad", si.sigma_tilt_rad},
                      {"yaw_rad", si.sigma_yaw_rad},
                      {"position_m", si.sigma_position_m},

@@ -1,0 +1,138 @@
+// The self-initialised start of the streaming facade waits for the road's
+// speed (filter.init.road_speed_wait_s): on the simulated drive (8 m/s at the
+// start, the guess 5 m/s) the first frames lose every feature below the
+// horizon, so the first windows see no road; the start slides on until a
+// window does, and takes the guess only once the wait is over.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "stream_harness.hpp"
+
+namespace fcvio::odometry::test {
+namespace {
+
+/// The clean stream, its frames before `until_s` (from the first frame)
+/// without the features below the image's centre row: no road there.
+Stream withoutRoadUntil(double until_s) {
+  Stream s = cleanStream();
+  s.groundtruth_start = false;
+  const double cy = drive().config.camera.toRig().camera.K(1, 2);
+  const TimestampNs t0 = s.frames.front().t_ns;
+  for (FrameObservations& f : s.frames) {
+    if (nsToSeconds(f.t_ns - t0) >= until_s) break;
+    std::erase_if(f.features, [cy](const FeatureObservation& o) { return o.road_only || o.pixel.y() > cy; });
+  }
+  return s;
+}
+
+config::Config withWait(double wait_s) {
+  config::Config c = drive().config;
+  c.filter.road.rows = true;  // the default (the harness's fault bounds were measured without)
+  c.filter.init.road_speed_wait_s = wait_s;
+  return c;
+}
+
+struct Start {
+  std::vector<Result> results;
+  std::size_t first = 0;  ///< the kInitialized frame
+  filter::SelfInitResult init;
+};
+
+Start runSelf(const Stream& s, const config::Config& c) {
+  Odometry odo(c);
+  Start out;
+  odo.setCallback([&out](const Result& r) { out.results.push_back(r); });
+  std::size_t i = 0;
+  for (const FrameObservations& f : s.frames) {
+    while (i < s.imu.size() && s.imu[i].t_ns <= f.t_ns) odo.addImu(s.imu[i++]);
+    odo.addFeatures(f);
+  }
+  while (i < s.imu.size()) odo.addImu(s.imu[i++]);
+  odo.flush();
+  EXPECT_TRUE(odo.selfInit().has_value());
+  if (odo.selfInit()) out.init = *odo.selfInit();
+  while (out.first < out.results.size() &&
+         out.results[out.first].report.kind != filter::UpdateKind::kInitialized) {
+    ++out.first;
+  }
+  return out;
+}
+
+double startSpeedError(const Start& st, const Stream& s) {
+  const Result& r = st.results.at(st.first);
+  return r.v_w.norm() - drive().truth[s.drive_frame[r.index]].v_w.norm();
+}
+
+// Measured (seed 3): the clean stream starts at frame 3 from the road, 0.28
+// m/s slow. Without road for 0.8 s the start waits 0.8 s (9 windows) and
+// starts at frame 11 from the road, 0.59 m/s slow (sigma 1.13); without the
+// wait it starts at frame 3 from the 5 m/s guess, 3 m/s slow.
+TEST(StreamStart, WaitsForTheRoadsSpeedInsteadOfGuessing) {
+  const Stream clean = cleanStream();
+  Stream clean_self = clean;
+  clean_self.groundtruth_start = false;
+  const Start c = runSelf(clean_self, withWait(1.5));
+  EXPECT_EQ(c.first, 3u);
+  EXPECT_TRUE(c.init.speed_from_road) << c.init.summary;
+  EXPECT_EQ(c.init.start_attempts, 1);
+  std::printf("clean: start at frame %zu, speed error %.2f m/s\n", c.first, startSpeedError(c, clean_self));
+
+  const Stream no_road = withoutRoadUntil(0.8);
+  const Start w = runSelf(no_road, withWait(1.5));
+  expectEveryFrame(w.results, no_road.frames.size());
+  std::printf("waited: start at frame %zu after %d windows (%.2f s), speed error %.2f m/s; %s\n", w.first,
+              w.init.start_attempts, w.init.road_speed_wait_s, startSpeedError(w, no_road), w.init.summary.c_str());
+  EXPECT_TRUE(w.init.speed_from_road) << w.init.summary;
+  EXPECT_GT(w.init.start_attempts, 1);
+  EXPECT_GE(w.first, 11u);  // the window's first frame at 0.8 s or later, 0.3 s long
+  EXPECT_LE(w.init.road_speed_wait_s, 1.5);
+  EXPECT_LT(std::abs(startSpeedError(w, no_road)), 1.5);
+  EXPECT_NE(w.init.summary.find("started after"), std::string::npos) << w.init.summary;
+  for (std::size_t k = 0; k < w.first; ++k) {
+    const Result& r = w.results[k];
+    EXPECT_EQ(r.status, Status::kInitialising) << k;
+    EXPECT_FALSE(r.estimated) << k;
+    EXPECT_NE(r.reason.find("start at frame " + std::to_string(w.first)), std::string::npos) << r.reason;
+  }
+  // The frames that left the window say why.
+  EXPECT_NE(w.results.front().reason.find("no road speed"), std::string::npos) << w.results.front().reason;
+
+  const Start g = runSelf(no_road, withWait(0.0));
+  EXPECT_EQ(g.first, 3u);
+  EXPECT_FALSE(g.init.speed_from_road);
+  EXPECT_EQ(g.init.start_attempts, 1);
+  EXPECT_NE(g.init.summary.find("speed guess 5 m/s (road baseline:"), std::string::npos) << g.init.summary;
+  std::printf("no wait: speed error %.2f m/s\n", startSpeedError(g, no_road));
+  EXPECT_NEAR(startSpeedError(g, no_road), -3.0, 0.5);  // the guess: 5 against 8 m/s
+}
+
+// A road that does not come back within the wait: the start takes the guess
+// once the wait is over, and says so.
+TEST(StreamStart, TakesTheGuessWhenTheWaitEnds) {
+  const Stream no_road = withoutRoadUntil(3.0);
+  const Start w = runSelf(no_road, withWait(0.5));
+  expectEveryFrame(w.results, no_road.frames.size());
+  EXPECT_FALSE(w.init.speed_from_road) << w.init.summary;
+  EXPECT_GE(w.init.road_speed_wait_s, 0.5);
+  EXPECT_LT(w.init.road_speed_wait_s, 0.65);  // the first window at or past the wait
+  EXPECT_EQ(w.first, 3u + 5u);
+  EXPECT_NE(w.init.summary.find("speed guess"), std::string::npos) << w.init.summary;
+}
+
+// A stream that ends while the start waits still starts, at its last frame.
+TEST(StreamStart, AStreamEndingWhileWaitingStillStarts) {
+  Stream no_road = withoutRoadUntil(100.0);
+  no_road.frames.resize(9);
+  no_road.drive_frame.resize(9);
+  const Start w = runSelf(no_road, withWait(5.0));
+  expectEveryFrame(w.results, no_road.frames.size());
+  ASSERT_LT(w.first, w.results.size());
+  EXPECT_FALSE(w.init.speed_from_road);
+  EXPECT_GT(w.init.start_attempts, 1);
+}
+
+}  // namespace
+}  // namespace fcvio::odometry::test
