@@ -348,6 +348,35 @@ filter:
     # at most (the window slides on frame by frame), then takes moving_speed_guess_mps; 0: no wait;
     # range [0, 60]
     road_speed_wait_s: 1.5
+    # self, moving: gravity and velocity from a visual-inertial alignment over the window (camera
+    # centres from the tracks and the gyro against the IMU's preintegrated specific force; scale
+    # from the road or the guess); off, or when it fails: gravity from the mean accelerometer; true
+    # or false
+    alignment: false
+    # self, alignment: a start found moving over window_s collects this long a window for the
+    # alignment, s; range [0, 10]
+    alignment_window_s: 1
+    # self, alignment: the road's scale from the window's frames spanning this at its end, s; range
+    # [0.01, 10]
+    road_speed_span_s: 0.3
+    # self, alignment: inlier tracks (seen with parallax) needed; integer [3, 100000]
+    alignment_min_tracks: 15
+    # self, alignment: a track's ray misses its point by at most this, px; range [0.01, 100]
+    alignment_inlier_px: 2
+    # self, alignment: smallest std of the aligned gravity's direction, deg; range [0, 90]
+    alignment_tilt_sigma_floor_deg: 0.5
+    # self, alignment: the least squares' gravity std times this (its equations share the shape's
+    # errors); range [1, 1000]
+    alignment_tilt_sigma_scale: 1.5
+    # self, alignment: an aligned gravity further than this from the mean accelerometer's is not
+    # used, deg; range [0, 90]
+    alignment_max_tilt_change_deg: 10
+    # self, alignment: not used when its rows' chi2 per degree of freedom exceeds this (shape and
+    # IMU disagree); range [0, 1e+06]
+    alignment_max_chi2_per_dof: 3
+    # self, alignment without a road: its own scale is used when its relative std (times
+    # alignment_tilt_sigma_scale) is below this; else the speed guess; range [0, 10]
+    alignment_max_scale_sigma: 0.2
     # self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity
     # estimate by a/g and sets the tilt std; range [0, 20]
     moving_accel_sigma_mps2: 0.7

@@ -349,7 +349,11 @@ TEST(Config, FilterStructsAreFullyDescribed) {
     double b, c, d, e, f, g, h;
     bool n;
     int o;
-    double p, q, r, i, j;
+    double p, q, r;
+    bool s;
+    double t, u;
+    int v;
+    double w, x, y, z, z1, z2, i, j;
     int k;
     double l;
     int m;
@@ -367,7 +371,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::NhcParams), sizeof(Nhc)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
   // filter.* (the vehicle is the top-level section "vehicle").
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 33u + 7u + 18u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 33u + 7u + 28u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.

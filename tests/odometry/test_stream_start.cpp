@@ -2,7 +2,9 @@
 // speed (filter.init.road_speed_wait_s): on the simulated drive (8 m/s at the
 // start, the guess 5 m/s) the first frames lose every feature below the
 // horizon, so the first windows see no road; the start slides on until a
-// window does, and takes the guess only once the wait is over.
+// window does, and takes the guess only once the wait is over. With the
+// visual-inertial alignment on (init.alignment), a first window that finds
+// the car moving collects the alignment's longer window first.
 
 #include <gtest/gtest.h>
 
@@ -28,8 +30,9 @@ Stream withoutRoadUntil(double until_s) {
   return s;
 }
 
-config::Config withWait(double wait_s) {
+config::Config withWait(double wait_s, bool alignment = false) {
   config::Config c = drive().config;
+  c.filter.init.alignment = alignment;
   c.filter.road.rows = true;  // the default (the harness's fault bounds were measured without)
   c.filter.init.road_speed_wait_s = wait_s;
   return c;
@@ -54,8 +57,7 @@ Start runSelf(const Stream& s, const config::Config& c) {
   odo.flush();
   EXPECT_TRUE(odo.selfInit().has_value());
   if (odo.selfInit()) out.init = *odo.selfInit();
-  while (out.first < out.results.size() &&
-         out.results[out.first].report.kind != filter::UpdateKind::kInitialized) {
+  while (out.first < out.results.size() && out.results[out.first].report.kind != filter::UpdateKind::kInitialized) {
     ++out.first;
   }
   return out;
@@ -76,6 +78,7 @@ TEST(StreamStart, WaitsForTheRoadsSpeedInsteadOfGuessing) {
   clean_self.groundtruth_start = false;
   const Start c = runSelf(clean_self, withWait(1.5));
   EXPECT_EQ(c.first, 3u);
+  EXPECT_FALSE(c.init.aligned) << c.init.summary;
   EXPECT_TRUE(c.init.speed_from_road) << c.init.summary;
   EXPECT_EQ(c.init.start_attempts, 1);
   std::printf("clean: start at frame %zu, speed error %.2f m/s\n", c.first, startSpeedError(c, clean_self));
@@ -125,13 +128,36 @@ TEST(StreamStart, TakesTheGuessWhenTheWaitEnds) {
 // A stream that ends while the start waits still starts, at its last frame.
 TEST(StreamStart, AStreamEndingWhileWaitingStillStarts) {
   Stream no_road = withoutRoadUntil(100.0);
-  no_road.frames.resize(9);
+  no_road.frames.resize(9);  // the first try at frame 3, then waiting
   no_road.drive_frame.resize(9);
   const Start w = runSelf(no_road, withWait(5.0));
   expectEveryFrame(w.results, no_road.frames.size());
   ASSERT_LT(w.first, w.results.size());
   EXPECT_FALSE(w.init.speed_from_road);
   EXPECT_GT(w.init.start_attempts, 1);
+}
+
+// With the alignment on, a first window that finds the car moving collects
+// the alignment's second (frame 10 at 10 Hz) and starts from it; without road
+// for 0.8 s the alignment's road pair (its last 0.3 s) sees none at first,
+// and the start waits, falling back to the start over the last 0.3 s when the
+// alignment itself cannot be made (measured: frame 11, from the road).
+TEST(StreamStart, TheAlignmentCollectsItsLongerWindow) {
+  Stream clean = cleanStream();
+  clean.groundtruth_start = false;
+  const Start a = runSelf(clean, withWait(1.5, true));
+  expectEveryFrame(a.results, clean.frames.size());
+  EXPECT_EQ(a.first, 10u) << a.init.summary;
+  EXPECT_TRUE(a.init.aligned) << a.init.summary;
+  EXPECT_TRUE(a.init.speed_from_road) << a.init.summary;
+  EXPECT_NE(a.init.summary.find("aligned over 11 frames"), std::string::npos) << a.init.summary;
+
+  const Stream no_road = withoutRoadUntil(0.8);
+  const Start w = runSelf(no_road, withWait(1.5, true));
+  expectEveryFrame(w.results, no_road.frames.size());
+  EXPECT_GE(w.first, 11u) << w.init.summary;
+  EXPECT_TRUE(w.init.speed_from_road) << w.init.summary;
+  EXPECT_LT(std::abs(startSpeedError(w, no_road)), 1.5);
 }
 
 }  // namespace

@@ -276,6 +276,29 @@ void describe(V& v, InitParams& p) {
   v.field("road_speed_wait_s", p.road_speed_wait_s, 0.0, 60.0,
           "self, moving, road speed wanted: when the window finds none, the start waits for one this long at "
           "most (the window slides on frame by frame), then takes moving_speed_guess_mps; 0: no wait");
+  v.field("alignment", p.alignment,
+          "self, moving: gravity and velocity from a visual-inertial alignment over the window (camera centres "
+          "from the tracks and the gyro against the IMU's preintegrated specific force; scale from the road or "
+          "the guess); off, or when it fails: gravity from the mean accelerometer");
+  v.field("alignment_window_s", p.alignment_window_s, 0.0, 10.0,
+          "self, alignment: a start found moving over window_s collects this long a window for the alignment, s");
+  v.field("road_speed_span_s", p.road_speed_span_s, 0.01, 10.0,
+          "self, alignment: the road's scale from the window's frames spanning this at its end, s");
+  v.field("alignment_min_tracks", p.alignment_min_tracks, 3, 100000,
+          "self, alignment: inlier tracks (seen with parallax) needed");
+  v.field("alignment_inlier_px", p.alignment_inlier_px, 0.01, 100.0,
+          "self, alignment: a track's ray misses its point by at most this, px");
+  v.field("alignment_tilt_sigma_floor_deg", p.alignment_tilt_sigma_floor_deg, 0.0, 90.0,
+          "self, alignment: smallest std of the aligned gravity's direction, deg");
+  v.field("alignment_tilt_sigma_scale", p.alignment_tilt_sigma_scale, 1.0, 1000.0,
+          "self, alignment: the least squares' gravity std times this (its equations share the shape's errors)");
+  v.field("alignment_max_tilt_change_deg", p.alignment_max_tilt_change_deg, 0.0, 90.0,
+          "self, alignment: an aligned gravity further than this from the mean accelerometer's is not used, deg");
+  v.field("alignment_max_chi2_per_dof", p.alignment_max_chi2_per_dof, 0.0, 1e6,
+          "self, alignment: not used when its rows' chi2 per degree of freedom exceeds this (shape and IMU disagree)");
+  v.field("alignment_max_scale_sigma", p.alignment_max_scale_sigma, 0.0, 10.0,
+          "self, alignment without a road: its own scale is used when its relative std (times "
+          "alignment_tilt_sigma_scale) is below this; else the speed guess");
   v.field("moving_accel_sigma_mps2", p.moving_accel_sigma_mps2, 0.0, 20.0,
           "self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity estimate by a/g "
           "and sets the tilt std");

@@ -45,6 +45,46 @@ struct InitParams {
   /// height, where the road rows no longer look for it (0052, a car at 2.3
   /// m/s, started at 5 m/s: 300-460 % end-point drift). 0: no wait.
   double road_speed_wait_s = 1.5;
+  /// Moving start from a visual-inertial alignment over the whole window
+  /// (init_alignment.hpp): the camera centres from the tracks and the gyro,
+  /// up to scale, against the IMU's preintegrated specific force, give
+  /// gravity apart from the car's own acceleration; the road (over the
+  /// window's last road_speed_span_s) or the guess gives the scale. Without
+  /// it, or when it fails, gravity is the mean accelerometer (0.8 m/s^2 of
+  /// speeding up reads as 4.7 deg of pitch) and the speed the road's over the
+  /// whole window.
+  /// Off by default: measured (docs/results/self-initialisation.md) it
+  /// fixes a start that speeds up (KITTI 0027: the start's pitch 3.1 deg off
+  /// -> 0.1-0.2 deg, one run 9.3 -> 2.4 %), but its gravity is only as good
+  /// as a second's shape, whose smooth errors its least squares cannot see:
+  /// on the simulator at a steady 8 m/s it moves a right accelerometer
+  /// gravity by 2.6-5.7 deg, and over 10 runs Table I self-initialised goes
+  /// 5.60 -> 6.00 %, KITTI 0005 KLT 10.8 -> 37 %.
+  bool alignment = false;
+  /// The alignment's window, s: a start that the first window_s finds moving
+  /// waits until its window is this long (gravity from a second's shape is
+  /// a few tenths of a degree; from 0.3 s, no better than the accelerometer).
+  double alignment_window_s = 1.0;
+  double road_speed_span_s = 0.3;               ///< alignment: the road's frames span this, s (the window's last)
+  int alignment_min_tracks = 15;                ///< tracks seen with parallax, inliers of the shape
+  double alignment_inlier_px = 2.0;             ///< a track's ray misses its point by at most this, px
+  double alignment_tilt_sigma_floor_deg = 0.5;  ///< gravity's std at least this, deg
+  /// The least squares' gravity std (rows weighted by the shape's 2 cm and
+  /// the accelerometer's double integral, filter.imu.accel_noise_density,
+  /// with the prior moving_accel_sigma_mps2 on the car's mean acceleration)
+  /// times this: its rows share errors that it takes as independent.
+  double alignment_tilt_sigma_scale = 1.5;
+  /// An aligned gravity further than this from the mean accelerometer's is
+  /// not believed (a car does not accelerate at g sin of it), deg.
+  double alignment_max_tilt_change_deg = 10.0;
+  /// The alignment is not used when its rows' chi2 per degree of freedom
+  /// exceeds this: the shape and the IMU disagree (KITTI 0005, SIFT: 6.2 with
+  /// the road's speed 66 % high and gravity 3.4 deg off; the agreeing starts
+  /// of 0005 KLT, 0027 and 0052: 0.05-1.1).
+  double alignment_max_chi2_per_dof = 3.0;
+  /// Without a road the alignment's own scale is used when its relative std
+  /// (times alignment_tilt_sigma_scale) is below this; else the guess.
+  double alignment_max_scale_sigma = 0.2;
   /// Unknown vehicle acceleration over the window (braking, speeding up,
   /// bumps): it tilts the gravity estimate by about a / g.
   double moving_accel_sigma_mps2 = 0.7;

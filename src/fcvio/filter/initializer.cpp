@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/filter/init_alignment.hpp"
 #include "fcvio/filter/road_baseline.hpp"
 #include "fcvio/geometry/so3.hpp"
 
@@ -197,6 +198,137 @@ DirectionEstimate translationDirection(const std::vector<Eigen::Vector3d>& beari
   return out;
 }
 
+namespace {
+
+/// What a moving start knows of its velocity and gravity.
+struct MovingStart {
+  Eigen::Vector3d v_iK = Eigen::Vector3d::Zero();  ///< velocity in the last frame's body frame
+  Eigen::Vector3d f_i0 = Eigen::Vector3d::Zero();  ///< gravity's reaction (the specific force at rest) in body 0
+  double speed_sigma = 0, across_sigma = 0, tilt_sigma = 0;
+};
+
+/// The moving start from the visual-inertial alignment (init_alignment.hpp);
+/// false, with r.alignment_note, when it cannot be made.
+bool alignedMovingStart(const FilterParams& params, const Rig& rig, const InitWindow& window, const ImuWindowStats& raw,
+                        SelfInitResult& r, MovingStart* out) {
+  const InitParams& ip = params.init;
+  const double g = params.imu.gravity_mps2;
+  const std::span<const FrameObservations> frames = window.frames;
+  const WindowPreintegration pre = preintegrateWindow(frames, window.held, window.imu, params.imu.zero_order_hold);
+  const Eigen::Matrix3d R_i_c = rig.T_i_c.q.toRotationMatrix();
+  std::vector<Eigen::Matrix3d> R_c0_ck;
+  for (const Eigen::Matrix3d& R : pre.R_i0_ik) R_c0_ck.push_back(R_i_c.transpose() * R * R_i_c);
+  WindowShapeParams sp;
+  sp.min_tracks = ip.alignment_min_tracks;
+  sp.inlier_rad = ip.alignment_inlier_px / rig.camera.K(0, 0);
+  const WindowShape shape = windowShape(frames, R_c0_ck, rig.camera.K.inverse(), sp);
+  r.alignment_tracks = shape.inliers;
+  r.alignment_rms_px = shape.rms_rad * rig.camera.K(0, 0);
+  if (!shape.found) {
+    r.alignment_note = shape.note;
+    return false;
+  }
+  // Scale: the road seen from the window's last frames (its points near the
+  // car have left the first frames' view by the end of the window), else the guess.
+  const std::size_t K = frames.size() - 1;
+  std::size_t a = K;
+  while (a > 0 && pre.t_s[K] - pre.t_s[a] < ip.road_speed_span_s) --a;
+  const Eigen::Vector3d chord_c0 = shape.centres_c0[K] - shape.centres_c0[a];
+  double scale = 0.0, rel_sigma = 1.0;
+  if (r.road_speed_wanted && chord_c0.norm() > 0.0) {
+    const Eigen::Matrix3d R_c0_ca = R_c0_ck[a];
+    const Eigen::Vector3d up_ca = R_c0_ca.transpose() * R_i_c.transpose() * raw.mean_f_i0.normalized();
+    const Matches m = matchFrames(frames[a], frames[K], rig.camera.K.inverse(), true);
+    const RoadBaseline road = roadScaledBaseline(m.bearings_a, m.bearings_b, R_c0_ca.transpose() * R_c0_ck[K],
+                                                 R_c0_ca.transpose() * chord_c0, up_ca, roadBaselineParams(params));
+    r.road_speed_inliers = road.inliers;
+    if (road.found) {
+      scale = road.baseline_m / chord_c0.norm();
+      const double rel_h = params.vehicle.camera_height_sigma_m / params.vehicle.camera_height_m;
+      rel_sigma = std::sqrt(road.relative_sigma * road.relative_sigma + rel_h * rel_h +
+                            ip.road_speed_sigma_floor * ip.road_speed_sigma_floor);
+      r.speed_from_road = true;
+    } else {
+      r.road_speed_note = road.note;
+    }
+  }
+  // Without the road's scale the alignment solves it: the car's change of
+  // speed over the window observes it; at a steady speed it does not, and
+  // the guess is no better for gravity than the mean accelerometer (a scale
+  // error e moves the aligned gravity by e a / g).
+  AlignmentNoise noise;
+  noise.accel_density = params.imu.accel_noise_density;
+  noise.mean_accel_sigma_mps2 = ip.moving_accel_sigma_mps2;
+  const GravityAlignment al = alignGravity(pre, shape, rig.T_i_c, r.speed_from_road ? scale : 0.0, g, noise);
+  if (!al.found) {
+    r.alignment_note = al.note;
+    return false;
+  }
+  if (!r.speed_from_road) {
+    const double rel = ip.alignment_tilt_sigma_scale * al.scale_relative_sigma;
+    if (!(rel <= ip.alignment_max_scale_sigma)) {
+      r.alignment_note =
+          "alignment: no road, and the speed changes too little to give the scale (relative std " + fmt(rel) + ")";
+      return false;
+    }
+    rel_sigma = rel;
+    r.speed_from_alignment = true;
+  }
+  const double change = std::acos(std::clamp((-al.g_i0).normalized().dot(raw.mean_f_i0.normalized()), -1.0, 1.0));
+  r.alignment_tilt_change_deg = change * kRadToDeg;
+  r.alignment_chi2_per_dof = al.chi2_per_dof;
+  if (!(al.chi2_per_dof <= ip.alignment_max_chi2_per_dof)) {
+    r.alignment_note = "alignment: the shape and the IMU disagree (chi2/dof " + fmt(al.chi2_per_dof) + ")";
+    return false;
+  }
+  if (r.alignment_tilt_change_deg > ip.alignment_max_tilt_change_deg) {
+    r.alignment_note = "alignment: gravity " + fmt(r.alignment_tilt_change_deg) + " deg from the accelerometer's";
+    return false;
+  }
+  const Eigen::Vector3d v_K_i0 = al.v_i0 + al.g_i0 * pre.t_s[K] + pre.beta_i0[K];
+  out->v_iK = pre.R_i0_ik[K].transpose() * v_K_i0;
+  out->f_i0 = -al.g_i0;
+  const double speed = out->v_iK.norm();
+  out->speed_sigma = std::hypot(rel_sigma * speed, al.sigma_velocity_mps);
+  // The car's mean acceleration: a scale error e moves gravity by e a / g.
+  const double accel = (raw.mean_f_i0 + al.g_i0).norm();
+  out->tilt_sigma = std::sqrt(std::pow(ip.alignment_tilt_sigma_scale * al.sigma_tilt_rad, 2) +
+                              std::pow(ip.alignment_tilt_sigma_floor_deg / kRadToDeg, 2) +
+                              std::pow(rel_sigma * accel / g, 2) + std::pow(params.prior.accel_bias_sigma_mps2 / g, 2));
+  out->across_sigma = std::hypot(speed, out->speed_sigma) * std::hypot(ip.moving_direction_sigma_rad, out->tilt_sigma);
+  r.aligned = true;
+  r.direction_inliers = shape.inliers;
+  return true;
+}
+
+/// A moving start the alignment could not make: the start without it, over
+/// the window's last init.window_s (the alignment's longer window would
+/// leave the road of its first frame behind), keeping what the alignment saw.
+SelfInitResult unalignedStart(const FilterParams& params, const Rig& rig, const InitWindow& window,
+                              const SelfInitResult& tried) {
+  const std::span<const FrameObservations> frames = window.frames;
+  std::size_t a = frames.size() - 1;
+  while (a > 0 && frames.back().t_ns - frames[a].t_ns < secondsToNs(params.init.window_s)) --a;
+  a = std::min(a, frames.size() - 2);
+  const TimestampNs t_a = frames[a].t_ns;
+  ImuSample held = window.held;
+  std::size_t first = 0;
+  while (first < window.imu.size() && window.imu[first].t_ns <= t_a) held = window.imu[first++];
+  FilterParams p = params;
+  p.init.alignment = false;
+  SelfInitResult r = selfInitialize(p, rig, InitWindow{frames.subspan(a), held, window.imu.subspan(first)});
+  r.alignment_note = tried.alignment_note;
+  r.alignment_tracks = tried.alignment_tracks;
+  r.alignment_rms_px = tried.alignment_rms_px;
+  r.alignment_chi2_per_dof = tried.alignment_chi2_per_dof;
+  const std::string from = "self-init " + std::string(toString(r.kind)) + ": ";
+  r.summary = from + "not aligned over " + std::to_string(frames.size()) + " frames (" + tried.alignment_note +
+              "), the last " + std::to_string(frames.size() - a) + ": " + r.summary.substr(from.size());
+  return r;
+}
+
+}  // namespace
+
 SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const InitWindow& window) {
   const InitParams& ip = params.init;
   if (window.frames.size() < 2) throw Error("self-initialisation: the window needs at least two frames");
@@ -231,6 +363,13 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
   Eigen::Vector3d v_iK = Eigen::Vector3d::Zero();  // velocity in the last frame's body frame
   ImuWindowStats stats = raw;
   Eigen::Matrix3d Sigma_v_body = Eigen::Matrix3d::Zero();
+  MovingStart m;
+  bool aligned = false;
+  if (r.kind == StartKind::kMoving) {
+    r.road_speed_wanted = ip.road_speed && params.road.enabled && params.vehicle.camera_height_m > 0.0;
+    aligned = ip.alignment && window.frames.size() >= 3 && alignedMovingStart(params, rig, window, raw, r, &m);
+    if (ip.alignment && !aligned) return unalignedStart(params, rig, window, r);
+  }
   if (r.kind == StartKind::kRest) {
     // 2a. At rest: the mean gyro is its bias, the mean specific force is gravity.
     r.state.bg = raw.mean_gyro;
@@ -239,9 +378,24 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
     r.sigma_tilt_rad = std::max(std::hypot(sigma_f_mean, sigma_ba) / g, kMinSigma);
     r.sigma_speed_mps = r.sigma_velocity_across_mps = ip.rest_velocity_sigma_mps;
     Sigma_v_body = Eigen::Matrix3d::Identity() * (ip.rest_velocity_sigma_mps * ip.rest_velocity_sigma_mps);
-  } else {
-    // 2b. Moving: the direction of travel from the epipolar geometry (gyro rotation), the speed a guess.
+  } else if (aligned) {
+    // 2b. Moving, aligned: gravity and velocity from the shape of the window's motion.
     r.sigma_gyro_bias_radps = params.prior.gyro_bias_sigma_radps;
+    v_iK = m.v_iK;
+    stats.mean_f_i0 = m.f_i0;
+    r.sigma_tilt_rad = m.tilt_sigma;
+    r.sigma_speed_mps = m.speed_sigma;
+    r.sigma_velocity_across_mps = m.across_sigma;
+    const Eigen::Vector3d d = v_iK.norm() > 0 ? Eigen::Vector3d(v_iK.normalized()) : Eigen::Vector3d::UnitX();
+    Sigma_v_body = m.speed_sigma * m.speed_sigma * d * d.transpose() +
+                   m.across_sigma * m.across_sigma * (Eigen::Matrix3d::Identity() - d * d.transpose());
+  } else {
+    // 2c. Moving: the direction of travel from the epipolar geometry (gyro rotation), the speed a guess.
+    r.sigma_gyro_bias_radps = params.prior.gyro_bias_sigma_radps;
+    r.road_speed_inliers = 0;  // the alignment's, when it failed after the road
+    r.road_speed_note.clear();
+    r.speed_from_road = false;
+    r.speed_from_alignment = false;
     const Eigen::Matrix3d R_i_c = rig.T_i_c.q.toRotationMatrix();
     const Eigen::Matrix3d R_ca_cb = R_i_c.transpose() * raw.q_i0_i1.toRotationMatrix() * R_i_c;
     const DirectionEstimate dir = translationDirection(
@@ -249,7 +403,6 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
         ip.direction_hypotheses, ip.direction_min_tracks, params.ransac.seed);
     r.direction_inliers = dir.inliers;
     double s = ip.moving_speed_guess_mps, ss = ip.moving_speed_sigma_mps;
-    r.road_speed_wanted = ip.road_speed && params.road.enabled && params.vehicle.camera_height_m > 0.0;
     if (r.road_speed_wanted && !dir.found) r.road_speed_note = "road baseline: no direction of travel";
     if (dir.found && r.road_speed_wanted) {
       // Gravity from the raw mean specific force: its tilt error (the car's
@@ -334,12 +487,21 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
                   " tracks" + (r.image_decided ? "" : " (too few: IMU decided)") + "; roll " + fmt(roll) +
                   " deg pitch " + fmt(pitch) + " deg";
   if (r.kind == StartKind::kMoving) {
-    s += r.direction_inliers > 0 ? "; direction from " + std::to_string(r.direction_inliers) + " epipolar inliers"
-                                 : "; no direction (too few tracks): velocity 0";
-    s += r.speed_from_road ? "; speed " + fmt(r.state.v_w.norm()) + " m/s from the road (" +
-                                 std::to_string(r.road_speed_inliers) + " plane inliers)"
-                           : "; speed guess " + fmt(ip.moving_speed_guess_mps) + " m/s" +
-                                 (r.road_speed_note.empty() ? "" : " (" + r.road_speed_note + ")");
+    if (r.aligned) {
+      s += "; aligned over " + std::to_string(window.frames.size()) + " frames (" + std::to_string(r.alignment_tracks) +
+           " tracks, " + fmt(r.alignment_rms_px) + " px rms, chi2/dof " + fmt(r.alignment_chi2_per_dof) +
+           "): gravity " + fmt(r.alignment_tilt_change_deg) + " deg from the mean accelerometer's";
+    } else {
+      s += r.direction_inliers > 0 ? "; direction from " + std::to_string(r.direction_inliers) + " epipolar inliers"
+                                   : "; no direction (too few tracks): velocity 0";
+    }
+    s += r.speed_from_alignment
+             ? "; speed " + fmt(r.state.v_w.norm()) + " m/s from the alignment's scale (std " + fmt(r.sigma_speed_mps) +
+                   " m/s" + (r.road_speed_note.empty() ? "" : "; " + r.road_speed_note) + ")"
+         : r.speed_from_road ? "; speed " + fmt(r.state.v_w.norm()) + " m/s from the road (" +
+                                   std::to_string(r.road_speed_inliers) + " plane inliers)"
+                             : "; speed guess " + fmt(ip.moving_speed_guess_mps) + " m/s" +
+                                   (r.road_speed_note.empty() ? "" : " (" + r.road_speed_note + ")");
   } else {
     s += "; gyro bias " + fmt(r.state.bg.x()) + " " + fmt(r.state.bg.y()) + " " + fmt(r.state.bg.z()) + " rad/s";
   }

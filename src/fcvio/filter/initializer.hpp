@@ -45,14 +45,24 @@ struct SelfInitResult {
   StartKind kind = StartKind::kRest;
   // What the decision saw.
   double accel_std_mps2 = 0, gyro_std_radps = 0, gyro_mean_norm_radps = 0;
-  double median_flow_px = 0;     ///< first to last frame of the window
-  int flow_tracks = 0;           ///< tracks seen in both
-  bool image_decided = false;    ///< false: too few tracks, the IMU alone decided
-  int direction_inliers = 0;     ///< moving: epipolar inliers (0: no direction found)
-  bool speed_from_road = false;  ///< moving: the speed came from the road (else the guess)
-  int road_speed_inliers = 0;    ///< moving: road-plane inliers of that estimate (0: none)
+  double median_flow_px = 0;          ///< first to last frame of the window
+  int flow_tracks = 0;                ///< tracks seen in both
+  bool image_decided = false;         ///< false: too few tracks, the IMU alone decided
+  int direction_inliers = 0;          ///< moving: epipolar inliers (0: no direction found)
+  bool speed_from_road = false;       ///< moving: the speed came from the road (else the alignment or the guess)
+  bool speed_from_alignment = false;  ///< moving, no road: the speed from the aligned scale
+  int road_speed_inliers = 0;         ///< moving: road-plane inliers of that estimate (0: none)
   /// Moving with the road speed on (init.road_speed, filter.road, a camera
   /// height): the speed was meant to come from the road.
+  /// Moving: gravity and velocity from the visual-inertial alignment
+  /// (init.alignment), and the angle between its gravity and the mean
+  /// accelerometer's; else why not.
+  bool aligned = false;
+  double alignment_tilt_change_deg = 0.0;
+  int alignment_tracks = 0;
+  double alignment_rms_px = 0.0;
+  double alignment_chi2_per_dof = 0.0;  ///< the alignment's rows at their stds (shape and IMU agreeing: about 1)
+  std::string alignment_note;
   bool road_speed_wanted = false;
   std::string road_speed_note;  ///< why the road gave no speed (empty when it did or was not wanted)
   /// Set by the caller that waited for a road speed (odometry.cpp): windows

@@ -222,6 +222,7 @@ class Odometry::Impl {
   // try's start frame and the number of tries.
   std::vector<Result> waited_results_;
   std::optional<TimestampNs> first_attempt_t_;
+  bool collect_alignment_ = false;  ///< the first window found the car moving: collecting the alignment's
   int start_attempts_ = 0;
   std::optional<filter::SelfInitResult> self_init_;
   StreamStats stats_;
@@ -366,7 +367,9 @@ class Odometry::Impl {
     window_.push_back(std::move(frame));
     window_results_.push_back(std::move(r));
     const std::size_t n = window_.size();
-    const TimestampNs t_end = window_.front().t_ns + secondsToNs(config_.filter.init.window_s);
+    const filter::InitParams& ip = config_.filter.init;
+    const double span_s = collect_alignment_ ? std::max(ip.window_s, ip.alignment_window_s) : ip.window_s;
+    const TimestampNs t_end = window_.front().t_ns + secondsToNs(span_s);
     if (n >= 3 && window_[n - 2].t_ns >= t_end) startSelf(n - 2, true);
   }
 
@@ -379,11 +382,17 @@ class Odometry::Impl {
     const filter::InitWindow window{std::span<const FrameObservations>(window_.data(), k + 1), window_held_,
                                     imu_.slice(t0, tk)};
     filter::SelfInitResult init = filter::selfInitialize(config_.filter, rig_, window);
+    const filter::InitParams& ip = config_.filter.init;
+    if (may_wait && !collect_alignment_ && init.kind == filter::StartKind::kMoving && ip.alignment &&
+        ip.alignment_window_s > ip.window_s) {
+      collect_alignment_ = true;  // moving: the alignment's longer window first
+      return;
+    }
     if (!first_attempt_t_) first_attempt_t_ = tk;
     ++start_attempts_;
     const double waited_s = nsToSeconds(tk - *first_attempt_t_);
-    const bool no_road_speed =
-        init.kind == filter::StartKind::kMoving && init.road_speed_wanted && !init.speed_from_road;
+    const bool no_road_speed = init.kind == filter::StartKind::kMoving && init.road_speed_wanted &&
+                               !init.speed_from_road && !init.speed_from_alignment;
     if (may_wait && no_road_speed && waited_s < config_.filter.init.road_speed_wait_s && k >= 2) {
       slideWindow(init.road_speed_note);
       return;

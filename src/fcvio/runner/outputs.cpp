@@ -217,6 +217,11 @@ std::string metricsJson(const RunResult& result) {
     init["speed_from_road"] = si.speed_from_road;
     init["road_speed_inliers"] = si.road_speed_inliers;
     init["road_speed_note"] = si.road_speed_note;
+    init["speed_from_alignment"] = si.speed_from_alignment;
+    init["aligned"] = si.aligned;
+    init["alignment_tilt_change_deg"] = si.alignment_tilt_change_deg;
+    init["alignment_tracks"] = si.alignment_tracks;
+    init["alignment_note"] = si.alignment_note;
     init["start_attempts"] = si.start_attempts;
     init["road_speed_wait_s"] = si.road_speed_wait_s;
     init["sigma"] = {{"tilt_rad", si.sigma_tilt_rad},
