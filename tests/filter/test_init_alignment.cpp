@@ -37,10 +37,9 @@ Scene makeScene(double yaw_rate, double pixel_noise, double outlier_fraction, st
   Eigen::Matrix3d R_i_c;
   R_i_c << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   s.T_i_c = Pose{Eigen::Quaterniond(R_i_c), Eigen::Vector3d(1.1, -0.3, 0.7)};
-  const Eigen::Matrix3d R_w_i0 =
-      (Eigen::AngleAxisd(1.0 * kPi / 180, Eigen::Vector3d::UnitX()) *
-       Eigen::AngleAxisd(-1.5 * kPi / 180, Eigen::Vector3d::UnitY()))
-          .toRotationMatrix();
+  const Eigen::Matrix3d R_w_i0 = (Eigen::AngleAxisd(1.0 * kPi / 180, Eigen::Vector3d::UnitX()) *
+                                  Eigen::AngleAxisd(-1.5 * kPi / 180, Eigen::Vector3d::UnitY()))
+                                     .toRotationMatrix();
   s.g_i0 = R_w_i0.transpose() * Eigen::Vector3d(0, 0, -9.81);
   s.v_i0 = Eigen::Vector3d(8.0, 0.1, 0.0);
   const Eigen::Vector3d a_i0(0.8, 0.05, -0.02);
@@ -170,10 +169,11 @@ TEST(InitAlignment, TurnNoiseAndOutliers) {
     ASSERT_TRUE(g.found) << g.note;
     const Eigen::Vector3d mean_f = s.imu[s.imu.size() / 2].accel_i;
     const double tilt = angleDeg(g.g_i0, s.g_i0), accel_tilt = angleDeg(-mean_f, s.g_i0);
-    std::printf("seed %llu: %d of %d tracks, rms %.2f px; gravity %.3f deg off (sigma %.3f), accelerometer %.2f deg; "
-                "velocity %.3f m/s off\n",
-                static_cast<unsigned long long>(seed), shape.inliers, shape.tracks, shape.rms_rad * 718, tilt,
-                g.sigma_tilt_rad * 180 / kPi, accel_tilt, (g.v_i0 - s.v_i0).norm());
+    std::printf(
+        "seed %llu: %d of %d tracks, rms %.2f px; gravity %.3f deg off (sigma %.3f), accelerometer %.2f deg; "
+        "velocity %.3f m/s off\n",
+        static_cast<unsigned long long>(seed), shape.inliers, shape.tracks, shape.rms_rad * 718, tilt,
+        g.sigma_tilt_rad * 180 / kPi, accel_tilt, (g.v_i0 - s.v_i0).norm());
     EXPECT_LT(tilt, 0.8);  // measured 0.36-0.51 deg (the least squares say 0.05-0.07: its errors are not independent)
     EXPECT_GT(accel_tilt, 4.0);
     EXPECT_LT((g.v_i0 - s.v_i0).norm(), 0.2);

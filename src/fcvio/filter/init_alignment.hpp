@@ -25,10 +25,10 @@ namespace fcvio::filter {
 /// the single and double integrals of the rotated specific force (gravity
 /// not included).
 struct WindowPreintegration {
-  std::vector<double> t_s;                 ///< frame time from the first frame, s
-  std::vector<Eigen::Matrix3d> R_i0_ik;    ///< body at frame k in body 0
-  std::vector<Eigen::Vector3d> beta_i0;    ///< integral of R f dt from frame 0, m/s
-  std::vector<Eigen::Vector3d> alpha_i0;   ///< double integral, m
+  std::vector<double> t_s;                ///< frame time from the first frame, s
+  std::vector<Eigen::Matrix3d> R_i0_ik;   ///< body at frame k in body 0
+  std::vector<Eigen::Vector3d> beta_i0;   ///< integral of R f dt from frame 0, m/s
+  std::vector<Eigen::Vector3d> alpha_i0;  ///< double integral, m
 };
 /// `held`: the sample at or before frames.front(); `imu`: the samples in
 /// (frames.front(), frames.back()], increasing.
@@ -36,9 +36,9 @@ WindowPreintegration preintegrateWindow(std::span<const FrameObservations> frame
                                         std::span<const ImuSample> imu, bool zero_order_hold);
 
 struct WindowShapeParams {
-  int min_tracks = 15;             ///< inlier tracks needed (each seen in at least two frames)
-  double inlier_rad = 2.0 / 720;   ///< a track is an outlier when a ray misses its point by more, rad
-  double min_parallax_deg = 0.5;   ///< a track's rays must span this angle (far points fix nothing)
+  int min_tracks = 15;            ///< inlier tracks needed (each seen in at least two frames)
+  double inlier_rad = 2.0 / 720;  ///< a track is an outlier when a ray misses its point by more, rad
+  double min_parallax_deg = 0.5;  ///< a track's rays must span this angle (far points fix nothing)
 };
 
 /// Camera centres of the window's frames, up to one scale.
@@ -67,10 +67,10 @@ struct GravityAlignment {
   /// From the residuals (the least squares' own; residual std at least 2 cm).
   double sigma_tilt_rad = 0.0;
   double sigma_velocity_mps = 0.0;
-  double rms_m = 0.0;            ///< residual of the position equations, m
-  double chi2_per_dof = 0.0;     ///< of all rows at their stds: above a few, shape and IMU disagree
-  double free_gravity_mps2 = 0;  ///< |g| of the unconstrained solution (a check: near the true g)
-  double scale = 0.0;            ///< as given, or solved
+  double rms_m = 0.0;                 ///< residual of the position equations, m
+  double chi2_per_dof = 0.0;          ///< of all rows at their stds: above a few, shape and IMU disagree
+  double free_gravity_mps2 = 0;       ///< |g| of the unconstrained solution (a check: near the true g)
+  double scale = 0.0;                 ///< as given, or solved
   double scale_relative_sigma = 0.0;  ///< solved: the least squares' own relative std (0 when given)
   std::string note;
 };

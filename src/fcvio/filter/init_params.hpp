@@ -53,13 +53,14 @@ struct InitParams {
   /// it, or when it fails, gravity is the mean accelerometer (0.8 m/s^2 of
   /// speeding up reads as 4.7 deg of pitch) and the speed the road's over the
   /// whole window.
-  /// Off by default: measured (docs/results/self-initialisation.md) it
-  /// fixes a start that speeds up (KITTI 0027: the start's pitch 3.1 deg off
-  /// -> 0.1-0.2 deg, one run 9.3 -> 2.4 %), but its gravity is only as good
-  /// as a second's shape, whose smooth errors its least squares cannot see:
-  /// on the simulator at a steady 8 m/s it moves a right accelerometer
-  /// gravity by 2.6-5.7 deg, and over 10 runs Table I self-initialised goes
-  /// 5.60 -> 6.00 %, KITTI 0005 KLT 10.8 -> 37 %.
+  /// Off by default: measured (docs/results/self-initialisation.md), its
+  /// gravity is only as good as a second's shape, whose smooth errors its
+  /// least squares cannot see: on the simulator at a steady 8 m/s it moves a
+  /// right accelerometer gravity by 2.6-5.7 deg; over 10 runs Table I
+  /// self-initialised goes 5.60 -> 6.00 %, KITTI 0005 KLT 10.8 -> 37 %. It
+  /// does fix KITTI 0027's speeding-up start (pitch 3.1 deg off -> 0.1-0.2
+  /// deg) once that drive's frames take a regular trigger's times instead of
+  /// the OXTS packets' (an experiment; the reader keeps the OXTS times).
   bool alignment = false;
   /// The alignment's window, s: a start that the first window_s finds moving
   /// waits until its window is this long (gravity from a second's shape is

@@ -8,43 +8,24 @@
 #include <unordered_map>
 
 #include "fcvio/core/error.hpp"
-#include "fcvio/filter/init_alignment.hpp"
+#include "fcvio/filter/init_detail.hpp"
 #include "fcvio/filter/road_baseline.hpp"
 #include "fcvio/geometry/so3.hpp"
 
 namespace fcvio::filter {
 
+using detail::fmt;
+using detail::kRadToDeg;
+using detail::Matches;
+using detail::matchFrames;
+using detail::roadBaselineParams;
+
 const char* toString(StartKind kind) { return kind == StartKind::kRest ? "rest" : "moving"; }
 
-namespace {
+namespace detail {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-/// Floors of the prior's sigmas: a noise-free config must not give a singular covariance.
-constexpr double kMinSigma = 1e-6;
-
-double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
-
-/// Population std per axis of a set of vectors, as the norm over the axes.
-double stdNorm(const std::vector<Eigen::Vector3d>& v) {
-  if (v.size() < 2) return 0.0;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& x : v) mean += x;
-  mean /= static_cast<double>(v.size());
-  Eigen::Vector3d var = Eigen::Vector3d::Zero();
-  for (const auto& x : v) var += (x - mean).cwiseAbs2();
-  return std::sqrt((var / static_cast<double>(v.size())).sum());
-}
-
-struct Matches {
-  std::vector<Eigen::Vector3d> bearings_a, bearings_b;
-  std::vector<double> flow_px;
-};
-
-/// Tracks seen in both frames; the road quota's (FeatureObservation::road_only)
-/// only with `with_road_quota` (the road baseline; the rest test and the
-/// direction see what the filter's vision update sees).
 Matches matchFrames(const FrameObservations& a, const FrameObservations& b, const Eigen::Matrix3d& K_inv,
-                    bool with_road_quota = false) {
+                    bool with_road_quota) {
   std::unordered_map<std::uint64_t, Eigen::Vector2d> in_a;
   for (const auto& f : a.features)
     if (f.pixel.allFinite() && (with_road_quota || !f.road_only)) in_a.emplace(f.track_id, f.pixel);
@@ -59,20 +40,7 @@ Matches matchFrames(const FrameObservations& a, const FrameObservations& b, cons
   return m;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-/// The angle of bearing b from the epipolar plane of t and y = R_b_a x_a, rad.
-double epipolarAngle(const Eigen::Vector3d& row, const Eigen::Vector3d& t, const Eigen::Vector3d& y) {
-  const double n = t.cross(y).norm();
-  return n > 1e-12 ? std::abs(row.dot(t)) / n : 0.0;
-}
-
-std::string fmt(double v, int digits = 3) {
+std::string fmt(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
@@ -89,6 +57,39 @@ RoadBaselineParams roadBaselineParams(const FilterParams& params) {
   p.min_points = params.init.road_speed_min_points;
   p.seed = params.road.seed;
   return p;
+}
+
+}  // namespace detail
+
+namespace {
+
+/// Floors of the prior's sigmas: a noise-free config must not give a singular covariance.
+constexpr double kMinSigma = 1e-6;
+
+double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+/// Population std per axis of a set of vectors, as the norm over the axes.
+double stdNorm(const std::vector<Eigen::Vector3d>& v) {
+  if (v.size() < 2) return 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  Eigen::Vector3d var = Eigen::Vector3d::Zero();
+  for (const auto& x : v) var += (x - mean).cwiseAbs2();
+  return std::sqrt((var / static_cast<double>(v.size())).sum());
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+/// The angle of bearing b from the epipolar plane of t and y = R_b_a x_a, rad.
+double epipolarAngle(const Eigen::Vector3d& row, const Eigen::Vector3d& t, const Eigen::Vector3d& y) {
+  const double n = t.cross(y).norm();
+  return n > 1e-12 ? std::abs(row.dot(t)) / n : 0.0;
 }
 
 }  // namespace
@@ -198,137 +199,6 @@ DirectionEstimate translationDirection(const std::vector<Eigen::Vector3d>& beari
   return out;
 }
 
-namespace {
-
-/// What a moving start knows of its velocity and gravity.
-struct MovingStart {
-  Eigen::Vector3d v_iK = Eigen::Vector3d::Zero();  ///< velocity in the last frame's body frame
-  Eigen::Vector3d f_i0 = Eigen::Vector3d::Zero();  ///< gravity's reaction (the specific force at rest) in body 0
-  double speed_sigma = 0, across_sigma = 0, tilt_sigma = 0;
-};
-
-/// The moving start from the visual-inertial alignment (init_alignment.hpp);
-/// false, with r.alignment_note, when it cannot be made.
-bool alignedMovingStart(const FilterParams& params, const Rig& rig, const InitWindow& window, const ImuWindowStats& raw,
-                        SelfInitResult& r, MovingStart* out) {
-  const InitParams& ip = params.init;
-  const double g = params.imu.gravity_mps2;
-  const std::span<const FrameObservations> frames = window.frames;
-  const WindowPreintegration pre = preintegrateWindow(frames, window.held, window.imu, params.imu.zero_order_hold);
-  const Eigen::Matrix3d R_i_c = rig.T_i_c.q.toRotationMatrix();
-  std::vector<Eigen::Matrix3d> R_c0_ck;
-  for (const Eigen::Matrix3d& R : pre.R_i0_ik) R_c0_ck.push_back(R_i_c.transpose() * R * R_i_c);
-  WindowShapeParams sp;
-  sp.min_tracks = ip.alignment_min_tracks;
-  sp.inlier_rad = ip.alignment_inlier_px / rig.camera.K(0, 0);
-  const WindowShape shape = windowShape(frames, R_c0_ck, rig.camera.K.inverse(), sp);
-  r.alignment_tracks = shape.inliers;
-  r.alignment_rms_px = shape.rms_rad * rig.camera.K(0, 0);
-  if (!shape.found) {
-    r.alignment_note = shape.note;
-    return false;
-  }
-  // Scale: the road seen from the window's last frames (its points near the
-  // car have left the first frames' view by the end of the window), else the guess.
-  const std::size_t K = frames.size() - 1;
-  std::size_t a = K;
-  while (a > 0 && pre.t_s[K] - pre.t_s[a] < ip.road_speed_span_s) --a;
-  const Eigen::Vector3d chord_c0 = shape.centres_c0[K] - shape.centres_c0[a];
-  double scale = 0.0, rel_sigma = 1.0;
-  if (r.road_speed_wanted && chord_c0.norm() > 0.0) {
-    const Eigen::Matrix3d R_c0_ca = R_c0_ck[a];
-    const Eigen::Vector3d up_ca = R_c0_ca.transpose() * R_i_c.transpose() * raw.mean_f_i0.normalized();
-    const Matches m = matchFrames(frames[a], frames[K], rig.camera.K.inverse(), true);
-    const RoadBaseline road = roadScaledBaseline(m.bearings_a, m.bearings_b, R_c0_ca.transpose() * R_c0_ck[K],
-                                                 R_c0_ca.transpose() * chord_c0, up_ca, roadBaselineParams(params));
-    r.road_speed_inliers = road.inliers;
-    if (road.found) {
-      scale = road.baseline_m / chord_c0.norm();
-      const double rel_h = params.vehicle.camera_height_sigma_m / params.vehicle.camera_height_m;
-      rel_sigma = std::sqrt(road.relative_sigma * road.relative_sigma + rel_h * rel_h +
-                            ip.road_speed_sigma_floor * ip.road_speed_sigma_floor);
-      r.speed_from_road = true;
-    } else {
-      r.road_speed_note = road.note;
-    }
-  }
-  // Without the road's scale the alignment solves it: the car's change of
-  // speed over the window observes it; at a steady speed it does not, and
-  // the guess is no better for gravity than the mean accelerometer (a scale
-  // error e moves the aligned gravity by e a / g).
-  AlignmentNoise noise;
-  noise.accel_density = params.imu.accel_noise_density;
-  noise.mean_accel_sigma_mps2 = ip.moving_accel_sigma_mps2;
-  const GravityAlignment al = alignGravity(pre, shape, rig.T_i_c, r.speed_from_road ? scale : 0.0, g, noise);
-  if (!al.found) {
-    r.alignment_note = al.note;
-    return false;
-  }
-  if (!r.speed_from_road) {
-    const double rel = ip.alignment_tilt_sigma_scale * al.scale_relative_sigma;
-    if (!(rel <= ip.alignment_max_scale_sigma)) {
-      r.alignment_note =
-          "alignment: no road, and the speed changes too little to give the scale (relative std " + fmt(rel) + ")";
-      return false;
-    }
-    rel_sigma = rel;
-    r.speed_from_alignment = true;
-  }
-  const double change = std::acos(std::clamp((-al.g_i0).normalized().dot(raw.mean_f_i0.normalized()), -1.0, 1.0));
-  r.alignment_tilt_change_deg = change * kRadToDeg;
-  r.alignment_chi2_per_dof = al.chi2_per_dof;
-  if (!(al.chi2_per_dof <= ip.alignment_max_chi2_per_dof)) {
-    r.alignment_note = "alignment: the shape and the IMU disagree (chi2/dof " + fmt(al.chi2_per_dof) + ")";
-    return false;
-  }
-  if (r.alignment_tilt_change_deg > ip.alignment_max_tilt_change_deg) {
-    r.alignment_note = "alignment: gravity " + fmt(r.alignment_tilt_change_deg) + " deg from the accelerometer's";
-    return false;
-  }
-  const Eigen::Vector3d v_K_i0 = al.v_i0 + al.g_i0 * pre.t_s[K] + pre.beta_i0[K];
-  out->v_iK = pre.R_i0_ik[K].transpose() * v_K_i0;
-  out->f_i0 = -al.g_i0;
-  const double speed = out->v_iK.norm();
-  out->speed_sigma = std::hypot(rel_sigma * speed, al.sigma_velocity_mps);
-  // The car's mean acceleration: a scale error e moves gravity by e a / g.
-  const double accel = (raw.mean_f_i0 + al.g_i0).norm();
-  out->tilt_sigma = std::sqrt(std::pow(ip.alignment_tilt_sigma_scale * al.sigma_tilt_rad, 2) +
-                              std::pow(ip.alignment_tilt_sigma_floor_deg / kRadToDeg, 2) +
-                              std::pow(rel_sigma * accel / g, 2) + std::pow(params.prior.accel_bias_sigma_mps2 / g, 2));
-  out->across_sigma = std::hypot(speed, out->speed_sigma) * std::hypot(ip.moving_direction_sigma_rad, out->tilt_sigma);
-  r.aligned = true;
-  r.direction_inliers = shape.inliers;
-  return true;
-}
-
-/// A moving start the alignment could not make: the start without it, over
-/// the window's last init.window_s (the alignment's longer window would
-/// leave the road of its first frame behind), keeping what the alignment saw.
-SelfInitResult unalignedStart(const FilterParams& params, const Rig& rig, const InitWindow& window,
-                              const SelfInitResult& tried) {
-  const std::span<const FrameObservations> frames = window.frames;
-  std::size_t a = frames.size() - 1;
-  while (a > 0 && frames.back().t_ns - frames[a].t_ns < secondsToNs(params.init.window_s)) --a;
-  a = std::min(a, frames.size() - 2);
-  const TimestampNs t_a = frames[a].t_ns;
-  ImuSample held = window.held;
-  std::size_t first = 0;
-  while (first < window.imu.size() && window.imu[first].t_ns <= t_a) held = window.imu[first++];
-  FilterParams p = params;
-  p.init.alignment = false;
-  SelfInitResult r = selfInitialize(p, rig, InitWindow{frames.subspan(a), held, window.imu.subspan(first)});
-  r.alignment_note = tried.alignment_note;
-  r.alignment_tracks = tried.alignment_tracks;
-  r.alignment_rms_px = tried.alignment_rms_px;
-  r.alignment_chi2_per_dof = tried.alignment_chi2_per_dof;
-  const std::string from = "self-init " + std::string(toString(r.kind)) + ": ";
-  r.summary = from + "not aligned over " + std::to_string(frames.size()) + " frames (" + tried.alignment_note +
-              "), the last " + std::to_string(frames.size() - a) + ": " + r.summary.substr(from.size());
-  return r;
-}
-
-}  // namespace
-
 SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const InitWindow& window) {
   const InitParams& ip = params.init;
   if (window.frames.size() < 2) throw Error("self-initialisation: the window needs at least two frames");
@@ -363,12 +233,12 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
   Eigen::Vector3d v_iK = Eigen::Vector3d::Zero();  // velocity in the last frame's body frame
   ImuWindowStats stats = raw;
   Eigen::Matrix3d Sigma_v_body = Eigen::Matrix3d::Zero();
-  MovingStart m;
+  detail::MovingStart m;
   bool aligned = false;
   if (r.kind == StartKind::kMoving) {
     r.road_speed_wanted = ip.road_speed && params.road.enabled && params.vehicle.camera_height_m > 0.0;
-    aligned = ip.alignment && window.frames.size() >= 3 && alignedMovingStart(params, rig, window, raw, r, &m);
-    if (ip.alignment && !aligned) return unalignedStart(params, rig, window, r);
+    aligned = ip.alignment && window.frames.size() >= 3 && detail::alignedMovingStart(params, rig, window, raw, r, &m);
+    if (ip.alignment && !aligned) return detail::unalignedStart(params, rig, window, r);
   }
   if (r.kind == StartKind::kRest) {
     // 2a. At rest: the mean gyro is its bias, the mean specific force is gravity.
