@@ -438,7 +438,7 @@ class Odometry::Impl {
   /// arrival tries again over the same length of window.
   void slideWindow(const std::string& why) {
     Result r = std::move(window_results_.front());
-    r.report.note = "no road speed in the window ending at the next frames (" + why + "), the start waited";
+    r.report.note = "no road speed in the window from this frame (" + why + "): the start waited";
     waited_results_.push_back(std::move(r));
     window_.erase(window_.begin());
     window_results_.erase(window_results_.begin());
