@@ -344,6 +344,9 @@ filter:
     # self, road speed: relative std beyond the fit's own and the height prior's (slope, pitch,
     # points just off the road); range [0, 10]
     road_speed_sigma_floor: 0.15
+    # self, moving, road speed: the road plane's normal as a second gravity estimate with this std,
+    # deg (grade, camber, the fit; blind to the car's acceleration); 0 = not used; range [0, 90]
+    road_tilt_sigma_deg: 0
     # self, moving, road speed wanted: when the window finds none, the start waits for one this long
     # at most (the window slides on frame by frame), then takes moving_speed_guess_mps; 0: no wait;
     # range [0, 60]

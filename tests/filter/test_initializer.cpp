@@ -15,6 +15,7 @@ namespace fcvio::filter {
 namespace {
 
 constexpr double kG = 9.81;
+constexpr double kPi = 3.14159265358979323846;
 
 /// KITTI-like rig: camera z (optical axis) along the IMU's x (forward), camera
 /// x right (IMU -y), camera y down (IMU -z); 1242x375 with f = 720 px.
@@ -287,6 +288,37 @@ TEST(Initializer, RoadScaledSpeedWithNoiseAndWithoutARoad) {
   EXPECT_FALSE(none.speed_from_road) << none.summary;
   EXPECT_EQ(none.road_speed_inliers, 0);
   EXPECT_NEAR(none.state.v_w.norm(), 5.0, 0.1) << none.summary;
+}
+
+// The car speeding up reads as pitch in the mean accelerometer: 0.8 m/s^2 of
+// forward specific force tilts its gravity by 4.7 deg. The road plane's normal
+// (init.road_tilt_sigma_deg) does not see the acceleration: on a level street
+// it pulls gravity back by the weights of the two stds, and says how far.
+TEST(Initializer, TheRoadsNormalPullsAnAcceleratingStartsGravityBack) {
+  const Rig rig = kittiLikeRig();
+  const Eigen::Quaterniond q0 = geometry::fromRollPitchYaw(0.01, 0.0, 0.2);
+  const Eigen::Vector3d v_i(9.0, 0.0, 0.0), w_i(0.0, 0.0, 0.0);
+  SyntheticDrive d = driveThrough(rig, q0, v_i, w_i, Eigen::Vector3d::Zero(), 4, streetPoints(3));
+  for (ImuSample& m : d.imu) m.accel_i.x() += 0.8;  // what speeding up adds to the accelerometer
+  FilterParams params;
+  const SelfInitResult plain = selfInitialize(params, rig, windowOf(d, 4));
+  ASSERT_TRUE(plain.speed_from_road) << plain.summary;
+  const double plain_err = tiltErrorRad(plain.state.T_w_i.q, d.poses[3].q) * 180 / kPi;
+  params.init.road_tilt_sigma_deg = 2.0;
+  const SelfInitResult fused = selfInitialize(params, rig, windowOf(d, 4));
+  ASSERT_TRUE(fused.speed_from_road) << fused.summary;
+  const double fused_err = tiltErrorRad(fused.state.T_w_i.q, d.poses[3].q) * 180 / kPi;
+  // The accelerometer's std here is 0.7 m/s^2 / g (4.1 deg): the road's
+  // weight is 4.1^2 / (4.1^2 + 2^2) = 0.81. What is left is mostly the road
+  // fit's own tilt on this street (its plane takes in the cambered edge):
+  // measured 1.33 deg against 4.66 deg, the pull 3.76 deg.
+  EXPECT_NEAR(plain_err, std::atan(0.8 / kG) * 180 / kPi, 0.1);
+  EXPECT_LT(fused_err, 0.35 * plain_err) << fused.summary;
+  EXPECT_GT(fused.road_tilt_change_deg, 0.6 * plain_err);
+  EXPECT_LT(fused.road_tilt_change_deg, plain_err + 0.5);
+  EXPECT_LT(fused.sigma_tilt_rad, plain.sigma_tilt_rad);
+  EXPECT_LT(fused.sigma_tilt_rad * 180 / kPi, 2.0);
+  EXPECT_NE(fused.summary.find("its normal moved gravity"), std::string::npos) << fused.summary;
 }
 
 }  // namespace

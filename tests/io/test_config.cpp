@@ -349,7 +349,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
     double b, c, d, e, f, g, h;
     bool n;
     int o;
-    double p, q, r;
+    double p, q, q2, r;
     bool s;
     double t, u;
     int v;
@@ -371,7 +371,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::NhcParams), sizeof(Nhc)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
   // filter.* (the vehicle is the top-level section "vehicle").
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 33u + 7u + 28u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 33u + 7u + 29u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.

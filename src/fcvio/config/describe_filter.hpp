@@ -273,6 +273,9 @@ void describe(V& v, InitParams& p) {
   v.field("road_speed_sigma_floor", p.road_speed_sigma_floor, 0.0, 10.0,
           "self, road speed: relative std beyond the fit's own and the height prior's (slope, pitch, points just "
           "off the road)");
+  v.field("road_tilt_sigma_deg", p.road_tilt_sigma_deg, 0.0, 90.0,
+          "self, moving, road speed: the road plane's normal as a second gravity estimate with this std, deg "
+          "(grade, camber, the fit; blind to the car's acceleration); 0 = not used");
   v.field("road_speed_wait_s", p.road_speed_wait_s, 0.0, 60.0,
           "self, moving, road speed wanted: when the window finds none, the start waits for one this long at "
           "most (the window slides on frame by frame), then takes moving_speed_guess_mps; 0: no wait");

@@ -38,6 +38,11 @@ struct InitParams {
   /// prior's: slope and pitch under the car, points just off the road (one
   /// window's road distance scatters by 10-13 % on real KITTI frames).
   double road_speed_sigma_floor = 0.15;
+  /// Moving start with the road's speed: the road plane's normal is a second
+  /// gravity estimate, blind to the car's acceleration that tilts the mean
+  /// accelerometer's, with this std (the road's grade and camber, the fit),
+  /// deg; 0: not used.
+  double road_tilt_sigma_deg = 0.0;
   /// A moving start whose window finds no road speed (too few road points, an
   /// implausible plane) waits for one: the window slides on frame by frame
   /// for at most this long past the first try, then the start takes the

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <unordered_map>
 
@@ -273,6 +274,7 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
         ip.direction_hypotheses, ip.direction_min_tracks, params.ransac.seed);
     r.direction_inliers = dir.inliers;
     double s = ip.moving_speed_guess_mps, ss = ip.moving_speed_sigma_mps;
+    std::optional<Eigen::Vector3d> road_up_i0;  // the road plane's up, body 0
     if (r.road_speed_wanted && !dir.found) r.road_speed_note = "road baseline: no direction of travel";
     if (dir.found && r.road_speed_wanted) {
       // Gravity from the raw mean specific force: its tilt error (the car's
@@ -289,6 +291,7 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
         ss = s * std::sqrt(road.relative_sigma * road.relative_sigma + rel_h * rel_h +
                            ip.road_speed_sigma_floor * ip.road_speed_sigma_floor);
         r.speed_from_road = true;
+        road_up_i0 = (R_i_c * -road.normal_a).normalized();
       } else {
         r.road_speed_note = road.found ? "no window duration" : road.note;
       }
@@ -309,6 +312,19 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
         std::sqrt(ip.moving_accel_sigma_mps2 * ip.moving_accel_sigma_mps2 + centripetal_sigma * centripetal_sigma +
                   sigma_ba * sigma_ba + sigma_f_mean * sigma_f_mean) /
         g;
+    if (road_up_i0 && ip.road_tilt_sigma_deg > 0.0) {
+      // Two gravity directions, each with its std: their weighted mean on the sphere (small angles).
+      const double w_acc = 1.0 / (r.sigma_tilt_rad * r.sigma_tilt_rad);
+      const double sr = ip.road_tilt_sigma_deg / kRadToDeg, w_road = 1.0 / (sr * sr);
+      const double f = stats.mean_f_i0.norm();
+      const Eigen::Vector3d fused = w_acc * stats.mean_f_i0.normalized() + w_road * *road_up_i0;
+      if (fused.norm() > 0.0) {
+        r.road_tilt_change_deg =
+            std::acos(std::clamp(fused.normalized().dot(stats.mean_f_i0.normalized()), -1.0, 1.0)) * kRadToDeg;
+        stats.mean_f_i0 = f * fused.normalized();
+        r.sigma_tilt_rad = 1.0 / std::sqrt(w_acc + w_road);
+      }
+    }
     if (dir.found) {
       const Eigen::Vector3d d = v_iK.normalized();
       const double across = std::sqrt(s * s + ss * ss) * std::hypot(ip.moving_direction_sigma_rad, r.sigma_tilt_rad);
@@ -368,10 +384,14 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
     s += r.speed_from_alignment
              ? "; speed " + fmt(r.state.v_w.norm()) + " m/s from the alignment's scale (std " + fmt(r.sigma_speed_mps) +
                    " m/s" + (r.road_speed_note.empty() ? "" : "; " + r.road_speed_note) + ")"
-         : r.speed_from_road ? "; speed " + fmt(r.state.v_w.norm()) + " m/s from the road (" +
-                                   std::to_string(r.road_speed_inliers) + " plane inliers)"
-                             : "; speed guess " + fmt(ip.moving_speed_guess_mps) + " m/s" +
-                                   (r.road_speed_note.empty() ? "" : " (" + r.road_speed_note + ")");
+         : r.speed_from_road
+             ? "; speed " + fmt(r.state.v_w.norm()) + " m/s from the road (" + std::to_string(r.road_speed_inliers) +
+                   " plane inliers" +
+                   (ip.road_tilt_sigma_deg > 0.0 ? "; its normal moved gravity " + fmt(r.road_tilt_change_deg) + " deg"
+                                                 : "") +
+                   ")"
+             : "; speed guess " + fmt(ip.moving_speed_guess_mps) + " m/s" +
+                   (r.road_speed_note.empty() ? "" : " (" + r.road_speed_note + ")");
   } else {
     s += "; gyro bias " + fmt(r.state.bg.x()) + " " + fmt(r.state.bg.y()) + " " + fmt(r.state.bg.z()) + " rad/s";
   }

@@ -64,7 +64,8 @@ struct SelfInitResult {
   double alignment_chi2_per_dof = 0.0;  ///< the alignment's rows at their stds (shape and IMU agreeing: about 1)
   std::string alignment_note;
   bool road_speed_wanted = false;
-  std::string road_speed_note;  ///< why the road gave no speed (empty when it did or was not wanted)
+  double road_tilt_change_deg = 0.0;  ///< init.road_tilt_sigma_deg: how far the road's normal moved gravity
+  std::string road_speed_note;        ///< why the road gave no speed (empty when it did or was not wanted)
   /// Set by the caller that waited for a road speed (odometry.cpp): windows
   /// tried and the time from the first try's start frame to this one's.
   int start_attempts = 1;

@@ -145,6 +145,7 @@ RoadBaseline roadScaledBaseline(const std::vector<Eigen::Vector3d>& bearings_a,
   out.baseline_m = p.camera_height_m / best_d;
   out.relative_sigma = rms / best_d / std::sqrt(m);
   out.tilt_deg = std::acos(std::clamp(best_n.dot(down), -1.0, 1.0)) / kDegToRad;
+  out.normal_a = best_n;
   return out;
 }
 

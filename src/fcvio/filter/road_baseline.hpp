@@ -37,8 +37,9 @@ struct RoadBaseline {
   double relative_sigma = 0.0;  ///< std of baseline_m / baseline_m from the plane fit alone
   int candidates = 0;
   int inliers = 0;
-  double tilt_deg = 0.0;  ///< of the fitted plane from `up`
-  std::string note;       ///< why not, when not found
+  double tilt_deg = 0.0;                               ///< of the fitted plane from `up`
+  Eigen::Vector3d normal_a = Eigen::Vector3d::Zero();  ///< the plane's unit normal towards the road, camera a
+  std::string note;                                    ///< why not, when not found
 };
 
 /// `bearings_a`, `bearings_b`: matched bearings (K^-1 [u v 1]) of frames a and
