@@ -5,6 +5,7 @@
 // module; pure functions, no I/O.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,14 @@ Matches matchFrames(const FrameObservations& a, const FrameObservations& b, cons
 
 /// The road baseline's parameters from the filter's (road, vehicle, init).
 RoadBaselineParams roadBaselineParams(const FilterParams& params);
+
+/// Relative std of a road-scaled speed: the plane fit's own, the camera
+/// height prior's and init.road_speed_sigma_floor.
+double roadSpeedRelativeSigma(const FilterParams& params, const RoadBaseline& road);
+
+/// Covariance of a velocity along unit `d` with std `along`, and `across` in
+/// every direction normal to it.
+Eigen::Matrix3d velocityCovariance(const Eigen::Vector3d& d, double along, double across);
 
 /// `v` with `digits` significant digits, for the log.
 std::string fmt(double v, int digits = 3);

@@ -44,9 +44,7 @@ bool alignedMovingStart(const FilterParams& params, const Rig& rig, const InitWi
     r.road_speed_inliers = road.inliers;
     if (road.found) {
       scale = road.baseline_m / chord_c0.norm();
-      const double rel_h = params.vehicle.camera_height_sigma_m / params.vehicle.camera_height_m;
-      rel_sigma = std::sqrt(road.relative_sigma * road.relative_sigma + rel_h * rel_h +
-                            ip.road_speed_sigma_floor * ip.road_speed_sigma_floor);
+      rel_sigma = roadSpeedRelativeSigma(params, road);
       r.speed_from_road = true;
     } else {
       r.road_speed_note = road.note;

@@ -60,6 +60,16 @@ RoadBaselineParams roadBaselineParams(const FilterParams& params) {
   return p;
 }
 
+double roadSpeedRelativeSigma(const FilterParams& params, const RoadBaseline& road) {
+  const double rel_h = params.vehicle.camera_height_sigma_m / params.vehicle.camera_height_m;
+  const double floor = params.init.road_speed_sigma_floor;
+  return std::sqrt(road.relative_sigma * road.relative_sigma + rel_h * rel_h + floor * floor);
+}
+
+Eigen::Matrix3d velocityCovariance(const Eigen::Vector3d& d, double along, double across) {
+  return along * along * d * d.transpose() + across * across * (Eigen::Matrix3d::Identity() - d * d.transpose());
+}
+
 }  // namespace detail
 
 namespace {
@@ -238,6 +248,7 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
   bool aligned = false;
   if (r.kind == StartKind::kMoving) {
     r.road_speed_wanted = ip.road_speed && params.road.enabled && params.vehicle.camera_height_m > 0.0;
+    r.sigma_gyro_bias_radps = params.prior.gyro_bias_sigma_radps;
     aligned = ip.alignment && window.frames.size() >= 3 && detail::alignedMovingStart(params, rig, window, raw, r, &m);
     if (ip.alignment && !aligned) return detail::unalignedStart(params, rig, window, r);
   }
@@ -251,22 +262,16 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
     Sigma_v_body = Eigen::Matrix3d::Identity() * (ip.rest_velocity_sigma_mps * ip.rest_velocity_sigma_mps);
   } else if (aligned) {
     // 2b. Moving, aligned: gravity and velocity from the shape of the window's motion.
-    r.sigma_gyro_bias_radps = params.prior.gyro_bias_sigma_radps;
     v_iK = m.v_iK;
     stats.mean_f_i0 = m.f_i0;
     r.sigma_tilt_rad = m.tilt_sigma;
     r.sigma_speed_mps = m.speed_sigma;
     r.sigma_velocity_across_mps = m.across_sigma;
     const Eigen::Vector3d d = v_iK.norm() > 0 ? Eigen::Vector3d(v_iK.normalized()) : Eigen::Vector3d::UnitX();
-    Sigma_v_body = m.speed_sigma * m.speed_sigma * d * d.transpose() +
-                   m.across_sigma * m.across_sigma * (Eigen::Matrix3d::Identity() - d * d.transpose());
+    Sigma_v_body = detail::velocityCovariance(d, m.speed_sigma, m.across_sigma);
   } else {
-    // 2c. Moving: the direction of travel from the epipolar geometry (gyro rotation), the speed a guess.
-    r.sigma_gyro_bias_radps = params.prior.gyro_bias_sigma_radps;
-    r.road_speed_inliers = 0;  // the alignment's, when it failed after the road
-    r.road_speed_note.clear();
-    r.speed_from_road = false;
-    r.speed_from_alignment = false;
+    // 2c. Moving (without the alignment): the direction of travel from the
+    // epipolar geometry (gyro rotation), the speed from the road or a guess.
     const Eigen::Matrix3d R_i_c = rig.T_i_c.q.toRotationMatrix();
     const Eigen::Matrix3d R_ca_cb = R_i_c.transpose() * raw.q_i0_i1.toRotationMatrix() * R_i_c;
     const DirectionEstimate dir = translationDirection(
@@ -287,9 +292,7 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
       const double dt = 1e-9 * static_cast<double>(window.frames.back().t_ns - window.frames.front().t_ns);
       if (road.found && dt > 0.0) {
         s = road.baseline_m / dt;
-        const double rel_h = params.vehicle.camera_height_sigma_m / params.vehicle.camera_height_m;
-        ss = s * std::sqrt(road.relative_sigma * road.relative_sigma + rel_h * rel_h +
-                           ip.road_speed_sigma_floor * ip.road_speed_sigma_floor);
+        ss = s * detail::roadSpeedRelativeSigma(params, road);
         r.speed_from_road = true;
         road_up_i0 = (R_i_c * -road.normal_a).normalized();
       } else {
@@ -329,7 +332,7 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
       const Eigen::Vector3d d = v_iK.normalized();
       const double across = std::sqrt(s * s + ss * ss) * std::hypot(ip.moving_direction_sigma_rad, r.sigma_tilt_rad);
       r.sigma_velocity_across_mps = across;
-      Sigma_v_body = ss * ss * d * d.transpose() + across * across * (Eigen::Matrix3d::Identity() - d * d.transpose());
+      Sigma_v_body = detail::velocityCovariance(d, ss, across);
     } else {
       // No direction: zero velocity, as uncertain as the speed itself in every direction.
       r.sigma_velocity_across_mps = std::hypot(s, ss);

@@ -393,7 +393,7 @@ class Odometry::Impl {
     const double waited_s = nsToSeconds(tk - *first_attempt_t_);
     const bool no_road_speed = init.kind == filter::StartKind::kMoving && init.road_speed_wanted &&
                                !init.speed_from_road && !init.speed_from_alignment;
-    if (may_wait && no_road_speed && waited_s < config_.filter.init.road_speed_wait_s && k >= 2) {
+    if (may_wait && no_road_speed && waited_s < ip.road_speed_wait_s && k >= 2) {
       slideWindow(init.road_speed_note);
       return;
     }
@@ -403,7 +403,7 @@ class Odometry::Impl {
       char buf[160];
       std::snprintf(buf, sizeof buf,
                     "; started after %d windows (waited %.2f s of filter.init.road_speed_wait_s = %g s)",
-                    start_attempts_, waited_s, config_.filter.init.road_speed_wait_s);
+                    start_attempts_, waited_s, ip.road_speed_wait_s);
       init.summary += buf;
     }
     self_init_ = std::move(init);
