@@ -97,6 +97,23 @@ filter:
     # Schmidt-style consider update: no measurement observes the absolute position, and shifting it
     # through the position-velocity correlation is overconfident on real data); true or false
     anchor_window: true
+    # moving-object check: the filter keeps its camera poses and the tracks' pixels of this many
+    # frames (the newest included); a measured track seen in history_min_views of them must fit one
+    # static point (a car ahead turning with the ego car fits one over three frames, not over
+    # eight); 0 = off; integer [0, 64]
+    history_frames: 8
+    # moving-object check: views a track needs to be tested; integer [3, 64]
+    history_min_views: 5
+    # moving-object check: a track whose static point reprojects farther than this in any view
+    # leaves the vision update, for the rest of its life, px; range [0.1, 1000]
+    history_max_error_px: 8
+    # moving-object check: no test while the track's cameras span less than this, m (standstill);
+    # range [0, 100]
+    history_min_span_m: 0.5
+    # moving-object check: a frame whose tested tracks fail in a larger fraction than this flags
+    # none (the stored poses disagree then, as while a self-initialised start's speed settles, not
+    # the tracks); range [0, 1]
+    history_max_moving_fraction: 0.25
 
   # outlier rejection with the predicted state
   ransac:
@@ -850,6 +867,13 @@ semi_synthetic:
   path: velocity
   # velocity path: time constant of its pull towards the recorded positions, s; range [0.1, 1e+06]
   position_time_constant_s: 20
+  # move the recorded attitudes onto the recorded gyroscope's time, by the lag estimated from the
+  # recording (KITTI's OXTS: -56 ms, its attitude runs ahead; metrics.json semi_synthetic); false:
+  # by attitude_lag_s; true or false
+  estimate_attitude_lag: true
+  # estimate_attitude_lag false: the lag undone, s: attitude k becomes the recorded one at t_k +
+  # attitude_lag_s (0: as recorded); range [-1, 1]
+  attitude_lag_s: 0
 
 # streaming facade (fcvio::odometry::Odometry): waiting for the IMU, gaps, refused times
 stream:

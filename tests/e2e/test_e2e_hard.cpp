@@ -61,6 +61,40 @@ TEST(EndToEndHard, MovingCarsFillingTheViewStayBounded) {
   EXPECT_LT(r.metrics.final_drift_pct, 6.0);
 }
 
+// Cars ahead in the ego lane turn with the ego car and keep their bearing:
+// three views fit them to a static point, so the window keeps them. The
+// moving-object check over eight frames (filter.measurement.history_frames,
+// filter/track_history.hpp) takes them out. Four cars ahead, true start,
+// default seed; the bounds are about the measured values below.
+TEST(EndToEndHard, CarsAheadInTurnsLeaveTheUpdateOverEightFrames) {
+  config::Config c = config::defaultConfig();
+  c.filter.init.mode = "groundtruth";
+  c.sim.traffic.ahead_count = 4;
+  const runner::RunResult with = runner::runSimulated(c);
+  expectFinite(with);
+  config::Config off = c;
+  off.filter.measurement.history_frames = 0;
+  const runner::RunResult without = runner::runSimulated(off);
+  expectFinite(without);
+  int moving = 0, frames_with_moving = 0, moving_without = 0;
+  for (const auto& f : with.frames) {
+    moving += f.report.moving;
+    frames_with_moving += f.report.moving > 0 ? 1 : 0;
+    int marked = 0;  // features.csv says "moving" for each of them
+    for (const auto& feature : f.report.features) marked += feature.use == filter::FeatureUse::kMoving ? 1 : 0;
+    EXPECT_EQ(marked, f.report.moving);
+  }
+  for (const auto& f : without.frames) moving_without += f.report.moving;
+  std::printf(
+      "4 cars ahead: with the check %d tracks taken for moving in %d frames, rotation %.4f deg/m, final drift "
+      "%.2f %%; without: rotation %.4f deg/m, final drift %.2f %%\n",
+      moving, frames_with_moving, with.metrics.paper100_rot_deg_per_m, with.metrics.final_drift_pct,
+      without.metrics.paper100_rot_deg_per_m, without.metrics.final_drift_pct);
+  EXPECT_EQ(moving_without, 0);
+  EXPECT_GT(frames_with_moving, 20);
+  EXPECT_LT(with.metrics.paper100_rot_deg_per_m, without.metrics.paper100_rot_deg_per_m);
+}
+
 // Features vanish for 2 s (a tunnel, a lens covered) in the middle of the
 // drive: the filter coasts on the IMU, says so per frame, and recovers.
 TEST(EndToEndHard, TwoSecondFeatureDropoutCoastsAndRecovers) {

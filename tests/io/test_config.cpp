@@ -299,6 +299,8 @@ TEST(Config, FilterStructsAreFullyDescribed) {
     bool h;
     double i;
     bool j;
+    int k, l;
+    double m, n, o;
   };
   struct Ransac {
     bool a;
@@ -371,7 +373,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::NhcParams), sizeof(Nhc)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
   // filter.* (the vehicle is the top-level section "vehicle").
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 9u + 6u + 12u + 5u + 5u + 33u + 7u + 29u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 14u + 6u + 12u + 5u + 5u + 33u + 7u + 29u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.

@@ -34,6 +34,11 @@ inline const Drive& drive() {
     // clean run's error is 6.38 m (seed 3, true start) and a 20 ms offset
     // left uncorrected stays within the bound.
     x.config.filter.road.rows = false;
+    // Nor with the moving-object check over eight frames (filter/track_history.hpp):
+    // this seed's clean run is one it costs (RMS error 5.47 -> 9.74 m, while a
+    // 20 ms offset left uncorrected gave 2.59 m), though over the simulator's
+    // ten default seeds it gains (final drift 1.80 -> 1.72 %).
+    x.config.filter.measurement.history_frames = 0;
     runner::applySeed(x.config, 3);
     const filter::Rig rig = x.config.camera.toRig();
     x.data = sim::simulate(x.config.sim, rig.camera, rig.T_i_c);

@@ -14,6 +14,7 @@
 #include "fcvio/datasets/kitti_raw.hpp"
 #include "fcvio/runner/outputs.hpp"
 #include "fcvio/runner/run_recording.hpp"
+#include "fcvio/sim/attitude_lag.hpp"
 #include "fcvio/sim/semi_synthetic_path.hpp"
 #include "test_support.hpp"
 
@@ -202,12 +203,20 @@ TEST(RunRecording, KittiSemiSyntheticWritesEverythingDeterministically) {
   const RunResult a = runMethod("fcvio", 0);
   ASSERT_EQ(a.frames.size(), rec.frame_times.size());
   // The ground truth is the path the features were seen from (sim/semi_synthetic_path.hpp).
-  const std::vector<StampedPose> path = sim::semiSyntheticPath(rec.gt_T_w_i, rec.gt_v_w, a.config.semi_synthetic);
+  // Its attitudes are the OXTS's moved onto the OXTS gyroscope's time (sim/attitude_lag.hpp).
+  ASSERT_TRUE(a.semi_synthetic_attitude_lag && a.semi_synthetic_attitude_lag->valid);
+  ASSERT_TRUE(a.semi_synthetic_attitude_lag_s);
+  const double lag_s = *a.semi_synthetic_attitude_lag_s;
+  EXPECT_EQ(lag_s, a.semi_synthetic_attitude_lag->lag_s);
+  EXPECT_LT(lag_s, -0.03);  // 0005: the attitude runs ahead, as on every KITTI drive measured
+  EXPECT_GT(lag_s, -0.08);
+  const std::vector<StampedPose> path =
+      sim::semiSyntheticPath(sim::advanceAttitudes(rec.gt_T_w_i, lag_s), rec.gt_v_w, a.config.semi_synthetic);
   for (std::size_t k = 0; k < a.frames.size(); ++k) {
     EXPECT_EQ(a.frames[k].t_ns, rec.frame_times[k]);
     EXPECT_LT((a.frames[k].T_w_i_gt.p - path[k].pose.p).norm(), 1e-12);
     EXPECT_LT((a.frames[k].T_w_i_gt.p - rec.gt_T_w_i[k].pose.p).norm(), 3.0);  // within metres of the GPS
-    EXPECT_TRUE(a.frames[k].T_w_i_gt.q.isApprox(rec.gt_T_w_i[k].pose.q, 1e-12));
+    EXPECT_TRUE(a.frames[k].T_w_i_gt.q.isApprox(path[k].pose.q, 1e-12));
   }
   EXPECT_GT(a.metrics.path_length_m, 20.0);
   EXPECT_GT(a.metrics.frames_vision, 0);
@@ -228,6 +237,8 @@ TEST(RunRecording, KittiSemiSyntheticWritesEverythingDeterministically) {
   EXPECT_EQ(j["features"], "sim");
   EXPECT_EQ(j["imu_noise"]["accel_sigma_mps2"], 0.25);
   EXPECT_EQ(j["imu_noise"]["gyro_sigma_dps"], 0.26);
+  EXPECT_EQ(j["semi_synthetic"]["attitude_lag_s"], lag_s);
+  EXPECT_EQ(j["semi_synthetic"]["attitude_lag_estimate"]["valid"], true);
   for (const char* key : {"paper_100m_trans_pct", "kitti_devkit_pairs", "ate_rmse_m", "rpe_trans_rmse_m",
                           "final_drift_pct", "imu_only_final_drift_pct", "speed_err_rms_mps"}) {
     EXPECT_TRUE(j.contains(key)) << key;

@@ -65,6 +65,19 @@ void describe(V& v, MeasurementParams& p) {
           "vision and zero-velocity updates leave the oldest window pose's position where it is (a Schmidt-style "
           "consider update: no measurement observes the absolute position, and shifting it through the "
           "position-velocity correlation is overconfident on real data)");
+  v.field("history_frames", p.history_frames, 0, 64,
+          "moving-object check: the filter keeps its camera poses and the tracks' pixels of this many frames "
+          "(the newest included); a measured track seen in history_min_views of them must fit one static point "
+          "(a car ahead turning with the ego car fits one over three frames, not over eight); 0 = off");
+  v.field("history_min_views", p.history_min_views, 3, 64, "moving-object check: views a track needs to be tested");
+  v.field("history_max_error_px", p.history_max_error_px, 0.1, 1000.0,
+          "moving-object check: a track whose static point reprojects farther than this in any view leaves the "
+          "vision update, for the rest of its life, px");
+  v.field("history_min_span_m", p.history_min_span_m, 0.0, 100.0,
+          "moving-object check: no test while the track's cameras span less than this, m (standstill)");
+  v.field("history_max_moving_fraction", p.history_max_moving_fraction, 0.0, 1.0,
+          "moving-object check: a frame whose tested tracks fail in a larger fraction than this flags none (the "
+          "stored poses disagree then, as while a self-initialised start's speed settles, not the tracks)");
 }
 
 template <class V>

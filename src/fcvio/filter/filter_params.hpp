@@ -55,6 +55,19 @@ struct MeasurementParams {
   /// correction moves the whole window through the position-velocity
   /// correlation, which on real data is overconfident.
   bool anchor_window = true;
+  /// Moving-object check over more than the window (filter/track_history.hpp):
+  /// a measured track seen in at least history_min_views of the last
+  /// history_frames frames (the newest included) must fit one static point
+  /// seen from the filter's camera poses within history_max_error_px in every
+  /// view, or it leaves the update for good. 0 = off.
+  int history_frames = 8;
+  int history_min_views = 5;
+  double history_max_error_px = 8.0;
+  double history_min_span_m = 0.5;  ///< camera centres at least this far apart, else no test (standstill)
+  /// A frame whose tested tracks fail in a larger fraction than this flags
+  /// none: then the stored poses disagree (a start whose speed still
+  /// settles), not the tracks. Moving objects are a minority, as for RANSAC.
+  double history_max_moving_fraction = 0.25;
 };
 
 /// Outlier rejection with the predicted state.

@@ -54,6 +54,7 @@ VioFilter::VioFilter(const FilterParams& params, const Rig& rig)
       rig_(rig),
       rng_(params.ransac.seed),
       road_rng_(params.road.seed),
+      history_(params.measurement),
       road_normal_(params.road),
       weights_(sigmaWeights(kErrorDim, params.ukf)) {
   if (!(kErrorDim + weights_.lambda > 0.0)) {
@@ -119,6 +120,8 @@ void VioFilter::initialize(const InitialState& init, const FrameObservations& fi
   rng_.seed(params_.ransac.seed);
   road_rng_.seed(params_.road.seed);
   road_normal_.reset();
+  history_.clear();
+  history_.push(cameraPose(), obs2_);
   initialized_ = true;
 }
 
@@ -374,9 +377,45 @@ void VioFilter::shiftObservations(const FrameObservations& frame, const FrameObs
     if (f.pixel.allFinite()) obs2_[f.track_id] = f.pixel;
   road_obs3_ = std::move(road_obs2_);
   road_obs2_.clear();
+  history_.push(cameraPose(), obs2_);
   if (!roadEnabled()) return;
   for (const auto& f : frame.features)
     if (f.pixel.allFinite()) road_obs2_[f.track_id] = f.pixel;
+}
+
+void VioFilter::dropMovingTracks(ThreeViewTracks& tracks, FrameReport& report) {
+  if (!history_.enabled()) return;
+  const Pose T_w_c1 = cameraPose();  // predicted
+  std::vector<TrackCheck> checks;
+  checks.reserve(tracks.measured.size());
+  int tested = 0, failed = 0;
+  for (const ThreeViewFeature& f : tracks.measured) {
+    checks.push_back(history_.check(f.track_id, f.x1_px, T_w_c1, rig_.camera));
+    tested += checks.back().tested ? 1 : 0;
+    failed += checks.back().tested && !checks.back().consistent ? 1 : 0;
+  }
+  const bool trusted = failed <= params_.measurement.history_max_moving_fraction * tested;
+  if (!trusted) {
+    addNote(report, std::to_string(failed) + " of " + std::to_string(tested) +
+                        " tracks fail the moving-object check: the stored poses disagree, none flagged");
+  }
+  std::size_t kept = 0;
+  for (std::size_t t = 0; t < tracks.measured.size(); ++t) {
+    const TrackCheck& c = checks[t];
+    const bool moving = c.tested ? !c.consistent && trusted : !c.consistent;  // untested: flagged before
+    if (moving && c.tested) history_.flag(tracks.measured[t].track_id);
+    if (moving) {
+      report.features[tracks.measured_feature[t]].use = FeatureUse::kMoving;
+      ++report.moving;
+      continue;
+    }
+    tracks.measured[kept] = tracks.measured[t];
+    tracks.measured_feature[kept] = tracks.measured_feature[t];
+    ++kept;
+  }
+  tracks.measured.resize(kept);
+  tracks.measured_feature.resize(kept);
+  if (report.moving > 0) addNote(report, std::to_string(report.moving) + " tracks taken for moving objects");
 }
 
 namespace {
@@ -412,7 +451,7 @@ FrameReport VioFilter::processFrame(const FrameObservations& whole_frame, std::s
   reportConfidence(frame, report);
 
   // 3. Three-view tracks and the image motion.
-  const ThreeViewTracks tracks =
+  ThreeViewTracks tracks =
       gatherThreeViewTracks(frame, obs2_, obs3_, params_.measurement.track_decimation, frames_seen_);
   report.three_view_tracks = static_cast<int>(tracks.measured.size());
   const ImageMotion motion = imageMotion(tracks, Eigen::Vector2d(rig_.camera.K(0, 2), rig_.camera.K(1, 2)));
@@ -424,7 +463,9 @@ FrameReport VioFilter::processFrame(const FrameObservations& whole_frame, std::s
     report.kind = UpdateKind::kStandstill;
   } else {
     // 5. Otherwise the vision update, once the window holds three frames with
-    // a baseline, and the road-plane update.
+    // a baseline (without the tracks that more frames show moving), and the
+    // road-plane update.
+    dropMovingTracks(tracks, report);
     applyVision(tracks, report);
     applyRoad(whole_frame, tracks, report);
     applyNhc(report);

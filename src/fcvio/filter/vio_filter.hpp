@@ -16,6 +16,7 @@
 #include "fcvio/filter/filter_params.hpp"
 #include "fcvio/filter/road_normal.hpp"
 #include "fcvio/filter/three_view_tracks.hpp"
+#include "fcvio/filter/track_history.hpp"
 #include "fcvio/filter/trifocal_measurement.hpp"
 #include "fcvio/filter/unscented.hpp"
 #include "fcvio/filter/vision_update.hpp"
@@ -65,6 +66,7 @@ struct FrameReport {
   int usable = 0;             ///< three-view tracks with non-degenerate geometry
   int inliers = 0;            ///< used in the final update
   int rejected = 0;           ///< removed by RANSAC or by the prior gate
+  int moving = 0;             ///< measured tracks taken for moving objects (filter/track_history.hpp)
   double median_flow_px = 0;  ///< median motion between the two newest frames
   double radial_flow_px = 0;  ///< median motion away from the image centre, oldest to newest frame
   double rms_innovation_px = 0;
@@ -146,12 +148,15 @@ class VioFilter {
   int rest_frames_ = 0;  ///< consecutive frames in which the image says 'at rest'
   std::mt19937_64 rng_;
   std::mt19937_64 road_rng_;  ///< the road plane's RANSAC: its own stream, so the road leaves the features' draws alone
+  TrackHistory history_;      ///< camera poses and pixels of the last frames (the moving-object check)
   RoadNormalTracker road_normal_;  ///< the road's normal learned online (road.normal_learn)
   SigmaWeights weights_;
   NoiseModel noise_model_;
 
   /// Throws fcvio::Error unless the frame and its IMU samples move forward in time and are finite.
   void checkInputs(const FrameObservations& frame, std::span<const ImuSample> imu) const;
+  /// Takes the measured tracks that the history shows moving out of `tracks`.
+  void dropMovingTracks(ThreeViewTracks& tracks, FrameReport& report);
   /// Window shift and IMU propagation to t_new_ns.
   void predict(std::span<const ImuSample> imu, TimestampNs t_new_ns, FrameReport& report);
   /// The prior's covariance with every sigma multiplied by `sigma_scale`.

@@ -151,6 +151,7 @@ const char* toString(FeatureUse use) {
     case FeatureUse::kUnused: return "unused";
     case FeatureUse::kRejected: return "rejected";
     case FeatureUse::kInlier: return "inlier";
+    case FeatureUse::kMoving: return "moving";
   }
   return "unknown";
 }

@@ -38,6 +38,7 @@ enum class FeatureUse : std::uint8_t {
   kUnused,    ///< degenerate geometry (or not finite): not measured
   kRejected,  ///< dropped by the prior gate or by RANSAC
   kInlier,    ///< used in the final update
+  kMoving,    ///< taken for a moving object over more frames than the window (filter/track_history.hpp)
 };
 const char* toString(FeatureUse use);
 

@@ -57,6 +57,7 @@ const std::vector<std::string>& framesCsvColumns() {
                                                 "usable",
                                                 "inliers",
                                                 "rejected",
+                                                "moving",
                                                 "median_flow_px",
                                                 "speed_est_mps",
                                                 "speed_gt_mps",
@@ -130,6 +131,7 @@ std::string framesCsv(const RunResult& result) {
     out += ',' + std::to_string(r.usable);
     out += ',' + std::to_string(r.inliers);
     out += ',' + std::to_string(r.rejected);
+    out += ',' + std::to_string(r.moving);
     out += ',' + csvNumber(r.median_flow_px);
     out += ',' + csvNumber(f.speed_est_mps);
     out += ',' + csvNumber(f.speed_gt_mps);
@@ -235,6 +237,19 @@ std::string metricsJson(const RunResult& result) {
   j["init"] = init;
   j["wall_time_s"] = jsonNumber(result.wall_time_s);
   j["sim_wall_time_s"] = jsonNumber(result.sim_wall_time_s);
+  if (result.semi_synthetic_attitude_lag_s) {
+    nlohmann::json semi;
+    semi["attitude_lag_s"] = jsonNumber(*result.semi_synthetic_attitude_lag_s);
+    if (const auto& fit = result.semi_synthetic_attitude_lag) {
+      semi["attitude_lag_estimate"] = {{"valid", fit->valid},
+                                       {"lag_s", jsonNumber(fit->lag_s)},
+                                       {"rms_step_deg", jsonNumber(fit->rms_step_deg)},
+                                       {"rms_step_unshifted_deg", jsonNumber(fit->rms_step_unshifted_deg)},
+                                       {"steps", fit->steps},
+                                       {"note", fit->note}};
+    }
+    j["semi_synthetic"] = semi;
+  }
   if (result.stream_wall_time_s > 0) j["stream_wall_time_s"] = jsonNumber(result.stream_wall_time_s);
   j["ms_per_frame"] = jsonNumber(result.ms_per_frame);
   j["realtime_factor"] = jsonNumber(result.realtime_factor);

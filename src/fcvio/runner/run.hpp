@@ -17,6 +17,7 @@
 #include "fcvio/frontend/camera_model.hpp"
 #include "fcvio/odometry/odometry.hpp"
 #include "fcvio/runner/run_metrics.hpp"
+#include "fcvio/sim/attitude_lag.hpp"
 
 namespace fcvio::sim {
 struct SimulatedDataset;
@@ -117,7 +118,11 @@ struct RunResult {
   std::vector<FrameRecord> frames;
   RunMetrics metrics;
   double sim_wall_time_s = 0;  ///< time to simulate the dataset
-  double wall_time_s = 0;      ///< time in the filter (initialize + processFrame)
+  /// --features sim on a recording: the lag its attitudes were advanced by, s,
+  /// and its estimate (semi_synthetic.estimate_attitude_lag).
+  std::optional<double> semi_synthetic_attitude_lag_s;
+  std::optional<sim::AttitudeLagFit> semi_synthetic_attitude_lag;
+  double wall_time_s = 0;  ///< time in the filter (initialize + processFrame)
   /// Images: wall time of the whole stream, first image to last result
   /// (decoding, front-end and filter, on every thread; 0 otherwise).
   double stream_wall_time_s = 0;

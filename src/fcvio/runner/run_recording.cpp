@@ -13,6 +13,7 @@
 #include "fcvio/io/format.hpp"
 #include "fcvio/odometry/worker_pool.hpp"
 #include "fcvio/runner/image_frames.hpp"
+#include "fcvio/sim/attitude_lag.hpp"
 #include "fcvio/sim/imu_synth.hpp"
 #include "fcvio/sim/pose_spline.hpp"
 #include "fcvio/sim/semi_synthetic_path.hpp"
@@ -55,8 +56,16 @@ std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec,
   config.sim.imu.rate_hz = 10.0;  // the simulated IMU is not used: cheapest rate
   const TimestampNs dt = sim::periodNs(config.sim.camera.rate_hz);
   const auto from = static_cast<std::ptrdiff_t>(first);
-  path = sim::semiSyntheticPath({rec.gt_T_w_i.begin() + from, rec.gt_T_w_i.end()},
-                                {rec.gt_v_w.begin() + from, rec.gt_v_w.end()}, config.semi_synthetic);
+  const std::vector<StampedPose> recorded(rec.gt_T_w_i.begin() + from, rec.gt_T_w_i.end());
+  double lag_s = config.semi_synthetic.attitude_lag_s;
+  if (config.semi_synthetic.estimate_attitude_lag) {
+    const sim::AttitudeLagFit fit = sim::estimateAttitudeLag(recorded, rec.imu);
+    result.semi_synthetic_attitude_lag = fit;
+    lag_s = fit.valid ? fit.lag_s : 0.0;
+  }
+  result.semi_synthetic_attitude_lag_s = lag_s;
+  path = sim::semiSyntheticPath(sim::advanceAttitudes(recorded, lag_s), {rec.gt_v_w.begin() + from, rec.gt_v_w.end()},
+                                config.semi_synthetic);
   std::vector<StampedPose> knots;
   knots.reserve(n);
   for (std::size_t k = 0; k < n; ++k) knots.push_back({t0 + static_cast<TimestampNs>(k) * dt, path[k].pose});

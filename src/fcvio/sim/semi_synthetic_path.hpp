@@ -12,7 +12,8 @@
 // positions: the offset positions - integral is low-passed forward and backward
 // (zero phase, first order, time constant tau) and added back. Short-term the
 // path moves as the velocities (and so the IMU) say, long-term it stays where
-// the GPS says. Attitudes are the recording's (they agree with its gyroscope).
+// the GPS says. Attitudes are the recording's, moved onto its gyroscope's time
+// (sim/attitude_lag.hpp) by runner/run_recording.cpp.
 
 #include <Eigen/Core>
 #include <string>
@@ -29,6 +30,11 @@ struct SemiSyntheticPathParams {
   /// Time constant of the pull towards the recorded positions, s: offsets that
   /// change faster than this are taken as the GPS's and dropped.
   double position_time_constant_s = 20.0;
+  /// The recorded attitudes are moved onto the recorded gyroscope's time
+  /// (sim/attitude_lag.hpp) by the lag estimated from the recording, or by
+  /// attitude_lag_s as given.
+  bool estimate_attitude_lag = true;
+  double attitude_lag_s = 0.0;
 };
 
 template <class V>
@@ -39,6 +45,13 @@ void describe(V& v, SemiSyntheticPathParams& p) {
            "position_time_constant_s) or positions (the recorded positions as they are, GPS jitter included)");
   v.field("position_time_constant_s", p.position_time_constant_s, 0.1, 1.0e6,
           "velocity path: time constant of its pull towards the recorded positions, s");
+  v.field("estimate_attitude_lag", p.estimate_attitude_lag,
+          "move the recorded attitudes onto the recorded gyroscope's time, by the lag estimated from the "
+          "recording (KITTI's OXTS: -56 ms, its attitude runs ahead; metrics.json semi_synthetic); false: "
+          "by attitude_lag_s");
+  v.field("attitude_lag_s", p.attitude_lag_s, -1.0, 1.0,
+          "estimate_attitude_lag false: the lag undone, s: attitude k becomes the recorded one at t_k + "
+          "attitude_lag_s (0: as recorded)");
 }
 
 /// The poses along the chosen path at the stamps of `poses` (recorded poses,
