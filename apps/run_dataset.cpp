@@ -90,7 +90,9 @@ void addRunRecordingOptions(CLI::App* cmd, RunRecordingArgs& args) {
          "Method: fcvio, baseline (Hu & Chen), proposed or proposed-literal (Lee & Yoon), each optionally "
          "with +MODIFIER for ablations (ransac1, ransac3, conf-none, conf-intent, conf-literal, epipolar, "
          "no-epipolar, nullspace, transfer, anchor, no-anchor, road (the road rows on), no-road (no road at all), "
-         "no-road-rows (the road only for the start's speed)), nhc (the non-holonomic rows on), no-nhc")
+         "no-road-rows (the road only for the start's speed)), nhc (the non-holonomic rows on), no-nhc, moving-check "
+         "(the moving-object check over "
+         "filter.measurement.history_frames on), no-moving-check")
       ->capture_default_str();
   cmd->add_option("--runs", args.runs, "Monte Carlo runs (seeds derived from drive and run)")
       ->check(CLI::PositiveNumber)

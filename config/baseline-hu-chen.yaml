@@ -8,6 +8,7 @@ filter:
     model: transfer
     track_decimation: 1
     anchor_window: false   # Hu & Chen's filter moves the whole window
+    history_frames: 0      # no moving-object check over more frames (beyond the paper)
     pixel_sigma: 1.41   # Hu & Chen's code: variance 2 px^2 on the transferred point
   ransac:
     points_per_hypothesis: 1

@@ -9,6 +9,7 @@ filter:
     model: transfer
     track_decimation: 1
     anchor_window: false   # Hu & Chen's filter moves the whole window
+    history_frames: 0      # no moving-object check over more frames (beyond the paper)
     pixel_sigma: 1.41
   ransac:
     points_per_hypothesis: 3

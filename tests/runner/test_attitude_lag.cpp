@@ -66,9 +66,7 @@ TEST(AttitudeLag, AKnownLagIsFoundAndUndone) {
     ASSERT_TRUE(fit.valid) << fit.note;
     EXPECT_NEAR(fit.lag_s, lag, 0.002) << lag;
     EXPECT_GT(fit.steps, 500u);
-    if (lag != 0.0) {
-      EXPECT_LT(fit.rms_step_deg, 0.1 * fit.rms_step_unshifted_deg) << lag;
-    }
+    if (lag != 0.0) { EXPECT_LT(fit.rms_step_deg, 0.1 * fit.rms_step_unshifted_deg) << lag; }
     // Advanced by the estimate, the attitudes are the motion's on its own time:
     // slerp between 0.1 s poses of a varying rate, theta'' h^2 / 8 = 0.05 deg
     // inside, and the end pose's extrapolation 0.16 deg.

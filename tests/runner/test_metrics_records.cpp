@@ -73,7 +73,7 @@ TEST(RunnerFormatting, CsvQuotesNotesAndJsonWritesNullForNan) {
   EXPECT_NE(csv.find(",\"too few features, coasting \"\"IMU\"\"\","), std::string::npos);
   EXPECT_NE(
       csv.find(
-          "\n0.400000000,vision,0,0,0,0,0,0,10,10,0,0,,,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n"),
+          "\n0.400000000,vision,0,0,0,0,0,0,0,10,10,0,0,,,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n"),
       std::string::npos)
       << csv;
   const auto j = nlohmann::json::parse(metricsJson(r));

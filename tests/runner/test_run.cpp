@@ -134,7 +134,7 @@ TEST(RunSimulated, WritesAllFilesWithValidMetrics) {
   const auto csv = lines(test::readFile(std::filesystem::path(dir) / "frames.csv"));
   ASSERT_EQ(csv.size(), n + 1);
   EXPECT_EQ(csv.front(),
-            "t_s,kind,features,three_view,usable,inliers,rejected,median_flow_px,"
+            "t_s,kind,features,three_view,usable,inliers,rejected,moving,median_flow_px,"
             "speed_est_mps,speed_gt_mps,speed_err_mps,pos_err_m,nees_pose,note,tau,accel_norm_mps2,"
             "gyro_norm_dps,v_cam_x_mps,v_cam_y_mps,v_cam_z_mps,nis,nis_rows,road_applied,road_candidates,"
             "road_inliers,road_distance_m,road_residual_m,road_sigma_m,camera_height_est_m,camera_height_sigma_m,"

@@ -33,6 +33,10 @@ runner::RunMetrics soakRun(int run, Tweak tweak) {
   // filter's own; with the rows run 237's speed no longer runs ahead before
   // its stop (0.85 % final drift without the overrule).
   runner::applyMethod(config, "fcvio+no-road-rows");
+  // And before the moving-object check over eight frames (session 14): with
+  // it run 237 keeps its stop without the overrule (4.84 % drift, 120
+  // standstill frames).
+  config.filter.measurement.history_frames = 0;
   tweak(config);
   return runSimulatedBenchRun(config, kSoakSeed, run, true);
 }

@@ -33,8 +33,8 @@
 namespace fcvio::filter {
 
 struct TrackCheck {
-  bool tested = false;      ///< enough views with enough spread
-  bool consistent = true;   ///< false: taken for a moving object (or flagged before)
+  bool tested = false;     ///< enough views with enough spread
+  bool consistent = true;  ///< false: taken for a moving object (or flagged before)
   int views = 0;
   double max_error_px = 0;  ///< largest reprojection error of the static point
 };

@@ -26,8 +26,9 @@ void setHuChen(config::Config& config) {
   config.filter.ransac.points_per_hypothesis = 1;
   config.filter.confidence.mapping = "none";
   config.filter.measurement.anchor_window = false;
-  config.filter.road.enabled = false;  // beyond the paper
-  config.filter.nhc.enabled = false;   // beyond the paper
+  config.filter.road.enabled = false;            // beyond the paper
+  config.filter.nhc.enabled = false;             // beyond the paper
+  config.filter.measurement.history_frames = 0;  // the moving-object check: beyond the paper
 }
 
 bool applyModifier(config::Config& config, const std::string& m) {
@@ -48,6 +49,8 @@ bool applyModifier(config::Config& config, const std::string& m) {
   else if (m == "no-road-rows") f.road.rows = false;
   else if (m == "nhc") f.nhc.enabled = true;
   else if (m == "no-nhc") f.nhc.enabled = false;
+  else if (m == "moving-check") f.measurement.history_frames = filter::MeasurementParams{}.history_frames;
+  else if (m == "no-moving-check") f.measurement.history_frames = 0;
   else return false;
   return true;
 }
@@ -61,8 +64,9 @@ const std::vector<std::string>& knownMethods() {
 
 const std::vector<std::string>& knownMethodModifiers() {
   static const std::vector<std::string> names{
-      "ransac1",  "ransac3", "conf-none", "conf-intent", "conf-literal", "epipolar",     "no-epipolar", "nullspace",
-      "transfer", "anchor",  "no-anchor", "road",        "no-road",      "no-road-rows", "nhc",         "no-nhc"};
+      "ransac1",     "ransac3",      "conf-none", "conf-intent", "conf-literal", "epipolar",
+      "no-epipolar", "nullspace",    "transfer",  "anchor",      "no-anchor",    "road",
+      "no-road",     "no-road-rows", "nhc",       "no-nhc",      "moving-check", "no-moving-check"};
   return names;
 }
 

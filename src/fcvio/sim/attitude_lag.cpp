@@ -16,8 +16,8 @@ using geometry::logQuat;
 /// The gyroscope's reading at t, linear between samples (held beyond the ends;
 /// callers stay inside the span).
 Eigen::Vector3d rateAt(std::span<const ImuSample> imu, TimestampNs t) {
-  const auto it = std::upper_bound(imu.begin(), imu.end(), t,
-                                   [](TimestampNs v, const ImuSample& s) { return v < s.t_ns; });
+  const auto it =
+      std::upper_bound(imu.begin(), imu.end(), t, [](TimestampNs v, const ImuSample& s) { return v < s.t_ns; });
   if (it == imu.begin()) return imu.front().gyro_i;
   if (it == imu.end()) return imu.back().gyro_i;
   const ImuSample& b = *it;
@@ -34,7 +34,8 @@ Eigen::Vector3d integratedRates(std::span<const ImuSample> imu, TimestampNs t0, 
   const double h = nsToSeconds(t1 - t0) / kSubSteps;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int m = 0; m < kSubSteps; ++m) {
-    const TimestampNs t = t0 + static_cast<TimestampNs>(std::llround((m + 0.5) * static_cast<double>(t1 - t0) / kSubSteps));
+    const TimestampNs t =
+        t0 + static_cast<TimestampNs>(std::llround((m + 0.5) * static_cast<double>(t1 - t0) / kSubSteps));
     sum += rateAt(imu, t) * h;
   }
   return sum;
@@ -65,8 +66,8 @@ double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
 
 }  // namespace
 
-AttitudeLagFit estimateAttitudeLag(std::span<const StampedPose> poses, std::span<const ImuSample> imu,
-                                   double max_lag_s, double step_s, std::size_t min_steps) {
+AttitudeLagFit estimateAttitudeLag(std::span<const StampedPose> poses, std::span<const ImuSample> imu, double max_lag_s,
+                                   double step_s, std::size_t min_steps) {
   AttitudeLagFit fit;
   if (poses.size() < 2 || imu.size() < 2) {
     fit.note = "fewer than two poses or IMU samples";
@@ -118,12 +119,11 @@ std::vector<StampedPose> advanceAttitudes(std::span<const StampedPose> poses, do
   for (std::size_t k = 0; k < poses.size(); ++k) {
     const TimestampNs t = poses[k].t_ns + shift;
     // The step [j, j + 1] holding t, or the end step for t outside.
-    auto it = std::upper_bound(poses.begin(), poses.end(), t,
-                               [](TimestampNs v, const StampedPose& p) { return v < p.t_ns; });
+    auto it =
+        std::upper_bound(poses.begin(), poses.end(), t, [](TimestampNs v, const StampedPose& p) { return v < p.t_ns; });
     std::size_t j = it == poses.begin() ? 0 : static_cast<std::size_t>(it - poses.begin()) - 1;
     j = std::min(j, poses.size() - 2);
-    const double u =
-        static_cast<double>(t - poses[j].t_ns) / static_cast<double>(poses[j + 1].t_ns - poses[j].t_ns);
+    const double u = static_cast<double>(t - poses[j].t_ns) / static_cast<double>(poses[j + 1].t_ns - poses[j].t_ns);
     const Eigen::Vector3d step = logQuat(poses[j].pose.q.conjugate() * poses[j + 1].pose.q);
     out[k].pose.q = (poses[j].pose.q * expQuat(u * step)).normalized();
   }

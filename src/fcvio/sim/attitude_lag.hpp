@@ -23,11 +23,11 @@ namespace fcvio::sim {
 
 struct AttitudeLagFit {
   bool valid = false;
-  double lag_s = 0.0;                ///< recorded attitude(t) = the gyroscope's attitude at t - lag_s
-  double rms_step_deg = 0.0;         ///< attitude step against the integrated rates, at lag_s
+  double lag_s = 0.0;                   ///< recorded attitude(t) = the gyroscope's attitude at t - lag_s
+  double rms_step_deg = 0.0;            ///< attitude step against the integrated rates, at lag_s
   double rms_step_unshifted_deg = 0.0;  ///< the same at lag 0
-  std::size_t steps = 0;             ///< pose steps that entered the fit
-  std::string note;                  ///< why it is not valid
+  std::size_t steps = 0;                ///< pose steps that entered the fit
+  std::string note;                     ///< why it is not valid
 };
 
 /// The lag in [-max_lag_s, max_lag_s] (grid of step_s, then a parabola through
