@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fcvio/filter/track_history.hpp"
+#include "synthetic_drive.hpp"
 
 namespace fcvio::filter {
 namespace {
@@ -18,13 +19,7 @@ constexpr double kSpeed = 10.0;   // m/s
 constexpr double kDt = 0.1;       // s between frames
 const MeasurementParams kDefaults;
 
-geometry::PinholeCamera kittiCamera() {
-  geometry::PinholeCamera c;
-  c.K << 721.5, 0, 609.6, 0, 721.5, 172.9, 0, 0, 1;
-  c.width = 1242;
-  c.height = 375;
-  return c;
-}
+geometry::PinholeCamera kittiCamera() { return testing::kittiLikeRig().camera; }
 
 /// The camera of a car on a counter-clockwise circle after `s` metres, 1.5 m up,
 /// looking along the road (x right, y down, z forward).

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace fcvio::filter {
 
@@ -61,11 +62,10 @@ TrackCheck TrackHistory::check(std::uint64_t track_id, const Eigen::Vector2d& x1
   for (const Pose& p : poses) span = std::max(span, (p.p - T_w_c1.p).norm());
   if (span < params_.history_min_span_m) return out;
 
-  const Eigen::Matrix3d K_inv = camera.K.inverse();
   std::vector<Eigen::Vector3d> centres, bearings;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     centres.push_back(poses[i].p);
-    bearings.push_back((poses[i].q * (K_inv * pixels[i].homogeneous())).normalized());
+    bearings.push_back((poses[i].q * camera.normalize(pixels[i])).normalized());
   }
   // The largest reprojection error of a static point at point_w, or (point_w
   // null) of a point at infinity in `direction`; infinite where it is behind a
@@ -74,10 +74,9 @@ TrackCheck TrackHistory::check(std::uint64_t track_id, const Eigen::Vector2d& x1
     double worst = 0.0;
     for (std::size_t i = 0; i < poses.size(); ++i) {
       const Eigen::Vector3d ray_w = point_w ? Eigen::Vector3d(*point_w - poses[i].p) : direction;
-      const Eigen::Vector3d ray_c = poses[i].q.conjugate() * ray_w;
-      if (!(ray_c.z() > 1e-6)) return std::numeric_limits<double>::infinity();
-      const Eigen::Vector2d projected = (camera.K * (ray_c / ray_c.z())).head<2>();
-      worst = std::max(worst, (projected - pixels[i]).norm());
+      const std::optional<Eigen::Vector2d> projected = camera.project(poses[i].q.conjugate() * ray_w);
+      if (!projected) return std::numeric_limits<double>::infinity();
+      worst = std::max(worst, (*projected - pixels[i]).norm());
     }
     return worst;
   };
