@@ -397,6 +397,17 @@ filter:
     # self, alignment without a road: its own scale is used when its relative std (times
     # alignment_tilt_sigma_scale) is below this; else the speed guess; range [0, 10]
     alignment_max_scale_sigma: 0.2
+    # self, moving: the filter runs this long from the start, its attitude is carried back to the
+    # start through the gyroscope and it restarts from there over the same frames (those frames come
+    # out that much later, once); 0: off; range [0, 60]
+    settle_s: 4
+    # self, settle_s: times the settling is repeated; integer [1, 10]
+    settle_passes: 1
+    # self, settle_s: carry the velocity back too (through the accelerometer), else the start's
+    # speed stays; true or false
+    settle_speed: false
+    # self, settle_s: the settled start's tilt std at least this, deg; range [0, 90]
+    settle_min_tilt_sigma_deg: 0.3
     # self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity
     # estimate by a/g and sets the tilt std; range [0, 20]
     moving_accel_sigma_mps2: 0.7

@@ -21,7 +21,7 @@ fcvio_module(imu SOURCES imu/propagation.cpp PUBLIC fcvio::core PRIVATE fcvio::g
 fcvio_module(filter SOURCES filter/window_state.cpp filter/window_manifold.cpp filter/unscented.cpp
   filter/trifocal_measurement.cpp filter/nullspace_measurement.cpp filter/feature_measurement.cpp
   filter/confidence.cpp filter/vision_update.cpp filter/standstill_update.cpp filter/three_view_tracks.cpp filter/track_history.cpp
-  filter/road_plane.cpp filter/road_pixel_fit.cpp filter/road_normal.cpp filter/road_update.cpp filter/nhc_update.cpp filter/vio_filter.cpp filter/initializer.cpp filter/road_baseline.cpp filter/init_alignment.cpp filter/init_moving_start.cpp
+  filter/road_plane.cpp filter/road_pixel_fit.cpp filter/road_normal.cpp filter/road_update.cpp filter/nhc_update.cpp filter/vio_filter.cpp filter/initializer.cpp filter/road_baseline.cpp filter/init_alignment.cpp filter/init_moving_start.cpp filter/init_settle.cpp
   PUBLIC fcvio::core fcvio::geometry fcvio::imu)
 fcvio_module(sim SOURCES sim/trajectory.cpp sim/pose_spline.cpp sim/imu_synth.cpp sim/road_path.cpp sim/road_surface.cpp sim/scene.cpp
   sim/traffic.cpp sim/camera_sim.cpp sim/bucketing.cpp sim/simulator.cpp sim/semi_synthetic_path.cpp sim/attitude_lag.cpp
@@ -53,6 +53,7 @@ if(FCVIO_WITH_OPENCV)
   # odometry: the streaming facade (IMU and frames in, one result a frame out),
   # the one path of library users and of the runner.
   fcvio_module(odometry SOURCES odometry/imu_buffer.cpp odometry/frame_step.cpp odometry/worker_pool.cpp odometry/odometry.cpp
+    odometry/odometry_start.cpp
     PUBLIC fcvio::core fcvio::config fcvio::filter fcvio::frontend opencv_core
     PRIVATE fcvio::geometry fcvio::io Threads::Threads)
   fcvio_module(runner SOURCES runner/run.cpp runner/run_odometry.cpp runner/run_recording.cpp runner/image_frames.cpp

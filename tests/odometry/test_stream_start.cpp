@@ -160,5 +160,58 @@ TEST(StreamStart, TheAlignmentCollectsItsLongerWindow) {
   EXPECT_LT(std::abs(startSpeedError(w, no_road)), 1.5);
 }
 
+// A settled start (filter.init.settle_s): the frames of the settling
+// interval come out only once it is over, all of them, in order, the start's
+// own with the settling in its note; a stream that ends while settling
+// settles over what it has. The settled frames are the filter's second run
+// over them: they differ from an unsettled run's.
+TEST(StreamStart, SettlingHoldsItsFramesBackThenReportsEveryOne) {
+  Stream s = cleanStream();
+  s.groundtruth_start = false;
+  config::Config c = withWait(1.5);
+  c.filter.init.settle_s = 2.0;
+  Odometry odo(c);
+  std::vector<Result> results;
+  std::vector<std::size_t> given_at;  // frames given when each result came out
+  std::size_t given = 0;
+  odo.setCallback([&](const Result& r) {
+    results.push_back(r);
+    given_at.push_back(given);
+  });
+  std::size_t i = 0;
+  for (const FrameObservations& f : s.frames) {
+    while (i < s.imu.size() && s.imu[i].t_ns <= f.t_ns) odo.addImu(s.imu[i++]);
+    ++given;
+    odo.addFeatures(f);
+  }
+  while (i < s.imu.size()) odo.addImu(s.imu[i++]);
+  odo.flush();
+  expectEveryFrame(results, s.frames.size());
+  ASSERT_TRUE(odo.selfInit().has_value());
+  const filter::SelfInitResult& init = *odo.selfInit();
+  EXPECT_TRUE(init.settled) << init.summary;
+  EXPECT_GE(init.settle_span_s, 2.0);
+  EXPECT_LT(init.settle_span_s, 2.15);
+  EXPECT_NE(init.summary.find("settled over 2."), std::string::npos) << init.summary;
+  // Start at frame 3; nothing before frame 3 + 20 (2 s at 10 Hz) was given.
+  ASSERT_GT(results.size(), 24u);
+  EXPECT_EQ(results[3].report.kind, filter::UpdateKind::kInitialized);
+  EXPECT_NE(results[3].report.note.find("settled over"), std::string::npos) << results[3].report.note;
+  for (std::size_t k = 0; k <= 23; ++k) EXPECT_GE(given_at[k], 24u) << k;
+  EXPECT_EQ(given_at[30], 31u);  // after the settling, each frame as it comes
+
+  const Start plain = runSelf(s, withWait(1.5));
+  ASSERT_EQ(plain.results.size(), results.size());
+  EXPECT_GT((plain.results[10].T_w_i.p - results[10].T_w_i.p).norm(), 1e-6);
+
+  Stream short_stream = s;
+  short_stream.frames.resize(15);
+  short_stream.drive_frame.resize(15);
+  const Start cut = runSelf(short_stream, c);
+  expectEveryFrame(cut.results, short_stream.frames.size());
+  EXPECT_TRUE(cut.init.settled) << cut.init.summary;
+  EXPECT_LT(cut.init.settle_span_s, 1.2);
+}
+
 }  // namespace
 }  // namespace fcvio::odometry::test

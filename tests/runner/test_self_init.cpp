@@ -37,11 +37,16 @@ double angleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 // The demo drive starts at 8 m/s; the speed guess is 5 m/s (3 m/s off).
 // Measured over seeds 1..3 (printed): tilt error at the start 0.2-0.5 deg
-// (sigma 4.1 deg), velocity direction 0.3-0.5 deg. The speed is NOT reliably
-// recovered without the road: the accelerometer observes it only in the speed
-// changes, and the speed error RMS is 0.9-2.0 m/s (0.35 m/s from the true
-// start), first-pose-aligned final drift 4-8 %. The bounds hold those numbers
-// with a margin; docs/results/self-initialisation.md has the 10-run means.
+// (sigma 4.1 deg), velocity direction 0.3-0.5 deg, before the start was
+// settled (filter.init.settle_s); settled, 1.0-1.4 deg (sigma 0.9-1.0: the
+// filter's own tilt 4 s in, worse here than the accelerometer's at a steady
+// speed) and 1.2-1.6 deg (the velocity keeps its body-frame direction). The
+// speed comes from the road (the start's window and the road rows): speed
+// error RMS 0.31-0.41 m/s, first-pose-aligned final drift 0.4-0.7 % (0.3-0.8 %
+// unsettled). The bounds hold those numbers with a wide margin (without the
+// road the speed is not reliably recovered: the accelerometer observes it
+// only in the speed changes); docs/results/self-initialisation.md has the
+// 10-run means.
 TEST(SelfInit, FromMotionOnTheSimulator) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const RunResult r = runSimulated(selfConfig(seed));
@@ -62,9 +67,10 @@ TEST(SelfInit, FromMotionOnTheSimulator) {
         static_cast<unsigned long long>(seed), tilt, r.self_init->sigma_tilt_rad * 180 / 3.14159265, dir,
         f.speed_err_mps, r.metrics.time_to_speed_err_0p3_s, r.metrics.first_pose_final_drift_pct,
         r.metrics.speed_err_rms_mps);
-    EXPECT_LT(tilt, 1.5);
+    EXPECT_TRUE(r.self_init->settled) << r.self_init->summary;
+    EXPECT_LT(tilt, 2.0);
     EXPECT_LT(tilt, 3.0 * r.self_init->sigma_tilt_rad * 180 / 3.14159265);
-    EXPECT_LT(dir, 1.5);
+    EXPECT_LT(dir, 2.0);
     // The speed from the road (the simulated front-end's road quota), not the
     // 5 m/s guess: 7.1-9.0 m/s against the true 8 m/s on these seeds.
     EXPECT_TRUE(r.self_init->speed_from_road) << r.self_init->summary;
@@ -72,6 +78,46 @@ TEST(SelfInit, FromMotionOnTheSimulator) {
     EXPECT_LT(std::abs(f.speed_err_mps), 1.5);
     EXPECT_LT(r.metrics.first_pose_final_drift_pct, 12.0);
     EXPECT_LT(r.metrics.speed_err_rms_mps, 3.0);
+  }
+}
+
+/// A drive that speeds up from 8 to 9.5 m/s over its first second (0.8
+/// m/s^2 over the start's 0.3 s window: about 5 deg of tilt in the mean
+/// accelerometer), then a straight, a turn and a straight.
+config::Config acceleratingStart(std::uint64_t seed, double settle_s) {
+  config::Config c = selfConfig(seed);
+  c.filter.init.settle_s = settle_s;
+  c.sim.trajectory.initial_speed_mps = 8.0;
+  c.sim.trajectory.segments = {sim::makeSegment("speed_change", 1.0, 0.0, 25.0, 9.5), sim::makeSegment("straight", 6.0),
+                               sim::makeSegment("turn", 0.0, 90.0, 30.0), sim::makeSegment("straight", 10.0)};
+  return c;
+}
+
+// Settling (filter.init.settle_s) takes the accelerating start's tilt from
+// the filter 4 s later. Measured (seeds 1..3): 4.9 / 4.9 / 4.6 deg at the
+// start unsettled, 1.75 / 0.29 / 1.14 deg settled (the filter's own tilt
+// error 4 s in, sigma 0.9-1.0 deg); every frame is still reported, the
+// start's the same frame.
+TEST(SelfInit, SettlingTakesAnAcceleratingStartsTiltFromTheFilter) {
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const RunResult plain = runSimulated(acceleratingStart(seed, 0.0));
+    const RunResult settled = runSimulated(acceleratingStart(seed, 4.0));
+    ASSERT_TRUE(plain.self_init && settled.self_init);
+    EXPECT_FALSE(plain.self_init->settled);
+    EXPECT_TRUE(settled.self_init->settled) << settled.self_init->summary;
+    ASSERT_EQ(plain.first_filter_frame, settled.first_filter_frame);
+    EXPECT_EQ(plain.frames.size(), settled.frames.size());
+    const std::size_t k = static_cast<std::size_t>(settled.first_filter_frame);
+    const double tilt_plain = tiltErrorDeg(plain.frames[k].T_w_i_est, plain.frames[k].T_w_i_gt);
+    const double tilt_settled = tiltErrorDeg(settled.frames[k].T_w_i_est, settled.frames[k].T_w_i_gt);
+    std::printf("seed %llu: start tilt error %.2f deg unsettled, %.2f deg settled (sigma %.2f); drift %.2f / %.2f %%\n",
+                static_cast<unsigned long long>(seed), tilt_plain, tilt_settled,
+                settled.self_init->sigma_tilt_rad * 180 / 3.14159265, plain.metrics.first_pose_final_drift_pct,
+                settled.metrics.first_pose_final_drift_pct);
+    EXPECT_GT(tilt_plain, 3.0);
+    EXPECT_LT(tilt_settled, 2.0);
+    EXPECT_LT(tilt_settled, 0.5 * tilt_plain);
+    EXPECT_LT(tilt_settled, 3.0 * settled.self_init->sigma_tilt_rad * 180 / 3.14159265);
   }
 }
 
@@ -96,9 +142,11 @@ TEST(SelfInit, FromRestOnTheSimulator) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     config::Config c = restStart(seed);
     c.sim.imu.gyro_bias_radps = Eigen::Vector3d(0.002, -0.003, 0.004);
+    c.filter.init.settle_s = 4.0;  // a moving start's only: a rest start is not settled
     const RunResult r = runSimulated(c);
     ASSERT_TRUE(r.self_init.has_value());
     EXPECT_EQ(r.self_init->kind, filter::StartKind::kRest) << r.self_init->summary;
+    EXPECT_FALSE(r.self_init->settled) << r.self_init->summary;
     const FrameRecord& f = r.frames[static_cast<std::size_t>(r.first_filter_frame)];
     const double tilt = tiltErrorDeg(f.T_w_i_est, f.T_w_i_gt);
     const double bg_err = (r.self_init->state.bg - c.sim.imu.gyro_bias_radps).norm();

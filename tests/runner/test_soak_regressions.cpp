@@ -37,6 +37,9 @@ runner::RunMetrics soakRun(int run, Tweak tweak) {
   // it run 237 keeps its stop without the overrule (4.84 % drift, 120
   // standstill frames).
   config.filter.measurement.history_frames = 0;
+  // And before the start's tilt was settled (session 15): settled, run 237
+  // without the overrule ends 14.8 % off instead of 32 %.
+  config.filter.init.settle_s = 0.0;
   tweak(config);
   return runSimulatedBenchRun(config, kSoakSeed, run, true);
 }

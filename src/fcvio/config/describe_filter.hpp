@@ -315,6 +315,15 @@ void describe(V& v, InitParams& p) {
   v.field("alignment_max_scale_sigma", p.alignment_max_scale_sigma, 0.0, 10.0,
           "self, alignment without a road: its own scale is used when its relative std (times "
           "alignment_tilt_sigma_scale) is below this; else the speed guess");
+  v.field("settle_s", p.settle_s, 0.0, 60.0,
+          "self, moving: the filter runs this long from the start, its attitude is carried back to the start "
+          "through the gyroscope and it restarts from there over the same frames (those frames come out that "
+          "much later, once); 0: off");
+  v.field("settle_passes", p.settle_passes, 1, 10, "self, settle_s: times the settling is repeated");
+  v.field("settle_speed", p.settle_speed,
+          "self, settle_s: carry the velocity back too (through the accelerometer), else the start's speed stays");
+  v.field("settle_min_tilt_sigma_deg", p.settle_min_tilt_sigma_deg, 0.0, 90.0,
+          "self, settle_s: the settled start's tilt std at least this, deg");
   v.field("moving_accel_sigma_mps2", p.moving_accel_sigma_mps2, 0.0, 20.0,
           "self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity estimate by a/g "
           "and sets the tilt std");

@@ -91,6 +91,18 @@ struct InitParams {
   /// Without a road the alignment's own scale is used when its relative std
   /// (times alignment_tilt_sigma_scale) is below this; else the guess.
   double alignment_max_scale_sigma = 0.2;
+  /// A moving start is settled by the filter (init_settle.hpp): the filter
+  /// runs over this long after the start, its attitude (and with
+  /// settle_speed its velocity) is carried back to the start through the
+  /// IMU, and the filter restarts from there over the same frames. The
+  /// frames of those seconds come out when it is done: that long a latency,
+  /// once. 0: off. Measured (docs/results/self-initialisation.md, session
+  /// 15): real KITTI self-initialised, mean of 6 drive x front-end cells,
+  /// 9.2 -> 7.4 % final drift (0027 SIFT 9.3 -> 5.9 %); Table I unchanged.
+  double settle_s = 4.0;
+  int settle_passes = 1;                   ///< times the settling is repeated (each from the previous start)
+  bool settle_speed = false;               ///< carry the velocity back too (else the start's speed stays)
+  double settle_min_tilt_sigma_deg = 0.3;  ///< the settled tilt's std at least this, deg
   /// Unknown vehicle acceleration over the window (braking, speeding up,
   /// bumps): it tilts the gravity estimate by about a / g.
   double moving_accel_sigma_mps2 = 0.7;

@@ -70,6 +70,10 @@ struct SelfInitResult {
   /// tried and the time from the first try's start frame to this one's.
   int start_attempts = 1;
   double road_speed_wait_s = 0.0;
+  /// Set by the caller that settled the start (init.settle_s, odometry.cpp):
+  /// over how long, and how far it moved the tilt and the speed.
+  bool settled = false;
+  double settle_span_s = 0.0, settle_tilt_change_deg = 0.0, settle_speed_change_mps = 0.0;
   // 1-sigma values of the prior, for the log.
   double sigma_tilt_rad = 0, sigma_yaw_rad = 0, sigma_position_m = 0;
   double sigma_speed_mps = 0, sigma_velocity_across_mps = 0;

@@ -40,6 +40,8 @@ class FrameStep {
   /// Status lost after lost_after_s without a vision or standstill update, or
   /// with a non-finite estimate.
   void checkLost(double lost_after_s, Result& r) const;
+  /// The window filter (its state and covariance: init_settle.hpp).
+  const filter::VioFilter& filter() const { return vio_; }
 
  private:
   filter::VioFilter vio_;

@@ -24,8 +24,12 @@
 // Start: with filter.init.mode "self" the filter starts itself from the IMU and
 // features of the first filter.init.window_s (filter/initializer.hpp); the
 // frames of that window are reported (status initialising, the start's state)
-// when it starts, or at flush(). setInitialState() starts from a given state
-// instead, for comparisons with ground truth only.
+// when it starts, or at flush(). A moving start with filter.init.settle_s > 0
+// is settled (filter/init_settle.hpp): the filter runs settle_s past the
+// start, its tilt is carried back to the start, and it runs those frames
+// again from there; their results (and the initialising ones) come out only
+// then, settle_s late, or at flush(). setInitialState() starts from a given
+// state instead, for comparisons with ground truth only.
 //
 // Threads: with stream.frontend_workers > 0 (default 1) the image-only stage
 // of the front-end (SIFT detection, image pyramids) of each image runs on a

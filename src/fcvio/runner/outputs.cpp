@@ -226,6 +226,10 @@ std::string metricsJson(const RunResult& result) {
     init["alignment_note"] = si.alignment_note;
     init["start_attempts"] = si.start_attempts;
     init["road_speed_wait_s"] = si.road_speed_wait_s;
+    init["settled"] = si.settled;
+    init["settle_span_s"] = si.settle_span_s;
+    init["settle_tilt_change_deg"] = si.settle_tilt_change_deg;
+    init["settle_speed_change_mps"] = si.settle_speed_change_mps;
     init["sigma"] = {{"tilt_rad", si.sigma_tilt_rad},
                      {"yaw_rad", si.sigma_yaw_rad},
                      {"position_m", si.sigma_position_m},

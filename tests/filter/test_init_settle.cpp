@@ -1,0 +1,139 @@
+// filter/init_settle.hpp: a moving start's tilt (and speed) carried back from
+// the filter's state seconds later through a noise-free IMU.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fcvio/core/error.hpp"
+#include "fcvio/filter/init_settle.hpp"
+#include "fcvio/geometry/so3.hpp"
+
+namespace fcvio::filter {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// A car turning at a constant body rate and speeding up along its nose:
+/// R(t) = R0 Exp(w t), v_i(t) = (v0 + a t, 0, 0).
+struct Motion {
+  Eigen::Matrix3d R0 = geometry::fromRollPitchYaw(0.5 * kDeg, -1.0 * kDeg, 40.0 * kDeg).toRotationMatrix();
+  Eigen::Vector3d w_i{0.0, 0.0, 0.2};
+  double v0 = 8.0, a = 1.0, g = 9.81;
+  Eigen::Matrix3d R(double t) const { return R0 * geometry::expSO3(w_i * t); }
+  Eigen::Vector3d vBody(double t) const { return {v0 + a * t, 0.0, 0.0}; }
+  Eigen::Vector3d vWorld(double t) const { return R(t) * vBody(t); }
+  ImuSample sample(double t) const {
+    ImuSample s;
+    s.t_ns = secondsToNs(t);
+    s.gyro_i = w_i;
+    // f = R^T (a_w - g_w), a_w = R (w x v_i + dv_i/dt).
+    s.accel_i = w_i.cross(vBody(t)) + Eigen::Vector3d(a, 0, 0) + R(t).transpose() * Eigen::Vector3d(0, 0, g);
+    return s;
+  }
+};
+
+struct Case {
+  SettleInput input;
+  std::vector<ImuSample> imu;
+  FilterParams params;
+};
+
+/// The start 4 deg off in pitch and turned by `start_yaw_offset` (its yaw is a
+/// gauge); the end state at `span_s` exact in a world turned by `end_yaw_offset`.
+Case makeCase(const Motion& m, double span_s, double start_yaw_offset, double end_yaw_offset) {
+  Case c;
+  c.params.imu.gravity_mps2 = m.g;
+  c.params.imu.zero_order_hold = false;
+  for (double t = 0.001; t <= span_s + 1e-9; t += 0.001) c.imu.push_back(m.sample(t));
+  const Eigen::Matrix3d Rz_s = geometry::expSO3(Eigen::Vector3d(0, 0, start_yaw_offset));
+  const Eigen::Matrix3d Rz_e = geometry::expSO3(Eigen::Vector3d(0, 0, end_yaw_offset));
+  SettleInput& in = c.input;
+  const Eigen::Matrix3d R_start = Rz_s * m.R(0) * geometry::expSO3(Eigen::Vector3d(0, 4.0 * kDeg, 0));
+  in.start.T_w_i.q = Eigen::Quaterniond(R_start);
+  in.start.v_w = R_start * Eigen::Vector3d(5.0, 0, 0);  // the right direction, 3 m/s slow
+  in.start_covariance = imu::Matrix15d::Identity() * 0.01;
+  in.start_covariance.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * std::pow(4.0 * kDeg, 2);
+  in.t_start_ns = 0;
+  in.end.q_w_i1 = Eigen::Quaterniond(Rz_e * m.R(span_s));
+  in.end.v_w = Rz_e * m.vWorld(span_s);
+  in.end_covariance = ErrorCovariance::Identity() * 1e-10;
+  in.t_end_ns = secondsToNs(span_s);
+  in.held = m.sample(0.0);
+  in.imu = c.imu;
+  return c;
+}
+
+double tiltDeg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  const Eigen::Vector3d ua = a.transpose() * Eigen::Vector3d::UnitZ(), ub = b.transpose() * Eigen::Vector3d::UnitZ();
+  return std::acos(std::clamp(ua.dot(ub), -1.0, 1.0)) / kDeg;
+}
+double yawDeg(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)) / kDeg; }
+
+// Noise-free: the carried-back tilt is the true one (the 4 deg pitch error
+// gone), the yaw the start's whatever world the end state is in, and with
+// settle_speed the speed the true one; the tilt's std is the floor.
+TEST(InitSettle, CarriesTheTrueTiltAndSpeedBackToTheStart) {
+  const Motion m;
+  for (double end_yaw : {0.0, 25.0 * kDeg}) {
+    Case c = makeCase(m, 4.0, -30.0 * kDeg, end_yaw);
+    c.params.init.settle_speed = true;
+    c.params.init.settle_min_tilt_sigma_deg = 0.3;
+    const SettledStart s = settleStart(c.params, c.input);
+    const Eigen::Matrix3d R = s.state.T_w_i.q.toRotationMatrix();
+    EXPECT_NEAR(tiltDeg(R, m.R(0)), 0.0, 1e-5) << s.summary;
+    EXPECT_NEAR(yawDeg(R), yawDeg(c.input.start.T_w_i.q.toRotationMatrix()), 1e-9);
+    EXPECT_NEAR(s.tilt_change_deg, 4.0, 0.05);
+    // The velocity in the body frame is the true one.
+    const Eigen::Vector3d v_i = R.transpose() * s.state.v_w;
+    EXPECT_NEAR((v_i - m.vBody(0)).norm(), 0.0, 1e-4) << v_i.transpose();
+    EXPECT_NEAR(s.speed_change_mps, m.v0 - 5.0, 1e-4);
+    EXPECT_NEAR(s.sigma_tilt_rad / kDeg, 0.3, 1e-3);
+    // The prior's tilt block, in world axes: the settled std about x and y, the start's yaw std about z.
+    const Eigen::Matrix3d P_w = R * s.covariance.block<3, 3>(6, 6) * R.transpose();
+    EXPECT_NEAR(std::sqrt(P_w(0, 0)) / kDeg, 0.3, 1e-3);
+    EXPECT_NEAR(std::sqrt(P_w(1, 1)) / kDeg, 0.3, 1e-3);
+    EXPECT_NEAR(std::sqrt(P_w(2, 2)) / kDeg, 4.0, 1e-3);
+    const Eigen::Matrix3d P_v = s.covariance.block<3, 3>(3, 3);
+    EXPECT_GT(P_v.eigenvalues().real().minCoeff(), 0.0);
+    EXPECT_NEAR((s.covariance - s.covariance.transpose()).norm(), 0.0, 1e-15);
+  }
+}
+
+// Without settle_speed the start's speed and body-frame direction stay; a
+// gyro bias in the end state is taken out of the rates; the tilt's std grows
+// with the bias's std over the interval.
+TEST(InitSettle, KeepsTheSpeedAndUsesTheEndsGyroBias) {
+  const Motion m;
+  Case c = makeCase(m, 3.0, 0.0, 0.0);
+  const Eigen::Vector3d bg(0.003, -0.002, 0.004);
+  for (ImuSample& s : c.imu) s.gyro_i += bg;
+  c.input.held.gyro_i += bg;
+  c.input.imu = c.imu;
+  c.input.end.bg = bg;
+  c.input.end_covariance.block<3, 3>(idx::kBg, idx::kBg) = Eigen::Matrix3d::Identity() * std::pow(0.001, 2);
+  const SettledStart s = settleStart(c.params, c.input);
+  const Eigen::Matrix3d R = s.state.T_w_i.q.toRotationMatrix();
+  EXPECT_NEAR(tiltDeg(R, m.R(0)), 0.0, 1e-5);
+  EXPECT_NEAR(s.state.v_w.norm(), 5.0, 1e-12);
+  EXPECT_NEAR((R.transpose() * s.state.v_w - Eigen::Vector3d(5, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(s.speed_change_mps, 0.0);
+  // The end's own tilt variance is 1e-10 rad^2.
+  const double expected = std::sqrt(1e-10 + std::pow(0.001 * 3.0, 2) + std::pow(0.3 * kDeg, 2));
+  EXPECT_NEAR(s.sigma_tilt_rad, expected, 1e-9);
+
+  // The bias left in the rates instead: the tilt comes back wrong by about bias x time.
+  c.input.end.bg.setZero();
+  const SettledStart wrong = settleStart(c.params, c.input);
+  EXPECT_GT(tiltDeg(wrong.state.T_w_i.q.toRotationMatrix(), m.R(0)), 0.3);
+}
+
+TEST(InitSettle, AnEmptyIntervalIsAnError) {
+  const Motion m;
+  Case c = makeCase(m, 1.0, 0.0, 0.0);
+  c.input.t_end_ns = c.input.t_start_ns;
+  EXPECT_THROW(settleStart(c.params, c.input), Error);
+}
+
+}  // namespace
+}  // namespace fcvio::filter
