@@ -5,7 +5,8 @@
 // decoded before timing; the IMU is interleaved as it would arrive, so every
 // frame runs inside its addImage call, except the self-initialisation window,
 // whose frames come out when the filter starts (their latency is reported
-// apart). fps and latency are wall clock; cpu ms is the process's CPU time
+// apart); the start is not settled (filter.init.settle_s = 0), whose held
+// first seconds would otherwise count as latency. fps and latency are wall clock; cpu ms is the process's CPU time
 // a frame (all threads), steadier on a shared machine. Rows: the front-end
 // alone; the facade with stream.frontend_workers 0 (every stage in the
 // calling thread) and 1 (the image stage of each frame on a worker while the
@@ -145,6 +146,10 @@ int main(int argc, char** argv) {
   for (const std::string type : {"klt", "sift"}) {
     fcvio::config::Config c = fcvio::config::defaultConfig();
     c.frontend.type = type;
+    // The steady stream: a settled start (filter.init.settle_s) holds a moving
+    // start's first seconds of results back by design, which is not the
+    // per-frame latency this measures.
+    c.filter.init.settle_s = 0.0;
     // Interleaved repeats: a slow spell of the machine hits every row alike.
     // The road corridor's cost: the same facade without it.
     fcvio::config::Config no_corridor = c;
