@@ -52,12 +52,21 @@ Case makeCase(const Motion& m, double span_s, double start_yaw_offset, double en
   const Eigen::Matrix3d R_start = Rz_s * m.R(0) * geometry::expSO3(Eigen::Vector3d(0, 4.0 * kDeg, 0));
   in.start.T_w_i.q = Eigen::Quaterniond(R_start);
   in.start.v_w = R_start * Eigen::Vector3d(5.0, 0, 0);  // the right direction, 3 m/s slow
+  // Anisotropic blocks, so that a prior put in the wrong frame shows: tilt
+  // 4 deg, yaw 0.3 deg in world axes; speed 1 m/s along the body's x, 0.1
+  // m/s across, in the start's world frame.
   in.start_covariance = imu::Matrix15d::Identity() * 0.01;
-  in.start_covariance.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * std::pow(4.0 * kDeg, 2);
+  const Eigen::Vector3d tilt_yaw_var(std::pow(4.0 * kDeg, 2), std::pow(4.0 * kDeg, 2), std::pow(0.3 * kDeg, 2));
+  in.start_covariance.block<3, 3>(6, 6) = R_start.transpose() * tilt_yaw_var.asDiagonal() * R_start;
+  in.start_covariance.block<3, 3>(3, 3) = R_start * Eigen::Vector3d(1.0, 0.01, 0.01).asDiagonal() * R_start.transpose();
   in.t_start_ns = 0;
   in.end.q_w_i1 = Eigen::Quaterniond(Rz_e * m.R(span_s));
   in.end.v_w = Rz_e * m.vWorld(span_s);
   in.end_covariance = ErrorCovariance::Identity() * 1e-10;
+  // The end's tilt: 0.5 deg about world x, 0.2 about y, 1 about z (not tilt).
+  const Eigen::Matrix3d R_e = Rz_e * m.R(span_s);
+  const Eigen::Vector3d end_var(std::pow(0.5 * kDeg, 2), std::pow(0.2 * kDeg, 2), std::pow(1.0 * kDeg, 2));
+  in.end_covariance.block<3, 3>(idx::kTh1, idx::kTh1) = R_e.transpose() * end_var.asDiagonal() * R_e;
   in.t_end_ns = secondsToNs(span_s);
   in.held = m.sample(0.0);
   in.imu = c.imu;
@@ -88,12 +97,15 @@ TEST(InitSettle, CarriesTheTrueTiltAndSpeedBackToTheStart) {
     const Eigen::Vector3d v_i = R.transpose() * s.state.v_w;
     EXPECT_NEAR((v_i - m.vBody(0)).norm(), 0.0, 1e-4) << v_i.transpose();
     EXPECT_NEAR(s.speed_change_mps, m.v0 - 5.0, 1e-4);
-    EXPECT_NEAR(s.sigma_tilt_rad / kDeg, 0.3, 1e-3);
+    // The end's larger horizontal std (0.5 deg about world x), its bias std
+    // (1e-5 rad/s) over the 4 s and the floor.
+    const double sigma = std::sqrt(std::pow(0.5 * kDeg, 2) + std::pow(1e-5 * 4.0, 2) + std::pow(0.3 * kDeg, 2)) / kDeg;
+    EXPECT_NEAR(s.sigma_tilt_rad / kDeg, sigma, 1e-6);
     // The prior's tilt block, in world axes: the settled std about x and y, the start's yaw std about z.
     const Eigen::Matrix3d P_w = R * s.covariance.block<3, 3>(6, 6) * R.transpose();
-    EXPECT_NEAR(std::sqrt(P_w(0, 0)) / kDeg, 0.3, 1e-3);
-    EXPECT_NEAR(std::sqrt(P_w(1, 1)) / kDeg, 0.3, 1e-3);
-    EXPECT_NEAR(std::sqrt(P_w(2, 2)) / kDeg, 4.0, 1e-3);
+    EXPECT_NEAR(std::sqrt(P_w(0, 0)) / kDeg, sigma, 1e-6);
+    EXPECT_NEAR(std::sqrt(P_w(1, 1)) / kDeg, sigma, 1e-6);
+    EXPECT_NEAR(std::sqrt(P_w(2, 2)) / kDeg, 0.3, 1e-6);
     const Eigen::Matrix3d P_v = s.covariance.block<3, 3>(3, 3);
     EXPECT_GT(P_v.eigenvalues().real().minCoeff(), 0.0);
     EXPECT_NEAR((s.covariance - s.covariance.transpose()).norm(), 0.0, 1e-15);
@@ -118,9 +130,15 @@ TEST(InitSettle, KeepsTheSpeedAndUsesTheEndsGyroBias) {
   EXPECT_NEAR(s.state.v_w.norm(), 5.0, 1e-12);
   EXPECT_NEAR((R.transpose() * s.state.v_w - Eigen::Vector3d(5, 0, 0)).norm(), 0.0, 1e-12);
   EXPECT_EQ(s.speed_change_mps, 0.0);
-  // The end's own tilt variance is 1e-10 rad^2.
-  const double expected = std::sqrt(1e-10 + std::pow(0.001 * 3.0, 2) + std::pow(0.3 * kDeg, 2));
+  // The restarted filter flies with the bias the tilt was carried back with.
+  EXPECT_EQ((s.state.bg - bg).norm(), 0.0);
+  EXPECT_EQ(s.state.ba, c.input.start.ba);
+  // The end's tilt std (0.5 deg), the bias std over 3 s and the floor.
+  const double expected = std::sqrt(std::pow(0.5 * kDeg, 2) + std::pow(0.001 * 3.0, 2) + std::pow(0.3 * kDeg, 2));
   EXPECT_NEAR(s.sigma_tilt_rad, expected, 1e-9);
+  // The velocity's covariance turned with it: 1 m/s along the body's x, 0.1 across.
+  const Eigen::Matrix3d P_v_body = R.transpose() * s.covariance.block<3, 3>(3, 3) * R;
+  EXPECT_NEAR((P_v_body - Eigen::Vector3d(1.0, 0.01, 0.01).asDiagonal().toDenseMatrix()).norm(), 0.0, 1e-12);
 
   // The bias left in the rates instead: the tilt comes back wrong by about bias x time.
   c.input.end.bg.setZero();

@@ -42,7 +42,7 @@ double angleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 // filter's own tilt 4 s in, worse here than the accelerometer's at a steady
 // speed) and 1.2-1.6 deg (the velocity keeps its body-frame direction). The
 // speed comes from the road (the start's window and the road rows): speed
-// error RMS 0.31-0.41 m/s, first-pose-aligned final drift 0.4-0.7 % (0.3-0.8 %
+// error RMS 0.31-0.41 m/s, first-pose-aligned final drift 0.4-0.8 % (0.3-0.8 %
 // unsettled). The bounds hold those numbers with a wide margin (without the
 // road the speed is not reliably recovered: the accelerometer observes it
 // only in the speed changes); docs/results/self-initialisation.md has the

@@ -98,7 +98,7 @@ struct InitParams {
   /// frames of those seconds come out when it is done: that long a latency,
   /// once. 0: off. Measured (docs/results/self-initialisation.md, session
   /// 15): real KITTI self-initialised, mean of 6 drive x front-end cells,
-  /// 9.2 -> 7.4 % final drift (0027 SIFT 9.3 -> 5.9 %); Table I unchanged.
+  /// 9.2 -> 7.5 % final drift (0027 SIFT 9.3 -> 5.9 %); Table I unchanged.
   double settle_s = 4.0;
   int settle_passes = 1;                   ///< times the settling is repeated (each from the previous start)
   bool settle_speed = false;               ///< carry the velocity back too (else the start's speed stays)

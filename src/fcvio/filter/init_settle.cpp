@@ -1,5 +1,7 @@
 #include "fcvio/filter/init_settle.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -13,11 +15,14 @@ constexpr double kRadToDeg = 57.29577951308232;
 
 double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
-/// The largest std of the world-horizontal components of a body-frame
-/// rotation error with covariance `P_th_body`, rad.
+/// The largest std of the world-horizontal part of a body-frame rotation
+/// error with covariance `P_th_body` (the larger principal axis of its
+/// horizontal 2x2 block), rad.
 double tiltSigma(const Eigen::Matrix3d& R_w_i, const Eigen::Matrix3d& P_th_body) {
   const Eigen::Matrix3d P_w = R_w_i * P_th_body * R_w_i.transpose();
-  return std::sqrt(std::max({P_w(0, 0), P_w(1, 1), 0.0}));
+  const Eigen::Matrix2d horizontal = P_w.topLeftCorner<2, 2>();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(horizontal);
+  return std::sqrt(std::max(eig.eigenvalues().maxCoeff(), 0.0));
 }
 
 }  // namespace
@@ -54,6 +59,9 @@ SettledStart settleStart(const FilterParams& params, const SettleInput& in) {
   SettledStart out;
   out.state = in.start;
   out.state.T_w_i.q = Eigen::Quaterniond(R_w_s).normalized();
+  // The gyro bias the tilt was carried back with: the restarted filter then
+  // flies the trajectory that gave it (its prior std stays the start's).
+  out.state.bg = bg;
   out.covariance = in.start_covariance;
   const Eigen::Vector3d up_start = R_w_start.transpose() * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d up_settled = R_w_s.transpose() * Eigen::Vector3d::UnitZ();
@@ -64,6 +72,10 @@ SettledStart settleStart(const FilterParams& params, const SettleInput& in) {
   const Eigen::Vector3d v_i_start = R_w_start.transpose() * in.start.v_w;
   out.state.v_w = R_w_s * v_i_start;
   const double speed_start = in.start.v_w.norm();
+  // Its world-frame covariance turns with it (rows and columns of dv).
+  const Eigen::Matrix3d R_d = R_w_s * R_w_start.transpose();
+  out.covariance.block<3, 15>(3, 0) = R_d * out.covariance.block<3, 15>(3, 0);
+  out.covariance.block<15, 3>(0, 3) = out.covariance.block<15, 3>(0, 3) * R_d.transpose();
 
   // Tilt std: the end's, plus what the gyro bias's uncertainty turns over the interval.
   constexpr int th = idx::kTh1, vi = idx::kV, bgi = idx::kBg, bai = idx::kBa;
@@ -95,7 +107,8 @@ SettledStart settleStart(const FilterParams& params, const SettleInput& in) {
                                       std::pow(sigma_ba * span_s, 2));
       out.speed_change_mps = speed_back - speed_start;
       out.state.v_w = u * speed_back;
-      Eigen::Matrix3d P_v = in.start_covariance.block<3, 3>(3, 3);
+      out.state.ba = ba;  // the accelerometer bias it was carried back with
+      Eigen::Matrix3d P_v = out.covariance.block<3, 3>(3, 3);
       const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - u * u.transpose();
       P_v = across * P_v * across + out.sigma_speed_mps * out.sigma_speed_mps * u * u.transpose();
       out.covariance.block<3, 15>(3, 0).setZero();

@@ -48,10 +48,12 @@ struct SettledStart {
 
 /// Carries the end state back to t_start (gyro minus the end's bg; with
 /// init.settle_speed the accelerometer minus the end's ba too), keeps the
-/// start's yaw and position, and the start's prior except for the tilt (the
-/// end's tilt std plus the gyro bias std over the interval, at least
-/// init.settle_min_tilt_sigma_deg) and, with settle_speed, the speed along
-/// the motion. Throws fcvio::Error when t_end_ns <= t_start_ns.
+/// start's yaw, position and body-frame velocity, takes the end's bg (and
+/// with settle_speed its ba) as the start's, and keeps the start's prior
+/// except for the tilt (the end's tilt std plus the gyro bias std over the
+/// interval, at least init.settle_min_tilt_sigma_deg; the velocity's block
+/// turned with the velocity) and, with settle_speed, the speed along the
+/// motion. Throws fcvio::Error when t_end_ns <= t_start_ns.
 SettledStart settleStart(const FilterParams& params, const SettleInput& input);
 
 }  // namespace fcvio::filter

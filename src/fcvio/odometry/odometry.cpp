@@ -306,18 +306,24 @@ void Odometry::Impl::process(Pending p) {
   collectStartWindow(std::move(frame), std::move(r));
 }
 
-void Odometry::Impl::step(const FrameObservations& frame, Result& r) {
-  runStep(frame, r);
+void Odometry::Impl::step(const FrameObservations& frame, Result& r) { stepHeld(frame, r, arrivalHold(frame)); }
+
+void Odometry::Impl::stepHeld(const FrameObservations& frame, Result& r, double hold_s) {
+  runStep(frame, r, hold_s);
   emit(std::move(r));
   imu_.dropBefore(frame.t_ns);
 }
 
-void Odometry::Impl::runStep(const FrameObservations& frame, Result& r) {
+double Odometry::Impl::arrivalHold(const FrameObservations& frame) {
+  const double hold_s = imu_.longestHoldSeconds(step_.time(), frame.t_ns);
+  if (hold_s > stream_.max_imu_gap_s) ++stats_.frames_imu_gap;
+  return hold_s;
+}
+
+void Odometry::Impl::runStep(const FrameObservations& frame, Result& r, double hold_s) {
   const TimestampNs t_prev = step_.time();
-  const double hold_s = imu_.longestHoldSeconds(t_prev, frame.t_ns);
   std::string imu_note;
   if (hold_s > stream_.max_imu_gap_s) {
-    ++stats_.frames_imu_gap;
     imu_note = "IMU gap: one reading held " + durationText(hold_s) +
                " s > stream.max_imu_gap_s = " + io::formatDouble(stream_.max_imu_gap_s) +
                " s, the features are not used";

@@ -94,7 +94,12 @@ class Odometry::Impl {
     Result first;
     ImuSample held;
     std::vector<Result> before;
-    std::vector<std::pair<FrameObservations, Result>> frames;
+    struct Held {
+      FrameObservations frame;
+      Result result;
+      double hold_s = 0.0;  ///< its IMU hold on arrival: every pass takes the gap test the live one did
+    };
+    std::vector<Held> frames;
     double filter_s = 0.0;  ///< the passes' time in the filter
   };
   std::optional<Settling> settling_;
@@ -129,11 +134,18 @@ class Odometry::Impl {
 
   void process(Pending p);
 
-  /// One frame of the started filter, reported; the IMU before it is let go.
+  /// One frame of the started filter as it arrives, reported; the IMU before it is let go.
   void step(const FrameObservations& frame, Result& r);
+  /// The same for a held frame (settling), with the IMU hold it had on arrival.
+  void stepHeld(const FrameObservations& frame, Result& r, double hold_s);
 
-  /// One frame of the started filter: its IMU interval, the gap test, the step.
-  void runStep(const FrameObservations& frame, Result& r);
+  /// The longest one IMU reading is held over the frame's interval, as the
+  /// IMU has arrived now; a frame over stream.max_imu_gap_s is counted.
+  double arrivalHold(const FrameObservations& frame);
+
+  /// One frame of the started filter: its IMU interval, the gap test (on the
+  /// hold it had on arrival), the step.
+  void runStep(const FrameObservations& frame, Result& r, double hold_s);
 
   // The self-initialised start (odometry_start.cpp).
 

@@ -110,8 +110,12 @@ void Odometry::Impl::beginSettling(std::size_t k) {
   Result scratch = settling_->first;
   step_.start(self_init_->state, self_init_->covariance, window_[k], settling_->held, scratch);
   settling_->filter_s += scratch.filter_s;
-  for (std::size_t j = k + 1; j < window_.size() && settling_; ++j) {
-    settleStep(std::move(window_[j]), std::move(window_results_[j]));
+  for (std::size_t j = k + 1; j < window_.size(); ++j) {
+    if (settling_) {
+      settleStep(std::move(window_[j]), std::move(window_results_[j]));
+    } else {
+      step(window_[j], window_results_[j]);  // the settling ended within the window
+    }
   }
   window_.clear();
   window_results_.clear();
@@ -120,9 +124,10 @@ void Odometry::Impl::beginSettling(std::size_t k) {
 
 void Odometry::Impl::settleStep(FrameObservations frame, Result r) {
   Result scratch = r;
-  runStep(frame, scratch);
+  const double hold_s = arrivalHold(frame);
+  runStep(frame, scratch, hold_s);
   settling_->filter_s += scratch.filter_s;
-  settling_->frames.emplace_back(std::move(frame), std::move(r));
+  settling_->frames.push_back({std::move(frame), std::move(r), hold_s});
   const double span_s = nsToSeconds(step_.time() - settling_->first_frame.t_ns);
   if (span_s >= config_.filter.init.settle_s) finishSettling();
 }
@@ -158,9 +163,9 @@ void Odometry::Impl::finishSettling() {
     step_.start(self_init_->state, self_init_->covariance, held.first_frame, held.held, first);
     if (pass + 1 < passes) {
       held.filter_s += first.filter_s;
-      for (auto& [frame, r] : held.frames) {
-        Result scratch = r;
-        runStep(frame, scratch);
+      for (const Settling::Held& h : held.frames) {
+        Result scratch = h.result;
+        runStep(h.frame, scratch, h.hold_s);
         held.filter_s += scratch.filter_s;
       }
       continue;
@@ -172,7 +177,7 @@ void Odometry::Impl::finishSettling() {
     first.report.note = self_init_->summary;
     first.filter_s += held.filter_s;
     emit(std::move(first));
-    for (auto& [frame, r] : held.frames) step(frame, r);
+    for (Settling::Held& h : held.frames) stepHeld(h.frame, h.result, h.hold_s);
   }
 }
 
