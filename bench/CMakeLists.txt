@@ -39,3 +39,10 @@ add_executable(road_normal road_normal.cpp)
 target_link_libraries(road_normal PRIVATE fcvio::filter fcvio::runner fcvio::datasets fcvio::sim fcvio::config)
 target_compile_definitions(road_normal PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 fcvio_warnings(road_normal)
+
+# The moving start's speed from the road over every start-length window of the
+# real KITTI drives, against the truth (docs/results/self-initialisation.md).
+add_executable(start_road_speed start_road_speed.cpp)
+target_link_libraries(start_road_speed PRIVATE fcvio::runner fcvio::datasets fcvio::filter fcvio::config)
+target_compile_definitions(start_road_speed PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+fcvio_warnings(start_road_speed)
