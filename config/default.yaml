@@ -405,7 +405,7 @@ filter:
     settle_passes: 1
     # self, settle_s: carry the velocity back too (through the accelerometer), else the start's
     # speed stays; true or false
-    settle_speed: false
+    settle_speed: true
     # self, settle_s: the settled start's tilt std at least this, deg; range [0, 90]
     settle_min_tilt_sigma_deg: 0.3
     # self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity

@@ -118,6 +118,7 @@ TEST(InitSettle, CarriesTheTrueTiltAndSpeedBackToTheStart) {
 TEST(InitSettle, KeepsTheSpeedAndUsesTheEndsGyroBias) {
   const Motion m;
   Case c = makeCase(m, 3.0, 0.0, 0.0);
+  c.params.init.settle_speed = false;
   const Eigen::Vector3d bg(0.003, -0.002, 0.004);
   for (ImuSample& s : c.imu) s.gyro_i += bg;
   c.input.held.gyro_i += bg;

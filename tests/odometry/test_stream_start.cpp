@@ -35,6 +35,9 @@ config::Config withWait(double wait_s, bool alignment = false) {
   c.filter.init.alignment = alignment;
   c.filter.road.rows = true;  // the default (the harness's fault bounds were measured without)
   c.filter.init.road_speed_wait_s = wait_s;
+  // The start's own estimate, before settling carries the filter's back
+  // (StreamStart.SettlingHoldsItsFramesBackThenReportsEveryOne).
+  c.filter.init.settle_s = 0.0;
   return c;
 }
 
@@ -203,6 +206,19 @@ TEST(StreamStart, SettlingHoldsItsFramesBackThenReportsEveryOne) {
   const Start plain = runSelf(s, withWait(1.5));
   ASSERT_EQ(plain.results.size(), results.size());
   EXPECT_GT((plain.results[10].T_w_i.p - results[10].T_w_i.p).norm(), 1e-6);
+
+  // A start that had to guess its speed (no road for 0.8 s, no wait: 5
+  // against 8 m/s) takes the filter's speed 4 s later, carried back through
+  // the accelerometer (filter.init.settle_speed): measured +0.67 m/s.
+  const Stream no_road = withoutRoadUntil(0.8);
+  config::Config guessed = withWait(0.0);
+  guessed.filter.init.settle_s = 4.0;
+  const Start g = runSelf(no_road, guessed);
+  EXPECT_TRUE(g.init.settled) << g.init.summary;
+  EXPECT_FALSE(g.init.speed_from_road);
+  std::printf("guessed start, settled: speed error %.2f m/s\n", startSpeedError(g, no_road));
+  EXPECT_LT(std::abs(startSpeedError(g, no_road)), 1.5);
+  EXPECT_GT(g.init.settle_speed_change_mps, 1.5);
 
   Stream short_stream = s;
   short_stream.frames.resize(15);

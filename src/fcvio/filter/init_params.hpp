@@ -98,10 +98,15 @@ struct InitParams {
   /// frames of those seconds come out when it is done: that long a latency,
   /// once. 0: off. Measured (docs/results/self-initialisation.md, session
   /// 15): real KITTI self-initialised, mean of 6 drive x front-end cells,
-  /// 9.2 -> 7.5 % final drift (0027 SIFT 9.3 -> 5.9 %); Table I unchanged.
+  /// 9.2 -> 7.5 % final drift with the tilt alone (0027 SIFT 9.3 -> 5.9 %),
+  /// 6.7 % with settle_speed; Table I unchanged.
   double settle_s = 4.0;
-  int settle_passes = 1;                   ///< times the settling is repeated (each from the previous start)
-  bool settle_speed = false;               ///< carry the velocity back too (else the start's speed stays)
+  int settle_passes = 1;  ///< times the settling is repeated (each from the previous start)
+  /// Carry the velocity back too, through the accelerometer (else the
+  /// start's one-window road speed stays, whose error on real KITTI windows
+  /// is 14-38 % RMS, bench/start_road_speed). Real self-initialised, mean of
+  /// 6 cells, 7.47 -> 6.73 %; Table I unchanged (4.20 %).
+  bool settle_speed = true;
   double settle_min_tilt_sigma_deg = 0.3;  ///< the settled tilt's std at least this, deg
   /// Unknown vehicle acceleration over the window (braking, speeding up,
   /// bumps): it tilts the gravity estimate by about a / g.

@@ -26,7 +26,7 @@
 // frames of that window are reported (status initialising, the start's state)
 // when it starts, or at flush(). A moving start with filter.init.settle_s > 0
 // is settled (filter/init_settle.hpp): the filter runs settle_s past the
-// start, its tilt is carried back to the start, and it runs those frames
+// start, its tilt and speed are carried back to the start, and it runs those frames
 // again from there; their results (and the initialising ones) come out only
 // then, settle_s late, or at flush(). setInitialState() starts from a given
 // state instead, for comparisons with ground truth only.
