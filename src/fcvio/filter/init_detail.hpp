@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@
 namespace fcvio::filter::detail {
 
 inline constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+/// Yaw of an attitude (ZYX: R = Rz(yaw) Ry(pitch) Rx(roll)), rad: the start's gauge.
+inline double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 struct Matches {
   std::vector<Eigen::Vector3d> bearings_a, bearings_b;

@@ -6,14 +6,14 @@
 #include <cstdio>
 
 #include "fcvio/core/error.hpp"
+#include "fcvio/filter/init_detail.hpp"
 #include "fcvio/geometry/so3.hpp"
 
 namespace fcvio::filter {
 namespace {
 
-constexpr double kRadToDeg = 57.29577951308232;
-
-double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+using detail::kRadToDeg;
+using detail::yawOf;
 
 /// The largest std of the world-horizontal part of a body-frame rotation
 /// error with covariance `P_th_body` (the larger principal axis of its

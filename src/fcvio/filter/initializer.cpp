@@ -20,6 +20,7 @@ using detail::kRadToDeg;
 using detail::Matches;
 using detail::matchFrames;
 using detail::roadBaselineParams;
+using detail::yawOf;
 
 const char* toString(StartKind kind) { return kind == StartKind::kRest ? "rest" : "moving"; }
 
@@ -76,8 +77,6 @@ namespace {
 
 /// Floors of the prior's sigmas: a noise-free config must not give a singular covariance.
 constexpr double kMinSigma = 1e-6;
-
-double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 /// Population std per axis of a set of vectors, as the norm over the axes.
 double stdNorm(const std::vector<Eigen::Vector3d>& v) {
