@@ -408,6 +408,9 @@ filter:
     settle_speed: true
     # self, settle_s: the settled start's tilt std at least this, deg; range [0, 90]
     settle_min_tilt_sigma_deg: 0.3
+    # self, settle_s with settle_speed: the settled start's prior is the end's covariance carried
+    # back (speed, tilt and biases correlated), else independent stds; true or false
+    settle_correlated: true
     # self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity
     # estimate by a/g and sets the tilt std; range [0, 20]
     moving_accel_sigma_mps2: 0.7

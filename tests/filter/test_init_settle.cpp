@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "fcvio/core/error.hpp"
@@ -81,34 +82,97 @@ double yawDeg(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)) / 
 
 // Noise-free: the carried-back tilt is the true one (the 4 deg pitch error
 // gone), the yaw the start's whatever world the end state is in, and with
-// settle_speed the speed the true one; the tilt's std is the floor.
+// settle_speed the speed the true one. The tilt's std: the end's, the gyro
+// bias's over the interval and the floor, independent of the speed's, or
+// (settle_correlated) the end's covariance carried back, anisotropic as the
+// end's is, plus the gyroscope's white noise over the interval.
 TEST(InitSettle, CarriesTheTrueTiltAndSpeedBackToTheStart) {
   const Motion m;
-  for (double end_yaw : {0.0, 25.0 * kDeg}) {
-    Case c = makeCase(m, 4.0, -30.0 * kDeg, end_yaw);
+  for (const bool correlated : {false, true}) {
+    for (double end_yaw : {0.0, 25.0 * kDeg}) {
+      Case c = makeCase(m, 4.0, -30.0 * kDeg, end_yaw);
+      c.params.init.settle_speed = true;
+      c.params.init.settle_correlated = correlated;
+      c.params.init.settle_min_tilt_sigma_deg = 0.3;
+      const SettledStart s = settleStart(c.params, c.input);
+      const Eigen::Matrix3d R = s.state.T_w_i.q.toRotationMatrix();
+      EXPECT_NEAR(tiltDeg(R, m.R(0)), 0.0, 1e-5) << s.summary;
+      EXPECT_NEAR(yawDeg(R), yawDeg(c.input.start.T_w_i.q.toRotationMatrix()), 1e-9);
+      EXPECT_NEAR(s.tilt_change_deg, 4.0, 0.05);
+      // The velocity in the body frame is the true one.
+      const Eigen::Vector3d v_i = R.transpose() * s.state.v_w;
+      EXPECT_NEAR((v_i - m.vBody(0)).norm(), 0.0, 1e-4) << v_i.transpose();
+      EXPECT_NEAR(s.speed_change_mps, m.v0 - 5.0, 1e-4);
+      // The prior's tilt block in world axes (the start's yaw std about z).
+      const Eigen::Matrix3d P_w = R * s.covariance.block<3, 3>(6, 6) * R.transpose();
+      EXPECT_NEAR(std::sqrt(P_w(2, 2)) / kDeg, 0.3, 1e-6);
+      if (!correlated) {
+        // The end's larger horizontal std (0.5 deg about world x), its bias
+        // std (1e-5 rad/s) over the 4 s and the floor, about x and y alike.
+        const double sigma =
+            std::sqrt(std::pow(0.5 * kDeg, 2) + std::pow(1e-5 * 4.0, 2) + std::pow(0.3 * kDeg, 2)) / kDeg;
+        EXPECT_NEAR(s.sigma_tilt_rad / kDeg, sigma, 1e-6);
+        EXPECT_NEAR(std::sqrt(P_w(0, 0)) / kDeg, sigma, 1e-6);
+        EXPECT_NEAR(std::sqrt(P_w(1, 1)) / kDeg, sigma, 1e-6);
+      } else {
+        // The end's 0.5 and 0.2 deg principal tilt stds come back as they
+        // were (turned with the yaw: the gyro does not tilt them over a turn
+        // about z), with the floor and the gyroscope's white noise over 4 s.
+        const double white = std::pow(c.params.imu.gyro_noise_density, 2) * 4.0;
+        const double floor = std::pow(0.3 * kDeg, 2);
+        const Eigen::Vector2d principal =
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(P_w.topLeftCorner<2, 2>()).eigenvalues().cwiseSqrt();
+        EXPECT_NEAR(principal(1), std::sqrt(std::pow(0.5 * kDeg, 2) + floor + white), 1e-3 * kDeg);
+        EXPECT_NEAR(principal(0), std::sqrt(std::pow(0.2 * kDeg, 2) + floor + white), 1e-3 * kDeg);
+        EXPECT_NEAR(s.sigma_tilt_rad, principal(1), 1e-3 * kDeg);
+        EXPECT_NEAR(P_w(0, 2), 0.0, 1e-15);
+      }
+      const Eigen::Matrix3d P_v = s.covariance.block<3, 3>(3, 3);
+      EXPECT_GT(P_v.eigenvalues().real().minCoeff(), 0.0);
+      EXPECT_GT(s.covariance.eigenvalues().real().minCoeff(), 0.0);
+      EXPECT_NEAR((s.covariance - s.covariance.transpose()).norm(), 0.0, 1e-15);
+    }
+  }
+}
+
+// A tilt error at the end comes back to the start with the speed error it
+// causes, about g x tilt x T: the correlated prior (settle_correlated) says
+// so, the independent one does not. The check: carrying back an end state
+// tilted a little further moves the settled speed by what the prior's
+// regression of the speed on the tilt predicts.
+TEST(InitSettle, TheSettledPriorTiesTheSpeedToTheTiltThatMovesIt) {
+  const Motion m;
+  for (const bool correlated : {true, false}) {
+    Case c = makeCase(m, 4.0, 0.0, 0.0);
     c.params.init.settle_speed = true;
-    c.params.init.settle_min_tilt_sigma_deg = 0.3;
+    c.params.init.settle_correlated = correlated;
+    // Without the IMU's white noise the speed is a function of the tilt alone.
+    c.params.imu.accel_noise_density = 1e-9;
+    c.params.imu.gyro_noise_density = 1e-9;
     const SettledStart s = settleStart(c.params, c.input);
     const Eigen::Matrix3d R = s.state.T_w_i.q.toRotationMatrix();
-    EXPECT_NEAR(tiltDeg(R, m.R(0)), 0.0, 1e-5) << s.summary;
-    EXPECT_NEAR(yawDeg(R), yawDeg(c.input.start.T_w_i.q.toRotationMatrix()), 1e-9);
-    EXPECT_NEAR(s.tilt_change_deg, 4.0, 0.05);
-    // The velocity in the body frame is the true one.
-    const Eigen::Vector3d v_i = R.transpose() * s.state.v_w;
-    EXPECT_NEAR((v_i - m.vBody(0)).norm(), 0.0, 1e-4) << v_i.transpose();
-    EXPECT_NEAR(s.speed_change_mps, m.v0 - 5.0, 1e-4);
-    // The end's larger horizontal std (0.5 deg about world x), its bias std
-    // (1e-5 rad/s) over the 4 s and the floor.
-    const double sigma = std::sqrt(std::pow(0.5 * kDeg, 2) + std::pow(1e-5 * 4.0, 2) + std::pow(0.3 * kDeg, 2)) / kDeg;
-    EXPECT_NEAR(s.sigma_tilt_rad / kDeg, sigma, 1e-6);
-    // The prior's tilt block, in world axes: the settled std about x and y, the start's yaw std about z.
-    const Eigen::Matrix3d P_w = R * s.covariance.block<3, 3>(6, 6) * R.transpose();
-    EXPECT_NEAR(std::sqrt(P_w(0, 0)) / kDeg, sigma, 1e-6);
-    EXPECT_NEAR(std::sqrt(P_w(1, 1)) / kDeg, sigma, 1e-6);
-    EXPECT_NEAR(std::sqrt(P_w(2, 2)) / kDeg, 0.3, 1e-6);
-    const Eigen::Matrix3d P_v = s.covariance.block<3, 3>(3, 3);
-    EXPECT_GT(P_v.eigenvalues().real().minCoeff(), 0.0);
-    EXPECT_NEAR((s.covariance - s.covariance.transpose()).norm(), 0.0, 1e-15);
+    const Eigen::Vector3d u = s.state.v_w.normalized();
+    // [speed along u, world tilt about x, about y] of the prior.
+    Eigen::Matrix<double, 3, 15> S = Eigen::Matrix<double, 3, 15>::Zero();
+    S.block<1, 3>(0, 3) = u.transpose();
+    S.block<2, 3>(1, 6) = R.topRows<2>();
+    const Eigen::Matrix3d C = S * s.covariance * S.transpose();
+    const Eigen::RowVector2d beta = C.block<1, 2>(0, 1) * C.block<2, 2>(1, 1).inverse();
+
+    Case d = c;
+    const Eigen::Vector3d tilt_w(0.3 * kDeg, -0.2 * kDeg, 0.0);
+    d.input.end.q_w_i1 = Eigen::Quaterniond(geometry::expSO3(tilt_w) * c.input.end.q_w_i1.toRotationMatrix());
+    const SettledStart t = settleStart(d.params, d.input);
+    const double moved_speed = t.state.v_w.dot(u) - s.state.v_w.dot(u);
+    const Eigen::Vector2d moved_tilt = geometry::logSO3(t.state.T_w_i.q.toRotationMatrix() * R.transpose()).head<2>();
+    EXPECT_NEAR((moved_tilt - tilt_w.head<2>()).norm(), 0.0, 1e-3 * kDeg);
+    // g T |tilt|: 0.25 m/s for this 0.36 deg.
+    EXPECT_GT(std::abs(moved_speed), 0.1);
+    if (correlated) {
+      EXPECT_NEAR(beta * moved_tilt, moved_speed, 0.02 * std::abs(moved_speed)) << s.summary;
+    } else {
+      EXPECT_NEAR(beta.norm(), 0.0, 1e-12);
+    }
   }
 }
 

@@ -358,7 +358,9 @@ TEST(Config, FilterStructsAreFullyDescribed) {
     double w, x, y, z, z1, z2, s1;
     int s2;
     bool s3;
-    double s4, i, j;
+    double s4;
+    bool s5;
+    double i, j;
     int k;
     double l;
     int m;
@@ -376,7 +378,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::NhcParams), sizeof(Nhc)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
   // filter.* (the vehicle is the top-level section "vehicle").
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 14u + 6u + 12u + 5u + 5u + 33u + 7u + 33u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 14u + 6u + 12u + 5u + 5u + 33u + 7u + 34u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.

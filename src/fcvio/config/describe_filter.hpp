@@ -324,6 +324,9 @@ void describe(V& v, InitParams& p) {
           "self, settle_s: carry the velocity back too (through the accelerometer), else the start's speed stays");
   v.field("settle_min_tilt_sigma_deg", p.settle_min_tilt_sigma_deg, 0.0, 90.0,
           "self, settle_s: the settled start's tilt std at least this, deg");
+  v.field("settle_correlated", p.settle_correlated,
+          "self, settle_s with settle_speed: the settled start's prior is the end's covariance carried back (speed, "
+          "tilt and biases correlated), else independent stds");
   v.field("moving_accel_sigma_mps2", p.moving_accel_sigma_mps2, 0.0, 20.0,
           "self, moving: unknown vehicle acceleration over the window, m/s^2; it tilts the gravity estimate by a/g "
           "and sets the tilt std");

@@ -108,6 +108,12 @@ struct InitParams {
   /// 6 cells, 7.47 -> 6.73 %; Table I unchanged (4.20 %).
   bool settle_speed = true;
   double settle_min_tilt_sigma_deg = 0.3;  ///< the settled tilt's std at least this, deg
+  /// With settle_speed: the settled start's prior is the end's covariance
+  /// carried back through the same integration (a numerical Jacobian of the
+  /// carry-back), so the speed and the tilt keep their correlation: a tilt
+  /// error dth at the end comes back with a speed error of about g dth T.
+  /// Else independent stds (the end's plus g sigma_tilt T for the speed).
+  bool settle_correlated = true;
   /// Unknown vehicle acceleration over the window (braking, speeding up,
   /// bumps): it tilts the gravity estimate by about a / g.
   double moving_accel_sigma_mps2 = 0.7;

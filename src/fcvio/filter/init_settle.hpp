@@ -53,7 +53,13 @@ struct SettledStart {
 /// except for the tilt (the end's tilt std plus the gyro bias std over the
 /// interval, at least init.settle_min_tilt_sigma_deg; the velocity's block
 /// turned with the velocity) and, with settle_speed, the speed along the
-/// motion. Throws fcvio::Error when t_end_ns <= t_start_ns.
+/// motion. With settle_speed and settle_correlated the speed, tilt and bias
+/// blocks are instead the end's covariance (its tilt block raised by the
+/// floor) carried back through the numerical Jacobian of the same
+/// integration, plus the IMU's white noise over the interval: a tilt error
+/// at the end returns with the speed error it causes, and the restarted
+/// filter corrects both from the same road rows. Throws fcvio::Error when
+/// t_end_ns <= t_start_ns.
 SettledStart settleStart(const FilterParams& params, const SettleInput& input);
 
 }  // namespace fcvio::filter
