@@ -297,6 +297,20 @@ filter:
     # a vision inlier's point variance in the road fit is multiplied by this: its pixels are in the
     # feature rows already (2: half weight in each update); range [1, 100]
     shared_pixel_variance_scale: 2
+    # no road row for this long, s: every frame checks the window's scale against the road's
+    # two-view estimate (independent of the filter's scale); 0: off; range [0, 3600]
+    rescale_after_s: 0
+    # rescale the window when the median road / window baseline ratio of the last rescale_checks
+    # checks is beyond this factor either way, and every one of them beyond its square root the same
+    # way; range [1, 100]
+    rescale_ratio: 2.5
+    # checks whose median ratio decides a rescale; integer [1, 1000]
+    rescale_checks: 10
+    # relative std of the rescaled speed; range [0, 10]
+    rescale_speed_sigma: 0.3
+    # no scale check while the window turns more than this from its oldest to its newest camera,
+    # deg; range [0, 180]
+    rescale_max_turn_deg: 2
     # let the road rows move the camera-height state (online estimate); false: the height is a
     # consider state (mean = vehicle.camera_height_m, its std carried in the covariance), because
     # estimated online it walks with the speed at constant velocity (docs/results/road-scale.md);

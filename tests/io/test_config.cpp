@@ -338,7 +338,9 @@ TEST(Config, FilterStructsAreFullyDescribed) {
     double nl1, nl2, nl3, nl4, m, n, o, p;
     std::uint64_t q;
     bool r, s;
-    double t;
+    double t, t2, t3;
+    int t4;
+    double t5, t6;
   };
   struct Nhc {
     bool a;
@@ -378,7 +380,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::NhcParams), sizeof(Nhc)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
   // filter.* (the vehicle is the top-level section "vehicle").
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 14u + 6u + 12u + 5u + 5u + 33u + 7u + 34u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 14u + 6u + 12u + 5u + 5u + 38u + 7u + 34u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.

@@ -251,6 +251,16 @@ void describe(V& v, RoadParams& p) {
   v.field("shared_pixel_variance_scale", p.shared_pixel_variance_scale, 1.0, 100.0,
           "a vision inlier's point variance in the road fit is multiplied by this: its pixels are in the feature "
           "rows already (2: half weight in each update)");
+  v.field("rescale_after_s", p.rescale_after_s, 0.0, 3600.0,
+          "no road row for this long, s: every frame checks the window's scale against the road's two-view estimate "
+          "(independent of the filter's scale); 0: off");
+  v.field("rescale_ratio", p.rescale_ratio, 1.0, 100.0,
+          "rescale the window when the median road / window baseline ratio of the last rescale_checks checks is "
+          "beyond this factor either way, and every one of them beyond its square root the same way");
+  v.field("rescale_checks", p.rescale_checks, 1, 1000, "checks whose median ratio decides a rescale");
+  v.field("rescale_speed_sigma", p.rescale_speed_sigma, 0.0, 10.0, "relative std of the rescaled speed");
+  v.field("rescale_max_turn_deg", p.rescale_max_turn_deg, 0.0, 180.0,
+          "no scale check while the window turns more than this from its oldest to its newest camera, deg");
   v.field("estimate_camera_height", p.estimate_camera_height,
           "let the road rows move the camera-height state (online estimate); false: the height is a consider state "
           "(mean = vehicle.camera_height_m, its std carried in the covariance), because estimated online it walks "

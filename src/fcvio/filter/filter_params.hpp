@@ -274,6 +274,33 @@ struct RoadParams {
   /// fit its point's variance is multiplied by this, so that the two updates
   /// together do not count its pixel noise twice (2: half weight in each).
   double shared_pixel_variance_scale = 2.0;
+  /// Scale re-acquired from the road (road_rescale.hpp): once no road row has
+  /// applied for this long, s, every frame checks the window's scale against
+  /// the road's two-view estimate (the start's, filter/road_baseline.hpp),
+  /// which does not depend on the filter's own scale. A filter whose speed is
+  /// off by a factor puts the road at that factor of the camera height,
+  /// outside the rows' band, and its window baseline under min_baseline_m:
+  /// the rows that would mend the scale never apply (semi-synthetic 0086,
+  /// a start that guessed 5 m/s reversing at 0.3 m/s: the speed stays at
+  /// 1-2 m/s against 7 m/s for 25 s). 0: off, the default: the two-view
+  /// road is fooled for seconds where the road rows find no plane (a
+  /// rescale to 0.38 of a right 13 m/s on 2011_10_03_drive_0034,
+  /// semi-synthetic), and Table I got worse (docs/results/self-initialisation.md).
+  /// Measured with 2: 0086 run 5 39.6 -> 13.4 %.
+  double rescale_after_s = 0.0;
+  /// The window is rescaled when the median ratio of the road's baseline to
+  /// the window's over the last rescale_checks checks is beyond this factor
+  /// either way (one window's road estimate scatters by 14-38 % RMS, and a wrong plane
+  /// holds for a few frames), every one of them off the same way by at least
+  /// its square root.
+  double rescale_ratio = 2.5;
+  int rescale_checks = 10;
+  double rescale_speed_sigma = 0.3;  ///< relative std of the rescaled speed
+  /// No check while the window turns more than this, deg (its newest to its
+  /// oldest camera): in a turn the two-view road is as wrong as the window's
+  /// rotation (2011_10_03_drive_0034, semi-synthetic, 433-437 s at 16-32
+  /// deg/s: the road's estimate 0.24-0.30 of a right speed, ten checks in a row).
+  double rescale_max_turn_deg = 2.0;
 };
 
 struct FilterParams {

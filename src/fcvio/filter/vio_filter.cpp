@@ -113,6 +113,8 @@ void VioFilter::initialize(const InitialState& init, const FrameObservations& fi
   rng_.seed(params_.ransac.seed);
   road_rng_.seed(params_.road.seed);
   road_normal_.reset();
+  last_road_row_ns_ = first_frame.t_ns;
+  road_scale_ratios_.clear();
   history_.clear();
   history_.push(cameraPose(), obs2_);
   initialized_ = true;

@@ -149,7 +149,9 @@ class VioFilter {
   std::mt19937_64 rng_;
   std::mt19937_64 road_rng_;  ///< the road plane's RANSAC: its own stream, so the road leaves the features' draws alone
   TrackHistory history_;      ///< camera poses and pixels of the last frames (the moving-object check)
-  RoadNormalTracker road_normal_;  ///< the road's normal learned online (road.normal_learn)
+  RoadNormalTracker road_normal_;          ///< the road's normal learned online (road.normal_learn)
+  TimestampNs last_road_row_ns_ = 0;       ///< when a road row last applied (the start's time before any)
+  std::vector<double> road_scale_ratios_;  ///< the last road scale checks (road.rescale_*), oldest first
   SigmaWeights weights_;
   NoiseModel noise_model_;
 
@@ -177,6 +179,10 @@ class VioFilter {
   /// the three-view tracks it does not measure, road quota included (`frame`
   /// is the whole frame, `tracks` the vision update's).
   void applyRoad(const FrameObservations& frame, const ThreeViewTracks& tracks, FrameReport& report);
+  /// No road row for road.rescale_after_s: the window's scale against the
+  /// road's two-view estimate from `tracks`, rescaled when they disagree
+  /// (road_rescale.hpp).
+  void checkRoadScale(std::span<const ThreeViewFeature> tracks, FrameReport& report);
   /// The non-holonomic rows, when params.nhc is on (every frame that is not a standstill).
   void applyNhc(FrameReport& report);
   bool roadEnabled() const {

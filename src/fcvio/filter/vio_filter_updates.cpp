@@ -4,16 +4,21 @@
 
 #include "fcvio/filter/vio_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
+#include "fcvio/filter/init_detail.hpp"
 #include "fcvio/filter/nhc_update.hpp"
+#include "fcvio/filter/road_rescale.hpp"
 #include "fcvio/filter/road_update.hpp"
 #include "fcvio/filter/standstill_update.hpp"
 #include "fcvio/filter/vio_filter_detail.hpp"
 #include "fcvio/filter/vision_update.hpp"
+#include "fcvio/geometry/so3.hpp"
 
 namespace fcvio::filter {
 
@@ -170,12 +175,46 @@ void VioFilter::applyRoad(const FrameObservations& frame, const ThreeViewTracks&
   report.road_sigma_m = res.sigma_m;
   if (!res.applied) {
     if (!res.note.empty()) addNote(report, res.note);
+    checkRoadScale(usable, report);
     return;
   }
   x_ = res.posterior;
   P_ = res.P_post;
   report.road_applied = true;
+  last_road_row_ns_ = frame.t_ns;
+  road_scale_ratios_.clear();
   if (report.kind != UpdateKind::kVision) addNote(report, "road row only");
+}
+
+void VioFilter::checkRoadScale(std::span<const ThreeViewFeature> tracks, FrameReport& report) {
+  const RoadParams& road = params_.road;
+  if (road.rescale_after_s <= 0.0 || nsToSeconds(t_ns_ - last_road_row_ns_) < road.rescale_after_s) return;
+  const Eigen::Matrix3d R_i1_i3 = (x_.q_w_i1.conjugate() * x_.q_w_i3).toRotationMatrix();
+  if (geometry::logSO3(R_i1_i3).norm() * 180.0 / 3.14159265358979323846 > road.rescale_max_turn_deg) return;
+  const RoadScaleCheck check =
+      filter::checkRoadScale(x_, rig_.camera, rig_.T_i_c, tracks, detail::roadBaselineParams(params_));
+  if (!check.found) return;
+  road_scale_ratios_.push_back(check.ratio);
+  const std::size_t n = static_cast<std::size_t>(std::max(1, road.rescale_checks));
+  if (road_scale_ratios_.size() > n) road_scale_ratios_.erase(road_scale_ratios_.begin());
+  if (road_scale_ratios_.size() < n) return;
+  std::vector<double> sorted = road_scale_ratios_;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(n / 2), sorted.end());
+  const double median = sorted[n / 2];
+  if (median < road.rescale_ratio && median > 1.0 / road.rescale_ratio) return;
+  // One scene's wrong plane (the sidewalk, a parked car) can hold for a few
+  // frames: every check must agree on the direction, each off by at least
+  // the square root of the factor.
+  const double half = std::sqrt(road.rescale_ratio);
+  const bool agree = median > 1.0 ? *std::min_element(sorted.begin(), sorted.end()) >= half
+                                  : *std::max_element(sorted.begin(), sorted.end()) <= 1.0 / half;
+  if (!agree) return;
+  rescaleWindow(median, road.rescale_speed_sigma, &x_, &P_);
+  road_scale_ratios_.clear();
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "scale re-acquired from the road: the window x %.2f (median of %zu road checks)",
+                median, n);
+  addNote(report, buf);
 }
 
 void VioFilter::applyNhc(FrameReport& report) {
