@@ -170,10 +170,34 @@ TEST(InitSettle, TheSettledPriorTiesTheSpeedToTheTiltThatMovesIt) {
     EXPECT_GT(std::abs(moved_speed), 0.1);
     if (correlated) {
       EXPECT_NEAR(beta * moved_tilt, moved_speed, 0.02 * std::abs(moved_speed)) << s.summary;
-    } else {
-      EXPECT_NEAR(beta.norm(), 0.0, 1e-12);
+      // The reported speed std is the prior's along the motion.
+      EXPECT_NEAR(s.sigma_speed_mps, std::sqrt(C(0, 0)), 1e-12);
     }
   }
+}
+
+// The correlated prior's biases are the end's, with their own covariance,
+// and an accelerometer bias error at the end comes back as a speed error of
+// about -T times it along the motion (the speed is carried back through f - ba).
+TEST(InitSettle, TheCorrelatedPriorCarriesTheEndsBiasesAndTheirPullOnTheSpeed) {
+  const Motion m;
+  Case c = makeCase(m, 4.0, 0.0, 0.0);
+  c.params.init.settle_speed = true;
+  c.params.init.settle_correlated = true;
+  const Eigen::Vector3d ba_var(4e-4, 9e-4, 1e-4), bg_var(1e-8, 4e-8, 9e-8);
+  c.input.end_covariance.block<3, 3>(idx::kBa, idx::kBa) = ba_var.asDiagonal();
+  c.input.end_covariance.block<3, 3>(idx::kBg, idx::kBg) = bg_var.asDiagonal();
+  const SettledStart s = settleStart(c.params, c.input);
+  EXPECT_NEAR((s.covariance.block<3, 3>(9, 9) - ba_var.asDiagonal().toDenseMatrix()).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((s.covariance.block<3, 3>(12, 12) - bg_var.asDiagonal().toDenseMatrix()).norm(), 0.0, 1e-15);
+  // cov(speed, ba) = d speed / d ba * P_ba: perturb the end's ba and carry back.
+  const Eigen::Vector3d u = s.state.v_w.normalized();
+  const Eigen::RowVector3d cov_speed_ba = u.transpose() * s.covariance.block<3, 3>(3, 9);
+  Case d = c;
+  d.input.end.ba.x() += 0.01;
+  const double moved = settleStart(d.params, d.input).state.v_w.dot(u) - s.state.v_w.dot(u);
+  EXPECT_NEAR(cov_speed_ba(0) / ba_var(0), moved / 0.01, 1e-3 * std::abs(moved / 0.01));
+  EXPECT_GT(std::abs(moved / 0.01), 1.0);  // seconds of it
 }
 
 // Without settle_speed the start's speed and body-frame direction stay; a

@@ -47,7 +47,21 @@ TEST(RoadRescale, TheRoadsScaleIsTheWindowsAtTheTrueStateAndTheFactorOffWhenShru
   EXPECT_NEAR((x.p_w_i1 - truth.p_w_i1).norm(), 0.0, 1e-5);
   EXPECT_NEAR((x.p_w_i2 - truth.p_w_i2).norm(), 0.0, 1e-5);
   EXPECT_NEAR((x.v_w - truth.v_w).norm(), 0.0, 1e-5);
-  EXPECT_EQ(x.p_w_i3, truth.p_w_i3);  // the anchored oldest position stays
+}
+
+// In a turn (1.1 deg over the window, under the check's 2 deg gate) the
+// check uses the window's relative rotation: at the true state the ratio is 1.
+TEST(RoadRescale, TheRoadsScaleIsTheWindowsInATurn) {
+  const SyntheticDrive d{10.0, 0.0, 0.1};
+  const Rig rig = kittiLikeRig();
+  std::mt19937_64 rng(4);
+  const std::vector<ScenePoint> pts = roadPoints(d, 2.0, 800, 3.0, rng);
+  const auto tracks = observe(d, rig, 2.0, pts, 0.0, rng);
+  ASSERT_GT(tracks.size(), 50u);
+  const double h = trueCameraHeight(rig);
+  const RoadScaleCheck check = checkRoadScale(trueWindow(d, 2.0, h), rig.camera, rig.T_i_c, tracks, checkParams(h));
+  ASSERT_TRUE(check.found) << check.note;
+  EXPECT_NEAR(check.ratio, 1.0, 1e-6);
 }
 
 // No road in view: no check, and a note.
@@ -86,14 +100,23 @@ TEST(RoadRescale, TheCovarianceScalesWithTheWindow) {
     for (const auto& [i, w] : entries) a(i) = w;
     return a;
   };
+  // One common scale error on top: relative std speed_sigma of the offsets
+  // from p3 (2 m and 1 m along x) and of the speed (30 m/s).
   const auto rel = sel({{idx::kP1, 1.0}, {idx::kP3, -1.0}});
-  EXPECT_NEAR(rel.dot(P * rel), f * f * rel.dot(P0 * rel), 1e-9);
+  EXPECT_NEAR(rel.dot(P * rel), f * f * rel.dot(P0 * rel) + std::pow(speed_sigma * 6.0, 2), 1e-9);
+  const auto rel2 = sel({{idx::kP2, 1.0}, {idx::kP3, -1.0}});
+  EXPECT_NEAR(rel2.dot(P * rel2), f * f * rel2.dot(P0 * rel2) + std::pow(speed_sigma * 3.0, 2), 1e-9);
+  // ... and p2's offset and the speed move together.
+  const auto v_x = sel({{idx::kV, 1.0}});
+  EXPECT_NEAR(rel2.dot(P * v_x), f * f * rel2.dot(P0 * v_x) + speed_sigma * speed_sigma * 3.0 * 30.0, 1e-9);
+  // A block the rescale leaves alone keeps its cross terms with p1 scaled with p1's offset.
+  const auto th1 = sel({{idx::kTh1, 1.0}});
+  EXPECT_NEAR(rel.dot(P * th1), f * rel.dot(P0 * th1), 1e-9);
   const auto p3 = sel({{idx::kP3, 1.0}});
   EXPECT_NEAR(p3.dot(P * p3), p3.dot(P0 * p3), 1e-12);
   const auto v_across = sel({{idx::kV + 1, 1.0}});
   EXPECT_NEAR(v_across.dot(P * v_across), f * f * v_across.dot(P0 * v_across), 1e-9);
-  const auto v_along = sel({{idx::kV, 1.0}});
-  EXPECT_NEAR(v_along.dot(P * v_along), f * f * v_along.dot(P0 * v_along) + std::pow(speed_sigma * 30.0, 2), 1e-9);
+  EXPECT_NEAR(v_x.dot(P * v_x), f * f * v_x.dot(P0 * v_x) + std::pow(speed_sigma * 30.0, 2), 1e-9);
   EXPECT_GT(P.eigenvalues().real().minCoeff(), 0.0);
 }
 

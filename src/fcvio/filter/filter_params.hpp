@@ -275,7 +275,8 @@ struct RoadParams {
   /// together do not count its pixel noise twice (2: half weight in each).
   double shared_pixel_variance_scale = 2.0;
   /// Scale re-acquired from the road (road_rescale.hpp): once no road row has
-  /// applied for this long, s, every frame checks the window's scale against
+  /// applied for this long, s, every moving frame whose road row does not
+  /// apply (and whose window turns less than rescale_max_turn_deg) checks the window's scale against
   /// the road's two-view estimate (the start's, filter/road_baseline.hpp),
   /// which does not depend on the filter's own scale. A filter whose speed is
   /// off by a factor puts the road at that factor of the camera height,
@@ -286,7 +287,7 @@ struct RoadParams {
   /// road is fooled for seconds where the road rows find no plane (a
   /// rescale to 0.38 of a right 13 m/s on 2011_10_03_drive_0034,
   /// semi-synthetic), and Table I got worse (docs/results/self-initialisation.md).
-  /// Measured with 2: 0086 run 5 39.6 -> 13.4 %.
+  /// Measured with 2: 0086 run 5 39.6 -> 13.1 %.
   double rescale_after_s = 0.0;
   /// The window is rescaled when the median ratio of the road's baseline to
   /// the window's over the last rescale_checks checks is beyond this factor

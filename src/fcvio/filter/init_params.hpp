@@ -112,7 +112,8 @@ struct InitParams {
   /// carried back through the same integration (a numerical Jacobian of the
   /// carry-back), so the speed and the tilt keep their correlation: a tilt
   /// error dth at the end comes back with a speed error of about g dth T.
-  /// Else independent stds (the end's plus g sigma_tilt T for the speed).
+  /// Else independent stds (for the speed: the end's, g sigma_tilt T and the
+  /// accelerometer bias's std times T).
   bool settle_correlated = true;
   /// Unknown vehicle acceleration over the window (braking, speeding up,
   /// bumps): it tilts the gravity estimate by about a / g.

@@ -109,7 +109,8 @@ SettledStart settleStart(const FilterParams& params, const SettleInput& in) {
   out.state = in.start;
   out.state.T_w_i.q = Eigen::Quaterniond(R_w_s).normalized();
   // The gyro bias the tilt was carried back with: the restarted filter then
-  // flies the trajectory that gave it (its prior std stays the start's).
+  // flies the trajectory that gave it (its prior std stays the start's,
+  // except with settle_correlated, below, where it is the end's).
   out.state.bg = bg;
   out.covariance = in.start_covariance;
   const Eigen::Vector3d up_start = R_w_start.transpose() * Eigen::Vector3d::UnitZ();
@@ -133,7 +134,8 @@ SettledStart settleStart(const FilterParams& params, const SettleInput& in) {
   const double sigma_bg = std::sqrt(std::max(in.end_covariance.block<3, 3>(bgi, bgi).diagonal().maxCoeff(), 0.0));
   const double floor = ip.settle_min_tilt_sigma_deg / kRadToDeg;
   out.sigma_tilt_rad = std::sqrt(sigma_end * sigma_end + std::pow(sigma_bg * span_s, 2) + floor * floor);
-  // The start's yaw std stays; the prior is diagonal in world tilt / yaw.
+  // The start's yaw std stays; the prior is diagonal in world tilt / yaw
+  // (settle_correlated, below, replaces the tilt's part).
   const Eigen::Matrix3d P_th_start = in.start_covariance.block<3, 3>(6, 6);
   const double yaw_var = (R_w_start * P_th_start * R_w_start.transpose())(2, 2);
   const Eigen::Vector3d world_var(out.sigma_tilt_rad * out.sigma_tilt_rad, out.sigma_tilt_rad * out.sigma_tilt_rad,
@@ -182,7 +184,9 @@ SettledStart settleStart(const FilterParams& params, const SettleInput& in) {
         P_c(0, 0) += std::pow(params.imu.accel_noise_density, 2) * span_s;
         P_c.block<2, 2>(1, 1) += std::pow(params.imu.gyro_noise_density, 2) * span_s * Eigen::Matrix2d::Identity();
         // [dp, dv, dth, dba, dbg] = A c plus the parts the end does not know:
-        // the position and yaw (gauges) and the velocity across the motion.
+        // the position and yaw (gauges) and the velocity across the motion
+        // (the start's images' direction: its correlation with the tilt,
+        // v x tilt, about 0.1 m/s at 10 m/s and 0.6 deg, is left out).
         Eigen::Matrix<double, 15, 9> A = Eigen::Matrix<double, 15, 9>::Zero();
         A.block<3, 1>(3, 0) = u;
         A.block<3, 2>(6, 1) = R_w_s.transpose().leftCols<2>();  // world tilt -> body-frame dth

@@ -51,11 +51,13 @@ void rescaleWindow(double factor, double speed_sigma, WindowState* x, ErrorCovar
   }
   M.block<3, 3>(idx::kV, idx::kV) *= factor;
   *P = M * *P * M.transpose();
-  const double speed = x->v_w.norm();
-  if (speed > 0.0) {
-    const Eigen::Vector3d u = x->v_w / speed;
-    P->block<3, 3>(idx::kV, idx::kV) += std::pow(speed_sigma * speed, 2) * u * u.transpose();
-  }
+  // The factor's own error is one scale error of the whole window: the
+  // relative positions and the velocity move together.
+  Eigen::Matrix<double, kErrorDim, 1> g = Eigen::Matrix<double, kErrorDim, 1>::Zero();
+  g.segment<3>(idx::kP1) = x->p_w_i1 - p3;
+  g.segment<3>(idx::kP2) = x->p_w_i2 - p3;
+  g.segment<3>(idx::kV) = x->v_w;
+  *P += speed_sigma * speed_sigma * g * g.transpose();
 }
 
 }  // namespace fcvio::filter

@@ -32,8 +32,9 @@ RoadScaleCheck checkRoadScale(const WindowState& x, const geometry::PinholeCamer
 
 /// The window scaled by `factor` about its oldest position (which the
 /// anchored window keeps): velocity and the two newer positions. The
-/// covariance's velocity and position blocks scale with them, and the speed
-/// gets `speed_sigma` (relative) along the motion on top.
+/// covariance maps with them, and gets the factor's own relative std
+/// `speed_sigma` as one common scale error of the velocity and the two
+/// newer positions' offsets from the oldest.
 void rescaleWindow(double factor, double speed_sigma, WindowState* x, ErrorCovariance* P);
 
 }  // namespace fcvio::filter

@@ -190,7 +190,10 @@ void VioFilter::checkRoadScale(std::span<const ThreeViewFeature> tracks, FrameRe
   const RoadParams& road = params_.road;
   if (road.rescale_after_s <= 0.0 || nsToSeconds(t_ns_ - last_road_row_ns_) < road.rescale_after_s) return;
   const Eigen::Matrix3d R_i1_i3 = (x_.q_w_i1.conjugate() * x_.q_w_i3).toRotationMatrix();
-  if (geometry::logSO3(R_i1_i3).norm() * 180.0 / 3.14159265358979323846 > road.rescale_max_turn_deg) return;
+  if (geometry::logSO3(R_i1_i3).norm() * 180.0 / 3.14159265358979323846 > road.rescale_max_turn_deg) {
+    road_scale_ratios_.clear();  // the checks that decide are consecutive ones, outside turns
+    return;
+  }
   const RoadScaleCheck check =
       filter::checkRoadScale(x_, rig_.camera, rig_.T_i_c, tracks, detail::roadBaselineParams(params_));
   if (!check.found) return;
@@ -200,7 +203,7 @@ void VioFilter::checkRoadScale(std::span<const ThreeViewFeature> tracks, FrameRe
   if (road_scale_ratios_.size() < n) return;
   std::vector<double> sorted = road_scale_ratios_;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(n / 2), sorted.end());
-  const double median = sorted[n / 2];
+  const double median = sorted[n / 2];  // the upper one for an even n
   if (median < road.rescale_ratio && median > 1.0 / road.rescale_ratio) return;
   // One scene's wrong plane (the sidewalk, a parked car) can hold for a few
   // frames: every check must agree on the direction, each off by at least
@@ -211,6 +214,7 @@ void VioFilter::checkRoadScale(std::span<const ThreeViewFeature> tracks, FrameRe
   if (!agree) return;
   rescaleWindow(median, road.rescale_speed_sigma, &x_, &P_);
   road_scale_ratios_.clear();
+  history_.clear();  // its camera poses are at the old scale: the moving-object check starts over
   char buf[160];
   std::snprintf(buf, sizeof buf, "scale re-acquired from the road: the window x %.2f (median of %zu road checks)",
                 median, n);
