@@ -309,13 +309,19 @@ struct SpeedHold {
   int road_rows = 0;
   double final_height = 0.0;
   double final_speed = 0.0;
+  int rescales = 0;        ///< frames whose note says the scale was re-acquired from the road
+  double rescale_t = 0.0;  ///< when the first was, s
+  double speed_error_at_5s = 0.0;
 };
 
 /// How the road points reach the filter: in the report, as the front-end's
 /// road quota (road_only), or not at all.
 enum class RoadPoints { kReport, kQuota, kDropped };
 
-SpeedHold holdSpeed(bool road, double duration, RoadPoints road_points = RoadPoints::kReport) {
+/// `start_factor`: the filter's starting speed over the true one;
+/// `rescale_after_s`: road.rescale_after_s.
+SpeedHold holdSpeed(bool road, double duration, RoadPoints road_points = RoadPoints::kReport, double start_factor = 1.1,
+                    double rescale_after_s = 0.0, double rescale_ratio = 2.5) {
   const SyntheticDrive d{10.0, 0.0, 0.0};
   const Rig rig = kittiLikeRig();
   std::mt19937_64 rng(7);
@@ -335,6 +341,8 @@ SpeedHold holdSpeed(bool road, double duration, RoadPoints road_points = RoadPoi
   params.road.model_sigma_m = 0.04;
   params.vehicle.camera_height_m = trueCameraHeight(rig);
   params.prior.velocity_sigma_mps = 1.0;
+  params.road.rescale_after_s = rescale_after_s;
+  params.road.rescale_ratio = rescale_ratio;
   const double px_sigma = 1.0;
   VioFilter filter(params, rig);
   std::normal_distribution<double> n01;
@@ -356,7 +364,7 @@ SpeedHold holdSpeed(bool road, double duration, RoadPoints road_points = RoadPoi
   };
   ImuState init;
   init.T_w_i = d.T_w_i(0.0);
-  init.v_w = d.v_w(0.0) * 1.1;
+  init.v_w = d.v_w(0.0) * start_factor;
   filter.initialize(init, frameAt(0.0), d.imu(0.0));
   SpeedHold out;
   const int frames = static_cast<int>(duration * 10);
@@ -366,6 +374,7 @@ SpeedHold holdSpeed(bool road, double duration, RoadPoints road_points = RoadPoi
     const double t = k * 0.1;
     const FrameReport r = filter.processFrame(frameAt(t), imu);
     out.road_rows += r.road_applied ? 1 : 0;
+    if (r.note.find("scale re-acquired from the road") != std::string::npos && out.rescales++ == 0) out.rescale_t = t;
     const double err = filter.state().v_w.norm() - d.speed(t);
     if (std::getenv("FCVIO_PROBE") && k % 10 == 0) {
       std::printf("t %5.1f err %+.3f road %d cand %d inl %d dist %.3f res %+.3f sig %.3f h %.3f nis %.2f %s\n", t, err,
@@ -379,6 +388,7 @@ SpeedHold holdSpeed(bool road, double duration, RoadPoints road_points = RoadPoi
                   filter.covariance()(idx::kV, idx::kH) /
                       std::sqrt(filter.covariance()(idx::kV, idx::kV) * filter.covariance()(idx::kH, idx::kH)));
     }
+    if (k == 50) out.speed_error_at_5s = err;
     if (t > 0.5 * duration) out.max_late_speed_error = std::max(out.max_late_speed_error, std::abs(err));
     out.final_speed_error = err;
   }
@@ -401,6 +411,26 @@ TEST(RoadFilter, HoldsTheSpeedAtConstantVelocityWhereTheFilterWithoutTheRoadCann
   EXPECT_NEAR(with_road.final_height, trueCameraHeight(kittiLikeRig()), 1e-9);  // a consider state
   // Without the road, nothing observes the 1 m/s start error at constant speed.
   EXPECT_GT(std::abs(without.final_speed_error), 2.0 * with_road.max_late_speed_error);
+}
+
+// A filter started at a quarter of the true speed reaches 72 % of it within
+// a second, and there its road rows are gated (NIS 30-42 against 25) for 4 s:
+// the speed stays 2.8 m/s low. With road.rescale_after_s (2 s) the window's
+// scale is checked against the road's two-view estimate (here with
+// rescale_ratio 1.25, this lock being 1.39), rescaled once, and the road
+// rows take over at once.
+TEST(RoadFilter, AScaleThatTheRoadRowsGateOutIsReacquiredFromTheRoad) {
+  const SpeedHold gated = holdSpeed(true, 8.0, RoadPoints::kReport, 0.25, 0.0);
+  EXPECT_EQ(gated.rescales, 0);
+  EXPECT_GT(std::abs(gated.speed_error_at_5s), 2.0);
+  const SpeedHold reacquired = holdSpeed(true, 8.0, RoadPoints::kReport, 0.25, 2.0, 1.25);
+  EXPECT_EQ(reacquired.rescales, 1);
+  EXPECT_GT(reacquired.rescale_t, 3.0);  // 2 s after the last road row, then ten checks
+  EXPECT_LT(reacquired.rescale_t, 5.0);
+  EXPECT_LT(std::abs(reacquired.speed_error_at_5s), 0.5);
+  EXPECT_GT(reacquired.road_rows, gated.road_rows);
+  // Off by a factor under rescale_ratio (the default 2.5): no rescale.
+  EXPECT_EQ(holdSpeed(true, 8.0, RoadPoints::kReport, 0.25, 2.0).rescales, 0);
 }
 
 // The front-end's road quota (road_only features) feeds the road rows only:
