@@ -20,14 +20,19 @@ RoadBaselineParams checkParams(double camera_height) {
   return p;
 }
 
+/// Noise-free three-view tracks of road points ahead of the drive at t = 2 s.
+std::vector<ThreeViewFeature> roadTracks(const SyntheticDrive& d, const Rig& rig, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const std::vector<ScenePoint> pts = roadPoints(d, 2.0, 800, 3.0, rng);
+  return observe(d, rig, 2.0, pts, 0.0, rng);
+}
+
 // Noise-free straight road: at the true state the road's baseline is the
 // window's own (ratio 1); a window shrunk to a quarter of its length reads 4.
 TEST(RoadRescale, TheRoadsScaleIsTheWindowsAtTheTrueStateAndTheFactorOffWhenShrunk) {
   const SyntheticDrive d{10.0, 0.0, 0.0};
   const Rig rig = kittiLikeRig();
-  std::mt19937_64 rng(3);
-  const std::vector<ScenePoint> pts = roadPoints(d, 2.0, 800, 3.0, rng);
-  const auto tracks = observe(d, rig, 2.0, pts, 0.0, rng);
+  const auto tracks = roadTracks(d, rig, 3);
   ASSERT_GT(tracks.size(), 50u);
   const double h = trueCameraHeight(rig);
   WindowState x = trueWindow(d, 2.0, h);
@@ -54,9 +59,7 @@ TEST(RoadRescale, TheRoadsScaleIsTheWindowsAtTheTrueStateAndTheFactorOffWhenShru
 TEST(RoadRescale, TheRoadsScaleIsTheWindowsInATurn) {
   const SyntheticDrive d{10.0, 0.0, 0.1};
   const Rig rig = kittiLikeRig();
-  std::mt19937_64 rng(4);
-  const std::vector<ScenePoint> pts = roadPoints(d, 2.0, 800, 3.0, rng);
-  const auto tracks = observe(d, rig, 2.0, pts, 0.0, rng);
+  const auto tracks = roadTracks(d, rig, 4);
   ASSERT_GT(tracks.size(), 50u);
   const double h = trueCameraHeight(rig);
   const RoadScaleCheck check = checkRoadScale(trueWindow(d, 2.0, h), rig.camera, rig.T_i_c, tracks, checkParams(h));

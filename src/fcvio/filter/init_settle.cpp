@@ -15,14 +15,18 @@ namespace {
 using detail::kRadToDeg;
 using detail::yawOf;
 
+/// The larger principal std of a 2 x 2 covariance.
+double largerStd(const Eigen::Matrix2d& P) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(P);
+  return std::sqrt(std::max(eig.eigenvalues().maxCoeff(), 0.0));
+}
+
 /// The largest std of the world-horizontal part of a body-frame rotation
 /// error with covariance `P_th_body` (the larger principal axis of its
 /// horizontal 2x2 block), rad.
 double tiltSigma(const Eigen::Matrix3d& R_w_i, const Eigen::Matrix3d& P_th_body) {
   const Eigen::Matrix3d P_w = R_w_i * P_th_body * R_w_i.transpose();
-  const Eigen::Matrix2d horizontal = P_w.topLeftCorner<2, 2>();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(horizontal);
-  return std::sqrt(std::max(eig.eigenvalues().maxCoeff(), 0.0));
+  return largerStd(P_w.topLeftCorner<2, 2>());
 }
 
 /// The end state carried back to the start: the start's attitude (its yaw
@@ -92,6 +96,61 @@ Eigen::Matrix<double, 9, 12> carryBackJacobian(const FilterParams& params, const
   return J;
 }
 
+struct CorrelatedPrior {
+  imu::Matrix15d covariance;
+  double sigma_speed_mps = 0.0;
+  double sigma_tilt_rad = 0.0;
+};
+
+/// settle_correlated: the settled start's prior [dp, dv, dth, dba, dbg] with
+/// the speed along `u`, the world tilt and the biases the end's error carried
+/// back (J P_end J^T), and what the end does not know from the start: its
+/// position and yaw (gauges, `yaw_var`) and its velocity across the motion
+/// (`P_v_across`, the start's images' direction: its correlation with the
+/// tilt, v x tilt, about 0.1 m/s at 10 m/s and 0.6 deg, is left out).
+CorrelatedPrior correlatedPrior(const FilterParams& params, const SettleInput& in, double yaw_start,
+                                const CarriedBack& back, const Eigen::Vector3d& u, const Eigen::Matrix3d& P_v_across,
+                                double yaw_var) {
+  // A tilt error at the end returns at the start with the speed error it
+  // causes (g dth T), the biases with theirs, all correlated, so that the
+  // restarted filter corrects the tilt from the same road rows that correct
+  // the speed.
+  const double span_s = nsToSeconds(in.t_end_ns - in.t_start_ns);
+  const Eigen::Matrix<double, 9, 12> J = carryBackJacobian(params, in, yaw_start, back, u);
+  Eigen::Matrix<double, 12, 12> P_e;
+  const int blocks[4] = {idx::kV, idx::kTh1, idx::kBa, idx::kBg};
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b) P_e.block<3, 3>(3 * a, 3 * b) = in.end_covariance.block<3, 3>(blocks[a], blocks[b]);
+  // The tilt's floor is the end's tilt being worse than its std says: it
+  // goes in at the end, so that it comes back with its speed error.
+  const double floor = params.init.settle_min_tilt_sigma_deg / kRadToDeg;
+  const Eigen::Matrix3d R_w_e = in.end.q_w_i1.toRotationMatrix();
+  const Eigen::Matrix3d horizontal_b = R_w_e.transpose() * Eigen::Vector3d(1, 1, 0).asDiagonal() * R_w_e;
+  P_e.block<3, 3>(3, 3) += floor * floor * horizontal_b;
+  Eigen::Matrix<double, 9, 9> P_c = J * P_e * J.transpose();
+  // The IMU's white noise over the interval.
+  P_c(0, 0) += std::pow(params.imu.accel_noise_density, 2) * span_s;
+  P_c.block<2, 2>(1, 1) += std::pow(params.imu.gyro_noise_density, 2) * span_s * Eigen::Matrix2d::Identity();
+  // [dp, dv, dth, dba, dbg] = A c plus the parts the end does not know.
+  const Eigen::Matrix3d& R_w_s = back.R_w_s;
+  Eigen::Matrix<double, 15, 9> A = Eigen::Matrix<double, 15, 9>::Zero();
+  A.block<3, 1>(3, 0) = u;
+  A.block<3, 2>(6, 1) = R_w_s.transpose().leftCols<2>();  // world tilt -> body-frame dth
+  A.block<3, 3>(9, 3).setIdentity();
+  A.block<3, 3>(12, 6).setIdentity();
+  imu::Matrix15d P = imu::Matrix15d::Zero();
+  P.block<3, 3>(0, 0) = in.start_covariance.block<3, 3>(0, 0);
+  P.block<3, 3>(3, 3) = P_v_across;
+  const Eigen::Vector3d z_b = R_w_s.transpose() * Eigen::Vector3d::UnitZ();
+  P.block<3, 3>(6, 6) = std::max(yaw_var, 0.0) * z_b * z_b.transpose();
+  P += A * P_c * A.transpose();
+  CorrelatedPrior out;
+  out.covariance = 0.5 * (P + P.transpose());
+  out.sigma_speed_mps = std::sqrt(std::max(P_c(0, 0), 0.0));
+  out.sigma_tilt_rad = largerStd(P_c.block<2, 2>(1, 1));
+  return out;
+}
+
 }  // namespace
 
 SettledStart settleStart(const FilterParams& params, const SettleInput& in) {
@@ -158,50 +217,17 @@ SettledStart settleStart(const FilterParams& params, const SettleInput& in) {
       out.speed_change_mps = speed_back - speed_start;
       out.state.v_w = u * speed_back;
       out.state.ba = ba;  // the accelerometer bias it was carried back with
-      Eigen::Matrix3d P_v = out.covariance.block<3, 3>(3, 3);
       const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - u * u.transpose();
-      P_v = across * P_v * across + out.sigma_speed_mps * out.sigma_speed_mps * u * u.transpose();
-      out.covariance.block<3, 15>(3, 0).setZero();
-      out.covariance.block<15, 3>(0, 3).setZero();
-      out.covariance.block<3, 3>(3, 3) = P_v;
+      const Eigen::Matrix3d P_v_across = across * out.covariance.block<3, 3>(3, 3) * across;
       if (ip.settle_correlated) {
-        // The end's error carried back: a tilt error at the end returns at the
-        // start with the speed error it causes (g dth T), the biases with
-        // theirs, all correlated, so that the restarted filter corrects the
-        // tilt from the same road rows that correct the speed.
-        const Eigen::Matrix<double, 9, 12> J = carryBackJacobian(params, in, yaw_start, back, u);
-        Eigen::Matrix<double, 12, 12> P_e;
-        const int blocks[4] = {vi, th, bai, bgi};
-        for (int a = 0; a < 4; ++a)
-          for (int b = 0; b < 4; ++b)
-            P_e.block<3, 3>(3 * a, 3 * b) = in.end_covariance.block<3, 3>(blocks[a], blocks[b]);
-        // The tilt's floor is the end's tilt being worse than its std says:
-        // it goes in at the end, so that it comes back with its speed error.
-        const Eigen::Matrix3d horizontal_b = R_w_e.transpose() * Eigen::Vector3d(1, 1, 0).asDiagonal() * R_w_e;
-        P_e.block<3, 3>(3, 3) += floor * floor * horizontal_b;
-        Eigen::Matrix<double, 9, 9> P_c = J * P_e * J.transpose();
-        // The IMU's white noise over the interval.
-        P_c(0, 0) += std::pow(params.imu.accel_noise_density, 2) * span_s;
-        P_c.block<2, 2>(1, 1) += std::pow(params.imu.gyro_noise_density, 2) * span_s * Eigen::Matrix2d::Identity();
-        // [dp, dv, dth, dba, dbg] = A c plus the parts the end does not know:
-        // the position and yaw (gauges) and the velocity across the motion
-        // (the start's images' direction: its correlation with the tilt,
-        // v x tilt, about 0.1 m/s at 10 m/s and 0.6 deg, is left out).
-        Eigen::Matrix<double, 15, 9> A = Eigen::Matrix<double, 15, 9>::Zero();
-        A.block<3, 1>(3, 0) = u;
-        A.block<3, 2>(6, 1) = R_w_s.transpose().leftCols<2>();  // world tilt -> body-frame dth
-        A.block<3, 3>(9, 3).setIdentity();
-        A.block<3, 3>(12, 6).setIdentity();
-        imu::Matrix15d P = imu::Matrix15d::Zero();
-        P.block<3, 3>(0, 0) = in.start_covariance.block<3, 3>(0, 0);
-        P.block<3, 3>(3, 3) = across * out.covariance.block<3, 3>(3, 3) * across;
-        const Eigen::Vector3d z_b = R_w_s.transpose() * Eigen::Vector3d::UnitZ();
-        P.block<3, 3>(6, 6) = std::max(yaw_var, 0.0) * z_b * z_b.transpose();
-        P += A * P_c * A.transpose();
-        out.covariance = 0.5 * (P + P.transpose());
-        out.sigma_speed_mps = std::sqrt(std::max(P_c(0, 0), 0.0));
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(P_c.block<2, 2>(1, 1));
-        out.sigma_tilt_rad = std::sqrt(std::max(eig.eigenvalues().maxCoeff(), 0.0));
+        const CorrelatedPrior c = correlatedPrior(params, in, yaw_start, back, u, P_v_across, yaw_var);
+        out.covariance = c.covariance;
+        out.sigma_speed_mps = c.sigma_speed_mps;
+        out.sigma_tilt_rad = c.sigma_tilt_rad;
+      } else {
+        out.covariance.block<3, 15>(3, 0).setZero();
+        out.covariance.block<15, 3>(0, 3).setZero();
+        out.covariance.block<3, 3>(3, 3) = P_v_across + out.sigma_speed_mps * out.sigma_speed_mps * u * u.transpose();
       }
     }
   }

@@ -190,7 +190,7 @@ void VioFilter::checkRoadScale(std::span<const ThreeViewFeature> tracks, FrameRe
   const RoadParams& road = params_.road;
   if (road.rescale_after_s <= 0.0 || nsToSeconds(t_ns_ - last_road_row_ns_) < road.rescale_after_s) return;
   const Eigen::Matrix3d R_i1_i3 = (x_.q_w_i1.conjugate() * x_.q_w_i3).toRotationMatrix();
-  if (geometry::logSO3(R_i1_i3).norm() * 180.0 / 3.14159265358979323846 > road.rescale_max_turn_deg) {
+  if (geometry::logSO3(R_i1_i3).norm() * detail::kRadToDeg > road.rescale_max_turn_deg) {
     road_scale_ratios_.clear();  // the checks that decide are consecutive ones, outside turns
     return;
   }
