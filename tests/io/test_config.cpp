@@ -353,7 +353,9 @@ TEST(Config, FilterStructsAreFullyDescribed) {
     double b, c, d, e, f, g, h;
     bool n;
     int o;
-    double p, q, q2, r;
+    double p;
+    bool p2;
+    double q, q2, r;
     bool s;
     double t, u;
     int v;
@@ -380,7 +382,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::NhcParams), sizeof(Nhc)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
   // filter.* (the vehicle is the top-level section "vehicle").
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 14u + 6u + 12u + 5u + 5u + 38u + 7u + 34u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 14u + 6u + 12u + 5u + 5u + 38u + 7u + 35u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.

@@ -31,8 +31,9 @@ struct Matches {
 Matches matchFrames(const FrameObservations& a, const FrameObservations& b, const Eigen::Matrix3d& K_inv,
                     bool with_road_quota = false);
 
-/// The road baseline's parameters from the filter's (road, vehicle, init).
-RoadBaselineParams roadBaselineParams(const FilterParams& params);
+/// The road baseline's parameters from the filter's (road, vehicle, init,
+/// measurement.pixel_sigma over `focal_px` for the points' noise).
+RoadBaselineParams roadBaselineParams(const FilterParams& params, double focal_px);
 
 /// Relative std of a road-scaled speed: the plane fit's own, the camera
 /// height prior's and init.road_speed_sigma_floor.

@@ -39,8 +39,9 @@ bool alignedMovingStart(const FilterParams& params, const Rig& rig, const InitWi
     const Eigen::Matrix3d R_c0_ca = R_c0_ck[a];
     const Eigen::Vector3d up_ca = R_c0_ca.transpose() * R_i_c.transpose() * raw.mean_f_i0.normalized();
     const Matches m = matchFrames(frames[a], frames[K], rig.camera.K.inverse(), true);
-    const RoadBaseline road = roadScaledBaseline(m.bearings_a, m.bearings_b, R_c0_ca.transpose() * R_c0_ck[K],
-                                                 R_c0_ca.transpose() * chord_c0, up_ca, roadBaselineParams(params));
+    const RoadBaseline road =
+        roadScaledBaseline(m.bearings_a, m.bearings_b, R_c0_ca.transpose() * R_c0_ck[K], R_c0_ca.transpose() * chord_c0,
+                           up_ca, roadBaselineParams(params, rig.camera.K(0, 0)));
     r.road_speed_inliers = road.inliers;
     if (road.found) {
       scale = road.baseline_m / chord_c0.norm();

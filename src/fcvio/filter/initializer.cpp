@@ -48,7 +48,7 @@ std::string fmt(double v, int digits) {
   return buf;
 }
 
-RoadBaselineParams roadBaselineParams(const FilterParams& params) {
+RoadBaselineParams roadBaselineParams(const FilterParams& params, double focal_px) {
   RoadBaselineParams p;
   p.camera_height_m = params.vehicle.camera_height_m;
   p.min_below_horizon_deg = params.road.min_below_horizon_deg;
@@ -58,6 +58,7 @@ RoadBaselineParams roadBaselineParams(const FilterParams& params) {
   p.inlier_ratio = params.init.road_speed_inlier_ratio;
   p.min_points = params.init.road_speed_min_points;
   p.seed = params.road.seed;
+  if (params.init.road_speed_noise_model && focal_px > 0.0) p.bearing_sigma = params.measurement.pixel_sigma / focal_px;
   return p;
 }
 
@@ -286,7 +287,7 @@ SelfInitResult selfInitialize(const FilterParams& params, const Rig& rig, const 
       const Eigen::Vector3d up_ca = R_i_c.transpose() * raw.mean_f_i0.normalized();
       const Matches all = matchFrames(window.frames.front(), window.frames.back(), rig.camera.K.inverse(), true);
       const RoadBaseline road = roadScaledBaseline(all.bearings_a, all.bearings_b, R_ca_cb, dir.direction_a, up_ca,
-                                                   roadBaselineParams(params));
+                                                   roadBaselineParams(params, rig.camera.K(0, 0)));
       r.road_speed_inliers = road.inliers;
       const double dt = 1e-9 * static_cast<double>(window.frames.back().t_ns - window.frames.front().t_ns);
       if (road.found && dt > 0.0) {

@@ -25,6 +25,71 @@ bool planeThrough(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eige
   return *d > 0.0;
 }
 
+/// Variance of d of the plane n.X = d fitted to `points[in]` with the weights
+/// `w`, where each point's offset n.X - d has the noise variance `noise_var`:
+/// the sandwich H^-1 (J^T W N W J) H^-1, H = J^T W J, of the offsets in the
+/// tangent rotation of n and in d, scaled up by the offsets' chi2 per degree
+/// of freedom when they scatter more than their noise says (points just off
+/// the road, a plane that is not one).
+double distanceVariance(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& w,
+                        const std::vector<double>& noise_var, const std::vector<std::size_t>& in,
+                        const Eigen::Vector3d& n, double d) {
+  const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero(), M = Eigen::Matrix3d::Zero();
+  double chi2 = 0.0;
+  for (const std::size_t k : in) {
+    const Eigen::Vector3d& X = points[k];
+    const Eigen::Vector3d J(e1.dot(X), e2.dot(X), -1.0);
+    H += w[k] * J * J.transpose();
+    M += w[k] * w[k] * noise_var[k] * J * J.transpose();
+    chi2 += std::pow(n.dot(X) - d, 2) / noise_var[k];
+  }
+  const double dof = std::max(1.0, static_cast<double>(in.size()) - 3.0);
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(H);
+  if (!lu.isInvertible()) return std::numeric_limits<double>::infinity();  // points on one line
+  const Eigen::Matrix3d H_inv = lu.inverse();
+  return std::max(1.0, chi2 / dof) * (H_inv * M * H_inv)(2, 2);
+}
+
+/// Midpoint of the rays along bearings xa (from the origin) and xb (from c),
+/// both in camera a; false behind either camera.
+bool midpoint(const Eigen::Vector3d& xa_raw, const Eigen::Vector3d& xb_raw, const Eigen::Vector3d& c,
+              Eigen::Vector3d* X) {
+  const Eigen::Vector3d xa = xa_raw.normalized(), xb = xb_raw.normalized();
+  Eigen::Matrix<double, 3, 2> M;
+  M.col(0) = xa;
+  M.col(1) = -xb;
+  const Eigen::Vector2d lambda = M.colPivHouseholderQr().solve(c);
+  if (!(lambda(0) > 0.0 && lambda(1) > 0.0)) return false;
+  *X = 0.5 * (lambda(0) * xa + c + lambda(1) * xb);
+  return true;
+}
+
+/// Variance of the midpoint's height (along `down`) for a unit noise of each
+/// normalised image coordinate of both views, by central differences: a road
+/// point near the focus of expansion has little parallax and a height that
+/// the noise moves by metres, one beside the car a few centimetres.
+double heightVariance(const Eigen::Vector3d& ba, const Eigen::Vector3d& bb, const Eigen::Matrix3d& R_a_b,
+                      const Eigen::Vector3d& c, const Eigen::Vector3d& down, const Eigen::Vector3d& X) {
+  constexpr double kStep = 1e-4;  // normalised coordinates (0.07 px at f = 720)
+  double var = 0.0;
+  for (int view = 0; view < 2; ++view) {
+    for (int axis = 0; axis < 2; ++axis) {
+      Eigen::Vector3d plus_a = ba, minus_a = ba, plus_b = bb, minus_b = bb;
+      Eigen::Vector3d& plus = view == 0 ? plus_a : plus_b;
+      Eigen::Vector3d& minus = view == 0 ? minus_a : minus_b;
+      plus(axis) += kStep * plus(2);
+      minus(axis) -= kStep * minus(2);
+      Eigen::Vector3d Xp, Xm;
+      if (!midpoint(plus_a, R_a_b * plus_b, c, &Xp) || !midpoint(minus_a, R_a_b * minus_b, c, &Xm)) {
+        return std::pow(X.norm(), 2);  // at the edge of a camera's front: as uncertain as far
+      }
+      var += std::pow(down.dot(Xp - Xm) / (2.0 * kStep), 2);
+    }
+  }
+  return std::max(var, 1e-12);
+}
+
 }  // namespace
 
 RoadBaseline roadScaledBaseline(const std::vector<Eigen::Vector3d>& bearings_a,
@@ -38,20 +103,20 @@ RoadBaseline roadScaledBaseline(const std::vector<Eigen::Vector3d>& bearings_a,
   const double cos_parallax = std::cos(p.min_parallax_deg * kDegToRad);
   // 1. Two-view midpoints at a unit baseline, below the horizon, in front of both cameras.
   std::vector<Eigen::Vector3d> points;
-  std::vector<double> depth_per_baseline;
+  // Per point: its height's noise variance at the unit baseline (0 without a pixel noise model).
+  std::vector<double> depth_per_baseline, noise_var;
+  const double bearing_var = p.bearing_sigma * p.bearing_sigma;
   const std::size_t n = std::min(bearings_a.size(), bearings_b.size());
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d xa = bearings_a[i].normalized();
     const Eigen::Vector3d xb = (R_a_b * bearings_b[i]).normalized();
     if (down.dot(xa) < sin_below || xa.dot(xb) > cos_parallax) continue;
-    Eigen::Matrix<double, 3, 2> M;
-    M.col(0) = xa;
-    M.col(1) = -xb;
-    const Eigen::Vector2d lambda = M.colPivHouseholderQr().solve(c);
-    if (!(lambda(0) > 0.0 && lambda(1) > 0.0)) continue;
-    const Eigen::Vector3d X = 0.5 * (lambda(0) * xa + c + lambda(1) * xb);
+    Eigen::Vector3d X;
+    if (!midpoint(bearings_a[i], R_a_b * bearings_b[i], c, &X)) continue;
     points.push_back(X);
     depth_per_baseline.push_back(X.z());
+    noise_var.push_back(
+        bearing_var > 0.0 ? bearing_var * heightVariance(bearings_a[i], bearings_b[i], R_a_b, c, down, X) : 0.0);
   }
   out.candidates = static_cast<int>(points.size());
   if (out.candidates < p.min_points) {
@@ -74,6 +139,10 @@ RoadBaseline roadScaledBaseline(const std::vector<Eigen::Vector3d>& bearings_a,
     for (const Eigen::Vector3d& X : points) cost += std::min(std::pow(nrm.dot(X) - d, 2), t2) / t2;
     return cost;
   };
+  // Refit weights 1 / range^2: a two-view height error grows with the range
+  // squared, so far points must not decide the plane (the full 1 / range^4, or
+  // the inverse of each point's own noise, would leave it to the nearest few).
+  const auto weightOf = [&](std::size_t k) { return 1.0 / points[k].squaredNorm(); };
   std::mt19937_64 rng(p.seed);
   std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
   Eigen::Vector3d best_n = down;
@@ -101,12 +170,10 @@ RoadBaseline roadScaledBaseline(const std::vector<Eigen::Vector3d>& bearings_a,
   // 3. Least-squares refit of the inliers (centroid and smallest principal
   // axis), twice with re-classification; then the scaled depths must be a road's.
   for (int round = 0; round < 2; ++round) {
-    // Weights 1 / range^2: a two-view height error grows with the range squared, so far points must not
-    // decide the plane (the full 1 / range^4 would leave it to the nearest few).
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     double w_sum = 0.0;
     for (const std::size_t k : best) {
-      const double w = 1.0 / (points[k].squaredNorm());
+      const double w = weightOf(k);
       mean += w * points[k];
       w_sum += w;
     }
@@ -135,15 +202,30 @@ RoadBaseline roadScaledBaseline(const std::vector<Eigen::Vector3d>& bearings_a,
     }
     best = std::move(in);
   }
-  // The distance's std from the residuals: the mean offset of n points.
-  double ss = 0.0;
-  for (const std::size_t k : best) ss += std::pow(best_n.dot(points[k]) - best_d, 2);
-  const double m = static_cast<double>(best.size());
-  const double rms = std::sqrt(ss / std::max(1.0, m - 3.0));
+  if (bearing_var > 0.0) {
+    // The distance's std from the fit's covariance with each point's own noise:
+    // the camera sits behind and above the points, outside them, so the plane's
+    // distance there is an extrapolation that the normal's uncertainty enters
+    // too, the more so for a few points close together; and a point near the
+    // focus of expansion is far noisier than its range says.
+    std::vector<double> w(points.size(), 0.0);
+    for (const std::size_t k : best) w[k] = weightOf(k);
+    const double variance = distanceVariance(points, w, noise_var, best, best_n, best_d);
+    if (!std::isfinite(variance)) {
+      out.note = "road baseline: the plane inliers lie on one line";
+      return out;
+    }
+    out.relative_sigma = std::sqrt(variance) / best_d;
+  } else {
+    // The distance's std from the residuals: the mean offset of n points.
+    double ss = 0.0;
+    for (const std::size_t k : best) ss += std::pow(best_n.dot(points[k]) - best_d, 2);
+    const double m = static_cast<double>(best.size());
+    out.relative_sigma = std::sqrt(ss / std::max(1.0, m - 3.0)) / best_d / std::sqrt(m);
+  }
   out.found = true;
   out.inliers = static_cast<int>(best.size());
   out.baseline_m = p.camera_height_m / best_d;
-  out.relative_sigma = rms / best_d / std::sqrt(m);
   out.tilt_deg = std::acos(std::clamp(best_n.dot(down), -1.0, 1.0)) / kDegToRad;
   out.normal_a = best_n;
   return out;
