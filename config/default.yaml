@@ -372,9 +372,9 @@ filter:
     road_speed_min_points: 6
     # self, road speed: plane inliers within this fraction of the plane's distance; range [1e-04, 1]
     road_speed_inlier_ratio: 0.05
-    # self, road speed: each road point's height noise from filter.measurement.pixel_sigma sets its
-    # inlier threshold and weight, and the speed's std is the plane fit's covariance; else one
-    # threshold and range weights; true or false
+    # self, road speed: its std from each road point's height noise (filter.measurement.pixel_sigma
+    # through the point's triangulation) and the plane fit's covariance; else from the residuals'
+    # mean offset (the speed is the same either way); true or false
     road_speed_noise_model: true
     # self, road speed: relative std beyond the fit's own and the height prior's (slope, pitch,
     # points just off the road); range [0, 10]

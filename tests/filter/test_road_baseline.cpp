@@ -62,20 +62,21 @@ TEST(RoadBaseline, NoiseFreeRoadGivesTheTrueBaseline) {
   }
 }
 
-/// Over many starts of `count` road points with 1 px of noise: the RMS of
-/// the baseline's relative error against the RMS of the claimed std.
+/// Over many starts of `count` road points with `noise_px` of pixel noise
+/// (the noise model told the same): the RMS of the baseline's relative error
+/// against the RMS of the claimed std.
 struct Calibration {
   double error_rms = 0.0, claimed_rms = 0.0;
   int found = 0;
 };
 
-Calibration calibrate(int count, std::uint64_t seed, double model_px = 1.0) {
+Calibration calibrate(int count, double noise_px, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   const double baseline = 1.5;
   double e2 = 0.0, s2 = 0.0;
   Calibration c;
   for (int trial = 0; trial < 400; ++trial) {
-    const RoadBaseline r = estimate(roadViews(count, baseline, 1.0, rng), model_px);
+    const RoadBaseline r = estimate(roadViews(count, baseline, noise_px, rng), noise_px);
     if (!r.found) continue;
     ++c.found;
     e2 += std::pow(r.baseline_m / baseline - 1.0, 2);
@@ -89,23 +90,31 @@ Calibration calibrate(int count, std::uint64_t seed, double model_px = 1.0) {
 // The camera is outside the road points, so the plane's distance there
 // carries the normal's error too, and a point's height noise grows with its
 // range and with its closeness to the focus of expansion: the claimed std must
-// be the scatter for a weak fit of 8 points (15.7 % against 15.7 %) as for a
-// strong one of 60 (3.6 % against 4.7 %). The residuals' mean offset alone
-// (road_speed_noise_model off) claimed 0.9 and 0.4 %.
+// be the scatter for a weak fit of 8 points as for a strong one of 60. Where
+// the noise is small enough for the fit to be linear (0.2 px) to within a
+// quarter; at 1 px (8 points: 15.7 % claimed against 15.7 %, 60 points: 3.6 %
+// against 4.7 %) the near-focus points are no longer linear and the std
+// claims a quarter less. The residuals' mean offset alone
+// (road_speed_noise_model off) claimed 0.9 and 0.4 % at 1 px.
 TEST(RoadBaseline, TheClaimedStdIsTheScatterForFewPointsAndForMany) {
-  for (const int count : {8, 60}) {
-    const Calibration c = calibrate(count, 7 + static_cast<std::uint64_t>(count));
-    SCOPED_TRACE(testing::Message() << count << " points: error RMS " << c.error_rms << ", claimed RMS "
-                                    << c.claimed_rms << ", " << c.found << " found");
+  struct Case {
+    int count;
+    double noise_px, low, high;
+  };
+  for (const Case k :
+       {Case{8, 0.2, 0.8, 1.25}, Case{60, 0.2, 0.8, 1.25}, Case{8, 1.0, 0.65, 1.4}, Case{60, 1.0, 0.6, 1.4}}) {
+    const Calibration c = calibrate(k.count, k.noise_px, 7 + static_cast<std::uint64_t>(k.count));
+    SCOPED_TRACE(testing::Message() << k.count << " points, " << k.noise_px << " px: error RMS " << c.error_rms
+                                    << ", claimed RMS " << c.claimed_rms << ", " << c.found << " found");
     ASSERT_GT(c.found, 100);
-    EXPECT_GT(c.error_rms, 0.005);
-    EXPECT_GT(c.claimed_rms, 0.7 * c.error_rms);
-    EXPECT_LT(c.claimed_rms, 1.4 * c.error_rms);
+    EXPECT_GT(c.error_rms, 0.001);
+    EXPECT_GT(c.claimed_rms, k.low * c.error_rms);
+    EXPECT_LT(c.claimed_rms, k.high * c.error_rms);
   }
 }
 
 // Road points along one line (a lane marking straight ahead) leave the plane's
-// roll free: no baseline, a note, never a NaN.
+// roll free: no plane through them, no baseline, a note, never a NaN.
 TEST(RoadBaseline, PointsOnOneLineGiveNoBaseline) {
   TwoViews v;
   for (int i = 0; i < 20; ++i) {

@@ -294,9 +294,9 @@ void describe(V& v, InitParams& p) {
   v.field("road_speed_inlier_ratio", p.road_speed_inlier_ratio, 1e-4, 1.0,
           "self, road speed: plane inliers within this fraction of the plane's distance");
   v.field("road_speed_noise_model", p.road_speed_noise_model,
-          "self, road speed: each road point's height noise from filter.measurement.pixel_sigma sets its inlier "
-          "threshold and weight, and the speed's std is the plane fit's covariance; else one threshold and range "
-          "weights");
+          "self, road speed: its std from each road point's height noise (filter.measurement.pixel_sigma "
+          "through the point's triangulation) and the plane fit's covariance; else from the residuals' mean "
+          "offset (the speed is the same either way)");
   v.field("road_speed_sigma_floor", p.road_speed_sigma_floor, 0.0, 10.0,
           "self, road speed: relative std beyond the fit's own and the height prior's (slope, pitch, points just "
           "off the road)");

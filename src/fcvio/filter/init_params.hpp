@@ -34,13 +34,12 @@ struct InitParams {
   bool road_speed = true;
   int road_speed_min_points = 6;          ///< road-plane inliers needed, else the guess
   double road_speed_inlier_ratio = 0.05;  ///< plane inliers within this fraction of its distance
-  /// Each road point's height noise from the pixel noise
-  /// (measurement.pixel_sigma) through its two-view geometry sets its inlier
-  /// threshold (two sigmas of it and of inlier_ratio / 2 of relief) and its
-  /// weight, and the speed's std comes from the plane fit's covariance, the
-  /// normal's uncertainty extrapolated to the camera included. Else one
-  /// threshold for every point and range weights, whose std claimed a
-  /// tenth of the scatter (tests/filter/test_road_baseline.cpp).
+  /// The road speed's std from each road point's height noise (the pixel
+  /// noise, measurement.pixel_sigma, through its own two-view triangulation)
+  /// and the plane fit's covariance, the normal's uncertainty extrapolated to
+  /// the camera included; the speed itself is the same. Else from the
+  /// residuals' mean offset, which claimed a tenth of the scatter
+  /// (tests/filter/test_road_baseline.cpp).
   bool road_speed_noise_model = true;
   /// Relative std of the road speed beyond the fit's own and the height
   /// prior's: slope and pitch under the car, points just off the road (one

@@ -70,7 +70,7 @@ bool midpoint(const Eigen::Vector3d& xa_raw, const Eigen::Vector3d& xb_raw, cons
 /// point near the focus of expansion has little parallax and a height that
 /// the noise moves by metres, one beside the car a few centimetres.
 double heightVariance(const Eigen::Vector3d& ba, const Eigen::Vector3d& bb, const Eigen::Matrix3d& R_a_b,
-                      const Eigen::Vector3d& c, const Eigen::Vector3d& down, const Eigen::Vector3d& X) {
+                      const Eigen::Vector3d& c, const Eigen::Vector3d& down) {
   constexpr double kStep = 1e-4;  // normalised coordinates (0.07 px at f = 720)
   double var = 0.0;
   for (int view = 0; view < 2; ++view) {
@@ -82,7 +82,8 @@ double heightVariance(const Eigen::Vector3d& ba, const Eigen::Vector3d& bb, cons
       minus(axis) -= kStep * minus(2);
       Eigen::Vector3d Xp, Xm;
       if (!midpoint(plus_a, R_a_b * plus_b, c, &Xp) || !midpoint(minus_a, R_a_b * minus_b, c, &Xm)) {
-        return std::pow(X.norm(), 2);  // at the edge of a camera's front: as uncertain as far
+        // A perturbed ray behind a camera: the noise cannot be propagated here.
+        return std::numeric_limits<double>::infinity();
       }
       var += std::pow(down.dot(Xp - Xm) / (2.0 * kStep), 2);
     }
@@ -113,10 +114,12 @@ RoadBaseline roadScaledBaseline(const std::vector<Eigen::Vector3d>& bearings_a,
     if (down.dot(xa) < sin_below || xa.dot(xb) > cos_parallax) continue;
     Eigen::Vector3d X;
     if (!midpoint(bearings_a[i], R_a_b * bearings_b[i], c, &X)) continue;
+    const double var =
+        bearing_var > 0.0 ? bearing_var * heightVariance(bearings_a[i], bearings_b[i], R_a_b, c, down) : 0.0;
+    if (!std::isfinite(var)) continue;  // only with the noise model: a point at the edge of a camera's front
     points.push_back(X);
     depth_per_baseline.push_back(X.z());
-    noise_var.push_back(
-        bearing_var > 0.0 ? bearing_var * heightVariance(bearings_a[i], bearings_b[i], R_a_b, c, down, X) : 0.0);
+    noise_var.push_back(var);
   }
   out.candidates = static_cast<int>(points.size());
   if (out.candidates < p.min_points) {

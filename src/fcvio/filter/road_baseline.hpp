@@ -29,9 +29,9 @@ struct RoadBaselineParams {
   double min_parallax_deg = 0.5;  ///< two-view candidates need this angle between their rays
   int hypotheses = 300;           ///< 3-point plane hypotheses
   /// Noise of the normalised image coordinates (pixel std / focal length):
-  /// each point's height noise from it sets the point's inlier threshold and
-  /// weight, and the baseline's std comes from the fit's covariance. 0: one
-  /// threshold (inlier_ratio) and range weights for every point.
+  /// each point's height noise from it, through its own triangulation, and
+  /// the fit's sandwich covariance give the baseline's std (the fit itself
+  /// is the same either way). 0: the std from the residuals' mean offset.
   double bearing_sigma = 0.0;
   std::uint64_t seed = 11;
 };

@@ -194,8 +194,8 @@ void VioFilter::checkRoadScale(std::span<const ThreeViewFeature> tracks, FrameRe
     road_scale_ratios_.clear();  // the checks that decide are consecutive ones, outside turns
     return;
   }
-  const RoadScaleCheck check = filter::checkRoadScale(x_, rig_.camera, rig_.T_i_c, tracks,
-                                                      detail::roadBaselineParams(params_, rig_.camera.K(0, 0)));
+  const RoadScaleCheck check = filter::checkRoadScale(
+      x_, rig_.camera, rig_.T_i_c, tracks, detail::roadBaselineParams(params_, 0.0));  // its std unused: no noise model
   if (!check.found) return;
   road_scale_ratios_.push_back(check.ratio);
   const std::size_t n = static_cast<std::size_t>(std::max(1, road.rescale_checks));
