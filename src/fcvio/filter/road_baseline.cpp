@@ -25,23 +25,29 @@ bool planeThrough(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eige
   return *d > 0.0;
 }
 
+/// Refit weight of a two-view point: 1 / range^2, since its height error
+/// grows with the range squared and far points must not decide the plane (the
+/// full 1 / range^4, or the inverse of each point's own noise, would leave it
+/// to the nearest few).
+double refitWeight(const Eigen::Vector3d& X) { return 1.0 / X.squaredNorm(); }
+
 /// Variance of d of the plane n.X = d fitted to `points[in]` with the weights
-/// `w`, where each point's offset n.X - d has the noise variance `noise_var`:
+/// refitWeight, where each point's offset n.X - d has the noise variance `noise_var`:
 /// the sandwich H^-1 (J^T W N W J) H^-1, H = J^T W J, of the offsets in the
 /// tangent rotation of n and in d, scaled up by the offsets' chi2 per degree
 /// of freedom when they scatter more than their noise says (points just off
 /// the road, a plane that is not one).
-double distanceVariance(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& w,
-                        const std::vector<double>& noise_var, const std::vector<std::size_t>& in,
-                        const Eigen::Vector3d& n, double d) {
+double distanceVariance(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& noise_var,
+                        const std::vector<std::size_t>& in, const Eigen::Vector3d& n, double d) {
   const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero(), M = Eigen::Matrix3d::Zero();
   double chi2 = 0.0;
   for (const std::size_t k : in) {
     const Eigen::Vector3d& X = points[k];
     const Eigen::Vector3d J(e1.dot(X), e2.dot(X), -1.0);
-    H += w[k] * J * J.transpose();
-    M += w[k] * w[k] * noise_var[k] * J * J.transpose();
+    const double w = refitWeight(X);
+    H += w * J * J.transpose();
+    M += w * w * noise_var[k] * J * J.transpose();
     chi2 += std::pow(n.dot(X) - d, 2) / noise_var[k];
   }
   const double dof = std::max(1.0, static_cast<double>(in.size()) - 3.0);
@@ -142,10 +148,6 @@ RoadBaseline roadScaledBaseline(const std::vector<Eigen::Vector3d>& bearings_a,
     for (const Eigen::Vector3d& X : points) cost += std::min(std::pow(nrm.dot(X) - d, 2), t2) / t2;
     return cost;
   };
-  // Refit weights 1 / range^2: a two-view height error grows with the range
-  // squared, so far points must not decide the plane (the full 1 / range^4, or
-  // the inverse of each point's own noise, would leave it to the nearest few).
-  const auto weightOf = [&](std::size_t k) { return 1.0 / points[k].squaredNorm(); };
   std::mt19937_64 rng(p.seed);
   std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
   Eigen::Vector3d best_n = down;
@@ -176,12 +178,13 @@ RoadBaseline roadScaledBaseline(const std::vector<Eigen::Vector3d>& bearings_a,
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     double w_sum = 0.0;
     for (const std::size_t k : best) {
-      const double w = weightOf(k);
+      const double w = refitWeight(points[k]);
       mean += w * points[k];
       w_sum += w;
     }
     mean /= w_sum;
     Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+    // refitWeight, as a division: the fit is bit for bit the one before the noise model.
     for (const std::size_t k : best) S += (points[k] - mean) * (points[k] - mean).transpose() / points[k].squaredNorm();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S);
     Eigen::Vector3d nrm = eig.eigenvectors().col(0);
@@ -211,9 +214,7 @@ RoadBaseline roadScaledBaseline(const std::vector<Eigen::Vector3d>& bearings_a,
     // distance there is an extrapolation that the normal's uncertainty enters
     // too, the more so for a few points close together; and a point near the
     // focus of expansion is far noisier than its range says.
-    std::vector<double> w(points.size(), 0.0);
-    for (const std::size_t k : best) w[k] = weightOf(k);
-    const double variance = distanceVariance(points, w, noise_var, best, best_n, best_d);
+    const double variance = distanceVariance(points, noise_var, best, best_n, best_d);
     if (!std::isfinite(variance)) {
       out.note = "road baseline: the plane inliers lie on one line";
       return out;
