@@ -1,5 +1,5 @@
 # The report module on fabricated run and bench directories, and `fcvio report` as a child process.
-fcvio_test(test_report SOURCES test_report.cpp test_confidence_figure.cpp
+fcvio_test(test_report SOURCES test_report.cpp test_confidence_figure.cpp test_road_figure.cpp
   LIBS fcvio::report fcvio::config fcvio::io opencv_imgcodecs INCLUDES ${PROJECT_SOURCE_DIR}/tests/runner)
 
 # Needs an app with the report module; fcvio::report in LIBS says so to fcvio_test.

@@ -29,7 +29,8 @@ inline void writeFabricatedRun(const std::filesystem::path& dir, const Fabricate
   std::ofstream frames(dir / "frames.csv");
   frames << "t_s,kind,features,three_view,usable,inliers,rejected,median_flow_px,speed_est_mps,"
             "speed_gt_mps,speed_err_mps,pos_err_m,nees_pose,note,tau,accel_norm_mps2,gyro_norm_dps,"
-            "v_cam_x_mps,v_cam_y_mps,v_cam_z_mps\n";
+            "v_cam_x_mps,v_cam_y_mps,v_cam_z_mps,road_applied,road_candidates,road_inliers,road_distance_m,"
+            "road_residual_m,road_sigma_m,camera_height_est_m,camera_height_sigma_m\n";
   std::ofstream features(dir / "features.csv");
   features << "frame,t_s,track_id,u_px,v_px,confidence,noise_scale,status\n";
   for (int k = 0; k < o.frames; ++k) {
@@ -46,7 +47,14 @@ inline void writeFabricatedRun(const std::filesystem::path& dir, const Fabricate
     const int n = k == 0 ? 0 : 30 + k % 7;
     frames << 100 + t << ',' << (k == 0 ? "initialized" : "vision") << ',' << n << ',' << n - 3 << ',' << n - 4 << ','
            << n - 6 - k % 3 << ',' << 2 + k % 3 << ",3.5,10.1,10," << 0.1 * std::sin(t) << ',' << 0.05 * t << ",5.5,,"
-           << tau << ',' << 9.81 + 0.3 * std::sin(t) << ',' << gyro_dps << ",0.3,0.1,10\n";
+           << tau << ',' << 9.81 + 0.3 * std::sin(t) << ',' << gyro_dps << ",0.3,0.1,10,";
+    // Road: no plane on every fourth frame, a plane the gate refused on the
+    // next, a used row on the others (the road columns of runner/outputs.hpp).
+    const double height = 1.65 - 0.0002 * k, distance = 1.65 + 0.12 * std::sin(0.7 * t);
+    const bool plane = k > 0 && k % 4 != 0, used = plane && k % 4 != 1;
+    frames << (used ? 1 : 0) << ',' << (k == 0 ? 0 : 20 + k % 5) << ',' << (plane ? 12 + k % 3 : 0) << ','
+           << (plane ? distance : 0.0) << ',' << (used ? distance - height : 0.0) << ',' << (used ? 0.23 : 0.0) << ','
+           << height << ',' << 0.05 - 0.0001 * k << '\n';
     for (int i = 0; i < n; ++i) {
       const double u = 20 + (i * 397 + k * 13) % 1200, v = 20 + (i * 211 + k * 7) % 330;
       const char* status = i % 9 == 0 ? "rejected" : i % 11 == 0 ? "unused" : "inlier";

@@ -58,7 +58,7 @@ TEST(Report, RunDirectoryGetsEveryFigure) {
   const auto r = writeReport(ReportOptions{tmp.str(), {}, 3});
   expectCompleteReport(r, tmp.path());
   for (const char* f : {"figures/trajectory.png", "figures/segment_errors.png", "figures/imu_tau.png",
-                        "figures/features.png", "figures/speed_error.png"}) {
+                        "figures/features.png", "figures/speed_error.png", "figures/road.png"}) {
     EXPECT_TRUE(hasFigure(r, f)) << f;
   }
 }

@@ -29,6 +29,13 @@ Figure featureCountsFigure(const std::vector<RunData>& runs);
 /// Speed error and position error per frame.
 Figure speedErrorFigure(const std::vector<RunData>& runs);
 
+/// The road measurement per frame: the camera's fitted distance to the road
+/// plane (rows used and rows gated out), the camera-height state with its std,
+/// the row's residual against its std, and the road candidates and plane
+/// inliers; std::nullopt (with a note) without road columns or when no frame
+/// fitted a plane.
+std::optional<Figure> roadFigure(const std::vector<RunData>& runs, std::vector<std::string>& notes);
+
 /// Frames (rows of frames.csv) worth a confidence figure: the most forward
 /// (highest tau), the most turning (lowest tau) and one in between, among
 /// frames with features; evenly spaced frames when tau is missing.

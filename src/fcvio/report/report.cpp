@@ -116,6 +116,14 @@ void addRunSections(const std::vector<RunData>& runs, const ReportOptions& optio
   frames.figures.push_back(out.write(speedErrorFigure(runs), "speed_error", "Per frame", "Speed and position error",
                                      "Filter speed minus ground-truth speed, and the unaligned position "
                                      "error of the IMU."));
+  if (auto f = roadFigure(runs, notes)) {
+    frames.figures.push_back(out.write(*f, "road", "Per frame", "Camera height above the road",
+                                       "The road measurement: the camera's distance to the road plane fitted "
+                                       "in each window (coloured: the road row used it; grey: its gate "
+                                       "refused it) against the camera-height state and its std (red), the "
+                                       "row's residual against the row's std, and the road candidates and "
+                                       "plane inliers per frame."));
+  }
   sections.push_back(std::move(frames));
 
   // Confidence fields of the first run that weights by confidence (else the first run).

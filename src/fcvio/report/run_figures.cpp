@@ -221,6 +221,95 @@ Figure speedErrorFigure(const std::vector<RunData>& runs) {
   return figureOf(1100, 600, {std::move(speed), std::move(pos)});
 }
 
+std::optional<Figure> roadFigure(const std::vector<RunData>& runs, std::vector<std::string>& notes) {
+  Axes height = axesOf("Camera height above the road", "height (m)");
+  Axes residual = axesOf("Road row residual (fitted distance - height state) and its std", "residual (m)");
+  Axes counts = axesOf("Road tracks per frame", "count", "time (s)");
+  bool any_columns = false, any_plane = false;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RunData& run = runs[i];
+    if (!hasColumns(run, {"road_applied", "road_candidates", "road_inliers", "road_distance_m", "road_residual_m",
+                          "road_sigma_m", "camera_height_est_m", "camera_height_sigma_m"})) {
+      continue;
+    }
+    any_columns = true;
+    const std::vector<double> t = secondsFromStart(run);
+    const std::vector<double> applied = run.frames.numbers("road_applied");
+    const std::vector<double> distance = run.frames.numbers("road_distance_m");
+    const std::vector<double> res = run.frames.numbers("road_residual_m");
+    const std::vector<double> sigma = run.frames.numbers("road_sigma_m");
+    const std::vector<double> h = run.frames.numbers("camera_height_est_m");
+    const std::vector<double> h_sigma = run.frames.numbers("camera_height_sigma_m");
+    const std::size_t n = t.size();
+    // A distance of 0 is "no plane" (runner/outputs.hpp); a plane the row's
+    // gate refused is drawn apart from one the update used.
+    std::vector<double> used(n, kNaN), refused(n, kNaN), used_res(n, kNaN), res_hi(n, kNaN), res_lo(n, kNaN);
+    std::vector<double> h_hi(n, kNaN), h_lo(n, kNaN);
+    for (std::size_t k = 0; k < n; ++k) {
+      h_hi[k] = h[k] + h_sigma[k];
+      h_lo[k] = h[k] - h_sigma[k];
+      if (!(distance[k] > 0.0)) continue;
+      any_plane = true;
+      if (applied[k] > 0.5) {
+        used[k] = distance[k];
+        used_res[k] = res[k];
+        res_hi[k] = sigma[k];
+        res_lo[k] = -sigma[k];
+      } else {
+        refused[k] = distance[k];
+      }
+    }
+    const Color c = runs.size() == 1 ? Color{0.1, 0.3, 0.8, 1} : runColor(i);
+    const std::string suffix = runs.size() == 1 ? "" : " (" + run.label + ")";
+    Series used_dots = line("fitted distance, row used" + suffix, t, used, c, 2.2);
+    used_dots.style = Style::kScatter;
+    Series refused_dots = line("fitted distance, row gated out" + suffix, t, refused, {0.6, 0.6, 0.6, 1}, 2.2);
+    refused_dots.style = Style::kScatter;
+    height.series.push_back(std::move(used_dots));
+    height.series.push_back(std::move(refused_dots));
+    height.series.push_back(line("height state" + suffix, t, h, {0.85, 0.2, 0.1, 1}, 1.6));
+    Series hi = line("height state +/- 1 std" + suffix, t, h_hi, {0.85, 0.2, 0.1, 1}, 1.0);
+    hi.dashed = true;
+    Series lo = line("", t, h_lo, {0.85, 0.2, 0.1, 1}, 1.0);
+    lo.dashed = true;
+    height.series.push_back(std::move(hi));
+    height.series.push_back(std::move(lo));
+
+    Series res_dots = line("residual" + suffix, t, used_res, c, 2.2);
+    res_dots.style = Style::kScatter;
+    residual.series.push_back(std::move(res_dots));
+    Series sig_hi = line("row std" + suffix, t, res_hi, {0.4, 0.4, 0.4, 1}, 1.0);
+    sig_hi.dashed = true;
+    Series sig_lo = line("", t, res_lo, {0.4, 0.4, 0.4, 1}, 1.0);
+    sig_lo.dashed = true;
+    residual.series.push_back(std::move(sig_hi));
+    residual.series.push_back(std::move(sig_lo));
+
+    counts.series.push_back(
+        line("candidates" + suffix, t, run.frames.numbers("road_candidates"), {0.75, 0.6, 0.2, 1}, 1.2));
+    counts.series.push_back(line("plane inliers" + suffix, t, run.frames.numbers("road_inliers"), c, 1.4));
+  }
+  if (!any_columns) {
+    notes.push_back("no road figure: frames.csv has no road columns (road_applied .. camera_height_sigma_m)");
+    return std::nullopt;
+  }
+  if (!any_plane) {
+    notes.push_back(
+        "no road figure: no frame fitted a road plane (the road is off, as for EuRoC or `+no-road`, "
+        "or the recording gave no road tracks)");
+    return std::nullopt;
+  }
+  // One time axis for the three panels (the residual panel has no points on
+  // frames without a row, which would otherwise shift its axis).
+  double t_end = 0.0;
+  for (const RunData& run : runs) {
+    const std::vector<double> t = secondsFromStart(run);
+    if (!t.empty() && std::isfinite(t.back())) t_end = std::max(t_end, t.back());
+  }
+  if (t_end > 0.0) height.x_range = residual.x_range = counts.x_range = std::make_pair(0.0, t_end);
+  return figureOf(1100, 840, {std::move(height), std::move(residual), std::move(counts)});
+}
+
 std::vector<int> chooseConfidenceFrames(const RunData& run, int count) {
   // Frames with features, preferably ones the vision update used.
   const std::vector<double> features = run.frames.numbers("features");
