@@ -1,5 +1,6 @@
 // The road-plane measurement: exact at the true state on a noise-free scene,
-// robust to a car ahead and a raised sidewalk, silent without a road, and in
+// robust to a car ahead, a raised sidewalk, moving shadows and a pedestrian,
+// silent without a road, and in
 // the filter: metric speed held at constant velocity, where the accelerometer
 // sees nothing.
 
@@ -174,6 +175,85 @@ TEST_P(RoadPlaneFit, KeepsACarAheadAndARaisedSidewalkOut) {
     // would: the distance moves by about 1 %, against the row's 0.22 m.
     EXPECT_LT(car, road / 10);
     EXPECT_LT(std::abs(fit.plane.distance() - h), 0.02 * h);
+  }
+}
+
+// What else moves on a road: the shadow a car ahead casts on the asphalt
+// (points on the road surface that move with the car), a pedestrian crossing
+// 9 m ahead (feet on the road, legs and body above it, walking at 1.4 m/s)
+// and the ego car's own shadow (points on the road that move with the
+// camera). None of them is on the static road over the window's three views:
+// triangulated with the ego motion, the car's shadow lands beyond the range
+// cap or off the plane, the pedestrian's points off the plane, and the own
+// shadow has no parallax at all.
+TEST_P(RoadPlaneFit, KeepsMovingShadowsAPedestrianAndTheCarsOwnShadowOut) {
+  const SyntheticDrive d{10.0, 0.0, 0.0};
+  const Rig rig = kittiLikeRig();
+  std::mt19937_64 rng(5);
+  std::vector<ScenePoint> pts = roadPoints(d, 2.0, 1000, 3.5, rng);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double camera_x_at_2s = 20.0 + 1.08;
+  enum Kind { kRoad = 0, kCarShadow = 4, kPedestrian = 5, kOwnShadow = 6 };
+  // The shadow of a car 12 m ahead driving at 6 m/s, cast on the road 10-14 m
+  // ahead of the camera (sun behind, the shadow in front of the car's rear).
+  for (int i = 0; i < 40; ++i) {
+    const Eigen::Vector3d X_at_2s(camera_x_at_2s + 10.0 + 4.0 * u(rng), -1.0 + 2.0 * u(rng), -kImuAboveRoad);
+    pts.push_back({X_at_2s - Eigen::Vector3d(6.0 * 2.0, 0, 0), {6.0, 0, 0}, kCarShadow});
+  }
+  // A pedestrian 9 m ahead, 1-1.5 m left of the path, crossing to the right
+  // at 1.4 m/s: points from the feet on the road up to 1.8 m.
+  for (int i = 0; i < 30; ++i) {
+    const double above_road = i < 6 ? 0.0 : 1.8 * u(rng);
+    const Eigen::Vector3d X_at_2s(camera_x_at_2s + 9.0 + 0.3 * u(rng), 1.0 + 0.5 * u(rng), -kImuAboveRoad + above_road);
+    pts.push_back({X_at_2s - Eigen::Vector3d(0, -1.4 * 2.0, 0), {0, -1.4, 0}, kPedestrian});
+  }
+  // The ego car's own shadow edge on the road 6-9 m ahead, moving with it.
+  for (int i = 0; i < 30; ++i) {
+    const Eigen::Vector3d X_at_2s(camera_x_at_2s + 6.0 + 3.0 * u(rng), -1.5 + 3.0 * u(rng), -kImuAboveRoad);
+    pts.push_back({X_at_2s - Eigen::Vector3d(10.0 * 2.0, 0, 0), {10.0, 0, 0}, kOwnShadow});
+  }
+  std::vector<int> kinds;
+  const auto tracks = observe(d, rig, 2.0, pts, 0.0, rng, &kinds);
+  int seen_car_shadow = 0, seen_pedestrian = 0, seen_own_shadow = 0;
+  for (const int k : kinds) {
+    seen_car_shadow += k == kCarShadow;
+    seen_pedestrian += k == kPedestrian;
+    seen_own_shadow += k == kOwnShadow;
+  }
+  // Every one of them is in view: the test is of the fit, not of the camera.
+  EXPECT_EQ(seen_car_shadow, 40);
+  EXPECT_EQ(seen_pedestrian, 30);
+  EXPECT_EQ(seen_own_shadow, 30);
+  const double h = trueCameraHeight(rig);
+  const WindowState x = trueWindow(d, 2.0, h);
+  std::mt19937_64 plane_rng(6);
+  const RoadFit fit = findRoad(x, rig.camera, rig.T_i_c, tracks, {}, 1.0, testRoadParams(), plane_rng);
+  ASSERT_TRUE(fit.found) << fit.note;
+  int road = 0, car_shadow = 0, pedestrian = 0, own_shadow = 0;
+  for (const std::size_t i : fit.inliers) {
+    road += kinds[i] == kRoad;
+    car_shadow += kinds[i] == kCarShadow;
+    pedestrian += kinds[i] == kPedestrian;
+    own_shadow += kinds[i] == kOwnShadow;
+  }
+  std::printf("%s fit: %d road, %d car-shadow, %d pedestrian, %d own-shadow inliers, distance error %.2e m\n",
+              GetParam() ? "pixel" : "point", road, car_shadow, pedestrian, own_shadow, fit.plane.distance() - h);
+  EXPECT_GT(road, 50);
+  EXPECT_EQ(car_shadow, 0);
+  EXPECT_EQ(own_shadow, 0);
+  if (GetParam()) {
+    // The pixel fit (the default) takes none of them: 30 of 30 scene seeds.
+    EXPECT_EQ(pedestrian, 0);
+    EXPECT_NEAR(fit.plane.distance(), h, 1e-9);
+  } else {
+    // The point fit (not the default) takes some of a walking pedestrian's
+    // lowest points: its inlier threshold is twice each point's height std,
+    // and 0.28 m of sideways walking in the window hardly moves their
+    // triangulated height. Over 30 scene seeds it took 1-8 of the 30, the
+    // distance off by up to 3 % (against the row's std of 13 %); here three
+    // (0, 0.09 and 0.19 m above the road) and 0.5 %.
+    EXPECT_LE(pedestrian, 8);
+    EXPECT_LT(std::abs(fit.plane.distance() - h), 0.035 * h);
   }
 }
 
