@@ -46,3 +46,11 @@ add_executable(start_road_speed start_road_speed.cpp)
 target_link_libraries(start_road_speed PRIVATE fcvio::runner fcvio::datasets fcvio::filter fcvio::config)
 target_compile_definitions(start_road_speed PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 fcvio_warnings(start_road_speed)
+
+# What a dense alignment of the road region (OpenCV ECC homography) would
+# measure of the camera height on the real drives, against the sparse road
+# rows (docs/results/issue14-status.md).
+add_executable(road_homography road_homography.cpp)
+target_link_libraries(road_homography PRIVATE fcvio::runner fcvio::datasets fcvio::config opencv_video opencv_imgproc opencv_imgcodecs)
+target_compile_definitions(road_homography PRIVATE FCVIO_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+fcvio_warnings(road_homography)
