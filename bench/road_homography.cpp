@@ -16,8 +16,10 @@
 // (issue14-status.md); this prints the dense one's scatter.
 //
 // Usage: road_homography [MAX_WINDOWS=1000] [SPEED_FACTOR=1.15]
-// [BELOW_HORIZON_PX=35] [LATERAL_RATIO=2] [-v|-q] [DRIVE]; skips missing
-// drives. One line per window with `-v`.
+// [BELOW_HORIZON_PX=35] [LATERAL_RATIO=2] [-v|-q] [DRIVE|all] [ecc|plane];
+// skips missing drives. One line per window with `-v`. `plane`: the plane's
+// three parameters fitted to the pixels with R and t given (robust
+// Gauss-Newton) instead of a free ECC homography.
 
 #include <Eigen/SVD>
 #include <algorithm>
@@ -114,6 +116,134 @@ PlaneFromHomography planeOf(const Eigen::Matrix3d& H, const Eigen::Matrix3d& K, 
   return {t.norm() / u.norm(), n};
 }
 
+/// The road plane fitted to the pixels directly, with R and t given: the
+/// three parameters m = n / d of H = K (R + t m^T) K^-1, plus a brightness
+/// gain and offset, by Gauss-Newton on the intensity residuals of the
+/// older frame's textured road pixels, with Tukey weights (scale from the
+/// residuals' MAD), coarse to fine over three levels. Pixels of things that
+/// are not on the plane (a car ahead, a cyclist) get large residuals and
+/// little weight, as long as the road holds most of the region.
+struct PlaneFit3 {
+  bool ok = false;
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  double inlier_fraction = 0.0;
+};
+
+double bilinear(const cv::Mat& img, double x, double y) {
+  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  const double ax = x - x0, ay = y - y0;
+  const float* r0 = img.ptr<float>(y0);
+  const float* r1 = img.ptr<float>(y0 + 1);
+  const auto at = [](const float* row, int i) { return static_cast<double>(row[i]); };
+  return (1 - ay) * ((1 - ax) * at(r0, x0) + ax * at(r0, x0 + 1)) + ay * ((1 - ax) * at(r1, x0) + ax * at(r1, x0 + 1));
+}
+
+PlaneFit3 fitPlanePhotometric(const cv::Mat& old_u8, const cv::Mat& new_u8, const cv::Mat& mask,
+                              const Eigen::Matrix3d& K, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                              Eigen::Vector3d m) {
+  PlaneFit3 out;
+  cv::Mat old_f, new_f;
+  old_u8.convertTo(old_f, CV_32F);
+  new_u8.convertTo(new_f, CV_32F);
+  std::vector<cv::Mat> olds{old_f}, news{new_f}, masks{mask};
+  for (int l = 1; l < 3; ++l) {
+    cv::Mat a, b, c;
+    cv::pyrDown(olds.back(), a);
+    cv::pyrDown(news.back(), b);
+    cv::resize(masks.back(), c, a.size(), 0, 0, cv::INTER_NEAREST);
+    olds.push_back(a);
+    news.push_back(b);
+    masks.push_back(c);
+  }
+  double gain = 1.0, offset = 0.0;
+  for (int level = 2; level >= 0; --level) {
+    const double s = std::pow(0.5, level);
+    Eigen::Matrix3d Kl = K;
+    Kl.topRows<2>() *= s;
+    const cv::Mat &I0 = olds[level], &I1 = news[level], &M = masks[level];
+    cv::Mat I0s, I1s, gx, gy;
+    cv::GaussianBlur(I0, I0s, cv::Size(5, 5), 1.0);
+    cv::GaussianBlur(I1, I1s, cv::Size(5, 5), 1.0);
+    cv::Sobel(I1s, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+    cv::Sobel(I1s, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+    cv::Mat g0x, g0y;
+    cv::Sobel(I0s, g0x, CV_32F, 1, 0, 3, 1.0 / 8.0);
+    cv::Sobel(I0s, g0y, CV_32F, 0, 1, 3, 1.0 / 8.0);
+    // Textured pixels of the older frame's road region.
+    std::vector<Eigen::Vector3d> rays;
+    std::vector<double> ref;
+    const Eigen::Matrix3d Kinv = Kl.inverse();
+    for (int v = 2; v < I0.rows - 2; ++v) {
+      for (int u = 2; u < I0.cols - 2; ++u) {
+        if (!M.at<unsigned char>(v, u)) continue;
+        const double g = std::hypot(g0x.at<float>(v, u), g0y.at<float>(v, u));
+        if (g < 4.0) continue;
+        rays.push_back(Kinv * Eigen::Vector3d(u, v, 1.0));
+        ref.push_back(I0s.at<float>(v, u));
+      }
+    }
+    if (rays.size() < 200) return out;
+    std::vector<double> res(rays.size());
+    std::vector<Eigen::Matrix<double, 1, 5>> jac(rays.size());
+    std::vector<char> valid(rays.size());
+    double tukey_c = 0.0;
+    for (int it = 0; it < 15; ++it) {
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        const Eigen::Vector3d& p = rays[i];
+        const Eigen::Vector3d q = R * p + t * m.dot(p);
+        valid[i] = 0;
+        if (q.z() < 1e-3) continue;
+        const Eigen::Vector3d x = Kl * (q / q.z());
+        if (x.x() < 1 || x.y() < 1 || x.x() > I1.cols - 3 || x.y() > I1.rows - 3) continue;
+        const double i1 = bilinear(I1s, x.x(), x.y());
+        const Eigen::RowVector2d grad(bilinear(gx, x.x(), x.y()), bilinear(gy, x.x(), x.y()));
+        Eigen::Matrix<double, 2, 3> dx_dq;
+        dx_dq << Kl(0, 0) / q.z(), 0, -Kl(0, 0) * q.x() / (q.z() * q.z()), 0, Kl(1, 1) / q.z(),
+            -Kl(1, 1) * q.y() / (q.z() * q.z());
+        const double along_t = gain * (grad * dx_dq * t)(0);
+        res[i] = gain * i1 + offset - ref[i];
+        jac[i].head<3>() = along_t * p.transpose();
+        jac[i](3) = i1;
+        jac[i](4) = 1.0;
+        valid[i] = 1;
+      }
+      std::vector<double> absr;
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        if (valid[i]) absr.push_back(std::abs(res[i]));
+      }
+      if (absr.size() < 200) return out;
+      std::nth_element(absr.begin(), absr.begin() + static_cast<long>(absr.size() / 2), absr.end());
+      tukey_c = 4.685 * std::max(1.4826 * absr[absr.size() / 2], 1.0);
+      Eigen::Matrix<double, 5, 5> A = Eigen::Matrix<double, 5, 5>::Zero();
+      Eigen::Matrix<double, 5, 1> b = Eigen::Matrix<double, 5, 1>::Zero();
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        if (!valid[i] || std::abs(res[i]) >= tukey_c) continue;
+        const double w = std::pow(1.0 - std::pow(res[i] / tukey_c, 2), 2);
+        A += w * jac[i].transpose() * jac[i];
+        b += w * jac[i].transpose() * res[i];
+      }
+      const Eigen::Matrix<double, 5, 1> step = A.ldlt().solve(-b);
+      if (!step.allFinite()) return out;
+      m += step.head<3>();
+      gain += step(3);
+      offset += step(4);
+      if (step.head<3>().norm() < 1e-6 * m.norm()) break;
+    }
+    if (level == 0) {
+      int in = 0, n = 0;
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        if (!valid[i]) continue;
+        ++n;
+        in += std::abs(res[i]) < tukey_c;
+      }
+      out.inlier_fraction = n > 0 ? static_cast<double>(in) / n : 0.0;
+    }
+  }
+  out.ok = m.allFinite() && m.norm() > 1e-6;
+  out.m = m;
+  return out;
+}
+
 struct Stats {
   std::vector<double> rel;  ///< distance / nominal - 1 per window
   int failed = 0;
@@ -129,9 +259,10 @@ int main(int argc, char** argv) try {
   const double lateral_ratio = argc > 4 ? std::atof(argv[4]) : 2.0;
   const bool verbose = argc > 5 && std::string(argv[5]) == "-v";
   const std::string only = argc > 6 ? argv[6] : "";
+  const bool photometric = argc > 7 && std::string(argv[7]) == "plane";
   const double nominal_height = 1.65;
   for (const bench::ImageDrive& d : bench::availableImageDrives(root, "road_homography")) {
-    if (!only.empty() && only != d.name) continue;
+    if (!only.empty() && only != "all" && only != d.name) continue;
     datasets::KittiRawOptions o;
     o.root = root;
     o.drive = d.name;
@@ -148,7 +279,13 @@ int main(int argc, char** argv) try {
       const Pose T_w_new = rec.gt_T_w_i[k].pose * rec.T_i_c;
       const Pose T_new_old = T_w_new.inverse() * T_w_old;
       const Eigen::Matrix3d R = T_new_old.q.toRotationMatrix();
-      const Eigen::Vector3d t = T_new_old.p;
+      // The direction from the OXTS positions, the length from the OXTS
+      // velocities: over 0.2 s the positions' jitter is several % of the
+      // distance on the slow drives (0005's GPS), the velocities' is not.
+      const double dt = 1e-9 * static_cast<double>(rec.frame_times[k] - rec.frame_times[k - 2]);
+      const double travelled =
+          0.25 * dt * (rec.gt_v_w[k - 2].norm() + 2.0 * rec.gt_v_w[k - 1].norm() + rec.gt_v_w[k].norm());
+      const Eigen::Vector3d t = T_new_old.p.normalized() * travelled;
       if (t.norm() < 0.3) continue;  // as road.min_baseline_m: no baseline, no height
       ++windows;
       // The prior: gravity's down in the older camera, the nominal height,
@@ -164,11 +301,21 @@ int main(int argc, char** argv) try {
         ++stats.failed;
         continue;
       }
-      if (!alignEcc(new_img, old_img, mask, W)) {
-        ++stats.failed;
-        continue;
+      PlaneFromHomography p;
+      if (photometric) {
+        const PlaneFit3 fit = fitPlanePhotometric(old_img, new_img, mask, K, R, t, speed_factor * n0 / nominal_height);
+        if (!fit.ok) {
+          ++stats.failed;
+          continue;
+        }
+        p = {1.0 / fit.m.norm(), fit.m.normalized()};
+      } else {
+        if (!alignEcc(new_img, old_img, mask, W)) {
+          ++stats.failed;
+          continue;
+        }
+        p = planeOf(W.inverse(), K, R, t);
       }
-      const PlaneFromHomography p = planeOf(W.inverse(), K, R, t);
       const double rel = p.distance_m / nominal_height - 1.0;
       stats.rel.push_back(rel);
       normal_tilt_deg.push_back(std::acos(std::clamp(p.normal.dot(n0), -1.0, 1.0)) * 180.0 / M_PI);
