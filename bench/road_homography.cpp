@@ -13,7 +13,9 @@
 // it: the second singular value of K^-1 H K is the homography's scale, and
 // what remains after R is the rank-one u n^T with |u| = |t| / d. The same
 // window's sparse road rows scatter by 7-21 % of the height
-// (issue14-status.md); this prints the dense one's scatter.
+// (issue14-status.md); this prints the dense one's scatter. The
+// translation's direction is the OXTS positions', its length the OXTS
+// velocities'.
 //
 // Usage: road_homography [MAX_WINDOWS=1000] [SPEED_FACTOR=1.15]
 // [BELOW_HORIZON_PX=35] [LATERAL_RATIO=2] [-v|-q] [DRIVE|all] [ecc|plane];
