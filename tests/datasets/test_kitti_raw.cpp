@@ -7,7 +7,11 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <iterator>
 #include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "fcvio/core/error.hpp"
 #include "fcvio/datasets/kitti_oxts.hpp"
@@ -211,6 +215,16 @@ TEST(KittiRawReal, Drive0052Camera2OffsetApplied) {
 }
 
 // -------------------------------------------------------------- fixtures: repairs
+// 2011_09_30_drive_0028's OXTS: 10 s whose velocity heads up to 34 deg off
+// the attitude's heading (5 satellites; the gyroscope and the attitude say
+// the car drives straight), said with its frames; 0027 has no such stretch.
+TEST(KittiRawReal, Drive0028GpsFaultIsSaid) {
+  SKIP_WITHOUT_DATA();
+  const Recording r = load(kRaw, "2011_09_30_drive_0028");
+  EXPECT_TRUE(anyWarningHas(r, "frames 855..952 (files 0000000869.txt..0000000966.txt"));
+  EXPECT_FALSE(anyWarningHas(load(kRaw, "2011_09_30_drive_0027"), "heads up to"));
+}
+
 TEST(KittiRawFixture, SimpleDriveAndInteriorInvalid) {
   TempDir tmp("simple");
   std::vector<std::string> lines, stamps;
@@ -234,6 +248,48 @@ TEST(KittiRawFixture, SimpleDriveAndInteriorInvalid) {
   EXPECT_EQ(r.camera.width, 1226);
   writeFile(tmp.path / "2011_09_30/2011_09_30_drive_0001_sync/oxts/data/0000000012.txt", oxtsLine(12));
   EXPECT_TRUE(anyWarningHas(load(tmp.path, "2011_09_30_drive_0001"), "13 data files but"));
+}
+
+/// oxtsLine(k) with its velocity turned `deg` off the east-pointing heading
+/// (the same speed): vn, ve are fields 6 and 7.
+std::string sidewaysLine(int k, double deg) {
+  std::istringstream in(oxtsLine(k));
+  std::vector<std::string> f{std::istream_iterator<std::string>(in), std::istream_iterator<std::string>()};
+  char vn[32], ve[32];
+  std::snprintf(vn, sizeof vn, "%.9f", 10.0 * std::sin(deg * M_PI / 180.0));
+  std::snprintf(ve, sizeof ve, "%.9f", 10.0 * std::cos(deg * M_PI / 180.0));
+  f[6] = vn;
+  f[7] = ve;
+  std::string out;
+  for (const std::string& x : f) out += (out.empty() ? "" : " ") + x;
+  return out;
+}
+
+// A car does not move sideways: a stretch of a second or more whose OXTS
+// velocity heads more than 8 deg off the attitude's heading is a GPS/INS
+// fault (2011_09_30_drive_0028), said once with its frames; a shorter one,
+// or a few degrees of side slip, is not.
+TEST(KittiRawFixture, VelocitySidewaysOfTheHeadingIsSaid) {
+  TempDir tmp("sideways");
+  std::vector<std::string> lines, stamps;
+  for (int k = 0; k < 60; ++k) {
+    const bool fault = k >= 10 && k <= 24;    // 1.4 s at 20 deg
+    const bool glitch = k >= 40 && k <= 44;   // 0.4 s at 30 deg
+    const double slip = k >= 50 ? 4.0 : 0.0;  // a car's side slip in a turn
+    lines.push_back(sidewaysLine(k, fault ? 20.0 : glitch ? 30.0 : slip));
+    stamps.push_back(stamp(100000000LL * k));
+  }
+  writeDrive(tmp.path, lines, stamps);
+  const Recording r = load(tmp.path, "2011_09_30_drive_0001");
+  int sideways = 0;
+  for (const std::string& w : r.warnings) {
+    if (w.find("heads up to") == std::string::npos) continue;
+    ++sideways;
+    EXPECT_NE(w.find("frames 10..24 (files 0000000010.txt..0000000024.txt, 1.4 s)"), std::string::npos) << w;
+    EXPECT_NE(w.find("up to 20.0 deg off its attitude's heading"), std::string::npos) << w;
+    EXPECT_NE(w.find("/oxts"), std::string::npos) << w;
+  }
+  EXPECT_EQ(sideways, 1);
 }
 
 TEST(KittiRawFixture, LeadingInvalidDropped) {

@@ -75,6 +75,46 @@ struct Packet {
   std::size_t index = 0;  ///< file index on disk (line index - 1 of timestamps.txt)
 };
 
+// A car does not move sideways: its side slip stays within a few degrees
+// (over the 21 KITTI drives under ../shared the largest is 4.8 deg, and one
+// packet of 0022 reaches 8.6 deg). Where the OXTS velocity heads further off
+// its attitude's heading for a second or more, its GPS/INS solution is not
+// the car's motion (2011_09_30_drive_0028: up to 32 deg for 10 s, with 5
+// satellites, while the gyroscope and the attitude say the car drives
+// straight).
+constexpr double kSideSlipMaxDeg = 8.0;
+constexpr double kSideSlipMinSpeedMps = 2.0;  // below it the heading of the velocity says little
+constexpr double kSideSlipMinSeconds = 1.0;
+
+/// One warning per stretch of packets whose velocity is more than
+/// kSideSlipMaxDeg off their attitude's heading for kSideSlipMinSeconds or
+/// longer; `side_slip_deg[j]` belongs to packets[first + j] (frame j).
+void warnSideways(const std::vector<double>& side_slip_deg, const std::vector<Packet>& packets, std::size_t first,
+                  const std::string& oxts_dir, std::vector<std::string>& warnings) {
+  for (std::size_t a = 0; a < side_slip_deg.size();) {
+    if (!(side_slip_deg[a] > kSideSlipMaxDeg)) {
+      ++a;
+      continue;
+    }
+    std::size_t b = a;
+    double worst = side_slip_deg[a];
+    while (b + 1 < side_slip_deg.size() && side_slip_deg[b + 1] > kSideSlipMaxDeg)
+      worst = std::max(worst, side_slip_deg[++b]);
+    const double span_s = nsToSeconds(packets[first + b].t_ns - packets[first + a].t_ns);
+    if (span_s >= kSideSlipMinSeconds) {
+      char buf[400];
+      std::snprintf(buf, sizeof buf,
+                    ": frames %zu..%zu (files %s..%s, %.1f s): the OXTS velocity heads up to %.1f deg off its "
+                    "attitude's heading; a car does not move sideways, so its GPS/INS solution there, and the "
+                    "ground truth, are not the car's motion",
+                    a, b, dataFileName(packets[first + a].index).c_str(),
+                    dataFileName(packets[first + b].index).c_str(), span_s, worst);
+      warnings.push_back(oxts_dir + buf);
+    }
+    a = b + 1;
+  }
+}
+
 /// Resolves ROOT/<date>/<drive dir>; sets `synced`.
 fs::path findDriveDir(const KittiRawOptions& o, bool* synced) {
   std::string drive = o.drive;
@@ -284,6 +324,7 @@ Recording loadKittiRaw(const KittiRawOptions& o) {
 
   // 4. IMU, frame times and ground truth from the first valid packet on.
   const double scale = kittiLatToScale(packets[first].oxts.lat());
+  std::vector<double> side_slip_deg;  // of the OXTS velocity from its attitude's heading, per packet
   const Eigen::Vector3d p0 = kittiOxtsToPose(packets[first].oxts, scale).p;
   for (std::size_t k = first; k < packets.size(); ++k) {
     const OxtsPacket& x = packets[k].oxts;
@@ -299,7 +340,12 @@ Recording loadKittiRaw(const KittiRawOptions& o) {
     T_w_i.q = geometry::boxplus(T_w_i.q, x.gyroBody() * dt);
     rec.gt_T_w_i.push_back({t_frame, T_w_i});
     rec.gt_v_w.push_back(v_w);
+    const Eigen::Vector3d v_body = kittiOxtsToPose(x, scale).q.conjugate() * v_w;
+    side_slip_deg.push_back(std::hypot(v_body.x(), v_body.y()) > kSideSlipMinSpeedMps
+                                ? std::atan2(std::abs(v_body.y()), std::abs(v_body.x())) * 180.0 / M_PI
+                                : 0.0);
   }
+  warnSideways(side_slip_deg, packets, first, oxts_dir.string(), rec.warnings);
   // The OXTS positions (GPS/INS blend) and velocities (inertial) need not
   // agree over a short drive; when they do not, no estimator can agree with
   // both, and the user should know the ground truth's own uncertainty.
