@@ -32,6 +32,22 @@ Series line(const std::string& label, std::vector<double> x, std::vector<double>
   return s;
 }
 
+Series dots(const std::string& label, std::vector<double> x, std::vector<double> y, Color c) {
+  Series s = line(label, std::move(x), std::move(y), c, 2.2);
+  s.style = Style::kScatter;
+  return s;
+}
+
+/// Dashed lines at `lo` and `hi`, one legend entry for both.
+void addDashedBand(Axes& axes, const std::string& label, const std::vector<double>& t, std::vector<double> lo,
+                   std::vector<double> hi, Color c) {
+  for (int k = 0; k < 2; ++k) {
+    Series s = line(k == 0 ? label : "", t, std::move(k == 0 ? hi : lo), c, 1.0);
+    s.dashed = true;
+    axes.series.push_back(std::move(s));
+  }
+}
+
 bool hasColumns(const RunData& run, std::initializer_list<const char*> cols) {
   return std::all_of(cols.begin(), cols.end(), [&](const char* c) { return run.frames.has(c); });
 }
@@ -261,29 +277,13 @@ std::optional<Figure> roadFigure(const std::vector<RunData>& runs, std::vector<s
     }
     const Color c = runs.size() == 1 ? Color{0.1, 0.3, 0.8, 1} : runColor(i);
     const std::string suffix = runs.size() == 1 ? "" : " (" + run.label + ")";
-    Series used_dots = line("fitted distance, row used" + suffix, t, used, c, 2.2);
-    used_dots.style = Style::kScatter;
-    Series refused_dots = line("fitted distance, row gated out" + suffix, t, refused, {0.6, 0.6, 0.6, 1}, 2.2);
-    refused_dots.style = Style::kScatter;
-    height.series.push_back(std::move(used_dots));
-    height.series.push_back(std::move(refused_dots));
-    height.series.push_back(line("height state" + suffix, t, h, {0.85, 0.2, 0.1, 1}, 1.6));
-    Series hi = line("height state +/- 1 std" + suffix, t, h_hi, {0.85, 0.2, 0.1, 1}, 1.0);
-    hi.dashed = true;
-    Series lo = line("", t, h_lo, {0.85, 0.2, 0.1, 1}, 1.0);
-    lo.dashed = true;
-    height.series.push_back(std::move(hi));
-    height.series.push_back(std::move(lo));
-
-    Series res_dots = line("residual" + suffix, t, used_res, c, 2.2);
-    res_dots.style = Style::kScatter;
-    residual.series.push_back(std::move(res_dots));
-    Series sig_hi = line("row std" + suffix, t, res_hi, {0.4, 0.4, 0.4, 1}, 1.0);
-    sig_hi.dashed = true;
-    Series sig_lo = line("", t, res_lo, {0.4, 0.4, 0.4, 1}, 1.0);
-    sig_lo.dashed = true;
-    residual.series.push_back(std::move(sig_hi));
-    residual.series.push_back(std::move(sig_lo));
+    const Color red{0.85, 0.2, 0.1, 1};
+    height.series.push_back(dots("fitted distance, row used" + suffix, t, used, c));
+    height.series.push_back(dots("fitted distance, row gated out" + suffix, t, refused, {0.6, 0.6, 0.6, 1}));
+    height.series.push_back(line("height state" + suffix, t, h, red, 1.6));
+    addDashedBand(height, "height state +/- 1 std" + suffix, t, h_lo, h_hi, red);
+    residual.series.push_back(dots("residual" + suffix, t, used_res, c));
+    addDashedBand(residual, "row std" + suffix, t, res_lo, res_hi, {0.4, 0.4, 0.4, 1});
 
     counts.series.push_back(
         line("candidates" + suffix, t, run.frames.numbers("road_candidates"), {0.75, 0.6, 0.2, 1}, 1.2));
