@@ -29,6 +29,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -276,6 +277,14 @@ int main(int argc, char** argv) try {
     Stats stats;
     std::vector<double> normal_tilt_deg;
     std::size_t windows = 0;
+    // Each image is in two windows (as the newer, then as the older one):
+    // decoded once, kept for the window two frames on.
+    std::map<std::size_t, cv::Mat> decoded;
+    const auto image = [&](std::size_t i) -> const cv::Mat& {
+      auto it = decoded.find(i);
+      if (it == decoded.end()) it = decoded.emplace(i, cv::imread(rec.image_paths[i], cv::IMREAD_GRAYSCALE)).first;
+      return it->second;
+    };
     for (std::size_t k = rec.first_valid_frame + 2; k < rec.frame_times.size() && windows < max_windows; ++k) {
       const Pose T_w_old = rec.gt_T_w_i[k - 2].pose * rec.T_i_c;
       const Pose T_w_new = rec.gt_T_w_i[k].pose * rec.T_i_c;
@@ -297,8 +306,9 @@ int main(int argc, char** argv) try {
       const Eigen::Matrix3d H0 = K * (R + speed_factor * t * n0.transpose() / nominal_height) * K.inverse();
       Eigen::Matrix3d W = H0.inverse();
       W /= W(2, 2);
-      const cv::Mat old_img = cv::imread(rec.image_paths[k - 2], cv::IMREAD_GRAYSCALE);
-      const cv::Mat new_img = cv::imread(rec.image_paths[k], cv::IMREAD_GRAYSCALE);
+      decoded.erase(decoded.begin(), decoded.lower_bound(k - 2));
+      const cv::Mat& old_img = image(k - 2);
+      const cv::Mat& new_img = image(k);
       if (old_img.empty() || new_img.empty()) {
         ++stats.failed;
         continue;

@@ -79,7 +79,7 @@ struct Packet {
 // (over the 21 KITTI drives under ../shared the largest is 4.8 deg, and one
 // packet of 0022 reaches 8.6 deg). Where the OXTS velocity heads further off
 // its attitude's heading for a second or more, its GPS/INS solution is not
-// the car's motion (2011_09_30_drive_0028: up to 32 deg for 10 s, with 5
+// the car's motion (2011_09_30_drive_0028: up to 34 deg for 10 s, with 5
 // satellites, while the gyroscope and the attitude say the car drives
 // straight).
 constexpr double kSideSlipMaxDeg = 8.0;
@@ -332,7 +332,8 @@ Recording loadKittiRaw(const KittiRawOptions& o) {
     const TimestampNs t_frame = images.times.empty() ? packets[k].t_ns : images.times[k];
     rec.frame_times.push_back(t_frame);
     if (!images.paths.empty()) rec.image_paths.push_back(images.paths[k]);
-    Pose T_w_i = kittiOxtsToPose(x, scale);
+    const Pose T_w_oxts = kittiOxtsToPose(x, scale);  // at the packet's time
+    Pose T_w_i = T_w_oxts;
     T_w_i.p -= p0;
     const Eigen::Vector3d v_w = x.velocityEnu();
     const double dt = nsToSeconds(t_frame - packets[k].t_ns);  // first-order move to the frame time
@@ -340,7 +341,7 @@ Recording loadKittiRaw(const KittiRawOptions& o) {
     T_w_i.q = geometry::boxplus(T_w_i.q, x.gyroBody() * dt);
     rec.gt_T_w_i.push_back({t_frame, T_w_i});
     rec.gt_v_w.push_back(v_w);
-    const Eigen::Vector3d v_body = kittiOxtsToPose(x, scale).q.conjugate() * v_w;
+    const Eigen::Vector3d v_body = T_w_oxts.q.conjugate() * v_w;
     side_slip_deg.push_back(std::hypot(v_body.x(), v_body.y()) > kSideSlipMinSpeedMps
                                 ? std::atan2(std::abs(v_body.y()), std::abs(v_body.x())) * 180.0 / M_PI
                                 : 0.0);

@@ -242,6 +242,7 @@ std::optional<Figure> roadFigure(const std::vector<RunData>& runs, std::vector<s
   Axes residual = axesOf("Road row residual (fitted distance - height state) and its std", "residual (m)");
   Axes counts = axesOf("Road tracks per frame", "count", "time (s)");
   bool any_columns = false, any_plane = false;
+  double t_end = 0.0;  // one time axis for the three panels (the residual panel has no points without a row)
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunData& run = runs[i];
     if (!hasColumns(run, {"road_applied", "road_candidates", "road_inliers", "road_distance_m", "road_residual_m",
@@ -250,6 +251,7 @@ std::optional<Figure> roadFigure(const std::vector<RunData>& runs, std::vector<s
     }
     any_columns = true;
     const std::vector<double> t = secondsFromStart(run);
+    if (!t.empty() && std::isfinite(t.back())) t_end = std::max(t_end, t.back());
     const std::vector<double> applied = run.frames.numbers("road_applied");
     const std::vector<double> distance = run.frames.numbers("road_distance_m");
     const std::vector<double> res = run.frames.numbers("road_residual_m");
@@ -298,13 +300,6 @@ std::optional<Figure> roadFigure(const std::vector<RunData>& runs, std::vector<s
         "no road figure: no frame fitted a road plane (the road is off, as for EuRoC or `+no-road`, "
         "or the recording gave no road tracks)");
     return std::nullopt;
-  }
-  // One time axis for the three panels (the residual panel has no points on
-  // frames without a row, which would otherwise shift its axis).
-  double t_end = 0.0;
-  for (const RunData& run : runs) {
-    const std::vector<double> t = secondsFromStart(run);
-    if (!t.empty() && std::isfinite(t.back())) t_end = std::max(t_end, t.back());
   }
   if (t_end > 0.0) height.x_range = residual.x_range = counts.x_range = std::make_pair(0.0, t_end);
   return figureOf(1100, 840, {std::move(height), std::move(residual), std::move(counts)});
