@@ -180,6 +180,10 @@ int runRecordingCommand(const RunRecordingArgs& args) {
     if (!args.quiet) options.progress = [&progress](const runner::Progress& p) { progress(p); };
     const runner::RunResult r = runner::runRecording(base, rec, options);
     progress.finish();
+    if (k == 0 && r.recording) {  // what the run added to the reader's warnings (the semi-synthetic path's)
+      for (std::size_t i = rec.warnings.size(); i < r.recording->warnings.size(); ++i)
+        std::fprintf(stderr, "fcvio: warning: %s\n", r.recording->warnings[i].c_str());
+    }
     const std::string dir =
         args.runs > 1 ? (std::filesystem::path(args.out_dir) / ("run_" + std::to_string(k))).string() : args.out_dir;
     runner::writeRunOutputs(dir, r);

@@ -906,6 +906,23 @@ semi_synthetic:
   # estimate_attitude_lag false: the lag undone, s: attitude k becomes the recorded one at t_k +
   # attitude_lag_s (0: as recorded); range [-1, 1]
   attitude_lag_s: 0
+  # road recordings: where the recorded velocity heads more than fault_slip_deg off the attitude's
+  # forward axis (and fault_cross_speed_mps across it) for fault_min_s or longer (a GPS fault; KITTI
+  # 2011_09_30_drive_0028, frames 737..1198), rebuild the motion there along the attitude with the
+  # accelerometer's forward speed, joined to the recording at both ends (metrics.json
+  # semi_synthetic.faults); true or false
+  repair_faults: true
+  # repair_faults: a velocity further than this off the line of the attitude's forward axis is not a
+  # car's, deg (KITTI: within 4.3 deg over any 1 s on 20 of 21 drives); range [0.1, 89]
+  fault_slip_deg: 5
+  # repair_faults: ... and moving across that line faster than this, m/s (a tight slow turn moves
+  # the IMU sideways by its lever arm times the yaw rate: 0.33 m/s on 2011_09_26_drive_0022); range
+  # [0, 100]
+  fault_cross_speed_mps: 0.5
+  # repair_faults: for at least this long, s; range [0, 3600]
+  fault_min_s: 1
+  # repair_faults: each fault widened by this on both sides, s; range [0, 60]
+  fault_margin_s: 1
 
 # streaming facade (fcvio::odometry::Odometry): waiting for the IMU, gaps, refused times
 stream:

@@ -24,7 +24,7 @@ fcvio_module(filter SOURCES filter/window_state.cpp filter/window_manifold.cpp f
   filter/road_plane.cpp filter/road_pixel_fit.cpp filter/road_normal.cpp filter/road_update.cpp filter/nhc_update.cpp filter/vio_filter.cpp filter/vio_filter_updates.cpp filter/initializer.cpp filter/road_baseline.cpp filter/init_alignment.cpp filter/init_moving_start.cpp filter/init_settle.cpp filter/road_rescale.cpp
   PUBLIC fcvio::core fcvio::geometry fcvio::imu)
 fcvio_module(sim SOURCES sim/trajectory.cpp sim/pose_spline.cpp sim/imu_synth.cpp sim/road_path.cpp sim/road_surface.cpp sim/scene.cpp
-  sim/traffic.cpp sim/camera_sim.cpp sim/bucketing.cpp sim/simulator.cpp sim/semi_synthetic_path.cpp sim/attitude_lag.cpp
+  sim/traffic.cpp sim/camera_sim.cpp sim/bucketing.cpp sim/simulator.cpp sim/semi_synthetic_path.cpp sim/motion_repair.cpp sim/attitude_lag.cpp
   PUBLIC fcvio::core fcvio::geometry)
 fcvio_module(eval SOURCES eval/alignment.cpp eval/metrics.cpp eval/kitti_odometry.cpp eval/association.cpp
   eval/evaluate.cpp eval/first_pose.cpp PUBLIC fcvio::core)

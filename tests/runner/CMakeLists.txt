@@ -17,4 +17,5 @@ fcvio_test(test_bench SOURCES test_bench.cpp test_soak_regressions.cpp ${FCVIO_A
 
 # The semi-synthetic feature path (synthetic cases; real OXTS under ../shared/data, skipped when absent).
 fcvio_test(test_semi_synthetic_path SOURCES test_semi_synthetic_path.cpp LIBS fcvio::sim fcvio::datasets SHARED_DATA)
+fcvio_test(test_motion_repair SOURCES test_motion_repair.cpp LIBS fcvio::sim fcvio::datasets SHARED_DATA)
 fcvio_test(test_attitude_lag SOURCES test_attitude_lag.cpp LIBS fcvio::sim fcvio::datasets fcvio::geometry SHARED_DATA)

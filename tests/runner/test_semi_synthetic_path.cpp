@@ -29,6 +29,13 @@ struct Drive {
   std::vector<Eigen::Vector3d> velocities;
 };
 
+SemiSyntheticPathParams pathParams(const std::string& path, double time_constant_s) {
+  SemiSyntheticPathParams p;
+  p.path = path;
+  p.position_time_constant_s = time_constant_s;
+  return p;
+}
+
 Drive circle(int n, double jitter_m, unsigned seed) {
   Drive d;
   std::mt19937 rng(seed);
@@ -49,7 +56,7 @@ Drive circle(int n, double jitter_m, unsigned seed) {
 
 TEST(SemiSyntheticPath, PositionsPathIsTheRecordedOne) {
   const Drive d = circle(200, 0.05, 1);
-  const auto out = semiSyntheticPath(d.poses, d.velocities, {"positions", 20.0});
+  const auto out = semiSyntheticPath(d.poses, d.velocities, pathParams("positions", 20.0));
   ASSERT_EQ(out.size(), d.poses.size());
   for (std::size_t k = 0; k < out.size(); ++k) {
     EXPECT_EQ(out[k].t_ns, d.poses[k].t_ns);
@@ -80,8 +87,8 @@ TEST(SemiSyntheticPath, GpsJitterIsRemoved) {
 
 TEST(SemiSyntheticPath, BadInputsThrow) {
   const Drive d = circle(10, 0.0, 1);
-  EXPECT_THROW(semiSyntheticPath(d.poses, d.velocities, {"spline", 20.0}), Error);
-  EXPECT_THROW(semiSyntheticPath(d.poses, d.velocities, {"velocity", 0.0}), Error);
+  EXPECT_THROW(semiSyntheticPath(d.poses, d.velocities, pathParams("spline", 20.0)), Error);
+  EXPECT_THROW(semiSyntheticPath(d.poses, d.velocities, pathParams("velocity", 0.0)), Error);
   EXPECT_THROW(semiSyntheticPath(d.poses, {d.velocities.begin(), d.velocities.end() - 1}, {}), Error);
   EXPECT_TRUE(semiSyntheticPath({}, {}, {}).empty());
 }
@@ -103,7 +110,7 @@ TEST(SemiSyntheticPath, KittiDrivesMoveAsTheirVelocitiesAndStayNearTheGps) {
        {"2011_09_26_drive_0022", "2011_09_26_drive_0005", "2011_09_30_drive_0027", "2011_10_03_drive_0034"}) {
     const datasets::Recording rec = datasets::loadKittiRaw({kRaw.string(), drive, 0, false});
     const auto out = semiSyntheticPath(rec.gt_T_w_i, rec.gt_v_w, {});
-    const auto old = semiSyntheticPath(rec.gt_T_w_i, rec.gt_v_w, {"positions", 20.0});
+    const auto old = semiSyntheticPath(rec.gt_T_w_i, rec.gt_v_w, pathParams("positions", 20.0));
     // Velocity over each step (the frames' own spacing) against the OXTS velocity.
     double new_sq = 0.0, old_sq = 0.0;
     for (std::size_t k = 1; k < out.size(); ++k) {

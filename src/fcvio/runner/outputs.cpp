@@ -252,6 +252,18 @@ std::string metricsJson(const RunResult& result) {
                                        {"steps", fit->steps},
                                        {"note", fit->note}};
     }
+    nlohmann::json faults = nlohmann::json::array();
+    const std::size_t first = result.recording ? static_cast<std::size_t>(result.recording->first_frame) : 0;
+    for (const sim::MotionFault& f : result.semi_synthetic_faults) {
+      faults.push_back({{"first_frame", f.first + first},
+                        {"last_frame", f.last + first},
+                        {"duration_s", jsonNumber(f.duration_s)},
+                        {"worst_slip_deg", jsonNumber(f.worst_slip_deg)},
+                        {"speed_drift_mps", jsonNumber(f.speed_drift_mps)},
+                        {"position_gap_m", jsonNumber(f.position_gap_m)},
+                        {"anchored_at_end", f.anchored_at_end}});
+    }
+    semi["faults"] = faults;
     j["semi_synthetic"] = semi;
   }
   if (result.stream_wall_time_s > 0) j["stream_wall_time_s"] = jsonNumber(result.stream_wall_time_s);

@@ -122,6 +122,10 @@ struct RunResult {
   /// and its estimate (semi_synthetic.estimate_attitude_lag).
   std::optional<double> semi_synthetic_attitude_lag_s;
   std::optional<sim::AttitudeLagFit> semi_synthetic_attitude_lag;
+  /// --features sim on a road recording: the stretches whose recorded motion
+  /// was rebuilt as a car's (semi_synthetic.repair_faults; pose indices from
+  /// the first frame used).
+  std::vector<sim::MotionFault> semi_synthetic_faults;
   double wall_time_s = 0;  ///< time in the filter (initialize + processFrame)
   /// Images: wall time of the whole stream, first image to last result
   /// (decoding, front-end and filter, on every thread; 0 otherwise).

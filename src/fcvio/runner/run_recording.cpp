@@ -15,6 +15,7 @@
 #include "fcvio/runner/image_frames.hpp"
 #include "fcvio/sim/attitude_lag.hpp"
 #include "fcvio/sim/imu_synth.hpp"
+#include "fcvio/sim/motion_repair.hpp"
 #include "fcvio/sim/pose_spline.hpp"
 #include "fcvio/sim/semi_synthetic_path.hpp"
 #include "fcvio/sim/simulator.hpp"
@@ -42,11 +43,14 @@ namespace {
 
 /// Semi-synthetic features: sim::simulate along the recorded motion (file
 /// comment of run_recording.hpp), on the path config.semi_synthetic chooses
-/// (sim/semi_synthetic_path.hpp), returned in `path` (frames first..): the
-/// ground truth of the run. Sets the simulator's config and its time.
+/// (sim/semi_synthetic_path.hpp), returned in `path` with its velocities
+/// (frames first..): the ground truth of the run. On a road recording its GPS
+/// faults are rebuilt first (sim/motion_repair.hpp). Sets the simulator's
+/// config and its time.
 std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec, std::size_t first,
                                                  const filter::Rig& rig, RunResult& result,
-                                                 std::vector<StampedPose>& path) {
+                                                 std::vector<StampedPose>& path,
+                                                 std::vector<Eigen::Vector3d>& path_velocities) {
   config::Config& config = result.config;
   const std::size_t n = rec.frame_times.size() - first;
   // Virtual clock: frame k at t0 + k * dt, dt near the recording's mean period.
@@ -64,8 +68,14 @@ std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec,
     lag_s = fit.valid ? fit.lag_s : 0.0;
   }
   result.semi_synthetic_attitude_lag_s = lag_s;
-  path = sim::semiSyntheticPath(sim::advanceAttitudes(recorded, lag_s), {rec.gt_v_w.begin() + from, rec.gt_v_w.end()},
-                                config.semi_synthetic);
+  sim::MotionRepairParams repair = config.semi_synthetic.repair;
+  repair.enabled = repair.enabled && rec.on_road;  // a drone's velocity need not follow its x axis
+  const sim::RepairedMotion motion =
+      sim::repairMotion(sim::advanceAttitudes(recorded, lag_s), {rec.gt_v_w.begin() + from, rec.gt_v_w.end()}, rec.imu,
+                        config.filter.nhc.forward_i, config.filter.imu.gravity_mps2, repair);
+  result.semi_synthetic_faults = motion.faults;
+  path = sim::semiSyntheticPath(motion.poses, motion.velocities, config.semi_synthetic);
+  path_velocities = motion.velocities;
   std::vector<StampedPose> knots;
   knots.reserve(n);
   for (std::size_t k = 0; k < n; ++k) knots.push_back({t0 + static_cast<TimestampNs>(k) * dt, path[k].pose});
@@ -188,15 +198,18 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
 
   std::vector<FrameObservations> frames;
   std::vector<StampedPose> feature_path;  // sim: the ground truth
-  if (options.features == "sim") { frames = simulatedFeatures(rec, first, rig, result, feature_path); }
+  std::vector<Eigen::Vector3d> feature_path_velocities;
+  if (options.features == "sim") {
+    frames = simulatedFeatures(rec, first, rig, result, feature_path, feature_path_velocities);
+  }
 
   // Real ground truth (zero biases: the recording has none).
   std::vector<ImuState> truth;
   if (has_gt) {
     truth.reserve(n);
     for (std::size_t k = 0; k < n; ++k) {
-      truth.push_back(
-          {feature_path.empty() ? rec.gt_T_w_i[first + k].pose : feature_path[k].pose, rec.gt_v_w[first + k]});
+      truth.push_back({feature_path.empty() ? rec.gt_T_w_i[first + k].pose : feature_path[k].pose,
+                       feature_path.empty() ? rec.gt_v_w[first + k] : feature_path_velocities[k]});
     }
   }
 
@@ -214,6 +227,8 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
   info.first_frame = static_cast<int>(first);
   info.initialization = self_init ? kInitializationSelf : kInitializationGroundTruth;
   info.warnings = rec.warnings;
+  for (const sim::MotionFault& fault : result.semi_synthetic_faults)
+    info.warnings.push_back("semi-synthetic path: " + sim::describeFault(fault, first));
   result.recording = std::move(info);
   result.seed = seed;
 

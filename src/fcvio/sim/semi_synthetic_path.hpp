@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "fcvio/core/types.hpp"
+#include "fcvio/sim/motion_repair.hpp"
 
 namespace fcvio::sim {
 
@@ -35,6 +36,10 @@ struct SemiSyntheticPathParams {
   /// attitude_lag_s as given.
   bool estimate_attitude_lag = true;
   double attitude_lag_s = 0.0;
+  /// Where the recorded velocity is not a car's (a GPS fault), the motion is
+  /// rebuilt from the attitude and the accelerometer first (sim/motion_repair.hpp;
+  /// road recordings only).
+  MotionRepairParams repair;
 };
 
 template <class V>
@@ -52,6 +57,21 @@ void describe(V& v, SemiSyntheticPathParams& p) {
   v.field("attitude_lag_s", p.attitude_lag_s, -1.0, 1.0,
           "estimate_attitude_lag false: the lag undone, s: attitude k becomes the recorded one at t_k + "
           "attitude_lag_s (0: as recorded)");
+  v.field("repair_faults", p.repair.enabled,
+          "road recordings: where the recorded velocity heads more than fault_slip_deg off the attitude's "
+          "forward axis (and fault_cross_speed_mps across it) for fault_min_s or longer (a GPS fault; KITTI "
+          "2011_09_30_drive_0028, frames 737..1198), "
+          "rebuild the motion there along the attitude with the accelerometer's forward speed, joined to the "
+          "recording at both ends (metrics.json semi_synthetic.faults)");
+  v.field("fault_slip_deg", p.repair.fault_slip_deg, 0.1, 89.0,
+          "repair_faults: a velocity further than this off the line of the attitude's forward axis is not a car's, "
+          "deg (KITTI: within 4.3 deg over any 1 s on 20 of 21 drives)");
+  v.field("fault_cross_speed_mps", p.repair.fault_cross_speed_mps, 0.0, 100.0,
+          "repair_faults: ... and moving across that line faster than this, m/s (a tight slow turn moves the IMU "
+          "sideways by its lever arm times the yaw rate: 0.33 m/s on 2011_09_26_drive_0022)");
+  v.field("fault_min_s", p.repair.fault_min_s, 0.0, 3600.0, "repair_faults: for at least this long, s");
+  v.field("fault_margin_s", p.repair.fault_margin_s, 0.0, 60.0,
+          "repair_faults: each fault widened by this on both sides, s");
 }
 
 /// The poses along the chosen path at the stamps of `poses` (recorded poses,
