@@ -10,6 +10,8 @@ fcvio_test(test_cli SOURCES test_cli.cpp test_cli_calibration.cpp LIBS fcvio::co
 fcvio_test(test_recording SOURCES test_recording.cpp test_recording_self_init.cpp
   LIBS fcvio::runner fcvio::config fcvio::datasets fcvio::sim nlohmann_json::nlohmann_json
   SHARED_DATA SOURCE_DIR TIMEOUT ${FCVIO_TIMEOUT_300})
+fcvio_test(test_recording_faults SOURCES test_recording_faults.cpp LIBS fcvio::runner fcvio::config fcvio::datasets
+  SHARED_DATA)
 
 # The bench harness of the app, compiled in.
 fcvio_test(test_bench SOURCES test_bench.cpp test_soak_regressions.cpp ${FCVIO_APP_BENCH_SOURCES}

@@ -27,11 +27,11 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 /// A recording at 10 Hz: the true motion, what the GPS/INS says of it and its IMU.
 struct Recorded {
-  std::vector<StampedPose> truth;            ///< the car's poses
-  std::vector<Eigen::Vector3d> truth_v;      ///< and velocities
-  std::vector<StampedPose> poses;            ///< recorded: the true attitude, faulty positions
-  std::vector<Eigen::Vector3d> velocities;   ///< recorded, faulty
-  std::vector<ImuSample> imu;                ///< the true specific force and rate
+  std::vector<StampedPose> truth;           ///< the car's poses
+  std::vector<Eigen::Vector3d> truth_v;     ///< and velocities
+  std::vector<StampedPose> poses;           ///< recorded: the true attitude, faulty positions
+  std::vector<Eigen::Vector3d> velocities;  ///< recorded, faulty
+  std::vector<ImuSample> imu;               ///< the true specific force and rate
 };
 
 /// A car heading `yaw` driving straight on a level road with forward speed
@@ -72,8 +72,8 @@ Recorded straightDrive(double duration_s, double yaw, Speed speed, Accel accel, 
 
 Recorded constantSpeedClimbFault() {
   // 12 m/s; from 10 to 25 s the GPS/INS says it climbs at 1.2 m/s (0028 frames 757..860).
-  return straightDrive(40.0, 0.7, [](double) { return 12.0; }, [](double) { return 0.0; }, 10.0, 25.0,
-                       Eigen::Vector3d(0.0, 0.0, 1.2));
+  return straightDrive(
+      40.0, 0.7, [](double) { return 12.0; }, [](double) { return 0.0; }, 10.0, 25.0, Eigen::Vector3d(0.0, 0.0, 1.2));
 }
 
 double maxPositionError(const std::vector<StampedPose>& a, const std::vector<StampedPose>& b) {
@@ -85,13 +85,15 @@ double maxPositionError(const std::vector<StampedPose>& a, const std::vector<Sta
 TEST(MotionRepair, SlipIsTheAngleFromTheForwardLine) {
   const Eigen::Quaterniond q(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
   const Eigen::Vector3d f = q * Eigen::Vector3d::UnitX(), up = Eigen::Vector3d::UnitZ();
-  const std::vector<StampedPose> poses{{0, {q, Eigen::Vector3d::Zero()}}, {1, {q, Eigen::Vector3d::Zero()}},
-                                       {2, {q, Eigen::Vector3d::Zero()}}, {3, {q, Eigen::Vector3d::Zero()}}};
+  const std::vector<StampedPose> poses{{0, {q, Eigen::Vector3d::Zero()}},
+                                       {1, {q, Eigen::Vector3d::Zero()}},
+                                       {2, {q, Eigen::Vector3d::Zero()}},
+                                       {3, {q, Eigen::Vector3d::Zero()}}};
   const std::vector<Eigen::Vector3d> v{10.0 * f + std::tan(5.0 * kDegToRad) * 10.0 * up, -8.0 * f, 1.0 * f,
                                        10.0 * (q * Eigen::Vector3d::UnitY())};
   const std::vector<double> slip = velocitySlipDeg(poses, v, Eigen::Vector3d::UnitX());
   EXPECT_NEAR(slip[0], 5.0, 1e-9);
-  EXPECT_NEAR(slip[1], 0.0, 1e-9);  // reversing along the axis is a car's motion
+  EXPECT_NEAR(slip[1], 0.0, 1e-9);   // reversing along the axis is a car's motion
   EXPECT_TRUE(std::isnan(slip[2]));  // too slow to have a direction
   EXPECT_NEAR(slip[3], 90.0, 1e-9);
 }
@@ -138,9 +140,9 @@ TEST(MotionRepair, AClimbTheAccelerometerDoesNotFeelIsRebuiltLevel) {
 
 TEST(MotionRepair, AnAcceleratingCarsSpeedComesFromTheAccelerometer) {
   // 1 m/s^2 from 5 m/s; the GPS/INS velocity crabs 3 m/s to the left from 8 to 14 s.
-  const Recorded r =
-      straightDrive(20.0, -2.0, [](double t) { return 5.0 + t; }, [](double) { return 1.0; }, 8.0, 14.0,
-                    Eigen::AngleAxisd(-2.0, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0.0, 3.0, 0.0));
+  const Recorded r = straightDrive(
+      20.0, -2.0, [](double t) { return 5.0 + t; }, [](double) { return 1.0; }, 8.0, 14.0,
+      Eigen::AngleAxisd(-2.0, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0.0, 3.0, 0.0));
   const RepairedMotion m = repairMotion(r.poses, r.velocities, r.imu, Eigen::Vector3d::UnitX(), kG, {});
   ASSERT_EQ(m.faults.size(), 1u);
   // The IMU sample at each pose stands for the step after it: exact for a constant acceleration.
@@ -167,8 +169,8 @@ TEST(MotionRepair, AnAccelerometerBiasIsTakenOutBetweenTheAnchors) {
 }
 
 TEST(MotionRepair, AFaultThatReachesTheEndRunsOnUnanchored) {
-  const Recorded r = straightDrive(20.0, 0.0, [](double) { return 10.0; }, [](double) { return 0.0; }, 12.0, 99.0,
-                                   Eigen::Vector3d(0.0, 0.0, -2.0));
+  const Recorded r = straightDrive(
+      20.0, 0.0, [](double) { return 10.0; }, [](double) { return 0.0; }, 12.0, 99.0, Eigen::Vector3d(0.0, 0.0, -2.0));
   const RepairedMotion m = repairMotion(r.poses, r.velocities, r.imu, Eigen::Vector3d::UnitX(), kG, {});
   ASSERT_EQ(m.faults.size(), 1u);
   EXPECT_FALSE(m.faults[0].anchored_at_end);
@@ -182,8 +184,8 @@ TEST(MotionRepair, AFaultThatBeginsTheRecordingMeetsItsEnd) {
   // Faulty from the first pose to 6 s, sinking at 2 m/s: 12 m low after it. The whole
   // rebuilt stretch is moved to meet the recording after it, so the path is the car's
   // motion 12 m low throughout, with no step.
-  const Recorded r = straightDrive(20.0, 0.4, [](double) { return 10.0; }, [](double) { return 0.0; }, -1.0, 6.0,
-                                   Eigen::Vector3d(0.0, 0.0, -2.0));
+  const Recorded r = straightDrive(
+      20.0, 0.4, [](double) { return 10.0; }, [](double) { return 0.0; }, -1.0, 6.0, Eigen::Vector3d(0.0, 0.0, -2.0));
   const RepairedMotion m = repairMotion(r.poses, r.velocities, r.imu, Eigen::Vector3d::UnitX(), kG, {});
   ASSERT_EQ(m.faults.size(), 1u);
   EXPECT_EQ(m.faults[0].first, 0u);
@@ -198,14 +200,15 @@ TEST(MotionRepair, AFaultThatBeginsTheRecordingMeetsItsEnd) {
 TEST(MotionRepair, ShortGlitchesSmallSlipsAndAStopAreLeftAlone) {
   // A 0.8 s glitch of 10 deg, a 4 deg slip for 10 s (KITTI's drives reach 4.3 deg), 0.3 m/s
   // sideways at 2 m/s for 5 s, and standing still with a wandering GPS velocity.
-  Recorded glitch = straightDrive(20.0, 0.0, [](double) { return 10.0; }, [](double) { return 0.0; }, 5.0, 5.85,
-                                  Eigen::Vector3d(0.0, 1.8, 0.0));
-  Recorded slip = straightDrive(20.0, 0.0, [](double) { return 10.0; }, [](double) { return 0.0; }, 5.0, 15.0,
-                                Eigen::Vector3d(0.0, 0.7, 0.0));
-  Recorded turn = straightDrive(20.0, 0.0, [](double) { return 2.0; }, [](double) { return 0.0; }, 5.0, 10.0,
-                                Eigen::Vector3d(0.0, 0.3, 0.0));  // 8.5 deg: the IMU's lever arm in a tight turn
-  Recorded stop = straightDrive(20.0, 0.0, [](double) { return 0.0; }, [](double) { return 0.0; }, 5.0, 15.0,
-                                Eigen::Vector3d(0.5, 1.0, 0.3));
+  Recorded glitch = straightDrive(
+      20.0, 0.0, [](double) { return 10.0; }, [](double) { return 0.0; }, 5.0, 5.85, Eigen::Vector3d(0.0, 1.8, 0.0));
+  Recorded slip = straightDrive(
+      20.0, 0.0, [](double) { return 10.0; }, [](double) { return 0.0; }, 5.0, 15.0, Eigen::Vector3d(0.0, 0.7, 0.0));
+  Recorded turn = straightDrive(
+      20.0, 0.0, [](double) { return 2.0; }, [](double) { return 0.0; }, 5.0, 10.0,
+      Eigen::Vector3d(0.0, 0.3, 0.0));  // 8.5 deg: the IMU's lever arm in a tight turn
+  Recorded stop = straightDrive(
+      20.0, 0.0, [](double) { return 0.0; }, [](double) { return 0.0; }, 5.0, 15.0, Eigen::Vector3d(0.5, 1.0, 0.3));
   for (const Recorded* r : {&glitch, &slip, &turn, &stop}) {
     const RepairedMotion m = repairMotion(r->poses, r->velocities, r->imu, Eigen::Vector3d::UnitX(), kG, {});
     EXPECT_TRUE(m.faults.empty());
@@ -224,9 +227,9 @@ TEST(MotionRepair, OffAndBadInputs) {
   EXPECT_TRUE(m.faults.empty());
   EXPECT_EQ(m.poses.back().pose.p, r.poses.back().pose.p);
   EXPECT_THROW(repairMotion(r.poses, r.velocities, {}, Eigen::Vector3d::UnitX(), kG, {}), Error);  // no IMU
-  EXPECT_THROW(repairMotion(r.poses, {r.velocities.begin(), r.velocities.end() - 1}, r.imu, Eigen::Vector3d::UnitX(),
-                            kG, {}),
-               Error);
+  EXPECT_THROW(
+      repairMotion(r.poses, {r.velocities.begin(), r.velocities.end() - 1}, r.imu, Eigen::Vector3d::UnitX(), kG, {}),
+      Error);
   EXPECT_THROW(repairMotion(r.poses, r.velocities, r.imu, Eigen::Vector3d::Zero(), kG, {}), Error);
   MotionRepairParams bad;
   bad.fault_slip_deg = 0.0;
@@ -269,16 +272,15 @@ TEST(MotionRepairReal, OnlyDrive0028HasAFaultAndItsRebuiltMotionIsACars) {
       EXPECT_LT(f.position_gap_m, 12.0);
       const std::vector<double> slip = velocitySlipDeg(m.poses, m.velocities, Eigen::Vector3d::UnitX());
       for (std::size_t k = f.first; k <= f.last; ++k) {
-        if (!std::isnan(slip[k])) {
-          EXPECT_LT(slip[k], 1e-6) << k;
-        }
+        if (!std::isnan(slip[k])) { EXPECT_LT(slip[k], 1e-6) << k; }
       }
       // The semi-synthetic path through it climbs at most at a road's grade (10 %).
       const std::vector<StampedPose> path = semiSyntheticPath(m.poses, m.velocities, {});
       double worst_grade = 0.0;
       for (std::size_t k = f.first + 1; k <= f.last; ++k) {
         const Eigen::Vector3d step = path[k].pose.p - path[k - 1].pose.p;
-        if (step.head<2>().norm() > 0.2) worst_grade = std::max(worst_grade, std::abs(step.z()) / step.head<2>().norm());
+        if (step.head<2>().norm() > 0.2)
+          worst_grade = std::max(worst_grade, std::abs(step.z()) / step.head<2>().norm());
       }
       EXPECT_LT(worst_grade, 0.1);
     }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <future>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
@@ -103,6 +104,28 @@ double medianImuPeriodSeconds(const std::vector<ImuSample>& imu) {
 std::string number(double v) { return io::formatDouble(v); }
 
 }  // namespace
+
+std::vector<std::string> groundTruthFaultWarnings(const datasets::Recording& rec, const config::Config& config) {
+  std::vector<std::string> out;
+  const std::size_t first = rec.first_valid_frame;
+  if (!rec.on_road || !config.semi_synthetic.repair.enabled || rec.gt_T_w_i.size() <= first ||
+      rec.gt_v_w.size() != rec.gt_T_w_i.size()) {
+    return out;
+  }
+  const auto from = static_cast<std::ptrdiff_t>(first);
+  for (const sim::MotionFault& fault : sim::findMotionFaults(
+           {rec.gt_T_w_i.begin() + from, rec.gt_T_w_i.end()}, {rec.gt_v_w.begin() + from, rec.gt_v_w.end()},
+           config.filter.nhc.forward_i, config.semi_synthetic.repair)) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "ground truth: frames %zu..%zu (%.1f s): its velocity heads up to %.1f deg off its attitude's "
+                  "forward axis, which a car does not do; the ground truth there is not the car's motion, and the "
+                  "errors measured over it are not the estimate's",
+                  fault.first + first, fault.last + first, fault.duration_s, fault.worst_slip_deg);
+    out.emplace_back(buf);
+  }
+  return out;
+}
 
 std::vector<ConfigAdjustment> adjustFilterToRecording(config::Config& config, const datasets::Recording& rec,
                                                       const datasets::ImuNoiseInjection& noise) {
@@ -229,6 +252,9 @@ RunResult runRecording(const config::Config& config_in, const datasets::Recordin
   info.warnings = rec.warnings;
   for (const sim::MotionFault& fault : result.semi_synthetic_faults)
     info.warnings.push_back("semi-synthetic path: " + sim::describeFault(fault, first));
+  if (options.features == "images") {
+    for (std::string& w : groundTruthFaultWarnings(rec, config)) info.warnings.push_back(std::move(w));
+  }
   result.recording = std::move(info);
   result.seed = seed;
 

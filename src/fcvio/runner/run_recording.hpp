@@ -68,6 +68,14 @@ struct RecordingRunOptions {
 std::vector<ConfigAdjustment> adjustFilterToRecording(config::Config& config, const datasets::Recording& recording,
                                                       const datasets::ImuNoiseInjection& noise);
 
+/// Where a road recording's ground truth is not a car's motion (a GPS fault,
+/// sim::findMotionFaults with config.semi_synthetic.repair; nothing where
+/// repair_faults is off or the recording is not on a road), one warning each,
+/// in frame numbers. A run on the images gets them in its warnings: the images
+/// saw the car's motion, the errors measured over such a stretch are the
+/// ground truth's (semi-synthetic runs rebuild it instead).
+std::vector<std::string> groundTruthFaultWarnings(const datasets::Recording& recording, const config::Config& config);
+
 /// The seed of run `run` of recording `name` (FNV-1a of "name#run", 40 bits):
 /// applySeed(config, it) sets the simulator and RANSAC streams, and the
 /// injected IMU noise uses it * 16 + 10.

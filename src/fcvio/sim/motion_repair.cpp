@@ -163,8 +163,9 @@ std::string describeFault(const MotionFault& f, std::size_t frame_offset) {
                 "frames %zu..%zu (%.1f s): the recorded velocity heads up to %.1f deg off the attitude's forward "
                 "axis; rebuilt along the attitude with the accelerometer's speed (end drift %.2f m/s, position gap "
                 "%.2f m%s)",
-                f.first + frame_offset, f.last + frame_offset, f.duration_s, f.worst_slip_deg, f.speed_drift_mps, f.position_gap_m,
-                f.anchored_at_end     ? (f.anchored_at_start ? "" : ", anchored at its end only: it begins the recording")
+                f.first + frame_offset, f.last + frame_offset, f.duration_s, f.worst_slip_deg, f.speed_drift_mps,
+                f.position_gap_m,
+                f.anchored_at_end ? (f.anchored_at_start ? "" : ", anchored at its end only: it begins the recording")
                 : f.anchored_at_start ? ", unanchored: the fault reaches the recording's end"
                                       : ", unanchored: the fault spans the recording");
   return buf;

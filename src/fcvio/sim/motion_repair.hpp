@@ -6,10 +6,9 @@
 // A car's velocity lies along its forward axis: a side slip of a few degrees
 // in a hard turn, a pitch against its velocity of a degree under braking. On
 // KITTI the OXTS velocity stays within 4.3 deg (3D angle) of the attitude's
-// forward axis over any 1 s on 20 of 21 drives, while 2011_09_30_drive_0028 has 45 s (frames 757..1209) where the OXTS velocity
-// climbs at 1-7 m/s (5-54 deg off the attitude, altitude 115 -> 172 -> 94 m)
-// and heads up to 32 deg sideways, while its own accelerometer says the car
-// neither climbs nor slides (docs/results/issue14-status.md). Features seen
+// forward axis over any 1 s on 20 of 21 drives, while 2011_09_30_drive_0028 has 45 s (frames 757..1209) where the OXTS
+// velocity climbs at 1-7 m/s (5-54 deg off the attitude, altitude 115 -> 172 -> 94 m) and heads up to 32 deg sideways,
+// while its own accelerometer says the car neither climbs nor slides (docs/results/issue14-status.md). Features seen
 // from that path see the road tilt away from the camera by the same angles, and
 // the semi-synthetic camera flies off the road.
 //
