@@ -237,6 +237,9 @@ filter:
     # pixel fit, candidates: the track alone measures camera height / its road distance to this std
     # at most; range [1e-04, 100]
     max_rho_sigma: 0.5
+    # pixel fit, candidates: a track's rho = h / d lies within height_band plus this many of its own
+    # stds of 1; range [0, 10]
+    candidate_rho_sigmas: 2
     # pixel fit: a plane inlier's transfer error (chi2 over its 4 coordinates) below this; range
     # [0.1, 1e+06]
     pixel_inlier_chi2: 13.3

@@ -331,7 +331,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
     bool a, a2;
     double b, c, b2, d, e, e2;
     bool px;
-    double px1, px2, px3, f, g, h, i, j;
+    double px1, px1b, px2, px3, f, g, h, i, j;
     int k, l;
     double m0;
     bool nl;
@@ -382,7 +382,7 @@ TEST(Config, FilterStructsAreFullyDescribed) {
   EXPECT_EQ(sizeof(fcvio::filter::NhcParams), sizeof(Nhc)) << msg;
   EXPECT_EQ(sizeof(fcvio::filter::InitParams), sizeof(Init)) << msg;
   // filter.* (the vehicle is the top-level section "vehicle").
-  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 14u + 6u + 12u + 5u + 5u + 38u + 7u + 35u);
+  EXPECT_EQ(leafCount(fcvio::filter::FilterParams{}), 6u + 3u + 14u + 6u + 12u + 5u + 5u + 39u + 7u + 35u);
 }
 
 // The same for the front-end structs and config/describe_frontend.hpp.

@@ -93,7 +93,7 @@ TEST(GroundTruthFaults, Drive0028sRebuiltPathKeepsTheRoadInView) {
   };
   const RunResult repaired = runRecording(config, rec, {});
   ASSERT_EQ(repaired.semi_synthetic_faults.size(), 1u);
-  EXPECT_EQ(repaired.semi_synthetic_faults[0].first, 87u);  // frame 737
+  EXPECT_EQ(repaired.semi_synthetic_faults[0].first, 87u);          // frame 737
   EXPECT_FALSE(repaired.semi_synthetic_faults[0].anchored_at_end);  // the crop ends inside it
   config.semi_synthetic.repair.enabled = false;
   const RunResult raw = runRecording(config, rec, {});

@@ -204,6 +204,8 @@ void describe(V& v, RoadParams& p) {
           "speed too (max_range_sigma_ratio and max_point_sigma_m then unused)");
   v.field("max_rho_sigma", p.max_rho_sigma, 1e-4, 100.0,
           "pixel fit, candidates: the track alone measures camera height / its road distance to this std at most");
+  v.field("candidate_rho_sigmas", p.candidate_rho_sigmas, 0.0, 10.0,
+          "pixel fit, candidates: a track's rho = h / d lies within height_band plus this many of its own stds of 1");
   v.field("pixel_inlier_chi2", p.pixel_inlier_chi2, 0.1, 1e6,
           "pixel fit: a plane inlier's transfer error (chi2 over its 4 coordinates) below this");
   v.field("pixel_inlier_floor_px", p.pixel_inlier_floor_px, 0.0, 100.0,

@@ -205,6 +205,9 @@ struct RoadParams {
   /// tracks without parallax (far, or near the focus of expansion) carry
   /// nothing and only add outliers.
   double max_rho_sigma = 0.5;
+  /// Pixel fit, candidates: a track's rho lies within height_band plus this
+  /// many of its own stds of 1.
+  double candidate_rho_sigmas = 2.0;
   /// Pixel fit: a plane inlier's transfer error, chi2 over its four
   /// coordinates, is below this (13.3: 99 % at 4 dof)...
   double pixel_inlier_chi2 = 13.3;

@@ -190,7 +190,7 @@ RoadFit findRoadInPixels(const CamerasInNewest& cams, const PathAhead& path, con
     const double rho = 1.0 - J_rho.dot(r) / J_rho.squaredNorm();
     const double rho_sigma = 1.0 / std::sqrt(info);
     if (rho_sigma > params.max_rho_sigma) continue;
-    if (std::abs(rho - 1.0) > params.height_band + 2.0 * rho_sigma) continue;
+    if (std::abs(rho - 1.0) > params.height_band + params.candidate_rho_sigmas * rho_sigma) continue;
     fit.candidates.push_back(i);
     cand.push_back(t);
     cand_bearings.push_back(b);
