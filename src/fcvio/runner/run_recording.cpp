@@ -42,6 +42,14 @@ std::uint64_t recordingRunSeed(const std::string& name, int run) {
 
 namespace {
 
+/// The motion repair as it applies to `rec`: only a road vehicle's velocity
+/// must follow its forward axis (a drone's need not).
+sim::MotionRepairParams motionRepairFor(const datasets::Recording& rec, const config::Config& config) {
+  sim::MotionRepairParams repair = config.semi_synthetic.repair;
+  repair.enabled = repair.enabled && rec.on_road;
+  return repair;
+}
+
 /// Semi-synthetic features: sim::simulate along the recorded motion (file
 /// comment of run_recording.hpp), on the path config.semi_synthetic chooses
 /// (sim/semi_synthetic_path.hpp), returned in `path` with its velocities
@@ -69,11 +77,9 @@ std::vector<FrameObservations> simulatedFeatures(const datasets::Recording& rec,
     lag_s = fit.valid ? fit.lag_s : 0.0;
   }
   result.semi_synthetic_attitude_lag_s = lag_s;
-  sim::MotionRepairParams repair = config.semi_synthetic.repair;
-  repair.enabled = repair.enabled && rec.on_road;  // a drone's velocity need not follow its x axis
   const sim::RepairedMotion motion =
       sim::repairMotion(sim::advanceAttitudes(recorded, lag_s), {rec.gt_v_w.begin() + from, rec.gt_v_w.end()}, rec.imu,
-                        config.filter.nhc.forward_i, config.filter.imu.gravity_mps2, repair);
+                        config.filter.nhc.forward_i, config.filter.imu.gravity_mps2, motionRepairFor(rec, config));
   result.semi_synthetic_faults = motion.faults;
   path = sim::semiSyntheticPath(motion.poses, motion.velocities, config.semi_synthetic);
   path_velocities = motion.velocities;
@@ -108,14 +114,12 @@ std::string number(double v) { return io::formatDouble(v); }
 std::vector<std::string> groundTruthFaultWarnings(const datasets::Recording& rec, const config::Config& config) {
   std::vector<std::string> out;
   const std::size_t first = rec.first_valid_frame;
-  if (!rec.on_road || !config.semi_synthetic.repair.enabled || rec.gt_T_w_i.size() <= first ||
-      rec.gt_v_w.size() != rec.gt_T_w_i.size()) {
-    return out;
-  }
+  const sim::MotionRepairParams repair = motionRepairFor(rec, config);
+  if (!repair.enabled || rec.gt_T_w_i.size() <= first || rec.gt_v_w.size() != rec.gt_T_w_i.size()) return out;
   const auto from = static_cast<std::ptrdiff_t>(first);
-  for (const sim::MotionFault& fault : sim::findMotionFaults(
-           {rec.gt_T_w_i.begin() + from, rec.gt_T_w_i.end()}, {rec.gt_v_w.begin() + from, rec.gt_v_w.end()},
-           config.filter.nhc.forward_i, config.semi_synthetic.repair)) {
+  for (const sim::MotionFault& fault :
+       sim::findMotionFaults({rec.gt_T_w_i.begin() + from, rec.gt_T_w_i.end()},
+                             {rec.gt_v_w.begin() + from, rec.gt_v_w.end()}, config.filter.nhc.forward_i, repair)) {
     char buf[320];
     std::snprintf(buf, sizeof buf,
                   "ground truth: frames %zu..%zu (%.1f s): its velocity heads up to %.1f deg off its attitude's "
